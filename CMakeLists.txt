@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.25)
+project(droplet VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(DROPLET_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
+option(DROPLET_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+find_package(Eigen3 3.4 REQUIRED CONFIG)
+find_package(fcl 0.7 REQUIRED CONFIG)
+find_package(assimp 5.2 REQUIRED CONFIG)
+find_package(yaml-cpp REQUIRED CONFIG)
+find_package(CLI11 REQUIRED CONFIG)
+find_package(OpenMP REQUIRED)
+
+# Flags for our own targets only (third-party headers are included as SYSTEM).
+add_library(droplet_flags INTERFACE)
+target_compile_options(droplet_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+if(DROPLET_WARNINGS_AS_ERRORS)
+  target_compile_options(droplet_flags INTERFACE -Werror)
+endif()
+
+add_subdirectory(engine)
+add_subdirectory(collision)
+add_subdirectory(scenes)
+add_subdirectory(cli)
+
+if(DROPLET_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

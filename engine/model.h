@@ -1,0 +1,72 @@
+// Parameters of a simulation: everything that does not change while it runs.
+// Each field carries its unit and its default; docs/scene-format.md maps them to scene keys.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace droplet {
+
+using Vec3 = Eigen::Vector3d;
+
+// Smoothed-particle hydrodynamics after Monaghan (1992), weakly compressible.
+struct FluidParams {
+  double rest_density = 1000.0;        // kg/m^3, rho_0
+  double particle_spacing = 3.3e-4;    // m, dx: lattice spacing the drops are seeded with
+  double smoothing_ratio = 1.3;        // h / dx; the cubic-spline kernel reaches 2h
+  double sound_speed = 0.0;            // m/s, c_0 of the Tait equation; 0 = automatic (docs/model.md)
+  double tait_gamma = 7.0;             // exponent of the Tait equation of state
+  double viscosity_alpha = 0.2;        // Monaghan artificial viscosity alpha (dimensionless)
+  double kinematic_viscosity = 1.0e-6; // m^2/s, laminar viscosity (Morris 1997); water 1e-6
+  double cfl = 0.25;                   // Courant number of the adaptive time step
+  double max_time_step = 1.0e-3;       // s, upper bound of the adaptive time step
+  Vec3 gravity{0.0, 0.0, -9.81};       // m/s^2
+};
+
+// Abe et al. interfacial tension, eq. (1): F_i = (c / N_i) * unit direction into the drop.
+struct TensionParams {
+  double c = 8.0e-5;                   // N, the paper's c
+  int neighbour_threshold = 0;         // the paper's N; 0 = 0.75 * full lattice neighbour count
+  bool remove_net_force = true;        // subtract each drop's mean tension (docs/model.md)
+};
+
+// Sato et al. dynamic contact angle drag, eq. (2): R_i = k_r |v_i . f_i| (-v_i).
+struct DragParams {
+  double k_r = 0.0;                    // N
+  double velocity_epsilon = 1.0e-3;    // m/s, regularises the unit velocity near v = 0
+};
+
+// Which rule moves heat between neighbouring particles (the paper's Step 4).
+enum class NeighbourHeatRule {
+  paper_one_sided,  // i gains from warmer j only; j does not lose it (the paper; default)
+  symmetric,        // pairwise-symmetric, conserves heat between particles
+};
+
+// Hirayama et al. heat transfer and evaporation, eqs. (4)-(7).
+struct HeatParams {
+  double conductivity_k = 0.601;         // 1/s, the paper's k (thermal conductivity of water)
+  double air_temperature = 30.0;         // degC, t_a
+  double evaporation_temperature = 29.0; // degC, a particle reaching it is erased
+  double heat_time_scale = 1.0;          // multiplies dt in eqs. (4)-(6); 1 = the paper
+  NeighbourHeatRule neighbour_rule = NeighbourHeatRule::paper_one_sided;
+};
+
+// What a solid surface is made of.
+struct SurfaceMaterial {
+  double temperature = 20.0;     // degC, t_s
+  double conductivity_l = 0.1;   // 1/s, the paper's l (0 < l < 1)
+  double friction = 0.0;         // fraction of tangential velocity removed per contact step
+  double restitution = 0.0;      // fraction of the normal velocity kept on impact
+};
+
+struct Model {
+  FluidParams fluid;
+  TensionParams tension;
+  DragParams drag;
+  HeatParams heat;
+  std::vector<SurfaceMaterial> surfaces;   // one per collision surface, same order
+  Vec3 domain_min{-0.05, -0.05, -0.05};    // m; particles leaving the box are removed
+  Vec3 domain_max{0.05, 0.05, 0.05};       // m
+};
+
+}  // namespace droplet

@@ -1,0 +1,80 @@
+// A scene: the model parameters plus what to put where and how long to run.
+// Read from YAML (docs/scene-format.md); every field has a default.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/model.h"
+
+namespace droplet::scenes {
+
+// A drop to seed: a sphere (radius > 0) or an axis-aligned box (box_size set).
+struct DropSpec {
+  enum class Shape { sphere, box };
+  Shape shape = Shape::sphere;
+  Vec3 position{0.0, 0.0, 0.0};   // m, sphere centre or box centre
+  double radius = 2.0e-3;         // m, sphere only
+  Vec3 box_size{0.0, 0.0, 0.0};   // m, box only (full edge lengths)
+  Vec3 velocity{0.0, 0.0, 0.0};   // m/s, initial
+  double temperature = 20.0;      // degC, initial particle temperature
+};
+
+// A solid surface: a mesh file, or a generated slope plate.
+struct SurfaceSpec {
+  enum class Kind { mesh, slope };
+  Kind kind = Kind::slope;
+  std::filesystem::path mesh;      // mesh file (resolved against the scene file's folder)
+  double slope_deg = 30.0;         // deg, slope only
+  double length = 0.06;            // m, slope only: extent down the slope
+  double width = 0.03;             // m, slope only: extent across the slope
+  double scale = 1.0;              // applied to mesh vertices (e.g. 0.001 for mm)
+  Vec3 position{0.0, 0.0, 0.0};    // m, translation (slope: centre of the plate)
+  Vec3 rotation_deg{0.0, 0.0, 0.0};// deg, about x, y, z
+  SurfaceMaterial material;        // temperature, conductivity_l, friction, restitution
+};
+
+struct TimeSpec {
+  double end = 4.0;                // s, simulated time to stop at
+  double output_interval = 0.05;   // s, simulated time between output frames
+};
+
+struct Scene {
+  std::string name = "scene";
+  Model model;                     // model.surfaces is filled from surfaces[i].material
+  std::vector<DropSpec> drops;
+  std::vector<SurfaceSpec> surfaces;
+  TimeSpec time;
+  int threads = 0;                 // 0 = all hardware threads
+  bool stop_when_evaporated = true;// end the run early once no particle is left
+  std::filesystem::path source;    // file it was read from ("" for the built-in default)
+};
+
+// A problem with a scene; what() names the file, the line and the field, and what is expected.
+struct SceneError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// One `--set key=value` override: key is a dotted path (`surfaces.0.slope_deg`), value is YAML.
+using Override = std::pair<std::string, std::string>;
+
+// Parses YAML text. `source_name` is used in error messages and to resolve relative mesh
+// paths (its parent folder). Unknown keys, wrong types and out-of-range values throw SceneError.
+Scene parse_scene(const std::string& yaml_text, const std::filesystem::path& source_name,
+                  const std::vector<Override>& overrides = {});
+
+// Reads and parses a scene file; a missing or unreadable file throws SceneError naming it.
+Scene load_scene(const std::filesystem::path& path, const std::vector<Override>& overrides = {});
+
+// The built-in default: a drop on a 30 degree slope in warmer air that slides and evaporates.
+Scene default_scene(const std::vector<Override>& overrides = {});
+const std::string& default_scene_yaml();
+
+// Writes the scene with every default filled in, as YAML that parse_scene reads back.
+std::string to_yaml(const Scene& scene);
+
+}  // namespace droplet::scenes
