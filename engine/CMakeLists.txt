@@ -1,0 +1,15 @@
+add_library(droplet_engine
+  particles.cpp
+  neighbour_grid.cpp
+  wall_boundary.cpp
+  sph.cpp
+  abe_tension.cpp
+  sato_drag.cpp
+  hirayama_heat.cpp
+  seeding.cpp
+  simulation.cpp
+)
+target_include_directories(droplet_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(droplet_engine
+  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX droplet_collision
+  PRIVATE droplet_flags)

@@ -1,0 +1,15 @@
+include(GoogleTest)
+
+# One test executable per module; `droplet_test(NAME LIBS...)` builds tests/NAME.cpp.
+function(droplet_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${ARGN} droplet_flags GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    DROPLET_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    DROPLET_BINARY="$<TARGET_FILE:droplet>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+droplet_test(test_collision droplet_collision)
+droplet_test(test_mesh_io droplet_collision)
+droplet_test(test_scene droplet_scenes)
