@@ -1,6 +1,7 @@
-add_library(droplet_output output.cpp)
-target_include_directories(droplet_output PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(droplet_output PUBLIC droplet_engine droplet_scenes PRIVATE droplet_flags)
+# Everything `droplet` does, as a library the end-to-end tests call in-process too.
+add_library(droplet_app setup.cpp output.cpp run.cpp)
+target_include_directories(droplet_app PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(droplet_app PUBLIC droplet_engine droplet_scenes droplet_collision PRIVATE droplet_flags)
 
 add_executable(droplet main.cpp)
-target_link_libraries(droplet PRIVATE droplet_output droplet_scenes droplet_engine droplet_flags CLI11::CLI11)
+target_link_libraries(droplet PRIVATE droplet_app droplet_flags CLI11::CLI11)

@@ -1,1 +1,103 @@
-int main() { return 0; }
+// droplet: water droplets on solid surfaces, after Hirayama et al. (SPH, Abe tension, Sato
+// drag, heat transfer and evaporation).
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "cli/run.h"
+#include "collision/triangle_mesh.h"
+#include "engine/simulation.h"
+#include "scenes/scene.h"
+
+namespace {
+
+// Exit codes: 0 done, 1 bad input (scene, mesh, parameters), 2 usage, 3 numerical failure.
+constexpr int kBadInput = 1;
+constexpr int kBlewUp = 3;
+
+std::vector<droplet::scenes::Override> parse_overrides(const std::vector<std::string>& sets) {
+  std::vector<droplet::scenes::Override> overrides;
+  for (const std::string& s : sets) {
+    const auto eq = s.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw droplet::scenes::SceneError("--set " + s + ": expected key=value, e.g. surfaces.0.slope_deg=45");
+    }
+    overrides.emplace_back(s.substr(0, eq), s.substr(eq + 1));
+  }
+  return overrides;
+}
+
+int run_command(const std::string& scene_file, std::string output_dir,
+                const std::vector<std::string>& sets, bool quiet) {
+  using namespace droplet;
+  try {
+    const auto overrides = parse_overrides(sets);
+    const scenes::Scene scene =
+        scene_file.empty() ? scenes::default_scene(overrides) : scenes::load_scene(scene_file, overrides);
+    if (output_dir.empty()) output_dir = "droplet-out/" + scene.name;
+    std::cout << "scene: " << (scene_file.empty() ? "built-in default (" + scene.name + ")" : scene_file)
+              << "\n";
+    RunOptions options;
+    options.output_dir = output_dir;
+    options.progress = !quiet;
+    const RunResult r = run_scene(scene, options, std::cout);
+    const FrameSummary& f = r.final_frame;
+    std::cout << "done: t = " << f.time << " s, " << r.steps << " steps, " << r.frames
+              << " frames in " << r.wall_seconds << " s wall\n"
+              << "final: particles " << f.particles << ", evaporated " << f.evaporated
+              << ", left domain " << f.left_domain << ", mean temperature " << f.temp_mean
+              << " degC, centroid [" << f.centroid.transpose() << "] m\n"
+              << "stage seconds: contact " << r.profile.contact << ", neighbours "
+              << r.profile.neighbours << ", density " << r.profile.density << ", tension "
+              << r.profile.tension << ", forces " << r.profile.forces << ", heat " << r.profile.heat
+              << ", integrate " << r.profile.integrate << "\n"
+              << "output: " << output_dir << "/\n"
+              << "  droplet.pvd          open in ParaView (particles over time + surfaces)\n"
+              << "  frames/frame_*.vtp   particles: temperature, velocity, neighbour_count, in_contact, id\n"
+              << "  series.csv           one row per frame\n"
+              << "  scene.yaml           the scene as run (rerun: droplet run " << output_dir
+              << "/scene.yaml)\n";
+    return 0;
+  } catch (const scenes::SceneError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const collision::MeshError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const SimulationError& e) {
+    std::cerr << "\nerror: " << e.what() << "\n";
+    return kBlewUp;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kBadInput;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"droplet: SPH water droplets that bead up, slide and evaporate on solid surfaces"};
+  app.require_subcommand(1);
+
+  std::string scene_file, output_dir;
+  std::vector<std::string> sets;
+  bool quiet = false;
+  CLI::App* run = app.add_subcommand("run", "Run a scene (the built-in sliding, evaporating drop without one)");
+  run->add_option("scene", scene_file, "Scene file (YAML); omit for the built-in default")->check(CLI::ExistingFile);
+  run->add_option("-o,--output", output_dir, "Output folder (default: droplet-out/<scene name>)");
+  run->add_option("--set", sets, "Override a scene field: key=value, e.g. surfaces.0.slope_deg=45")
+      ->take_all();
+  run->add_flag("-q,--quiet", quiet, "No progress bar");
+
+  CLI::App* print = app.add_subcommand("default-scene", "Print the built-in default scene as YAML");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  if (*print) {
+    std::cout << droplet::scenes::default_scene_yaml();
+    return 0;
+  }
+  return run_command(scene_file, output_dir, sets, quiet);
+}

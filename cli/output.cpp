@@ -1,0 +1,178 @@
+#include "cli/output.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+namespace droplet {
+
+namespace {
+
+// Shortest text that reads back to the same double: output is exact and deterministic.
+std::string number(double value) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
+std::ofstream open_for_writing(const std::filesystem::path& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path.string() + ": cannot open for writing");
+  return out;
+}
+
+template <typename T, typename F>
+void data_array(std::ostream& out, const char* type, const char* name, int components,
+                const std::vector<T>& values, F&& write_one) {
+  out << "<DataArray type=\"" << type << "\" Name=\"" << name << "\" NumberOfComponents=\""
+      << components << "\" format=\"ascii\">\n";
+  for (const T& v : values) write_one(v);
+  out << "\n</DataArray>\n";
+}
+
+}  // namespace
+
+FrameSummary summarize(const Simulation& sim) {
+  const Particles& p = sim.particles();
+  FrameSummary s;
+  s.time = sim.time();
+  s.particles = p.size();
+  s.evaporated = sim.evaporated();
+  s.left_domain = sim.left_domain();
+  if (p.size() == 0) return s;
+  s.temp_min = std::numeric_limits<double>::infinity();
+  s.temp_max = -std::numeric_limits<double>::infinity();
+  const double mass = sim.constants().particle_mass;
+  const int threshold = sim.constants().neighbour_threshold;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    s.temp_mean += p.temperature[i];
+    s.temp_min = std::min(s.temp_min, p.temperature[i]);
+    s.temp_max = std::max(s.temp_max, p.temperature[i]);
+    s.centroid += p.position[i];
+    s.centroid_velocity += p.velocity[i];
+    s.speed_mean += p.velocity[i].norm();
+    s.kinetic_energy += 0.5 * mass * p.velocity[i].squaredNorm();
+    s.contact_particles += p.in_contact[i];
+    s.surface_particles += p.neighbour_count[i] < threshold;
+  }
+  const double n = static_cast<double>(p.size());
+  s.temp_mean /= n;
+  s.centroid /= n;
+  s.centroid_velocity /= n;
+  s.speed_mean /= n;
+  return s;
+}
+
+void write_particles_vtp(const std::filesystem::path& path, const Particles& p) {
+  std::ofstream out = open_for_writing(path);
+  const std::size_t n = p.size();
+  out << "<?xml version=\"1.0\"?>\n"
+         "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n"
+      << "<Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n
+      << "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
+      << "<PointData Scalars=\"temperature\" Vectors=\"velocity\">\n";
+  auto scalar = [&](const auto& v) { out << number(static_cast<double>(v)) << ' '; };
+  auto vector = [&](const Vec3& v) {
+    out << number(v.x()) << ' ' << number(v.y()) << ' ' << number(v.z()) << ' ';
+  };
+  data_array(out, "Float64", "temperature", 1, p.temperature, scalar);
+  data_array(out, "Float64", "velocity", 3, p.velocity, vector);
+  data_array(out, "Float64", "density", 1, p.density, scalar);
+  data_array(out, "Float64", "pressure", 1, p.pressure, scalar);
+  data_array(out, "Int32", "neighbour_count", 1, p.neighbour_count, scalar);
+  data_array(out, "UInt8", "in_contact", 1, p.in_contact, scalar);
+  data_array(out, "Float64", "tension", 3, p.tension, vector);
+  data_array(out, "UInt32", "id", 1, p.id, scalar);
+  out << "</PointData>\n<Points>\n";
+  data_array(out, "Float64", "position", 3, p.position, vector);
+  out << "</Points>\n<Verts>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) out << i << ' ';
+  out << "\n</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) out << i + 1 << ' ';
+  out << "\n</DataArray>\n</Verts>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+  if (!out) throw std::runtime_error(path.string() + ": write failed");
+}
+
+void write_surfaces_vtp(const std::filesystem::path& path,
+                        const std::vector<collision::TriangleMesh>& surfaces) {
+  std::ofstream out = open_for_writing(path);
+  std::size_t points = 0, polys = 0;
+  for (const auto& s : surfaces) {
+    points += s.vertices.size();
+    polys += s.triangles.size();
+  }
+  out << "<?xml version=\"1.0\"?>\n"
+         "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n"
+      << "<Piece NumberOfPoints=\"" << points << "\" NumberOfVerts=\"0\" NumberOfLines=\"0\" "
+      << "NumberOfStrips=\"0\" NumberOfPolys=\"" << polys << "\">\n<CellData Scalars=\"surface\">\n"
+      << "<DataArray type=\"Int32\" Name=\"surface\" format=\"ascii\">\n";
+  for (std::size_t s = 0; s < surfaces.size(); ++s)
+    for (std::size_t t = 0; t < surfaces[s].triangles.size(); ++t) out << s << ' ';
+  out << "\n</DataArray>\n</CellData>\n<Points>\n"
+      << "<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (const auto& s : surfaces)
+    for (const Vec3& v : s.vertices) out << number(v.x()) << ' ' << number(v.y()) << ' ' << number(v.z()) << '\n';
+  out << "</DataArray>\n</Points>\n<Polys>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  std::size_t base = 0;
+  for (const auto& s : surfaces) {
+    for (const auto& t : s.triangles) out << base + t[0] << ' ' << base + t[1] << ' ' << base + t[2] << '\n';
+    base += s.vertices.size();
+  }
+  out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < polys; ++i) out << 3 * (i + 1) << ' ';
+  out << "\n</DataArray>\n</Polys>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+  if (!out) throw std::runtime_error(path.string() + ": write failed");
+}
+
+RunOutput::RunOutput(std::filesystem::path dir, const scenes::Scene& scene,
+                     const std::vector<collision::TriangleMesh>& surfaces)
+    : dir_(std::move(dir)) {
+  std::error_code error;
+  std::filesystem::create_directories(dir_ / "frames", error);
+  if (error) throw std::runtime_error(dir_.string() + ": cannot create output folder: " + error.message());
+  // A rerun into the same folder must not leave frames of the previous run behind.
+  for (const auto& entry : std::filesystem::directory_iterator(dir_ / "frames")) {
+    if (entry.path().extension() == ".vtp") std::filesystem::remove(entry.path());
+  }
+  open_for_writing(dir_ / "scene.yaml") << scenes::to_yaml(scene);
+  write_surfaces_vtp(dir_ / "surfaces.vtp", surfaces);
+  series_ = open_for_writing(dir_ / "series.csv");
+  series_ << "time,particles,evaporated,left_domain,temp_mean,temp_min,temp_max,centroid_x,"
+             "centroid_y,centroid_z,speed_mean,velocity_x,velocity_y,velocity_z,"
+             "contact_particles,surface_particles,kinetic_energy\n";
+}
+
+void RunOutput::write_frame(const Simulation& sim) {
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%05d.vtp", frame_);
+  const std::string relative = std::string("frames/") + name;
+  write_particles_vtp(dir_ / relative, sim.particles());
+  frame_files_.emplace_back(sim.time(), relative);
+  write_pvd();  // after every frame, so a run stopped early still opens in ParaView
+
+  const FrameSummary s = summarize(sim);
+  series_ << number(s.time) << ',' << s.particles << ',' << s.evaporated << ',' << s.left_domain
+          << ',' << number(s.temp_mean) << ',' << number(s.temp_min) << ',' << number(s.temp_max)
+          << ',' << number(s.centroid.x()) << ',' << number(s.centroid.y()) << ','
+          << number(s.centroid.z()) << ',' << number(s.speed_mean) << ','
+          << number(s.centroid_velocity.x()) << ',' << number(s.centroid_velocity.y()) << ','
+          << number(s.centroid_velocity.z()) << ',' << s.contact_particles << ','
+          << s.surface_particles << ',' << number(s.kinetic_energy) << '\n';
+  series_.flush();
+  ++frame_;
+}
+
+void RunOutput::write_pvd() const {
+  std::ofstream out = open_for_writing(dir_ / "droplet.pvd");
+  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+  for (const auto& [time, file] : frame_files_) {
+    out << "<DataSet timestep=\"" << number(time) << "\" part=\"0\" file=\"" << file << "\"/>\n";
+  }
+  // The surfaces as a second part with one time: ParaView shows it at every time.
+  out << "<DataSet timestep=\"0\" part=\"1\" file=\"surfaces.vtp\"/>\n";
+  out << "</Collection>\n</VTKFile>\n";
+}
+
+}  // namespace droplet

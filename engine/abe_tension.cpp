@@ -1,0 +1,69 @@
+#include "engine/abe_tension.h"
+
+#include <numeric>
+
+namespace droplet {
+
+void compute_abe_tension(const TensionParams& params, int neighbour_threshold,
+                         const NeighbourLists& nl, Particles& p) {
+  const auto n = static_cast<std::int64_t>(p.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    const int count = p.neighbour_count[i];
+    p.tension[i].setZero();
+    if (count == 0 || count >= neighbour_threshold) continue;
+    Vec3 inward = Vec3::Zero();
+    for (std::uint32_t j : nl.of(i)) {
+      const Vec3 xij = p.position[j] - p.position[i];
+      const double r = xij.norm();
+      if (r > 0.0) inward += xij / r;
+    }
+    const double length = inward.norm();
+    // A particle surrounded evenly has no inward direction and so no tension.
+    if (length > 1e-9 * count) p.tension[i] = (params.c / count) * (inward / length);
+  }
+}
+
+int label_drops(const NeighbourLists& nl, Particles& p) {
+  const std::size_t n = p.size();
+  std::vector<std::uint32_t> parent(n);
+  std::iota(parent.begin(), parent.end(), 0u);
+  auto find = [&](std::uint32_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::uint32_t j : nl.of(i)) {
+      const std::uint32_t a = find(static_cast<std::uint32_t>(i)), b = find(j);
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);  // the root is the lowest index
+    }
+  }
+  std::vector<int> label_of_root(n, -1);
+  int drops = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t root = find(static_cast<std::uint32_t>(i));
+    if (label_of_root[root] < 0) label_of_root[root] = drops++;
+    p.drop_label[i] = label_of_root[root];
+  }
+  return drops;
+}
+
+std::vector<Vec3> net_tension_per_drop(const TensionParams& params, int drop_count,
+                                       const Particles& p) {
+  std::vector<Vec3> net(static_cast<std::size_t>(drop_count), Vec3::Zero());
+  if (!params.remove_net_force) return net;
+  std::vector<int> feeling(static_cast<std::size_t>(drop_count), 0);
+  // Serial, in index order: the sum must not depend on the thread count.
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.tension[i].squaredNorm() == 0.0) continue;
+    net[p.drop_label[i]] += p.tension[i];
+    ++feeling[p.drop_label[i]];
+  }
+  for (std::size_t d = 0; d < net.size(); ++d) {
+    if (feeling[d] > 0) net[d] /= feeling[d];
+  }
+  return net;
+}
+
+}  // namespace droplet

@@ -1,0 +1,75 @@
+#include "engine/hirayama_heat.h"
+
+#include <algorithm>
+
+namespace droplet {
+
+HeatFlow apply_hirayama_heat(const HeatParams& params, std::span<const SurfaceMaterial> surfaces,
+                             int neighbour_threshold, const NeighbourLists& nl, double dt,
+                             Particles& p, std::vector<double>& scratch) {
+  const std::size_t n = p.size();
+  const double sdt = params.heat_time_scale * dt;
+  const double k = params.conductivity_k;
+  const bool symmetric = params.neighbour_rule == NeighbourHeatRule::symmetric;
+  // Three increments per particle, summed serially afterwards for HeatFlow.
+  scratch.resize(3 * n);
+  const auto ni = static_cast<std::int64_t>(n);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t ii = 0; ii < ni; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    const double ti = p.temperature[i];
+    const int count = p.neighbour_count[i];
+
+    double q_air = 0.0;
+    const double air_count = count + p.wall_neighbours[i];
+    if (air_count < neighbour_threshold) {
+      q_air = k / std::max(air_count, 1.0) * (params.air_temperature - ti) * sdt;
+    }
+
+    double q_solid = 0.0;
+    if (p.in_contact[i] && p.wall_surface[i] >= 0) {
+      const SurfaceMaterial& s = surfaces[static_cast<std::size_t>(p.wall_surface[i])];
+      q_solid = s.conductivity_l * (s.temperature - ti) * sdt;
+    }
+
+    double q_neighbours = 0.0;
+    if (count > 0) {
+      double sum = 0.0;
+      for (std::uint32_t j : nl.of(i)) {
+        const double difference = p.temperature[j] - ti;
+        if (symmetric) {
+          sum += 2.0 * difference / (count + p.neighbour_count[j]);
+        } else if (difference > 0.0) {
+          sum += difference / count;
+        }
+      }
+      q_neighbours = k * sum * sdt;
+    }
+    scratch[3 * i] = q_air;
+    scratch[3 * i + 1] = q_solid;
+    scratch[3 * i + 2] = q_neighbours;
+  }
+  HeatFlow flow;
+  for (std::size_t i = 0; i < n; ++i) {
+    p.temperature[i] += scratch[3 * i] + scratch[3 * i + 1] + scratch[3 * i + 2];
+    flow.from_air += scratch[3 * i];
+    flow.from_solid += scratch[3 * i + 1];
+    flow.between_particles += scratch[3 * i + 2];
+  }
+  return flow;
+}
+
+std::size_t mark_evaporated(const HeatParams& params, const Particles& p,
+                            std::vector<std::uint8_t>& flags) {
+  flags.assign(p.size(), 0);
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.temperature[i] >= params.evaporation_temperature) {
+      flags[i] = 1;
+      ++count;
+    }
+  }
+  return count;
+}
+
+}  // namespace droplet

@@ -55,7 +55,7 @@ struct HeatParams {
 struct SurfaceMaterial {
   double temperature = 20.0;     // degC, t_s
   double conductivity_l = 0.1;   // 1/s, the paper's l (0 < l < 1)
-  double friction = 0.0;         // fraction of tangential velocity removed per contact step
+  double friction = 0.0;         // 1/s, rate at which touching particles lose tangential speed
   double restitution = 0.0;      // fraction of the normal velocity kept on impact
 };
 

@@ -1,0 +1,52 @@
+#include "engine/seeding.h"
+
+#include <cmath>
+
+namespace droplet {
+
+namespace {
+
+bool clear_of_solids(const Vec3& x, const collision::ContactBackend* solids, double keep_out) {
+  if (solids == nullptr) return true;
+  const collision::SurfaceProbe probe = solids->probe(x, keep_out);
+  return probe.surface < 0 || probe.signed_distance >= keep_out;
+}
+
+}  // namespace
+
+std::size_t seed_sphere(const Vec3& centre, double radius, double spacing, const Vec3& velocity,
+                        double temperature_c, const collision::ContactBackend* solids,
+                        double keep_out, Particles& p) {
+  const int m = static_cast<int>(std::floor(radius / spacing));
+  std::size_t added = 0;
+  for (int z = -m; z <= m; ++z)
+    for (int y = -m; y <= m; ++y)
+      for (int x = -m; x <= m; ++x) {
+        const Vec3 offset = spacing * Vec3(x, y, z);
+        if (offset.norm() > radius) continue;
+        const Vec3 site = centre + offset;
+        if (!clear_of_solids(site, solids, keep_out)) continue;
+        p.add(site, velocity, temperature_c);
+        ++added;
+      }
+  return added;
+}
+
+std::size_t seed_box(const Vec3& centre, const Vec3& size, double spacing, const Vec3& velocity,
+                     double temperature_c, const collision::ContactBackend* solids,
+                     double keep_out, Particles& p) {
+  const Eigen::Vector3i cells = (size / spacing).array().floor().cast<int>();
+  const Vec3 corner = centre - 0.5 * spacing * cells.cast<double>();
+  std::size_t added = 0;
+  for (int z = 0; z < cells.z(); ++z)
+    for (int y = 0; y < cells.y(); ++y)
+      for (int x = 0; x < cells.x(); ++x) {
+        const Vec3 site = corner + spacing * (Vec3(x, y, z) + Vec3::Constant(0.5));
+        if (!clear_of_solids(site, solids, keep_out)) continue;
+        p.add(site, velocity, temperature_c);
+        ++added;
+      }
+  return added;
+}
+
+}  // namespace droplet

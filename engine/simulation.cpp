@@ -1,0 +1,222 @@
+#include "engine/simulation.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "engine/abe_tension.h"
+#include "engine/sato_drag.h"
+
+namespace droplet {
+
+namespace {
+
+// Adds the wall-clock time of its scope to one StageProfile entry.
+class StageTimer {
+ public:
+  explicit StageTimer(double& total) : total_(total), start_(std::chrono::steady_clock::now()) {}
+  ~StageTimer() {
+    total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+  StageTimer(const StageTimer&) = delete;
+  StageTimer& operator=(const StageTimer&) = delete;
+
+ private:
+  double& total_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace
+
+Simulation::Simulation(Model model, std::unique_ptr<collision::ContactBackend> solids,
+                       Particles initial, double largest_drop_size)
+    : model_(std::move(model)),
+      constants_(model_, largest_drop_size),
+      solids_(std::move(solids)),
+      particles_(std::move(initial)),
+      initial_count_(particles_.size()) {
+  if (solids_ && solids_->surface_count() != model_.surfaces.size()) {
+    throw std::invalid_argument("Simulation: one SurfaceMaterial per collision surface expected");
+  }
+  // Forces of the initial state, so the first half kick has an acceleration to use.
+  resolve_contacts();
+  remove_outside_domain();
+  find_neighbours();
+  compute_forces();
+  check_state();
+}
+
+// One step, kick-drift-kick leapfrog (symplectic, second order):
+void Simulation::step() {
+  const double dt = stable_time_step(model_, constants_, particles_);
+  kick(0.5 * dt);              // v += a dt/2, Sato drag over dt/2
+  drift(dt);                   // x += v dt
+  resolve_contacts();          // surfaces: distance, push-out, contact flags
+  remove_outside_domain();
+  find_neighbours();
+  compute_forces();            // density, pressure, Abe tension, a
+  kick(0.5 * dt);
+  heat_and_evaporate(dt);      // eqs. (4)-(7), Step 6
+  time_ += dt;
+  last_dt_ = dt;
+  ++steps_;
+  check_state();
+}
+
+void Simulation::kick(double dt) {
+  StageTimer timer(profile_.integrate);
+  const auto n = static_cast<std::int64_t>(particles_.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    particles_.velocity[k] += dt * particles_.acceleration[k];
+  }
+  apply_sato_drag(model_.drag, constants_.particle_mass, dt, particles_);
+}
+
+void Simulation::drift(double dt) {
+  StageTimer timer(profile_.integrate);
+  const auto n = static_cast<std::int64_t>(particles_.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    particles_.position[k] += dt * particles_.velocity[k];
+  }
+}
+
+// Probes the surfaces for the particles that may be within the kernel support of one, pushes
+// particles closer than the contact radius back out along the normal, removes their inward
+// normal velocity (keeping `restitution` of it) and damps the tangential velocity of touching
+// particles by `friction`.
+void Simulation::resolve_contacts() {
+  StageTimer timer(profile_.contact);
+  Particles& p = particles_;
+  const double support = constants_.kernel.support();
+  const double range = 2.0 * support;  // the extra support is a skin: fewer re-probes
+  const double dt = std::max(last_dt_, 0.0);
+  const auto n = static_cast<std::int64_t>(p.size());
+#pragma omp parallel for schedule(dynamic, 64)
+  for (std::int64_t ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    p.in_contact[i] = 0;
+    p.wall_surface[i] = -1;
+    p.wall_distance[i] = std::numeric_limits<double>::infinity();
+    if (!solids_) continue;
+    if ((p.position[i] - p.probe_anchor[i]).norm() < p.probe_clearance[i] - support) continue;
+
+    const collision::SurfaceProbe probe = solids_->probe(p.position[i], range);
+    p.probe_anchor[i] = p.position[i];
+    if (probe.surface < 0) {
+      p.probe_clearance[i] = range;
+      continue;
+    }
+    double d = probe.signed_distance;
+    const Vec3& normal = probe.normal;
+    p.probe_clearance[i] = std::max(d, 0.0);
+    const SurfaceMaterial& material = model_.surfaces[static_cast<std::size_t>(probe.surface)];
+    if (d < constants_.contact_radius) {
+      p.position[i] += (constants_.contact_radius - d) * normal;
+      p.probe_anchor[i] = p.position[i];
+      d = constants_.contact_radius;
+      const double vn = p.velocity[i].dot(normal);
+      if (vn < 0.0) p.velocity[i] -= (1.0 + material.restitution) * vn * normal;
+    }
+    if (d < constants_.contact_distance) {
+      p.in_contact[i] = 1;
+      if (material.friction > 0.0) {
+        const Vec3 tangential = p.velocity[i] - p.velocity[i].dot(normal) * normal;
+        p.velocity[i] -= tangential * (material.friction * dt / (1.0 + material.friction * dt));
+      }
+    }
+    if (d < support) {
+      p.wall_surface[i] = probe.surface;
+      p.wall_distance[i] = d;
+      p.wall_normal[i] = normal;
+    }
+  }
+}
+
+void Simulation::remove_outside_domain() {
+  const Particles& p = particles_;
+  erase_flags_.assign(p.size(), 0);
+  std::size_t outside = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3& x = p.position[i];
+    const bool inside = (x.array() >= model_.domain_min.array()).all() &&
+                        (x.array() <= model_.domain_max.array()).all();
+    if (!inside) {
+      erase_flags_[i] = 1;
+      ++outside;
+    }
+  }
+  if (outside > 0) left_domain_ += particles_.erase_if(erase_flags_);
+}
+
+void Simulation::find_neighbours() {
+  StageTimer timer(profile_.neighbours);
+  grid_.build(particles_.position, constants_.kernel.support(), neighbours_);
+}
+
+void Simulation::compute_forces() {
+  {
+    StageTimer timer(profile_.density);
+    compute_density(model_, constants_, neighbours_, particles_);
+  }
+  {
+    StageTimer timer(profile_.tension);
+    compute_abe_tension(model_.tension, constants_.neighbour_threshold, neighbours_, particles_);
+    const int drops = label_drops(neighbours_, particles_);
+    net_tension_ = net_tension_per_drop(model_.tension, drops, particles_);
+  }
+  StageTimer timer(profile_.forces);
+  compute_fluid_forces(model_, constants_, neighbours_, net_tension_, particles_);
+}
+
+void Simulation::heat_and_evaporate(double dt) {
+  {
+    StageTimer timer(profile_.heat);
+    const HeatFlow flow = apply_hirayama_heat(model_.heat, model_.surfaces,
+                                              constants_.neighbour_threshold, neighbours_, dt,
+                                              particles_, heat_scratch_);
+    heat_total_.from_air += flow.from_air;
+    heat_total_.from_solid += flow.from_solid;
+    heat_total_.between_particles += flow.between_particles;
+  }
+  StageTimer timer(profile_.evaporation);
+  if (mark_evaporated(model_.heat, particles_, erase_flags_) > 0) {
+    evaporated_ += particles_.erase_if(erase_flags_);
+  }
+}
+
+void Simulation::check_state() const {
+  const Particles& p = particles_;
+  // Beyond a few times the sound speed the weakly compressible model no longer holds.
+  const double speed_limit = 10.0 * constants_.sound_speed;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const char* field = nullptr;
+    double value = 0.0;
+    if (!p.position[i].allFinite()) {
+      field = "position", value = p.position[i].norm();
+    } else if (!p.velocity[i].allFinite() || p.velocity[i].norm() > speed_limit) {
+      field = "velocity", value = p.velocity[i].norm();
+    } else if (!std::isfinite(p.density[i]) || p.density[i] <= 0.0) {
+      field = "density", value = p.density[i];
+    } else if (!std::isfinite(p.temperature[i])) {
+      field = "temperature", value = p.temperature[i];
+    }
+    if (field != nullptr) {
+      std::ostringstream message;
+      message << "simulation blew up at t = " << time_ << " s (step " << steps_ << "): particle "
+              << p.id[i] << " has " << field << " = " << value;
+      if (std::string(field) == "velocity") {
+        message << " m/s (limit " << speed_limit
+                << " m/s = 10 x sound speed); the time step or the forces are too large"
+                   " (check model.tension_c, fluid.sound_speed, fluid.cfl)";
+      }
+      throw SimulationError(message.str());
+    }
+  }
+}
+
+}  // namespace droplet

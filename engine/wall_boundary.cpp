@@ -1,0 +1,53 @@
+#include "engine/wall_boundary.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace droplet {
+
+namespace {
+constexpr int kTableSize = 1024;
+constexpr int kSubsteps = 64;  // quadrature points per table interval
+}  // namespace
+
+WallBoundary::WallBoundary(const CubicSplineKernel& kernel, double particle_spacing)
+    : support_(kernel.support()),
+      particle_volume_(particle_spacing * particle_spacing * particle_spacing),
+      step_(kernel.support() / kTableSize),
+      phi_(kTableSize + 1, 0.0),
+      gradient_(kTableSize + 1, 0.0) {
+  // G(z) = 2 pi int_z^H r W(r) dr, then Phi(d) = int_d^H G(z) dz, both by the midpoint rule
+  // integrated inwards from the edge of the support where both vanish.
+  const double fine = step_ / kSubsteps;
+  for (int k = kTableSize - 1; k >= 0; --k) {
+    double integral = 0.0;
+    for (int s = 0; s < kSubsteps; ++s) {
+      const double r = k * step_ + (s + 0.5) * fine;
+      integral += r * kernel.value(r) * fine;
+    }
+    gradient_[k] = gradient_[k + 1] + 2.0 * std::numbers::pi * integral;
+  }
+  for (int k = kTableSize - 1; k >= 0; --k) {
+    phi_[k] = phi_[k + 1] + 0.5 * (gradient_[k] + gradient_[k + 1]) * step_;
+  }
+}
+
+double WallBoundary::lookup(const std::vector<double>& table, double d) const {
+  const double u = std::clamp(d, 0.0, support_) / step_;
+  const int k = std::min(static_cast<int>(u), kTableSize - 1);
+  const double f = u - k;
+  return (1.0 - f) * table[k] + f * table[k + 1];
+}
+
+double WallBoundary::density_fraction(double d) const { return lookup(phi_, d); }
+
+double WallBoundary::density_gradient(double d) const { return lookup(gradient_, d); }
+
+double WallBoundary::neighbour_share(double d) const {
+  const double depth = support_ - std::clamp(d, 0.0, support_);  // cap height
+  const double cap_volume = std::numbers::pi * depth * depth * (3.0 * support_ - depth) / 3.0;
+  return cap_volume / particle_volume_;
+}
+
+}  // namespace droplet

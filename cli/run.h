@@ -1,0 +1,28 @@
+// Running a scene to its end with output and progress: what `droplet run` does.
+#pragma once
+
+#include <filesystem>
+#include <iosfwd>
+
+#include "cli/output.h"
+#include "scenes/scene.h"
+
+namespace droplet {
+
+struct RunOptions {
+  std::filesystem::path output_dir;
+  bool progress = true;        // a progress line on stderr
+};
+
+struct RunResult {
+  FrameSummary final_frame;
+  long steps = 0;
+  int frames = 0;
+  double wall_seconds = 0;
+  StageProfile profile;
+};
+
+// Throws scenes::SceneError, collision::MeshError, SimulationError, std::runtime_error (I/O).
+RunResult run_scene(const scenes::Scene& scene, const RunOptions& options, std::ostream& log);
+
+}  // namespace droplet

@@ -1,0 +1,34 @@
+// Interfacial tension after Abe et al. (2009), as used by Hirayama et al., eq. (1):
+//
+//     F_i = (c / N_i) * u_i,   u_i = unit( sum_j (x_j - x_i) / |x_j - x_i| )   if N_i < N
+//     F_i = 0                                                                otherwise
+//
+// N_i counts the other fluid particles within the kernel support (the wall is not counted),
+// N is the neighbour threshold, c (newtons) sets the contact angle. u_i points into the drop.
+// The force has no reaction partner, so a lone drop would push itself along; with
+// remove_net_force each connected drop's mean tension is subtracted from the particles that
+// feel it (docs/model.md).
+#pragma once
+
+#include <vector>
+
+#include "engine/model.h"
+#include "engine/neighbour_grid.h"
+#include "engine/particles.h"
+
+namespace droplet {
+
+// Reads position, neighbour_count. Writes tension (the paper's F_i, before any correction).
+void compute_abe_tension(const TensionParams& params, int neighbour_threshold,
+                         const NeighbourLists& nl, Particles& p);
+
+// Labels the connected drops (components of the neighbour graph) 0, 1, ... in order of their
+// lowest particle index; writes drop_label and returns the number of drops.
+int label_drops(const NeighbourLists& nl, Particles& p);
+
+// Per drop: the mean of F_i over the particles of that drop that feel tension (zero when
+// remove_net_force is off). Subtracting it makes the drop's total tension zero.
+std::vector<Vec3> net_tension_per_drop(const TensionParams& params, int drop_count,
+                                       const Particles& p);
+
+}  // namespace droplet

@@ -1,0 +1,44 @@
+// Particle state: one array per field, all of the same length, index i = one particle.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "engine/model.h"
+
+namespace droplet {
+
+struct Particles {
+  std::vector<Vec3> position;        // m
+  std::vector<Vec3> velocity;        // m/s
+  std::vector<Vec3> acceleration;    // m/s^2, all forces of the last force pass
+  std::vector<double> density;       // kg/m^3, SPH sum plus the wall's share
+  std::vector<double> pressure;      // Pa, Tait equation of state
+  std::vector<double> temperature;   // degC
+  std::vector<int> neighbour_count;  // N_i: other fluid particles within the kernel support
+  std::vector<double> wall_neighbours; // lattice neighbours the solid stands in for (docs/model.md)
+  std::vector<double> wall_distance; // m, signed distance to the nearest surface (+inf: none near)
+  std::vector<Vec3> wall_normal;     // unit, from that surface towards the particle
+  std::vector<int> wall_surface;     // index of that surface, -1 if none within reach
+  std::vector<std::uint8_t> in_contact; // 1 while touching a solid surface (gets Q_is)
+  std::vector<Vec3> tension;         // N, Abe's force after the net-force correction
+  std::vector<int> drop_label;       // connected drop the particle belongs to (0..drops-1)
+  std::vector<std::uint32_t> id;     // stable id, survives erasure
+  // Where the last surface probe was made and how far the surface was at least: until a
+  // particle has moved (clearance - kernel support) from there, no surface can be in reach.
+  std::vector<Vec3> probe_anchor;    // m
+  std::vector<double> probe_clearance; // m
+
+  std::uint32_t next_id = 0;         // id the next added particle gets
+
+  std::size_t size() const { return position.size(); }
+  void resize(std::size_t n);
+  // Appends one particle at rest state with the given position, velocity, temperature.
+  void add(const Vec3& x, const Vec3& v, double temperature_c);
+  // Removes every particle whose flag is set, keeping the order of the rest (all fields in step).
+  // Returns how many were removed.
+  std::size_t erase_if(std::span<const std::uint8_t> remove);
+};
+
+}  // namespace droplet

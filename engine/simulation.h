@@ -1,0 +1,84 @@
+// One simulation: a const Model, the solid surfaces, and the particle state it advances.
+#pragma once
+
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include "collision/contact.h"
+#include "engine/hirayama_heat.h"
+#include "engine/model.h"
+#include "engine/neighbour_grid.h"
+#include "engine/particles.h"
+#include "engine/sph.h"
+
+namespace droplet {
+
+// Wall-clock seconds spent in each stage of step(), summed over all steps.
+struct StageProfile {
+  double integrate = 0, contact = 0, neighbours = 0, density = 0, tension = 0, forces = 0,
+         heat = 0, evaporation = 0;
+  double total() const {
+    return integrate + contact + neighbours + density + tension + forces + heat + evaporation;
+  }
+};
+
+// Thrown when the state turns non-finite or absurd; what() names the particle, field and time.
+struct SimulationError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class Simulation {
+ public:
+  // `largest_drop_size` (m) only feeds the automatic sound speed. `solids` may be null.
+  Simulation(Model model, std::unique_ptr<collision::ContactBackend> solids, Particles initial,
+             double largest_drop_size);
+
+  // Advances by one adaptive time step.
+  void step();
+
+  const Model& model() const { return model_; }
+  const SphConstants& constants() const { return constants_; }
+  const Particles& particles() const { return particles_; }
+  Particles& particles_for_testing() { return particles_; }
+  const NeighbourLists& neighbours() const { return neighbours_; }
+  const collision::ContactBackend* solids() const { return solids_.get(); }
+  double time() const { return time_; }                  // s
+  double last_time_step() const { return last_dt_; }     // s
+  long steps() const { return steps_; }
+  std::size_t initial_count() const { return initial_count_; }
+  std::size_t evaporated() const { return evaporated_; }   // erased by Step 6
+  std::size_t left_domain() const { return left_domain_; } // removed outside the domain box
+  const HeatFlow& heat_total() const { return heat_total_; }
+  const StageProfile& profile() const { return profile_; }
+
+ private:
+  void kick(double dt);
+  void drift(double dt);
+  void resolve_contacts();
+  void remove_outside_domain();
+  void find_neighbours();
+  void compute_forces();
+  void heat_and_evaporate(double dt);
+  void check_state() const;
+
+  Model model_;
+  SphConstants constants_;
+  std::unique_ptr<collision::ContactBackend> solids_;
+  Particles particles_;
+  NeighbourGrid grid_;
+  NeighbourLists neighbours_;
+  std::vector<Vec3> net_tension_;
+  std::vector<double> heat_scratch_;
+  std::vector<std::uint8_t> erase_flags_;
+  double time_ = 0.0;
+  double last_dt_ = 0.0;
+  long steps_ = 0;
+  std::size_t initial_count_ = 0;
+  std::size_t evaporated_ = 0;
+  std::size_t left_domain_ = 0;
+  HeatFlow heat_total_;
+  StageProfile profile_;
+};
+
+}  // namespace droplet

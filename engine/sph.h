@@ -1,0 +1,44 @@
+// Weakly compressible SPH after Monaghan (1992): density by summation, Tait equation of state,
+// symmetric pressure gradient, Monaghan artificial viscosity plus Morris laminar viscosity.
+#pragma once
+
+#include <span>
+
+#include "engine/kernel.h"
+#include "engine/model.h"
+#include "engine/neighbour_grid.h"
+#include "engine/particles.h"
+#include "engine/wall_boundary.h"
+
+namespace droplet {
+
+// Quantities derived once from the Model (and the drops it starts with).
+struct SphConstants {
+  CubicSplineKernel kernel;
+  WallBoundary wall;
+  double particle_mass;       // kg, rho_0 dx^3
+  double sound_speed;         // m/s, c_0
+  double tait_stiffness;      // Pa, B = rho_0 c_0^2 / gamma
+  int neighbour_threshold;    // the paper's N, resolved
+  double contact_distance;    // m, a particle closer than this to a surface touches it (dx)
+  double contact_radius;      // m, particles are kept at least this far from a surface (dx/2)
+
+  SphConstants(const Model& model, double largest_drop_size);
+};
+
+// Neighbours of a full, unperturbed lattice within the kernel support (self excluded).
+int lattice_neighbour_count(double smoothing_ratio);
+
+// Reads position, wall_distance. Writes density, pressure, neighbour_count, wall_neighbours.
+void compute_density(const Model& model, const SphConstants& k, const NeighbourLists& nl,
+                     Particles& p);
+
+// Reads position, velocity, density, pressure, wall_*, tension. Writes acceleration:
+// gravity + pressure + viscosity + wall pressure + (tension - net_tension[drop]) / m.
+void compute_fluid_forces(const Model& model, const SphConstants& k, const NeighbourLists& nl,
+                          std::span<const Vec3> net_tension, Particles& p);
+
+// The largest stable step: CFL on sound + flow speed, force and viscous limits (docs/model.md).
+double stable_time_step(const Model& model, const SphConstants& k, const Particles& p);
+
+}  // namespace droplet

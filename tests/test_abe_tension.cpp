@@ -1,0 +1,91 @@
+// Abe's interfacial tension (eq. 1) and the per-drop net-force correction.
+#include <gtest/gtest.h>
+
+#include "engine/abe_tension.h"
+#include "engine/neighbour_grid.h"
+
+namespace droplet {
+namespace {
+
+struct Cloud {
+  Particles p;
+  NeighbourLists nl;
+  void add_lattice_ball(const Vec3& centre, int radius_cells, double dx) {
+    for (int z = -radius_cells; z <= radius_cells; ++z)
+      for (int y = -radius_cells; y <= radius_cells; ++y)
+        for (int x = -radius_cells; x <= radius_cells; ++x)
+          if (x * x + y * y + z * z <= radius_cells * radius_cells)
+            p.add(centre + dx * Vec3(x, y, z), Vec3::Zero(), 20.0);
+  }
+  void connect(double radius) {
+    NeighbourGrid grid;
+    grid.build(p.position, radius, nl);
+    for (std::size_t i = 0; i < p.size(); ++i) p.neighbour_count[i] = static_cast<int>(nl.count(i));
+  }
+};
+
+TEST(AbeTension, MagnitudeIsCOverNAndPointsIntoTheDrop) {
+  Cloud cloud;
+  const double dx = 1e-3;
+  cloud.add_lattice_ball(Vec3::Zero(), 5, dx);
+  cloud.connect(2.6 * dx);
+  TensionParams params;
+  params.c = 2e-4;
+  const int threshold = 60;
+  compute_abe_tension(params, threshold, cloud.nl, cloud.p);
+  int feeling = 0;
+  for (std::size_t i = 0; i < cloud.p.size(); ++i) {
+    const int n = cloud.p.neighbour_count[i];
+    const Vec3& f = cloud.p.tension[i];
+    if (n >= threshold) {
+      EXPECT_EQ(f.norm(), 0.0) << "interior particle " << i;
+      continue;
+    }
+    ++feeling;
+    EXPECT_NEAR(f.norm(), params.c / n, 1e-15);
+    // Into the drop: against the outward radial direction, within the lattice's anisotropy.
+    const Vec3 outward = cloud.p.position[i].normalized();
+    EXPECT_LT(f.normalized().dot(outward), -0.8) << "particle " << i;
+  }
+  EXPECT_GT(feeling, 100);
+}
+
+TEST(AbeTension, NetForceOfEachDropIsRemoved) {
+  Cloud cloud;
+  const double dx = 1e-3;
+  cloud.add_lattice_ball(Vec3::Zero(), 3, dx);
+  // A second, lopsided drop far away: its raw net tension is not zero.
+  cloud.add_lattice_ball(Vec3(0.1, 0, 0), 3, dx);
+  for (int k = 0; k < 6; ++k) cloud.p.add(Vec3(0.1 + 4 * dx, k * dx * 0.5, 0), Vec3::Zero(), 20.0);
+  cloud.connect(2.6 * dx);
+  TensionParams params;
+  params.c = 1e-4;
+  compute_abe_tension(params, 60, cloud.nl, cloud.p);
+  const int drops = label_drops(cloud.nl, cloud.p);
+  ASSERT_EQ(drops, 2);
+  const std::vector<Vec3> net = net_tension_per_drop(params, drops, cloud.p);
+  std::vector<Vec3> raw_sum(2, Vec3::Zero()), corrected_sum(2, Vec3::Zero());
+  for (std::size_t i = 0; i < cloud.p.size(); ++i) {
+    const Vec3& f = cloud.p.tension[i];
+    if (f.squaredNorm() == 0) continue;
+    raw_sum[cloud.p.drop_label[i]] += f;
+    corrected_sum[cloud.p.drop_label[i]] += f - net[cloud.p.drop_label[i]];
+  }
+  EXPECT_GT(raw_sum[1].norm(), 1e-3 * params.c);  // the lopsided drop pushed itself
+  for (int d = 0; d < 2; ++d) EXPECT_LT(corrected_sum[d].norm(), 1e-12 * params.c);
+
+  params.remove_net_force = false;  // the paper's force as written
+  for (const Vec3& v : net_tension_per_drop(params, drops, cloud.p)) EXPECT_EQ(v.norm(), 0.0);
+}
+
+TEST(AbeTension, LoneParticleFeelsNothing) {
+  Cloud cloud;
+  cloud.p.add(Vec3::Zero(), Vec3::Zero(), 20.0);
+  cloud.connect(1.0);
+  compute_abe_tension(TensionParams{}, 60, cloud.nl, cloud.p);
+  EXPECT_EQ(cloud.p.tension[0].norm(), 0.0);
+  EXPECT_EQ(label_drops(cloud.nl, cloud.p), 1);
+}
+
+}  // namespace
+}  // namespace droplet

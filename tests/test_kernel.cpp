@@ -1,0 +1,106 @@
+// The cubic-spline kernel and the wall's half-space integrals.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "engine/kernel.h"
+#include "engine/sph.h"
+#include "engine/wall_boundary.h"
+
+namespace droplet {
+namespace {
+
+// Sums over a cubic lattice of spacing dx around a point at `offset` from a lattice site.
+struct LatticeSums {
+  double w = 0;
+  Vec3 grad = Vec3::Zero();
+};
+
+LatticeSums lattice_sums(const CubicSplineKernel& kernel, double dx, const Vec3& offset) {
+  LatticeSums s;
+  const int m = static_cast<int>(std::ceil(kernel.support() / dx)) + 1;
+  const double volume = dx * dx * dx;
+  for (int z = -m; z <= m; ++z)
+    for (int y = -m; y <= m; ++y)
+      for (int x = -m; x <= m; ++x) {
+        const Vec3 xij = offset - dx * Vec3(x, y, z);
+        const double r = xij.norm();
+        s.w += kernel.value(r) * volume;
+        if (r > 0) s.grad += kernel.derivative(r) / r * xij * volume;
+      }
+  return s;
+}
+
+TEST(Kernel, LatticeSumOfWTimesVolumeIsOne) {
+  const double dx = 1e-3;
+  for (double ratio : {1.2, 1.3, 1.5}) {
+    const CubicSplineKernel kernel(ratio * dx);
+    for (const Vec3& offset : std::vector<Vec3>{Vec3(0, 0, 0), Vec3(0.3, 0.1, 0.45) * dx}) {
+      EXPECT_NEAR(lattice_sums(kernel, dx, offset).w, 1.0, 0.01) << "h/dx = " << ratio;
+    }
+  }
+}
+
+TEST(Kernel, LatticeSumOfGradientIsZero) {
+  const double dx = 1e-3;
+  const CubicSplineKernel kernel(1.3 * dx);
+  // In units of 1/h, the size of a single term: the sum must cancel to far below it.
+  const double scale = 1.0 / kernel.h();
+  EXPECT_LT(lattice_sums(kernel, dx, Vec3::Zero()).grad.norm(), 1e-12 * scale);
+  EXPECT_LT(lattice_sums(kernel, dx, Vec3(0.2, 0.3, 0.1) * dx).grad.norm(), 0.02 * scale);
+}
+
+TEST(Kernel, IntegratesToOneAndVanishesAtSupport) {
+  const CubicSplineKernel kernel(0.7);
+  double integral = 0;
+  const int steps = 20000;
+  const double dr = kernel.support() / steps;
+  for (int k = 0; k < steps; ++k) {
+    const double r = (k + 0.5) * dr;
+    integral += 4.0 * std::numbers::pi * r * r * kernel.value(r) * dr;
+  }
+  EXPECT_NEAR(integral, 1.0, 1e-6);
+  EXPECT_EQ(kernel.value(kernel.support()), 0.0);
+  EXPECT_EQ(kernel.derivative(kernel.support()), 0.0);
+  // The derivative is the slope of the value.
+  for (double r : {0.1, 0.5, 0.9, 1.2, 1.3}) {
+    const double e = 1e-6;
+    EXPECT_NEAR(kernel.derivative(r), (kernel.value(r + e) - kernel.value(r - e)) / (2 * e), 1e-6);
+  }
+}
+
+TEST(WallBoundary, HalfSpaceIntegralsMatchTheLattice) {
+  const double dx = 1e-3;
+  const CubicSplineKernel kernel(1.3 * dx);
+  const WallBoundary wall(kernel, dx);
+  // At the wall half of the kernel lies behind it; beyond the support none.
+  EXPECT_NEAR(wall.density_fraction(0.0), 0.5, 1e-4);
+  EXPECT_NEAR(wall.density_fraction(kernel.support()), 0.0, 1e-12);
+  EXPECT_NEAR(wall.neighbour_share(0.0),
+              0.5 * 4.0 / 3.0 * std::numbers::pi * std::pow(kernel.support() / dx, 3), 1e-9);
+  // G is -dPhi/dd.
+  for (double d : {0.2e-3, 0.5e-3, 1.0e-3, 2.0e-3}) {
+    const double e = 1e-6;
+    const double slope = (wall.density_fraction(d + e) - wall.density_fraction(d - e)) / (2 * e);
+    EXPECT_NEAR(wall.density_gradient(d), -slope, 1e-3 * wall.density_gradient(0.0));
+  }
+  // A particle in the first lattice layer (d = dx/2): the fluid lattice above it plus the wall's
+  // share gives the full density (to the lattice sum's 1%).
+  const double d = 0.5 * dx;
+  double fluid = 0;
+  const int m = 4;
+  for (int z = 0; z <= m; ++z)
+    for (int y = -m; y <= m; ++y)
+      for (int x = -m; x <= m; ++x) fluid += kernel.value((dx * Vec3(x, y, z)).norm()) * dx * dx * dx;
+  EXPECT_NEAR(fluid + wall.density_fraction(d), 1.0, 0.02);
+}
+
+TEST(Sph, LatticeNeighbourCount) {
+  // Sites with x^2 + y^2 + z^2 < 2.6^2, self excluded, counted by hand from the shells.
+  EXPECT_EQ(lattice_neighbour_count(1.3), 80);
+  EXPECT_EQ(lattice_neighbour_count(1.0), 26);
+}
+
+}  // namespace
+}  // namespace droplet

@@ -1,0 +1,100 @@
+// The grid neighbour search against brute force.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "engine/neighbour_grid.h"
+#include "engine/particles.h"
+
+namespace droplet {
+namespace {
+
+std::vector<std::vector<std::uint32_t>> as_sets(const NeighbourLists& nl, std::size_t n) {
+  std::vector<std::vector<std::uint32_t>> sets(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    sets[i].assign(nl.of(i).begin(), nl.of(i).end());
+    std::sort(sets[i].begin(), sets[i].end());
+  }
+  return sets;
+}
+
+Particles random_cloud(std::size_t n, double size, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-size, size);
+  Particles p;
+  for (std::size_t i = 0; i < n; ++i) p.add(Vec3(u(rng), u(rng), 0.3 * u(rng)), Vec3::Zero(), 20.0);
+  return p;
+}
+
+TEST(NeighbourGrid, EqualsBruteForceOnRandomPoints) {
+  for (unsigned seed : {1u, 2u, 3u}) {
+    Particles p = random_cloud(3000, 1e-2, seed);
+    NeighbourGrid grid;
+    NeighbourLists fast, slow;
+    const double radius = 1.1e-3;
+    grid.build(p.position, radius, fast);
+    brute_force_neighbours(p.position, radius, slow);
+    EXPECT_EQ(as_sets(fast, p.size()), as_sets(slow, p.size()));
+    EXPECT_GT(slow.index.size(), p.size());  // the test must actually find neighbours
+  }
+}
+
+TEST(NeighbourGrid, EqualsBruteForceAfterErasingParticles) {
+  Particles p = random_cloud(2000, 5e-3, 7);
+  std::vector<std::uint8_t> remove(p.size(), 0);
+  for (std::size_t i = 0; i < p.size(); i += 3) remove[i] = 1;
+  p.erase_if(remove);
+  NeighbourGrid grid;
+  NeighbourLists fast, slow;
+  grid.build(p.position, 8e-4, fast);
+  brute_force_neighbours(p.position, 8e-4, slow);
+  EXPECT_EQ(as_sets(fast, p.size()), as_sets(slow, p.size()));
+}
+
+TEST(NeighbourGrid, HandlesPointsOnCellBordersAndCoincidentPoints) {
+  Particles p;
+  const double r = 1e-3;
+  for (int i = 0; i < 5; ++i) p.add(Vec3(i * r, 0, 0), Vec3::Zero(), 0);  // exactly r apart
+  p.add(Vec3(0, 0, 0), Vec3::Zero(), 0);                                 // on top of particle 0
+  NeighbourGrid grid;
+  NeighbourLists fast, slow;
+  grid.build(p.position, r, fast);
+  brute_force_neighbours(p.position, r, slow);
+  EXPECT_EQ(as_sets(fast, p.size()), as_sets(slow, p.size()));
+  EXPECT_EQ(fast.count(0), 1u);  // only the coincident one: distance r is not < r
+}
+
+TEST(NeighbourGrid, EmptyAndSingle) {
+  NeighbourGrid grid;
+  NeighbourLists nl;
+  grid.build(std::vector<Vec3>{}, 1.0, nl);
+  EXPECT_EQ(nl.offset.size(), 1u);
+  grid.build(std::vector<Vec3>{Vec3::Zero()}, 1.0, nl);
+  EXPECT_EQ(nl.count(0), 0u);
+}
+
+TEST(Particles, EraseKeepsEveryFieldInStep) {
+  Particles p;
+  for (int i = 0; i < 10; ++i) p.add(Vec3(i, 0, 0), Vec3(0, i, 0), 10.0 + i);
+  for (std::size_t i = 0; i < p.size(); ++i) p.neighbour_count[i] = static_cast<int>(i);
+  std::vector<std::uint8_t> remove(p.size(), 0);
+  remove[0] = remove[4] = remove[9] = 1;
+  EXPECT_EQ(p.erase_if(remove), 3u);
+  ASSERT_EQ(p.size(), 7u);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double original = p.position[i].x();
+    EXPECT_EQ(p.id[i], static_cast<std::uint32_t>(original));
+    EXPECT_EQ(p.velocity[i].y(), original);
+    EXPECT_EQ(p.temperature[i], 10.0 + original);
+    EXPECT_EQ(p.neighbour_count[i], static_cast<int>(original));
+    EXPECT_EQ(p.density.size(), p.size());
+    EXPECT_EQ(p.probe_anchor.size(), p.size());
+  }
+  // Ids are never reused.
+  p.add(Vec3::Zero(), Vec3::Zero(), 0);
+  EXPECT_EQ(p.id.back(), 10u);
+}
+
+}  // namespace
+}  // namespace droplet
