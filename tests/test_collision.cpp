@@ -1,1 +1,408 @@
 #include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <thread>
+
+#include "collision/contact.h"
+#include "collision/triangle_mesh.h"
+
+namespace droplet::collision {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+double angle_between(const Vec3& a, const Vec3& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
+
+Vec3 random_direction(std::mt19937& rng) {
+  std::normal_distribution<double> gauss;
+  return Vec3(gauss(rng), gauss(rng), gauss(rng)).normalized();
+}
+
+TriangleMesh flipped(TriangleMesh mesh) {
+  for (Eigen::Vector3i& t : mesh.triangles) std::swap(t[1], t[2]);
+  return mesh;
+}
+
+// Axis-aligned cube of half-size h about the origin, outward counter-clockwise faces.
+TriangleMesh make_cube(double h) {
+  TriangleMesh cube;
+  cube.name = "cube";
+  for (int i = 0; i < 8; ++i) cube.vertices.emplace_back(i & 1 ? h : -h, i & 2 ? h : -h, i & 4 ? h : -h);
+  cube.triangles = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+                    {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  return cube;
+}
+
+// Regular tetrahedron about the origin: its dihedral angle (70.5 degrees) is sharp enough that
+// a face normal alone gives the wrong sign next to its edges and vertices.
+TriangleMesh make_tetrahedron(double size) {
+  TriangleMesh tet;
+  tet.name = "tetrahedron";
+  tet.vertices = {size * Vec3(1, 1, 1), size * Vec3(1, -1, -1), size * Vec3(-1, 1, -1), size * Vec3(-1, -1, 1)};
+  tet.triangles = {{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}};
+  return tet;
+}
+
+Vec3 face_normal(const TriangleMesh& m, int t) {
+  const Eigen::Vector3i& f = m.triangles[t];
+  return (m.vertices[f[1]] - m.vertices[f[0]]).cross(m.vertices[f[2]] - m.vertices[f[0]]).normalized();
+}
+
+double signed_volume(const TriangleMesh& m) {
+  double v = 0;
+  for (const Eigen::Vector3i& f : m.triangles) v += m.vertices[f[0]].dot(m.vertices[f[1]].cross(m.vertices[f[2]])) / 6;
+  return v;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Mesh builders
+
+TEST(CollisionMesh, SlopePlateGeometry) {
+  const double a = 30 * kPi / 180;
+  const Vec3 centre(0.1, -0.2, 0.3);
+  const TriangleMesh plate = make_slope_plate(30, 0.2, 0.1, centre, 5);
+  EXPECT_EQ(plate.vertices.size(), 36u);
+  EXPECT_EQ(plate.triangles.size(), 50u);
+  const Vec3 normal(std::sin(a), 0, std::cos(a));
+  for (int t = 0; t < int(plate.triangles.size()); ++t) EXPECT_LT((face_normal(plate, t) - normal).norm(), 1e-12);
+  for (const Vec3& v : plate.vertices) EXPECT_NEAR((v - centre).dot(normal), 0, 1e-15);
+  // Descends towards +x: the down-slope end is lower by length * sin(a).
+  EXPECT_NEAR(plate.bounds_max().z() - plate.bounds_min().z(), 0.2 * std::sin(a), 1e-15);
+  EXPECT_NEAR(plate.bounds_max().x() - plate.bounds_min().x(), 0.2 * std::cos(a), 1e-15);
+  EXPECT_NEAR(plate.bounds_max().y() - plate.bounds_min().y(), 0.1, 1e-15);
+  const auto lowest = std::min_element(plate.vertices.begin(), plate.vertices.end(),
+                                       [](const Vec3& p, const Vec3& q) { return p.z() < q.z(); });
+  EXPECT_GT(lowest->x(), centre.x());
+  EXPECT_EQ(make_slope_plate(0, 1, 1, Vec3::Zero()).triangles.size(), 2u);
+}
+
+TEST(CollisionMesh, IcosphereGeometry) {
+  const double r = 1e-3;
+  const Vec3 centre(0.01, 0.02, -0.03);
+  const TriangleMesh sphere = make_icosphere(r, 3, centre);
+  EXPECT_EQ(sphere.triangles.size(), 20u * 64);
+  EXPECT_EQ(sphere.vertices.size(), 10u * 64 + 2);
+  for (const Vec3& v : sphere.vertices) EXPECT_NEAR((v - centre).norm(), r, 1e-15);
+  for (int t = 0; t < int(sphere.triangles.size()); ++t)
+    EXPECT_GT(face_normal(sphere, t).dot(sphere.vertices[sphere.triangles[t][0]] - centre), 0);
+  EXPECT_NEAR((sphere.bounds_max() - centre).norm(), std::sqrt(3.0) * r, 1e-5 * r);
+}
+
+TEST(CollisionMesh, TestMeshesAreOutward) {
+  EXPECT_NEAR(signed_volume(make_cube(0.5)), 1.0, 1e-15);
+  EXPECT_GT(signed_volume(make_tetrahedron(1)), 0);
+}
+
+TEST(CollisionTransform, ScaleRotateTranslate) {
+  TriangleMesh m;
+  m.vertices = {Vec3(1, 0, 0), Vec3(0, 0, 1)};
+  transform_mesh(m, 2, Vec3(0, 0, 90), Vec3(10, 20, 30));
+  EXPECT_LT((m.vertices[0] - Vec3(10, 22, 30)).norm(), 1e-12);
+  EXPECT_LT((m.vertices[1] - Vec3(10, 20, 32)).norm(), 1e-12);
+}
+
+TEST(CollisionTransform, NegativeScaleKeepsTheFrontSide) {
+  TriangleMesh cube = make_cube(0.5);
+  transform_mesh(cube, -2, Vec3::Zero(), Vec3::Zero());
+  EXPECT_NEAR(signed_volume(cube), 8.0, 1e-12);
+  EXPECT_NEAR(make_fcl_backend({cube})->probe(Vec3(0, 0, 1.5), 1).signed_distance, 0.5, 1e-12);
+}
+
+TEST(CollisionTransform, IntrinsicXThenYThenZ) {
+  // Intrinsic x-y'-z'' is Rx * Ry * Rz; the extrinsic order would send (0, 0, 1) to (0, -1, 0).
+  TriangleMesh m;
+  m.vertices = {Vec3(0, 0, 1)};
+  transform_mesh(m, 1, Vec3(90, 90, 0), Vec3::Zero());
+  EXPECT_LT((m.vertices[0] - Vec3(1, 0, 0)).norm(), 1e-12);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Plane
+
+class CollisionPlane : public testing::TestWithParam<double> {};
+
+TEST_P(CollisionPlane, MatchesAnalyticPlane) {
+  const double slope = GetParam(), a = slope * kPi / 180;
+  const double length = 0.2, width = 0.1, range = 2e-3;
+  const Vec3 centre(0.05, -0.02, 0.01);
+  const auto backend = make_fcl_backend({make_slope_plate(slope, length, width, centre, 4)});
+  const Eigen::Matrix3d tilt = Eigen::AngleAxisd(a, Vec3::UnitY()).toRotationMatrix();
+  const Vec3 normal(std::sin(a), 0, std::cos(a));
+
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  std::vector<Vec3> spots;  // plate coordinates, including cell vertices and edges
+  for (int i = 0; i < 40; ++i) spots.emplace_back(0.9 * length * u(rng), 0.9 * width * u(rng), 0);
+  spots.emplace_back(0, 0, 0);                    // a vertex shared by six triangles
+  spots.emplace_back(length / 8, width / 4, 0);   // on a diagonal edge
+  spots.emplace_back(length / 8, 0, 0);           // on a cell edge
+
+  for (const Vec3& spot : spots) {
+    for (double h : {1.5e-3, 1e-6, 0.0, -1e-6, -1e-3}) {
+      const Vec3 p = centre + tilt * (spot + Vec3(0, 0, h));
+      const SurfaceProbe probe = backend->probe(p, range);
+      ASSERT_EQ(probe.surface, 0) << "h = " << h;
+      const double analytic = (p - centre).dot(normal);
+      // Relative to the range: the points themselves carry round-off of their coordinates.
+      EXPECT_NEAR(probe.signed_distance, analytic, 1e-12 * range) << "h = " << h;
+      EXPECT_LT((probe.normal - normal).norm(), 1e-9) << "h = " << h;
+    }
+    EXPECT_EQ(backend->probe(centre + tilt * (spot + Vec3(0, 0, 2.5e-3)), range).surface, -1);
+    EXPECT_EQ(backend->probe(centre + tilt * (spot - Vec3(0, 0, 2.5e-3)), range).surface, -1);
+  }
+}
+
+TEST_P(CollisionPlane, BeyondTheEdgeMeasuresToTheBoundary) {
+  const double a = GetParam() * kPi / 180;
+  const double length = 0.2, width = 0.1, range = 2e-3;
+  const Vec3 centre(0.05, -0.02, 0.01);
+  const auto backend = make_fcl_backend({make_slope_plate(GetParam(), length, width, centre, 4)});
+  const Eigen::Matrix3d tilt = Eigen::AngleAxisd(a, Vec3::UnitY()).toRotationMatrix();
+
+  struct Case {
+    Vec3 spot;     // plate coordinates of the probe
+    Vec3 nearest;  // plate coordinates of the closest boundary point
+  };
+  const double x = length / 2, y = width / 2;
+  const std::vector<Case> cases = {
+      {{x + 3e-4, 0.01, 4e-4}, {x, 0.01, 0}},       // past the down-slope edge, above
+      {{x + 3e-4, 0.01, -4e-4}, {x, 0.01, 0}},      // past it, below
+      {{-x - 5e-4, -0.02, 1e-4}, {-x, -0.02, 0}},   // past the up-slope edge
+      {{0.03, y + 1e-3, -2e-4}, {0.03, y, 0}},      // past a side edge, below
+      {{x + 3e-4, y + 4e-4, 5e-4}, {x, y, 0}},      // past a corner, above
+      {{-x - 3e-4, -y - 4e-4, -5e-4}, {-x, -y, 0}}, // past a corner, below
+  };
+  for (const Case& c : cases) {
+    const Vec3 p = centre + tilt * c.spot;
+    const Vec3 q = centre + tilt * c.nearest;
+    const SurfaceProbe probe = backend->probe(p, range);
+    ASSERT_EQ(probe.surface, 0);
+    const double side = c.spot.z() < 0 ? -1 : 1;
+    EXPECT_NEAR(probe.signed_distance, side * (p - q).norm(), 1e-12 * (p - q).norm());
+    EXPECT_LT((probe.normal - side * (p - q).normalized()).norm(), 1e-9);
+  }
+  EXPECT_EQ(backend->probe(centre + tilt * Vec3(x + 2.1e-3, 0, 0), range).surface, -1);
+}
+
+INSTANTIATE_TEST_SUITE_P(Slopes, CollisionPlane, testing::Values(0.0, 30.0));
+
+// ---------------------------------------------------------------------------------------------
+// Sphere
+
+struct FacetError {
+  double depth;  // max distance between the sphere and the faceted mesh (m)
+  double theta;  // max angle between a face normal and the radius to a point of that face
+};
+
+// The mesh lies between the sphere and the ball of its smallest face-plane distance.
+FacetError facet_error(const TriangleMesh& m, const Vec3& centre, double radius) {
+  FacetError e{0, 0};
+  for (int t = 0; t < int(m.triangles.size()); ++t) {
+    const double plane = face_normal(m, t).dot(m.vertices[m.triangles[t][0]] - centre);
+    e.depth = std::max(e.depth, radius - plane);
+    e.theta = std::max(e.theta, std::acos(plane / radius));
+  }
+  return e;
+}
+
+TEST(CollisionSphere, MatchesSphereWithinFacetError) {
+  const double r = 1e-3, range = 0.6e-3;
+  const Vec3 centre(0.01, -0.004, 0.002);
+  const TriangleMesh mesh = make_icosphere(r, 4, centre);
+  const FacetError err = facet_error(mesh, centre, r);
+  ASSERT_LT(err.depth, 2e-3 * r);
+  ASSERT_LT(err.theta, 4 * kPi / 180);
+  const auto backend = make_fcl_backend({mesh});
+
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> radius(0.5 * r, 1.5 * r);
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 dir = random_direction(rng);
+    const double rp = radius(rng);
+    const SurfaceProbe probe = backend->probe(centre + rp * dir, range);
+    ASSERT_EQ(probe.surface, 0) << "r = " << rp;
+    // Signed distance only shrinks as a body grows: ball(R - depth) <= mesh <= ball(R).
+    EXPECT_GE(probe.signed_distance, rp - r - 1e-15);
+    EXPECT_LE(probe.signed_distance, rp - r + err.depth + 1e-15);
+    if (rp < r - err.depth) {
+      EXPECT_LT(probe.signed_distance, 0);
+    }
+    if (rp > r) {
+      EXPECT_GT(probe.signed_distance, 0);
+    }
+    // Outside, moving along the normal keeps the angle to the radius below theta; inside it
+    // grows as the point nears the centre (the offset across the radius stays below R sin theta).
+    const double tolerance = rp >= r ? err.theta : std::asin(std::min(1.0, r * std::sin(err.theta) / rp));
+    EXPECT_LE(angle_between(probe.normal, dir), tolerance + 1e-9) << "r = " << rp;
+    EXPECT_NEAR(probe.normal.norm(), 1, 1e-12);
+  }
+}
+
+TEST(CollisionSphere, SignAtVerticesAndEdges) {
+  const double r = 1e-3, eps = 1e-6, range = 1e-4;
+  const Vec3 centre(0.01, -0.004, 0.002);
+  const TriangleMesh mesh = make_icosphere(r, 4, centre);
+  const auto outward = make_fcl_backend({mesh});
+  const auto inward = make_fcl_backend({flipped(mesh)});  // front side is the inside
+  std::vector<Vec3> features = mesh.vertices;
+  for (const Eigen::Vector3i& t : mesh.triangles) features.push_back((mesh.vertices[t[0]] + mesh.vertices[t[1]]) / 2);
+  for (const Vec3& f : features) {
+    const Vec3 radial = (f - centre).normalized();
+    const SurfaceProbe out = outward->probe(f + eps * radial, range);
+    const SurfaceProbe in = outward->probe(f - eps * radial, range);
+    EXPECT_NEAR(out.signed_distance, eps, 1e-3 * eps);  // the feature itself is nearest
+    EXPECT_LT(in.signed_distance, 0);
+    EXPECT_LT(angle_between(out.normal, radial), 3 * kPi / 180);
+    EXPECT_NEAR(inward->probe(f + eps * radial, range).signed_distance, -out.signed_distance, 1e-15);
+    EXPECT_GT(inward->probe(f - eps * radial, range).signed_distance, 0);
+    // Normals point to the front side, which for the flipped mesh is towards the centre.
+    EXPECT_LT((inward->probe(f + eps * radial, range).normal + out.normal).norm(), 1e-9);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Closed polyhedra with sharp features
+
+// Exact signed distance and its gradient for the cube [-h, h]^3.
+std::pair<double, Vec3> box_distance(const Vec3& p, double h) {
+  const Vec3 q = p.cwiseAbs() - Vec3::Constant(h);
+  const Vec3 sign = p.unaryExpr([](double v) { return v < 0 ? -1.0 : 1.0; });
+  if ((q.array() > 0).any()) {
+    const Vec3 outside = q.cwiseMax(0.0);
+    return {outside.norm(), sign.cwiseProduct(outside).normalized()};
+  }
+  Eigen::Index axis;
+  const double d = q.maxCoeff(&axis);
+  return {d, sign[axis] * Vec3::Unit(axis)};
+}
+
+TEST(CollisionCube, MatchesExactBoxDistance) {
+  const double h = 0.5, range = 0.4;
+  const auto backend = make_fcl_backend({make_cube(h)});
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-0.85, 0.85);
+  int outside_at_edge_or_corner = 0;
+  for (int i = 0; i < 5000; ++i) {
+    const Vec3 p(u(rng), u(rng), u(rng));
+    const auto [d, gradient] = box_distance(p, h);
+    const SurfaceProbe probe = backend->probe(p, range);
+    if (std::abs(d) > range) {
+      EXPECT_EQ(probe.surface, -1);
+      continue;
+    }
+    ASSERT_EQ(probe.surface, 0);
+    EXPECT_NEAR(probe.signed_distance, d, 1e-14);
+    // Inside, equidistant faces make the gradient ambiguous; only check where it is not.
+    Vec3 q = p.cwiseAbs() - Vec3::Constant(h);
+    std::sort(q.data(), q.data() + 3);
+    if (d > 0 || q[2] - q[1] > 1e-9) {
+      EXPECT_LT((probe.normal - gradient).norm(), 1e-9) << p.transpose();
+    }
+    if (d > 0 && ((p.cwiseAbs().array() > h).count() >= 2)) ++outside_at_edge_or_corner;
+  }
+  EXPECT_GT(outside_at_edge_or_corner, 100);
+}
+
+TEST(CollisionTetrahedron, SignNextToSharpEdgesAndVertices) {
+  const TriangleMesh tet = make_tetrahedron(1.0);
+  const auto backend = make_fcl_backend({tet});
+  const double eps = 1e-3, range = 0.1;
+  for (int t = 0; t < 4; ++t) {
+    const Eigen::Vector3i& f = tet.triangles[t];
+    const Vec3 n = face_normal(tet, t);
+    for (int k = 0; k < 3; ++k) {
+      const Vec3& a = tet.vertices[f[k]];
+      const Vec3& b = tet.vertices[f[(k + 1) % 3]];
+      // Just outside the edge, leaning towards this face's normal: the other face's normal
+      // would call it inside.
+      const Vec3 towards_centre = -((a + b) / 2).normalized();
+      const Vec3 edge_point = (a + b) / 2 + eps * (n - 0.05 * towards_centre).normalized();
+      const SurfaceProbe at_edge = backend->probe(edge_point, range);
+      ASSERT_EQ(at_edge.surface, 0);
+      EXPECT_NEAR(at_edge.signed_distance, eps, 1e-12);
+      EXPECT_NEAR(backend->probe(a + eps * n, range).signed_distance, eps, 1e-12);  // at a vertex
+      EXPECT_LT(backend->probe(0.999 * a, range).signed_distance, 0);
+      EXPECT_LT(backend->probe(0.999 * (a + b) / 2, range).signed_distance, 0);
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Several surfaces
+
+TEST(CollisionSurfaces, NearestSurfaceIsReported) {
+  const double range = 5e-3;
+  std::vector<TriangleMesh> surfaces = {
+      make_slope_plate(0, 0.1, 0.1, Vec3(0, 0, 0), 2),
+      make_slope_plate(0, 0.1, 0.1, Vec3(0, 0, 4e-3), 2),
+      make_icosphere(1e-3, 2, Vec3(0.02, 0, 2e-3)),
+  };
+  surfaces[1] = flipped(surfaces[1]);  // a ceiling faces down
+  const auto backend = make_fcl_backend(surfaces);
+  EXPECT_EQ(backend->surface_count(), 3u);
+
+  SurfaceProbe p = backend->probe(Vec3(0, 0, 1e-3), range);
+  EXPECT_EQ(p.surface, 0);
+  EXPECT_NEAR(p.signed_distance, 1e-3, 1e-15);
+  p = backend->probe(Vec3(0, 0, 3e-3), range);
+  EXPECT_EQ(p.surface, 1);
+  EXPECT_NEAR(p.signed_distance, 1e-3, 1e-15);
+  EXPECT_LT((p.normal - Vec3(0, 0, -1)).norm(), 1e-12);
+  p = backend->probe(Vec3(0.02, 0, 1.2e-3), range);
+  EXPECT_EQ(p.surface, 2);
+  EXPECT_LT(p.signed_distance, 0);
+  // The floor is out of range here, the ceiling is not.
+  p = backend->probe(Vec3(0, 0, 6e-3), 3e-3);
+  EXPECT_EQ(p.surface, 1);
+  EXPECT_NEAR(p.signed_distance, -2e-3, 1e-15);
+  EXPECT_EQ(backend->probe(Vec3(0.2, 0, 0), range).surface, -1);
+}
+
+TEST(CollisionSurfaces, EmptyMeshIsRejected) {
+  TriangleMesh empty;
+  empty.name = "nothing";
+  EXPECT_THROW(make_fcl_backend({make_cube(1), empty}), MeshError);
+  TriangleMesh bad = make_cube(1);
+  bad.triangles[3][1] = 8;
+  EXPECT_THROW(make_fcl_backend({bad}), MeshError);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Threads
+
+TEST(CollisionThreads, ConcurrentProbesMatchSerial) {
+  const auto backend = make_fcl_backend({make_icosphere(1e-3, 4, Vec3(0, 0, 1e-3)),
+                                         make_slope_plate(20, 0.01, 0.01, Vec3::Zero(), 8)});
+  const double range = 2e-4;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-2.5e-3, 2.5e-3);
+  std::vector<Vec3> points(10000);
+  for (Vec3& p : points) p = Vec3(u(rng), u(rng), u(rng) + 1e-3);
+
+  std::vector<SurfaceProbe> serial(points.size()), parallel(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) serial[i] = backend->probe(points[i], range);
+
+  const unsigned n_threads = 4;
+  std::vector<std::thread> threads;
+  for (unsigned t = 0; t < n_threads; ++t)
+    threads.emplace_back([&, t] {
+      for (std::size_t i = t; i < points.size(); i += n_threads) parallel[i] = backend->probe(points[i], range);
+    });
+  for (std::thread& th : threads) th.join();
+
+  int hits = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    ASSERT_EQ(parallel[i].surface, serial[i].surface) << i;
+    ASSERT_EQ(parallel[i].signed_distance, serial[i].signed_distance) << i;
+    ASSERT_EQ(parallel[i].normal, serial[i].normal) << i;
+    hits += serial[i].surface >= 0;
+  }
+  EXPECT_GT(hits, 1000);
+}
+
+}  // namespace
+}  // namespace droplet::collision

@@ -1,1 +1,243 @@
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "collision/contact.h"
+#include "collision/triangle_mesh.h"
+
+namespace droplet::collision {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::HasSubstr;
+
+// The unit cube [lo, lo + 1]: corner i has x, y, z from bits 0, 1, 2 of i.
+const Vec3 lo(0.5, 1.5, 2.5);
+Vec3 corner(int i) { return lo + Vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1); }
+// Outward, counter-clockwise quads and the triangles they split into.
+const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+std::vector<Eigen::Vector3i> cube_triangles() {
+  std::vector<Eigen::Vector3i> t;
+  for (const auto& q : quads) {
+    t.emplace_back(q[0], q[1], q[2]);
+    t.emplace_back(q[0], q[2], q[3]);
+  }
+  return t;
+}
+
+class MeshIo : public testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / (std::string("droplet_mesh_io_") + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path write(const std::string& name, const std::string& bytes) const {
+    const fs::path path = dir_ / name;
+    std::ofstream(path, std::ios::binary) << bytes;
+    return path;
+  }
+
+  fs::path dir_;
+};
+
+std::string cube_obj() {
+  // Two objects, so the loader has to flatten several meshes and weld across them.
+  std::ostringstream s;
+  for (int i = 0; i < 8; ++i) s << "v " << corner(i).transpose() << "\n";
+  for (int f = 0; f < 6; ++f) {
+    if (f == 0) s << "o bottom_half\n";
+    if (f == 3) s << "o top_half\n";
+    s << "f " << quads[f][0] + 1 << " " << quads[f][1] + 1 << " " << quads[f][2] + 1 << " " << quads[f][3] + 1 << "\n";
+  }
+  return s.str();
+}
+
+std::string cube_ascii_stl() {
+  std::ostringstream s;
+  s << "solid cube\n";
+  for (const Eigen::Vector3i& t : cube_triangles()) {
+    s << "facet normal 0 0 0\nouter loop\n";
+    for (int k = 0; k < 3; ++k) s << "vertex " << corner(t[k]).transpose() << "\n";
+    s << "endloop\nendfacet\n";
+  }
+  s << "endsolid cube\n";
+  return s.str();
+}
+
+std::string binary_stl(const std::vector<std::array<Vec3, 3>>& triangles) {
+  std::string s(80, ' ');
+  s.replace(0, 11, "binary cube");
+  auto put = [&s](const auto& value) { s.append(reinterpret_cast<const char*>(&value), sizeof(value)); };
+  put(std::uint32_t(triangles.size()));
+  for (const auto& t : triangles) {
+    for (int k = 0; k < 3; ++k) put(0.0f);  // normal
+    for (const Vec3& v : t)
+      for (int k = 0; k < 3; ++k) put(float(v[k]));
+    put(std::uint16_t(0));
+  }
+  return s;
+}
+
+std::string cube_binary_stl() {
+  std::vector<std::array<Vec3, 3>> triangles;
+  for (const Eigen::Vector3i& t : cube_triangles()) triangles.push_back({corner(t[0]), corner(t[1]), corner(t[2])});
+  return binary_stl(triangles);
+}
+
+std::string cube_ascii_ply() {
+  std::ostringstream s;
+  s << "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\n"
+       "element face 6\nproperty list uchar int vertex_indices\nend_header\n";
+  for (int i = 0; i < 8; ++i) s << corner(i).transpose() << "\n";
+  for (const auto& q : quads) s << "4 " << q[0] << " " << q[1] << " " << q[2] << " " << q[3] << "\n";
+  return s.str();
+}
+
+void expect_unit_cube(const TriangleMesh& mesh) {
+  EXPECT_EQ(mesh.vertices.size(), 8u);
+  EXPECT_EQ(mesh.triangles.size(), 12u);
+  EXPECT_LT((mesh.bounds_min() - lo).norm(), 1e-12);
+  EXPECT_LT((mesh.bounds_max() - (lo + Vec3::Ones())).norm(), 1e-12);
+
+  // The winding survived loading if signs come out right at faces, edges and corners.
+  const auto backend = make_fcl_backend({mesh});
+  const Vec3 centre = lo + Vec3::Constant(0.5);
+  const double range = 1.0;
+  EXPECT_NEAR(backend->probe(centre, range).signed_distance, -0.5, 1e-12);
+  EXPECT_NEAR(backend->probe(centre + Vec3(0.3, 0.1, 0), range).signed_distance, -0.2, 1e-12);
+  EXPECT_NEAR(backend->probe(centre + Vec3(0, 0, 0.7), range).signed_distance, 0.2, 1e-12);
+  EXPECT_NEAR(backend->probe(centre + Vec3(0.6, -0.6, 0), range).signed_distance, 0.1 * std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(backend->probe(centre + Vec3(0.6, 0.6, 0.6), range).signed_distance, 0.1 * std::sqrt(3.0), 1e-12);
+  EXPECT_LT((backend->probe(centre + Vec3(0, 0, 0.7), range).normal - Vec3::UnitZ()).norm(), 1e-12);
+}
+
+TEST_F(MeshIo, ObjCube) {
+  const TriangleMesh mesh = load_mesh(write("cube.obj", cube_obj()));
+  EXPECT_EQ(mesh.name, "cube");
+  expect_unit_cube(mesh);
+}
+
+TEST_F(MeshIo, AsciiStlCube) { expect_unit_cube(load_mesh(write("cube.stl", cube_ascii_stl()))); }
+
+TEST_F(MeshIo, BinaryStlCube) { expect_unit_cube(load_mesh(write("cube_binary.stl", cube_binary_stl()))); }
+
+TEST_F(MeshIo, AsciiPlyCube) { expect_unit_cube(load_mesh(write("cube.ply", cube_ascii_ply()))); }
+
+// COLLADA, for its node hierarchy: `nodes` is the opening of the nested nodes (each with its
+// transform elements), the geometry is instanced in the innermost one.
+std::string collada(const std::vector<Vec3>& vertices, const std::vector<Eigen::Vector3i>& triangles,
+                    const std::vector<std::string>& nodes) {
+  std::ostringstream s;
+  s << R"(<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+<asset><unit meter="1"/><up_axis>Y_UP</up_axis></asset>
+<library_geometries><geometry id="g"><mesh>
+<source id="g-pos"><float_array id="g-pos-array" count=")"
+    << 3 * vertices.size() << "\">";
+  for (const Vec3& v : vertices) s << v.transpose() << " ";
+  s << R"(</float_array>
+<technique_common><accessor source="#g-pos-array" count=")"
+    << vertices.size() << R"(" stride="3">
+<param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+</accessor></technique_common></source>
+<vertices id="g-vtx"><input semantic="POSITION" source="#g-pos"/></vertices>
+<triangles count=")"
+    << triangles.size() << R"("><input semantic="VERTEX" source="#g-vtx" offset="0"/><p>)";
+  for (const Eigen::Vector3i& t : triangles) s << t.transpose() << " ";
+  s << "</p></triangles>\n</mesh></geometry></library_geometries>\n"
+       "<library_visual_scenes><visual_scene id=\"scene\">\n";
+  for (const std::string& node : nodes) s << node << "\n";
+  s << "<instance_geometry url=\"#g\"/>\n";
+  for (std::size_t i = 0; i < nodes.size(); ++i) s << "</node>\n";
+  s << "</visual_scene></library_visual_scenes>\n<scene><instance_visual_scene url=\"#scene\"/></scene>\n</COLLADA>\n";
+  return s.str();
+}
+
+TEST_F(MeshIo, NodeTransformsAccumulate) {
+  const std::string dae = collada({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)}, {Eigen::Vector3i(0, 1, 2)},
+                                  {"<node id=\"parent\"><translate>10 0 0</translate>",
+                                   "<node id=\"child\"><scale>2 2 2</scale>"});
+  const TriangleMesh mesh = load_mesh(write("nested.dae", dae));
+  ASSERT_EQ(mesh.triangles.size(), 1u);
+  EXPECT_LT((mesh.bounds_min() - Vec3(10, 0, 0)).norm(), 1e-12);
+  EXPECT_LT((mesh.bounds_max() - Vec3(12, 2, 0)).norm(), 1e-12);
+}
+
+TEST_F(MeshIo, MirroringNodeKeepsTheFrontOutside) {
+  std::vector<Vec3> corners;
+  for (int i = 0; i < 8; ++i) corners.push_back(corner(i));
+  // x -> 2 - x maps the cube onto itself, mirrored.
+  const std::string dae =
+      collada(corners, cube_triangles(), {"<node id=\"mirror\"><translate>2 0 0</translate><scale>-1 1 1</scale>"});
+  expect_unit_cube(load_mesh(write("mirrored.dae", dae)));
+}
+
+TEST_F(MeshIo, DegenerateTrianglesAreDropped) {
+  const std::string extra = "v 9 9 9\nv 10 10 10\nv 11 11 11\nf 9 10 11\nf 1 1 2\n";
+  expect_unit_cube(load_mesh(write("cube_with_slivers.obj", cube_obj() + extra)));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Files that cannot be used: each error names the file.
+
+void expect_mesh_error(const fs::path& path, const std::string& reason) {
+  try {
+    load_mesh(path);
+    ADD_FAILURE() << path << " loaded";
+  } catch (const MeshError& e) {
+    EXPECT_THAT(e.what(), testing::StartsWith(path.string() + ": "));
+    EXPECT_THAT(e.what(), HasSubstr(reason));
+  }
+}
+
+std::string garbage(std::size_t size, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::string s(size, '\0');
+  for (char& c : s) c = char(rng() & 0xff);
+  return s;
+}
+
+TEST_F(MeshIo, MissingFile) { expect_mesh_error(dir_ / "nowhere.stl", "file not found"); }
+
+TEST_F(MeshIo, EmptyFiles) {
+  expect_mesh_error(write("empty.obj", ""), "assimp could not read it");
+  expect_mesh_error(write("empty.stl", ""), "assimp could not read it");
+}
+
+TEST_F(MeshIo, GarbageFiles) {
+  expect_mesh_error(write("garbage.obj", garbage(4096, 1)), "assimp could not read it");
+  expect_mesh_error(write("garbage.stl", garbage(4096, 2)), "assimp could not read it");
+}
+
+TEST_F(MeshIo, NonFiniteCoordinates) {
+  expect_mesh_error(write("nan.obj", "v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n"), "vertex 2 has a non-finite coordinate");
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  expect_mesh_error(write("nan.stl", binary_stl({{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, nan, 0)}})),
+                    "non-finite coordinate");
+  expect_mesh_error(write("inf.stl", binary_stl({{Vec3(0, 0, 0), Vec3(inf, 0, 0), Vec3(0, 1, 0)}})),
+                    "non-finite coordinate");
+}
+
+TEST_F(MeshIo, NoTriangles) {
+  expect_mesh_error(write("lines.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\np 1\nl 1 2\nl 2 3\n"), "contains no triangles");
+  // assimp itself rejects a mesh without faces.
+  expect_mesh_error(write("vertices_only.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"), "assimp could not read it");
+  expect_mesh_error(write("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n"), "contains no triangles");
+}
+
+}  // namespace
+}  // namespace droplet::collision

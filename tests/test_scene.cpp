@@ -1,1 +1,652 @@
+// Scene reader: every key, every check, overrides, and the YAML round trip.
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include "scenes/scene.h"
+
+namespace {
+
+using namespace droplet;
+using namespace droplet::scenes;
+namespace fs = std::filesystem;
+
+const fs::path kSource = DROPLET_SOURCE_DIR;
+
+// Every field that parse_scene sets (not `source`, which names where it came from).
+void expect_same(const Scene& a, const Scene& b) {
+  EXPECT_EQ(a.name, b.name);
+  EXPECT_EQ(a.threads, b.threads);
+  EXPECT_EQ(a.stop_when_evaporated, b.stop_when_evaporated);
+  EXPECT_EQ(a.time.end, b.time.end);
+  EXPECT_EQ(a.time.output_interval, b.time.output_interval);
+  const Model& m = a.model;
+  const Model& n = b.model;
+  EXPECT_EQ(m.domain_min, n.domain_min);
+  EXPECT_EQ(m.domain_max, n.domain_max);
+  EXPECT_EQ(m.fluid.rest_density, n.fluid.rest_density);
+  EXPECT_EQ(m.fluid.particle_spacing, n.fluid.particle_spacing);
+  EXPECT_EQ(m.fluid.smoothing_ratio, n.fluid.smoothing_ratio);
+  EXPECT_EQ(m.fluid.sound_speed, n.fluid.sound_speed);
+  EXPECT_EQ(m.fluid.tait_gamma, n.fluid.tait_gamma);
+  EXPECT_EQ(m.fluid.viscosity_alpha, n.fluid.viscosity_alpha);
+  EXPECT_EQ(m.fluid.kinematic_viscosity, n.fluid.kinematic_viscosity);
+  EXPECT_EQ(m.fluid.cfl, n.fluid.cfl);
+  EXPECT_EQ(m.fluid.max_time_step, n.fluid.max_time_step);
+  EXPECT_EQ(m.fluid.gravity, n.fluid.gravity);
+  EXPECT_EQ(m.tension.c, n.tension.c);
+  EXPECT_EQ(m.tension.neighbour_threshold, n.tension.neighbour_threshold);
+  EXPECT_EQ(m.tension.remove_net_force, n.tension.remove_net_force);
+  EXPECT_EQ(m.drag.k_r, n.drag.k_r);
+  EXPECT_EQ(m.drag.velocity_epsilon, n.drag.velocity_epsilon);
+  EXPECT_EQ(m.heat.conductivity_k, n.heat.conductivity_k);
+  EXPECT_EQ(m.heat.air_temperature, n.heat.air_temperature);
+  EXPECT_EQ(m.heat.evaporation_temperature, n.heat.evaporation_temperature);
+  EXPECT_EQ(m.heat.heat_time_scale, n.heat.heat_time_scale);
+  EXPECT_EQ(m.heat.neighbour_rule, n.heat.neighbour_rule);
+  ASSERT_EQ(m.surfaces.size(), n.surfaces.size());
+  for (std::size_t i = 0; i < m.surfaces.size(); ++i) {
+    EXPECT_EQ(m.surfaces[i].temperature, n.surfaces[i].temperature);
+    EXPECT_EQ(m.surfaces[i].conductivity_l, n.surfaces[i].conductivity_l);
+    EXPECT_EQ(m.surfaces[i].friction, n.surfaces[i].friction);
+    EXPECT_EQ(m.surfaces[i].restitution, n.surfaces[i].restitution);
+  }
+  ASSERT_EQ(a.drops.size(), b.drops.size());
+  for (std::size_t i = 0; i < a.drops.size(); ++i) {
+    const DropSpec& d = a.drops[i];
+    const DropSpec& e = b.drops[i];
+    EXPECT_EQ(d.shape, e.shape);
+    EXPECT_EQ(d.position, e.position);
+    EXPECT_EQ(d.radius, e.radius);
+    EXPECT_EQ(d.box_size, e.box_size);
+    EXPECT_EQ(d.velocity, e.velocity);
+    EXPECT_EQ(d.temperature, e.temperature);
+  }
+  ASSERT_EQ(a.surfaces.size(), b.surfaces.size());
+  for (std::size_t i = 0; i < a.surfaces.size(); ++i) {
+    const SurfaceSpec& s = a.surfaces[i];
+    const SurfaceSpec& t = b.surfaces[i];
+    EXPECT_EQ(s.kind, t.kind);
+    EXPECT_EQ(s.mesh, t.mesh);
+    EXPECT_EQ(s.slope_deg, t.slope_deg);
+    EXPECT_EQ(s.length, t.length);
+    EXPECT_EQ(s.width, t.width);
+    EXPECT_EQ(s.scale, t.scale);
+    EXPECT_EQ(s.position, t.position);
+    EXPECT_EQ(s.rotation_deg, t.rotation_deg);
+    EXPECT_EQ(s.material.temperature, t.material.temperature);
+    EXPECT_EQ(s.material.conductivity_l, t.material.conductivity_l);
+    EXPECT_EQ(s.material.friction, t.material.friction);
+    EXPECT_EQ(s.material.restitution, t.material.restitution);
+  }
+}
+
+// The SceneError message of parsing `yaml` as scenes/x.yaml, or "" when it parses.
+std::string error_of(const std::string& yaml, const std::vector<Override>& overrides = {}) {
+  try {
+    parse_scene(yaml, "scenes/x.yaml", overrides);
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// A scene that sets every key to a value other than its default.
+const char* const kEverything = R"(name: everything
+threads: 3
+time: { end: 2.5, output_interval: 0.01 }
+domain: { min: [-0.1, -0.2, -0.3], max: [0.4, 0.5, 0.6] }
+fluid:
+  rest_density: 998.2
+  particle_spacing: 2.5e-4
+  smoothing_ratio: 1.5
+  sound_speed: 12.5
+  tait_gamma: 3.0
+  viscosity_alpha: 0.05
+  kinematic_viscosity: 8.9e-7
+  cfl: 0.4
+  max_time_step: 5.0e-4
+  gravity: [0.1, -0.2, -9.7]
+air: { temperature: 41.5 }
+model:
+  tension_c: 7.2e-5
+  neighbour_threshold: 17
+  remove_net_tension: false
+  drag_kr: 1.5e-6
+  drag_velocity_epsilon: 2.0e-3
+  conductivity_k: 0.55
+  evaporation_temperature: 33.3
+  heat_time_scale: 12.0
+  neighbour_heat_rule: symmetric
+drops:
+  - { shape: sphere, position: [0.001, 0.002, 0.003], radius: 1.5e-3, velocity: [0.1, 0.2, 0.3], temperature: 21.5 }
+  - { shape: box, position: [-0.001, 0, 0.01], size: [1e-3, 2e-3, 3e-3], velocity: [0, 0, -0.5], temperature: 18 }
+surfaces:
+  - { slope_deg: -12.5, length: 0.07, width: 0.02, position: [0.01, 0.02, 0.03], rotation_deg: [1, 2, 3], temperature: 22, conductivity_l: 0.3, friction: 0.25, restitution: 0.5 }
+  - { mesh: meshes/part.stl, scale: 0.001, position: [0, 0, -0.01], rotation_deg: [90, 0, 45], temperature: 40, conductivity_l: 0.5, friction: 1, restitution: 1 }
+stop_when_evaporated: false
+)";
+
+TEST(SceneDefaults, EmptyMapGivesStructDefaultsAndOneDrop) {
+  const Scene s = parse_scene("name: scene\n", "x.yaml");
+  Scene expected;
+  expected.drops.push_back(DropSpec{});
+  expect_same(s, expected);
+  EXPECT_EQ(s.source, fs::path("x.yaml"));
+}
+
+TEST(SceneDefaults, DefaultSceneMatchesTheIssue) {
+  const Scene s = default_scene();
+  EXPECT_EQ(s.name, "default-slope");
+  EXPECT_TRUE(s.source.empty());
+  ASSERT_EQ(s.drops.size(), 1u);
+  ASSERT_EQ(s.surfaces.size(), 1u);
+  const DropSpec& d = s.drops[0];
+  const SurfaceSpec& p = s.surfaces[0];
+  EXPECT_EQ(d.shape, DropSpec::Shape::sphere);
+  EXPECT_EQ(d.radius, 2e-3);
+  EXPECT_EQ(d.temperature, 20.0);
+  EXPECT_EQ(p.kind, SurfaceSpec::Kind::slope);
+  EXPECT_EQ(p.slope_deg, 30.0);
+  EXPECT_EQ(p.length, 0.08);
+  EXPECT_EQ(p.material.temperature, 25.0);
+  EXPECT_EQ(p.material.conductivity_l, 0.05);
+  EXPECT_EQ(s.model.heat.air_temperature, 35.0);
+  EXPECT_EQ(s.model.heat.evaporation_temperature, 30.0);
+  EXPECT_EQ(s.model.heat.heat_time_scale, 40.0);
+  EXPECT_EQ(s.model.tension.c, 8e-5);
+  EXPECT_EQ(s.model.drag.k_r, 0.0);
+  EXPECT_EQ(s.time.end, 6.0);
+  EXPECT_EQ(s.time.output_interval, 0.05);
+  ASSERT_EQ(s.model.surfaces.size(), 1u);
+  EXPECT_EQ(s.model.surfaces[0].conductivity_l, 0.05);
+
+  // The drop's centre is radius + dx/2 above the plate along its normal (sin a, 0, cos a),
+  // up-slope (x < 0) of the plate centre.
+  const double a = p.slope_deg * M_PI / 180.0;
+  const Vec3 normal(std::sin(a), 0.0, std::cos(a));
+  const double height = (d.position - p.position).dot(normal);
+  EXPECT_NEAR(height, d.radius + s.model.fluid.particle_spacing / 2, 1e-6);
+  EXPECT_LT(d.position.x(), p.position.x());
+
+  // The whole plate fits in the domain with room to spare.
+  const double half_x = p.length / 2 * std::cos(a);
+  const double half_z = p.length / 2 * std::sin(a);
+  EXPECT_LE(s.model.domain_max.x(), 1.0);
+  EXPECT_GE(s.model.domain_max.x(), half_x + 0.01 - 1e-9);
+  EXPECT_LE(s.model.domain_min.x(), -half_x - 0.01 + 1e-9);
+  EXPECT_GE(s.model.domain_max.y(), p.width / 2 + 0.01 - 1e-9);
+  EXPECT_LE(s.model.domain_min.y(), -p.width / 2 - 0.01 + 1e-9);
+  EXPECT_GE(s.model.domain_max.z(), half_z + 0.01 - 1e-9);
+  EXPECT_LE(s.model.domain_min.z(), -half_z - 0.01 + 1e-9);
+  EXPECT_LT(s.drops[0].position.z() + d.radius, s.model.domain_max.z());
+}
+
+TEST(SceneDefaults, DefaultsRoundTripThroughYaml) {
+  const Scene s = default_scene();
+  expect_same(parse_scene(to_yaml(s), "again.yaml"), s);
+  Scene plain;  // no drops, no surfaces: stays so
+  expect_same(parse_scene(to_yaml(plain), "plain.yaml"), plain);
+}
+
+TEST(SceneKeys, EveryDocumentedKeyLandsInItsField) {
+  const Scene s = parse_scene(kEverything, "/data/scenes/everything.yaml");
+  EXPECT_EQ(s.name, "everything");
+  EXPECT_EQ(s.threads, 3);
+  EXPECT_FALSE(s.stop_when_evaporated);
+  EXPECT_EQ(s.time.end, 2.5);
+  EXPECT_EQ(s.time.output_interval, 0.01);
+  const Model& m = s.model;
+  EXPECT_EQ(m.domain_min, Vec3(-0.1, -0.2, -0.3));
+  EXPECT_EQ(m.domain_max, Vec3(0.4, 0.5, 0.6));
+  EXPECT_EQ(m.fluid.rest_density, 998.2);
+  EXPECT_EQ(m.fluid.particle_spacing, 2.5e-4);
+  EXPECT_EQ(m.fluid.smoothing_ratio, 1.5);
+  EXPECT_EQ(m.fluid.sound_speed, 12.5);
+  EXPECT_EQ(m.fluid.tait_gamma, 3.0);
+  EXPECT_EQ(m.fluid.viscosity_alpha, 0.05);
+  EXPECT_EQ(m.fluid.kinematic_viscosity, 8.9e-7);
+  EXPECT_EQ(m.fluid.cfl, 0.4);
+  EXPECT_EQ(m.fluid.max_time_step, 5.0e-4);
+  EXPECT_EQ(m.fluid.gravity, Vec3(0.1, -0.2, -9.7));
+  EXPECT_EQ(m.heat.air_temperature, 41.5);
+  EXPECT_EQ(m.tension.c, 7.2e-5);
+  EXPECT_EQ(m.tension.neighbour_threshold, 17);
+  EXPECT_FALSE(m.tension.remove_net_force);
+  EXPECT_EQ(m.drag.k_r, 1.5e-6);
+  EXPECT_EQ(m.drag.velocity_epsilon, 2.0e-3);
+  EXPECT_EQ(m.heat.conductivity_k, 0.55);
+  EXPECT_EQ(m.heat.evaporation_temperature, 33.3);
+  EXPECT_EQ(m.heat.heat_time_scale, 12.0);
+  EXPECT_EQ(m.heat.neighbour_rule, NeighbourHeatRule::symmetric);
+
+  ASSERT_EQ(s.drops.size(), 2u);
+  EXPECT_EQ(s.drops[0].shape, DropSpec::Shape::sphere);
+  EXPECT_EQ(s.drops[0].position, Vec3(0.001, 0.002, 0.003));
+  EXPECT_EQ(s.drops[0].radius, 1.5e-3);
+  EXPECT_EQ(s.drops[0].velocity, Vec3(0.1, 0.2, 0.3));
+  EXPECT_EQ(s.drops[0].temperature, 21.5);
+  EXPECT_EQ(s.drops[1].shape, DropSpec::Shape::box);
+  EXPECT_EQ(s.drops[1].position, Vec3(-0.001, 0.0, 0.01));
+  EXPECT_EQ(s.drops[1].box_size, Vec3(1e-3, 2e-3, 3e-3));
+  EXPECT_EQ(s.drops[1].velocity, Vec3(0.0, 0.0, -0.5));
+  EXPECT_EQ(s.drops[1].temperature, 18.0);
+
+  ASSERT_EQ(s.surfaces.size(), 2u);
+  const SurfaceSpec& slope = s.surfaces[0];
+  EXPECT_EQ(slope.kind, SurfaceSpec::Kind::slope);
+  EXPECT_EQ(slope.slope_deg, -12.5);
+  EXPECT_EQ(slope.length, 0.07);
+  EXPECT_EQ(slope.width, 0.02);
+  EXPECT_EQ(slope.position, Vec3(0.01, 0.02, 0.03));
+  EXPECT_EQ(slope.rotation_deg, Vec3(1, 2, 3));
+  EXPECT_EQ(slope.material.temperature, 22.0);
+  EXPECT_EQ(slope.material.conductivity_l, 0.3);
+  EXPECT_EQ(slope.material.friction, 0.25);
+  EXPECT_EQ(slope.material.restitution, 0.5);
+  const SurfaceSpec& mesh = s.surfaces[1];
+  EXPECT_EQ(mesh.kind, SurfaceSpec::Kind::mesh);
+  EXPECT_EQ(mesh.mesh, fs::path("/data/scenes/meshes/part.stl"));
+  EXPECT_EQ(mesh.scale, 0.001);
+  EXPECT_EQ(mesh.position, Vec3(0, 0, -0.01));
+  EXPECT_EQ(mesh.rotation_deg, Vec3(90, 0, 45));
+  EXPECT_EQ(mesh.material.temperature, 40.0);
+  EXPECT_EQ(mesh.material.conductivity_l, 0.5);
+  EXPECT_EQ(mesh.material.friction, 1.0);
+  EXPECT_EQ(mesh.material.restitution, 1.0);
+
+  ASSERT_EQ(m.surfaces.size(), 2u);  // model.surfaces mirrors surfaces[i].material, in order
+  EXPECT_EQ(m.surfaces[0].conductivity_l, 0.3);
+  EXPECT_EQ(m.surfaces[1].conductivity_l, 0.5);
+  EXPECT_EQ(m.surfaces[1].temperature, 40.0);
+}
+
+TEST(SceneKeys, EmptySectionsMeanDefaults) {
+  const Scene s = parse_scene("fluid:\nmodel:\ndrops:\n", "x.yaml");
+  ASSERT_EQ(s.drops.size(), 1u);  // `drops:` with nothing is the default drop
+  EXPECT_EQ(s.drops[0].radius, DropSpec{}.radius);
+  EXPECT_EQ(s.model.fluid.cfl, FluidParams{}.cfl);
+  EXPECT_TRUE(parse_scene("drops: []\n", "x.yaml").drops.empty());  // explicitly none
+}
+
+TEST(SceneKeys, ShapeDefaultsToSphereAndPaperRule) {
+  const Scene s = parse_scene(
+      "drops:\n  - { radius: 1e-3 }\nmodel: { neighbour_heat_rule: paper }\n", "x.yaml");
+  ASSERT_EQ(s.drops.size(), 1u);
+  EXPECT_EQ(s.drops[0].shape, DropSpec::Shape::sphere);
+  EXPECT_EQ(s.model.heat.neighbour_rule, NeighbourHeatRule::paper_one_sided);
+}
+
+TEST(SceneRoundTrip, NonDefaultSceneSurvivesToYamlAndBack) {
+  const Scene s = parse_scene(kEverything, "/data/scenes/everything.yaml");
+  const std::string yaml = to_yaml(s);
+  const Scene t =
+      parse_scene(yaml, "/elsewhere/copy.yaml");  // absolute mesh path: folder irrelevant
+  expect_same(t, s);
+  EXPECT_EQ(to_yaml(t), yaml);
+}
+
+TEST(SceneRoundTrip, DoublesKeepEveryBit) {
+  Scene s = default_scene();
+  s.time.end = 0.1 + 0.2;  // 0.30000000000000004
+  s.model.fluid.particle_spacing = 1.0 / 3.0 * 1e-3;
+  s.drops[0].radius = std::nextafter(2e-3, 1.0);
+  s.drops[0].position = Vec3(-1.0 / 7.0 * 1e-2, 1e-300, 5e-3);
+  s.name = "quote \" and: colon # hash";
+  const Scene t = parse_scene(to_yaml(s), "x.yaml");
+  expect_same(t, s);
+}
+
+TEST(SceneRoundTrip, ToYamlWritesEveryKeyInBlockStyle) {
+  const std::string y = "\n" + to_yaml(parse_scene(kEverything, "/d/e.yaml"));
+  for (const char* key : {"name:",
+                          "threads:",
+                          "time:",
+                          "  end:",
+                          "  output_interval:",
+                          "domain:",
+                          "  min:",
+                          "  max:",
+                          "fluid:",
+                          "  rest_density:",
+                          "  particle_spacing:",
+                          "  smoothing_ratio:",
+                          "  sound_speed:",
+                          "  tait_gamma:",
+                          "  viscosity_alpha:",
+                          "  kinematic_viscosity:",
+                          "  cfl:",
+                          "  max_time_step:",
+                          "  gravity:",
+                          "air:",
+                          "  temperature:",
+                          "model:",
+                          "  tension_c:",
+                          "  neighbour_threshold:",
+                          "  remove_net_tension:",
+                          "  drag_kr:",
+                          "  drag_velocity_epsilon:",
+                          "  conductivity_k:",
+                          "  evaporation_temperature:",
+                          "  heat_time_scale:",
+                          "  neighbour_heat_rule: symmetric",
+                          "drops:",
+                          "  - shape: sphere",
+                          "  - shape: box",
+                          "    size:",
+                          "    radius:",
+                          "surfaces:",
+                          "  - slope_deg:",
+                          "  - mesh: \"/d/meshes/part.stl\"",
+                          "    scale:",
+                          "    rotation_deg:",
+                          "    conductivity_l:",
+                          "    friction:",
+                          "    restitution:",
+                          "stop_when_evaporated: false"}) {
+    EXPECT_NE(y.find(std::string("\n") + key), std::string::npos) << key << "\n" << y;
+  }
+  EXPECT_EQ(y.find('#'), std::string::npos);
+}
+
+TEST(SceneErrors, UnknownKeyNamesLineAndSuggests) {
+  const std::string e = error_of("name: a\ntime:\n  end: 1\nmodel:\n  tension_cc: 8e-5\n");
+  EXPECT_EQ(e, "scenes/x.yaml:5: model.tension_cc: unknown field (did you mean tension_c?)");
+  EXPECT_EQ(error_of("nmae: a\n"), "scenes/x.yaml:1: nmae: unknown field (did you mean name?)");
+  // Nothing close: list what is allowed.
+  const std::string far = error_of("time: { end: 1, zzzzzz: 2 }\n");
+  EXPECT_NE(
+      far.find(
+          "scenes/x.yaml:1: time.zzzzzz: unknown field (expected one of: end, output_interval)"),
+      std::string::npos)
+      << far;
+  EXPECT_NE(error_of("drops:\n  - { radius: 1e-3, temprature: 3 }\n")
+                .find("drops[0].temprature: unknown field (did you mean temperature?)"),
+            std::string::npos);
+  EXPECT_NE(error_of("name: a\nname: b\n").find("scenes/x.yaml:2: name: given twice"),
+            std::string::npos);
+}
+
+struct BadCase {
+  const char* yaml;
+  const char* expected;  // the whole message
+};
+
+TEST(SceneErrors, BadValuesNameFileLineAndField) {
+  const BadCase cases[] = {
+      {"name: a\ndrops:\n  - radius: -0.001\n",
+       "scenes/x.yaml:3: drops[0].radius: must be > 0 m, got -0.001"},
+      {"drops:\n  - radius: big\n",
+       "scenes/x.yaml:2: drops[0].radius: expected a number (m), got \"big\""},
+      {"drops:\n  - radius: \"2e-3\"\n",
+       "scenes/x.yaml:2: drops[0].radius: expected a number (m), got the string \"2e-3\""},
+      {"drops:\n  - radius:\n",
+       "scenes/x.yaml:2: drops[0].radius: expected a number (m), got nothing"},
+      {"drops:\n  - radius: .nan\n",
+       "scenes/x.yaml:2: drops[0].radius: must be a finite number, got .nan"},
+      {"time:\n  end: .inf\n", "scenes/x.yaml:2: time.end: must be a finite number, got .inf"},
+      {"fluid:\n  gravity: [0, -.inf, 0]\n",
+       "scenes/x.yaml:2: fluid.gravity[1]: must be a finite number, got -.inf"},
+      {"fluid:\n  gravity: [0, 0]\n",
+       "scenes/x.yaml:2: fluid.gravity: expected a list of 3 numbers [x, y, z] (m/s^2), got a list "
+       "of 2"},
+      {"fluid:\n  gravity: 9.81\n",
+       "scenes/x.yaml:2: fluid.gravity: expected a list of 3 numbers [x, y, z] (m/s^2), got "
+       "\"9.81\""},
+      {"surfaces:\n  - conductivity_l: 1.0\n",
+       "scenes/x.yaml:2: surfaces[0].conductivity_l: must be in [0, 1) 1/s, got 1"},
+      {"surfaces:\n  - conductivity_l: -0.1\n",
+       "scenes/x.yaml:2: surfaces[0].conductivity_l: must be in [0, 1) 1/s, got -0.1"},
+      {"surfaces:\n  - friction: 1.5\n",
+       "scenes/x.yaml:2: surfaces[0].friction: must be in [0, 1], got 1.5"},
+      {"surfaces:\n  - restitution: -1\n",
+       "scenes/x.yaml:2: surfaces[0].restitution: must be in [0, 1], got -1"},
+      {"surfaces:\n  - slope_deg: 90\n",
+       "scenes/x.yaml:2: surfaces[0].slope_deg: must be in (-90, 90) deg, got 90"},
+      {"surfaces:\n  - mesh: a.stl\n    scale: 0\n",
+       "scenes/x.yaml:3: surfaces[0].scale: must be > 0, got 0"},
+      {"surfaces:\n  - mesh: \"\"\n",
+       "scenes/x.yaml:2: surfaces[0].mesh: must name a mesh file, got an empty string"},
+      {"fluid: { particle_spacing: 0 }\n",
+       "scenes/x.yaml:1: fluid.particle_spacing: must be > 0 m, got 0"},
+      {"fluid: { rest_density: -1000 }\n",
+       "scenes/x.yaml:1: fluid.rest_density: must be > 0 kg/m^3, got -1000"},
+      {"fluid: { smoothing_ratio: 0.9 }\n",
+       "scenes/x.yaml:1: fluid.smoothing_ratio: must be in [1, 3], got 0.9"},
+      {"fluid: { cfl: 0 }\n", "scenes/x.yaml:1: fluid.cfl: must be in (0, 1], got 0"},
+      {"fluid: { cfl: 1.01 }\n", "scenes/x.yaml:1: fluid.cfl: must be in (0, 1], got 1.01"},
+      {"time: { end: 0 }\n", "scenes/x.yaml:1: time.end: must be > 0 s, got 0"},
+      {"time: { output_interval: -1 }\n",
+       "scenes/x.yaml:1: time.output_interval: must be > 0 s, got -1"},
+      {"model: { heat_time_scale: 0 }\n",
+       "scenes/x.yaml:1: model.heat_time_scale: must be > 0, got 0"},
+      {"model: { conductivity_k: -0.5 }\n",
+       "scenes/x.yaml:1: model.conductivity_k: must be >= 0 1/s, got -0.5"},
+      {"model: { neighbour_threshold: -1 }\n",
+       "scenes/x.yaml:1: model.neighbour_threshold: must be >= 0, got -1"},
+      {"model: { neighbour_threshold: 2.5 }\n",
+       "scenes/x.yaml:1: model.neighbour_threshold: expected a whole number, got \"2.5\""},
+      {"model: { neighbour_heat_rule: sym }\n",
+       "scenes/x.yaml:1: model.neighbour_heat_rule: expected one of paper | symmetric, got "
+       "\"sym\""},
+      {"model: { remove_net_tension: maybe }\n",
+       "scenes/x.yaml:1: model.remove_net_tension: expected true or false, got \"maybe\""},
+      {"threads: -2\n", "scenes/x.yaml:1: threads: must be >= 0, got -2"},
+      {"time: 5\n",
+       "scenes/x.yaml:1: time: expected a map with keys end, output_interval, got \"5\""},
+      {"drops: { radius: 1 }\n", "scenes/x.yaml:1: drops: expected a list of drops, got a map"},
+      {"domain:\n  min: [0, 0, 0]\n  max: [1, 0, 1]\n",
+       "scenes/x.yaml:1: domain: min must be below max on every axis; on y min is 0 m and max is 0 "
+       "m"},
+      {"drops:\n  - { shape: cube }\n",
+       "scenes/x.yaml:2: drops[0].shape: expected one of sphere | box, got \"cube\""},
+      {"drops:\n  - { shape: box }\n",
+       "scenes/x.yaml:2: drops[0]: shape: box needs size: [x, y, z] (m)"},
+      {"drops:\n  - { shape: box, size: [1e-3, 1e-3, 1e-3], radius: 1e-3 }\n",
+       "scenes/x.yaml:2: drops[0].radius: only applies to shape: sphere (a box has size:)"},
+      {"surfaces:\n  - { mesh: a.stl, slope_deg: 10 }\n",
+       "scenes/x.yaml:2: surfaces[0].slope_deg: only applies to slope surfaces (this one has "
+       "mesh:)"},
+      {"drops:\n  - { radius: 1e-4 }\n",
+       "scenes/x.yaml:2: drops[0].radius: diameter 2e-04 m is smaller than fluid.particle_spacing "
+       "0.00033 m, so "
+       "no particle would be seeded; expected >= 0.00033 m"},
+      {"drops:\n  - { shape: box, size: [1e-3, 1e-4, 1e-3] }\n",
+       "scenes/x.yaml:2: drops[0].size: smallest edge 1e-04 m is smaller than "
+       "fluid.particle_spacing 0.00033 m, "
+       "so no particle would be seeded; expected >= 0.00033 m"},
+      {"domain: { min: [0, 0, 0], max: [1, 1, 1] }\ndrops:\n  - position: [0.5, 0.5, 2]\n",
+       "scenes/x.yaml:3: drops[0].position: lies outside the domain [0, 1] x [0, 1] x [0, 1] m, "
+       "where "
+       "particles are removed at once"},
+  };
+  for (const BadCase& c : cases) EXPECT_EQ(error_of(c.yaml), c.expected) << c.yaml;
+}
+
+TEST(SceneErrors, DropAtOrAboveEvaporationTemperatureIsRejected) {
+  const std::string e =
+      error_of("model:\n  evaporation_temperature: 30\ndrops:\n  - temperature: 30\n");
+  EXPECT_NE(e.find("scenes/x.yaml:4: drops[0].temperature:"), std::string::npos) << e;
+  EXPECT_NE(e.find("whole drop would evaporate"), std::string::npos) << e;
+  // With the default drop the blame goes to the evaporation temperature that was written.
+  const std::string d = error_of("name: a\nmodel: { evaporation_temperature: 10 }\n");
+  EXPECT_NE(d.find("scenes/x.yaml:2: model.evaporation_temperature:"), std::string::npos) << d;
+}
+
+TEST(SceneErrors, EmptyFileAndSyntaxError) {
+  for (const char* empty : {"", "\n\n", "# only a comment\n"}) {
+    const std::string e = error_of(empty);
+    EXPECT_NE(e.find("scenes/x.yaml:1: the scene file is empty"), std::string::npos) << e;
+  }
+  const std::string s = error_of("name: a\ndrops: [ {radius: 1e-3}\n");
+  EXPECT_NE(s.find("scenes/x.yaml:"), std::string::npos) << s;
+  EXPECT_NE(s.find("YAML syntax error"), std::string::npos) << s;
+  EXPECT_NE(s.find(":3:"), std::string::npos) << s;
+  const std::string t = error_of("name: a\ntime:\n  end: 1\n   bad: 2\n");
+  EXPECT_NE(t.find("scenes/x.yaml:4: YAML syntax error"), std::string::npos) << t;
+  EXPECT_EQ(error_of("- a\n- b\n"),
+            "scenes/x.yaml:1: expected a YAML map of scene fields (name, time, domain, ...), got a "
+            "list of 2");
+}
+
+TEST(SceneErrors, MissingFileNamesThePath) {
+  const fs::path missing = fs::temp_directory_path() / "droplet-no-such-scene.yaml";
+  try {
+    load_scene(missing);
+    FAIL() << "no error";
+  } catch (const SceneError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              missing.string() + ": cannot read scene file (No such file or directory)");
+  }
+  try {
+    load_scene(fs::temp_directory_path());
+    FAIL() << "no error";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot read scene file (it is a directory)"),
+              std::string::npos);
+  }
+}
+
+TEST(SceneErrors, LoadedFileErrorsNameThatFile) {
+  const fs::path dir = fs::temp_directory_path() / "droplet-test-scene";
+  fs::create_directories(dir);
+  const fs::path file = dir / "bad.yaml";
+  std::ofstream(file) << "name: bad\nfluid:\n  cfl: 2\n";
+  try {
+    load_scene(file);
+    FAIL() << "no error";
+  } catch (const SceneError& e) {
+    EXPECT_EQ(std::string(e.what()), file.string() + ":3: fluid.cfl: must be in (0, 1], got 2");
+  }
+  fs::remove_all(dir);
+}
+
+TEST(SceneOverrides, SetNestedAndListFields) {
+  const Scene s = parse_scene(kEverything, "/d/e.yaml",
+                              {{"model.tension_c", "1e-4"},
+                               {"time.end", "9"},
+                               {"surfaces.0.slope_deg", "45"},
+                               {"drops.1.position", "[0, 0, 1e-3]"},
+                               {"model.neighbour_heat_rule", "paper"},
+                               {"air.temperature", "50"}});
+  EXPECT_EQ(s.model.tension.c, 1e-4);
+  EXPECT_EQ(s.time.end, 9.0);
+  EXPECT_EQ(s.surfaces[0].slope_deg, 45.0);
+  EXPECT_EQ(s.drops[1].position, Vec3(0, 0, 1e-3));
+  EXPECT_EQ(s.model.heat.neighbour_rule, NeighbourHeatRule::paper_one_sided);
+  EXPECT_EQ(s.model.heat.air_temperature, 50.0);
+  EXPECT_EQ(s.drops[0].radius, 1.5e-3);  // untouched
+}
+
+TEST(SceneOverrides, CreateMissingMapsAndReplaceWholeLists) {
+  const Scene s = parse_scene(
+      "name: a\n", "x.yaml", {{"fluid.cfl", "0.5"}, {"drops", "[{radius: 1e-3}, {radius: 3e-3}]"}});
+  EXPECT_EQ(s.model.fluid.cfl, 0.5);
+  ASSERT_EQ(s.drops.size(), 2u);
+  EXPECT_EQ(s.drops[1].radius, 3e-3);
+  const Scene d = default_scene({{"surfaces.0.conductivity_l", "0.2"}, {"name", "tuned"}});
+  EXPECT_EQ(d.name, "tuned");
+  EXPECT_EQ(d.surfaces[0].material.conductivity_l, 0.2);
+  EXPECT_EQ(d.model.surfaces[0].conductivity_l, 0.2);
+  const Scene later = parse_scene("name: a\n", "x.yaml", {{"time.end", "1"}, {"time.end", "2"}});
+  EXPECT_EQ(later.time.end, 2.0);  // the last one wins
+}
+
+TEST(SceneOverrides, ErrorsNameTheOverride) {
+  const char* one_surface = "name: a\nsurfaces:\n  - { slope_deg: 10 }\n";
+  EXPECT_EQ(error_of(one_surface, {{"surfaces.3.slope_deg", "5"}}),
+            "--set surfaces.3.slope_deg: there is no surfaces[3] (the scene has 1)");
+  EXPECT_EQ(error_of(one_surface, {{"model.tension_cc", "1"}}),
+            "--set model.tension_cc: unknown field (did you mean tension_c?)");
+  EXPECT_EQ(error_of(one_surface, {{"modle.tension_c", "1"}}),
+            "--set modle.tension_c: modle: unknown field (did you mean model?)");
+  EXPECT_EQ(error_of(one_surface, {{"surfaces.0.slope_deg", "95"}}),
+            "--set surfaces.0.slope_deg: must be in (-90, 90) deg, got 95");
+  EXPECT_EQ(error_of(one_surface, {{"surfaces.0.slope_deg", ".nan"}}),
+            "--set surfaces.0.slope_deg: must be a finite number, got .nan");
+  EXPECT_EQ(error_of(one_surface, {{"surfaces", "[{friction: 2}]"}}),
+            "--set surfaces: surfaces[0].friction: must be in [0, 1], got 2");
+  EXPECT_EQ(error_of(one_surface, {{"surfaces.first.slope_deg", "5"}}),
+            "--set surfaces.first.slope_deg: surfaces is a list; expected an index such as "
+            "surfaces.0, got first");
+  EXPECT_EQ(error_of(one_surface, {{"drops.0.radius", "1e-3"}}),
+            "--set drops.0.radius: there is no drops[0] (the scene file has no drops list)");
+  EXPECT_EQ(error_of(one_surface, {{"name.first", "x"}}),
+            "--set name.first: name is a single value, not a map or list");
+  EXPECT_EQ(error_of(one_surface, {{"time..end", "1"}}).rfind("--set time..end: empty name", 0),
+            0u);
+  EXPECT_EQ(
+      error_of(one_surface, {{"time.end", "[1"}}).rfind("--set time.end: cannot read the value", 0),
+      0u);
+  // A bad value in the file is still reported against the file.
+  EXPECT_EQ(error_of("name: a\ntime: { end: -1 }\n", {{"time.output_interval", "0.1"}}),
+            "scenes/x.yaml:2: time.end: must be > 0 s, got -1");
+}
+
+TEST(SceneMeshPaths, RelativePathsResolveAgainstTheSceneFolder) {
+  const char* yaml =
+      "surfaces:\n  - { mesh: meshes/part.stl }\n  - { mesh: /abs/other.obj }\n  - { mesh: "
+      "../up.ply }\n";
+  const Scene s = parse_scene(yaml, "/data/scenes/cup.yaml");
+  ASSERT_EQ(s.surfaces.size(), 3u);
+  EXPECT_EQ(s.surfaces[0].kind, SurfaceSpec::Kind::mesh);
+  EXPECT_EQ(s.surfaces[0].mesh, fs::path("/data/scenes/meshes/part.stl"));
+  EXPECT_EQ(s.surfaces[1].mesh, fs::path("/abs/other.obj"));
+  EXPECT_EQ(s.surfaces[2].mesh, fs::path("/data/up.ply"));
+  // A relative scene name resolves from the working directory, and the result is absolute so
+  // the file written by to_yaml works from anywhere.
+  const Scene r = parse_scene(yaml, "scenes/cup.yaml");
+  EXPECT_EQ(r.surfaces[0].mesh, (fs::current_path() / "scenes/meshes/part.stl").lexically_normal());
+  EXPECT_TRUE(r.surfaces[0].mesh.is_absolute());
+  const Scene again = parse_scene(to_yaml(r), "/somewhere/else.yaml");
+  EXPECT_EQ(again.surfaces[0].mesh, r.surfaces[0].mesh);
+}
+
+TEST(SceneFiles, CommittedScenesParse) {
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(kSource / "scenes")) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    EXPECT_NO_THROW({
+      const Scene s = load_scene(entry.path());
+      EXPECT_EQ(s.source, entry.path());
+      EXPECT_FALSE(s.drops.empty());
+    });
+    ++count;
+  }
+  EXPECT_GE(count, 2);
+}
+
+TEST(SceneFiles, LayoutExampleInTheDocsParses) {
+  std::ifstream in(kSource / "docs" / "scene-format.md");
+  const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t start = doc.find("```yaml\n");
+  ASSERT_NE(start, std::string::npos);
+  const std::size_t end = doc.find("```", start + 8);
+  const Scene s =
+      parse_scene(doc.substr(start + 8, end - start - 8), kSource / "docs" / "scene-format.md");
+  EXPECT_EQ(s.drops.size(), 2u);
+  EXPECT_EQ(s.surfaces.size(), 2u);
+}
+
+TEST(SceneFiles, SlopeYamlIsTheBuiltInDefault) {
+  expect_same(load_scene(kSource / "scenes" / "slope.yaml"), default_scene());
+}
+
+TEST(SceneFiles, SessileIsLevelAtRestWithoutEvaporation) {
+  const Scene s = load_scene(kSource / "scenes" / "sessile.yaml");
+  ASSERT_EQ(s.surfaces.size(), 1u);
+  ASSERT_EQ(s.drops.size(), 1u);
+  EXPECT_EQ(s.surfaces[0].slope_deg, 0.0);
+  EXPECT_EQ(s.drops[0].velocity, Vec3::Zero());
+  EXPECT_EQ(s.model.heat.air_temperature, 20.0);
+  EXPECT_EQ(s.surfaces[0].material.temperature, 20.0);
+  EXPECT_EQ(s.model.heat.evaporation_temperature, 100.0);
+  EXPECT_EQ(s.time.end, 1.0);
+}
+
+}  // namespace

@@ -1,0 +1,156 @@
+// Physics regression runs of the whole step: a drop at rest on a level plate, a drop sliding
+// down a slope, evaporation in warm air, and determinism.
+#include <gtest/gtest.h>
+
+#include <omp.h>
+
+#include <map>
+#include <set>
+
+#include "cli/setup.h"
+#include "scenes/scene.h"
+
+namespace droplet {
+namespace {
+
+// A 1 mm drop at R/5 resolution (about 500 particles) keeps each run to seconds.
+constexpr double kRadius = 1.0e-3;
+constexpr double kSpacing = 2.0e-4;
+
+std::string plate_scene(double slope_deg, double end_time) {
+  // The drop starts resting on the plate: its centre R + dx/2 above it along the normal.
+  const double a = slope_deg * std::numbers::pi / 180.0;
+  const double lift = kRadius + 0.5 * kSpacing;
+  return "name: test\n"
+         "time: { end: " + std::to_string(end_time) + ", output_interval: 0.1 }\n"
+         "domain: { min: [-0.03, -0.03, -0.03], max: [0.03, 0.03, 0.03] }\n"
+         "fluid: { particle_spacing: " + std::to_string(kSpacing) + " }\n"
+         "model: { tension_c: 1.0e-5, evaporation_temperature: 100 }\n"
+         "drops:\n"
+         "  - { radius: " + std::to_string(kRadius) + ", position: [" +
+         std::to_string(lift * std::sin(a)) + ", 0, " + std::to_string(lift * std::cos(a)) +
+         "], temperature: 20 }\n"
+         "surfaces:\n"
+         "  - { slope_deg: " + std::to_string(slope_deg) + ", length: 0.04, width: 0.02 }\n"
+         "air: { temperature: 20 }\n";
+}
+
+double lowest_signed_distance(const Simulation& sim) {
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const Vec3& x : sim.particles().position) {
+    const auto probe = sim.solids()->probe(x, 1.0);
+    lowest = std::min(lowest, probe.surface < 0 ? 1.0 : probe.signed_distance);
+  }
+  return lowest;
+}
+
+Vec3 centroid(const Particles& p) {
+  Vec3 c = Vec3::Zero();
+  for (const Vec3& x : p.position) c += x;
+  return c / static_cast<double>(p.size());
+}
+
+void run_until(Simulation& sim, double end_time) {
+  while (sim.time() < end_time) sim.step();
+}
+
+TEST(SimulationPhysics, DropOnLevelPlateStaysOnItAndDoesNotWander) {
+  const scenes::Scene scene = scenes::parse_scene(plate_scene(0.0, 1.0), "level.yaml");
+  BuiltScene built = build_scene(scene);
+  Simulation& sim = *built.simulation;
+  const Vec3 start = centroid(sim.particles());
+  run_until(sim, 1.0);
+  // No particle below the plate: every particle stays on the front side.
+  EXPECT_GT(lowest_signed_distance(sim), 0.0);
+  const Vec3 drift = centroid(sim.particles()) - start;
+  EXPECT_LT(std::hypot(drift.x(), drift.y()), 0.1 * kRadius) << "drift " << drift.transpose();
+  EXPECT_GT(sim.particles().size(), 0u);
+  std::size_t touching = 0;
+  for (auto c : sim.particles().in_contact) touching += c;
+  EXPECT_GT(touching, 10u);  // it sits on the plate rather than hovering
+}
+
+TEST(SimulationPhysics, DropOnThirtyDegreeSlopeMovesDownTheSlope) {
+  const scenes::Scene scene = scenes::parse_scene(plate_scene(30.0, 0.5), "slope.yaml");
+  BuiltScene built = build_scene(scene);
+  Simulation& sim = *built.simulation;
+  const Vec3 start = centroid(sim.particles());
+  run_until(sim, 0.5);
+  const double a = 30.0 * std::numbers::pi / 180.0;
+  const Vec3 downhill(std::cos(a), 0.0, -std::sin(a));
+  const double travelled = (centroid(sim.particles()) - start).dot(downhill);
+  // Gravity along the slope is g sin 30 = 4.9 m/s^2: sliding freely the drop would cover
+  // 0.6 m in 0.5 s. Viscosity and wall friction slow it, but a drop that moves at all covers
+  // more than one radius; one that is stuck or sliding sideways does not.
+  EXPECT_GT(travelled, kRadius);
+  EXPECT_GT(lowest_signed_distance(sim), 0.0);
+}
+
+TEST(SimulationPhysics, DropInWarmAirEvaporatesFromItsSurfaceUntilNoneIsLeft) {
+  // No solid and no gravity: a free drop heated by air only.
+  const std::string yaml =
+      "time: { end: 100, output_interval: 1 }\n"
+      "fluid: { particle_spacing: 2.0e-4, gravity: [0, 0, 0] }\n"
+      "model: { tension_c: 1.0e-5, evaporation_temperature: 30, heat_time_scale: 200 }\n"
+      "air: { temperature: 40 }\n"
+      "drops: [ { radius: 1.0e-3, temperature: 20 } ]\n"
+      "surfaces: []\n";
+  const scenes::Scene scene = scenes::parse_scene(yaml, "warm_air.yaml");
+  BuiltScene built = build_scene(scene);
+  Simulation& sim = *built.simulation;
+  const std::size_t initial = sim.particles().size();
+  const int threshold = sim.constants().neighbour_threshold;
+  bool first_checked = false;
+  while (sim.particles().size() > 0 && sim.time() < 100.0) {
+    // Exposure before the step, by id.
+    std::map<std::uint32_t, bool> exposed;
+    const Particles& p = sim.particles();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      exposed[p.id[i]] = p.neighbour_count[i] + p.wall_neighbours[i] < threshold;
+    }
+    sim.step();
+    ASSERT_EQ(sim.particles().size() + sim.evaporated() + sim.left_domain(), initial);
+    if (!first_checked && sim.evaporated() > 0) {
+      first_checked = true;
+      std::set<std::uint32_t> alive(sim.particles().id.begin(), sim.particles().id.end());
+      for (const auto& [id, was_exposed] : exposed) {
+        if (!alive.count(id)) {
+          EXPECT_TRUE(was_exposed) << "particle " << id << " went first";
+        }
+      }
+    }
+  }
+  EXPECT_TRUE(first_checked);
+  EXPECT_EQ(sim.particles().size(), 0u);
+  EXPECT_EQ(sim.evaporated(), initial);
+}
+
+std::vector<double> state_after(int threads, int steps) {
+  omp_set_num_threads(threads);
+  const scenes::Scene scene = scenes::parse_scene(plate_scene(30.0, 1.0), "det.yaml");
+  BuiltScene built = build_scene(scene);
+  for (int s = 0; s < steps; ++s) built.simulation->step();
+  std::vector<double> state;
+  const Particles& p = built.simulation->particles();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    state.insert(state.end(), {p.position[i].x(), p.position[i].y(), p.position[i].z(),
+                               p.velocity[i].x(), p.velocity[i].y(), p.velocity[i].z(),
+                               p.temperature[i], p.density[i]});
+  }
+  state.push_back(built.simulation->time());
+  return state;
+}
+
+TEST(SimulationDeterminism, SameThreadCountGivesIdenticalState) {
+  const int threads = std::max(2, omp_get_num_procs());
+  EXPECT_EQ(state_after(threads, 300), state_after(threads, 300));
+}
+
+TEST(SimulationDeterminism, OneAndTwoThreadsGiveIdenticalState) {
+  // Every sum runs over a particle's own neighbours in a fixed order, so the thread count
+  // cannot change the result.
+  EXPECT_EQ(state_after(1, 200), state_after(2, 200));
+}
+
+}  // namespace
+}  // namespace droplet
