@@ -2,6 +2,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -17,6 +19,16 @@ struct SurfaceProbe {
                                // (for a point on the back side it still points to the front)
 };
 
+// The triangles that come within some radius of a point, found once through the BVH and then
+// reused while the point stays near where they were found (a Verlet list for triangles): a
+// point that moved by delta from there has every triangle within (radius - delta) in the list.
+struct TriangleCandidates {
+  static constexpr int kCapacity = 8;
+  std::array<std::int32_t, kCapacity> surface{};
+  std::array<std::int32_t, kCapacity> triangle{};
+  std::int32_t count = 0;  // -1: more than kCapacity triangles; probe the BVH instead
+};
+
 // Answers probes against a fixed set of surfaces (one TriangleMesh each). `probe` is const and
 // thread-safe: the engine calls it from several threads at once.
 class ContactBackend {
@@ -24,6 +36,11 @@ class ContactBackend {
   virtual ~ContactBackend() = default;
   // Nearest surface point to `point` among all surfaces, if any lies within `range` (m).
   virtual SurfaceProbe probe(const Vec3& point, double range) const = 0;
+  // The triangles within `radius` of `point` (count -1 when more than the capacity).
+  virtual void find_candidates(const Vec3& point, double radius, TriangleCandidates& out) const = 0;
+  // As probe, but only among `candidates` (which must not have overflowed).
+  virtual SurfaceProbe probe_candidates(const Vec3& point, double range,
+                                        const TriangleCandidates& candidates) const = 0;
   virtual std::size_t surface_count() const = 0;
 };
 

@@ -141,58 +141,102 @@ class FclBackend final : public ContactBackend {
   }
 
   SurfaceProbe probe(const Vec3& point, double range) const override {
-    SurfaceProbe best;
-    // FCL cannot build a sphere of no size, and nothing lies within a range that is not positive.
-    if (!(range > 0)) return best;
+    Nearest nearest(point, range);
+    for_each_triangle_near(point, range, [&](int surface, int triangle) { nearest.offer(*this, surface, triangle); });
+    return nearest.result(*this);
+  }
 
-    const fcl::Sphered sphere(range);
+  void find_candidates(const Vec3& point, double radius, TriangleCandidates& out) const override {
+    out.count = 0;
+    for_each_triangle_near(point, radius, [&](int surface, int triangle) {
+      if (out.count < 0) return;
+      if (out.count == TriangleCandidates::kCapacity) {
+        out.count = -1;
+        return;
+      }
+      out.surface[out.count] = surface;
+      out.triangle[out.count] = triangle;
+      ++out.count;
+    });
+  }
+
+  SurfaceProbe probe_candidates(const Vec3& point, double range,
+                                const TriangleCandidates& candidates) const override {
+    Nearest nearest(point, range);
+    for (int k = 0; k < candidates.count; ++k) nearest.offer(*this, candidates.surface[k], candidates.triangle[k]);
+    return nearest.result(*this);
+  }
+
+  std::size_t surface_count() const override { return surfaces_.size(); }
+
+ private:
+  // The nearest point among the triangles offered, if within range.
+  class Nearest {
+   public:
+    Nearest(const Vec3& point, double range) : point_(point), range_(range) {}
+
+    void offer(const FclBackend& backend, int surface, int triangle) {
+      const TriangleMesh& mesh = backend.surfaces_[surface].mesh;
+      const Eigen::Vector3i& t = mesh.triangles[triangle];
+      const ClosestPoint cp =
+          closest_point_on_triangle(point_, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
+      const double distance = (point_ - cp.point).norm();
+      // FCL's sphere test has a small tolerance; keep the documented range exact.
+      if (distance <= range_ && distance < distance_) {
+        distance_ = distance;
+        surface_ = surface;
+        triangle_ = triangle;
+        feature_ = cp.feature;
+        closest_ = cp.point;
+      }
+    }
+
+    SurfaceProbe result(const FclBackend& backend) const {
+      SurfaceProbe best;
+      if (surface_ < 0) return best;
+      const Surface& s = backend.surfaces_[surface_];
+      const Vec3& pseudo = s.pseudo_normal(triangle_, feature_);
+      const Vec3 offset = point_ - closest_;
+      const double sign = offset.dot(pseudo) < 0 ? -1.0 : 1.0;
+      best.surface = surface_;
+      best.signed_distance = sign * distance_;
+      // On the surface itself the offset has no direction; the pseudo-normal stands in for it.
+      best.normal = distance_ > 1e-12 * s.scale ? Vec3(sign * offset / distance_) : pseudo;
+      return best;
+    }
+
+   private:
+    Vec3 point_;
+    double range_;
+    double distance_ = std::numeric_limits<double>::infinity();
+    int surface_ = -1;
+    int triangle_ = -1;
+    Feature feature_ = Feature::face;
+    Vec3 closest_ = Vec3::Zero();
+  };
+
+  // Calls f(surface, triangle) for every triangle FCL finds touching a sphere of `radius`.
+  template <typename F>
+  void for_each_triangle_near(const Vec3& point, double radius, F&& f) const {
+    // FCL cannot build a sphere of no size, and nothing lies within a radius that is not positive.
+    if (!(radius > 0)) return;
+    const fcl::Sphered sphere(radius);
     fcl::Transform3d at_point = fcl::Transform3d::Identity();
     at_point.translation() = point;
     const fcl::Transform3d identity = fcl::Transform3d::Identity();
-    double best_distance = std::numeric_limits<double>::infinity();
-    int best_triangle = -1;
-    Feature best_feature = Feature::face;
-    Vec3 best_point = Vec3::Zero();
-
     for (std::size_t si = 0; si < surfaces_.size(); ++si) {
       const Surface& s = surfaces_[si];
       // Per call, so that concurrent probes share nothing mutable; the BVH is only read.
       const fcl::CollisionRequestd request(kMaxContacts, true);
       fcl::CollisionResultd result;
       fcl::collide(s.bvh.get(), identity, &sphere, at_point, request, result);
-
       for (std::size_t ci = 0; ci < result.numContacts(); ++ci) {
         const fcl::Contactd& contact = result.getContact(ci);
-        const auto triangle = int(contact.o1 == s.bvh.get() ? contact.b1 : contact.b2);
-        const Eigen::Vector3i& t = s.mesh.triangles[triangle];
-        const ClosestPoint cp =
-            closest_point_on_triangle(point, s.mesh.vertices[t[0]], s.mesh.vertices[t[1]], s.mesh.vertices[t[2]]);
-        const double distance = (point - cp.point).norm();
-        // FCL's sphere test has a small tolerance; keep the documented range exact.
-        if (distance <= range && distance < best_distance) {
-          best_distance = distance;
-          best.surface = int(si);
-          best_triangle = triangle;
-          best_feature = cp.feature;
-          best_point = cp.point;
-        }
+        f(int(si), int(contact.o1 == s.bvh.get() ? contact.b1 : contact.b2));
       }
     }
-    if (best.surface < 0) return best;
-
-    const Surface& s = surfaces_[best.surface];
-    const Vec3& pseudo = s.pseudo_normal(best_triangle, best_feature);
-    const Vec3 offset = point - best_point;
-    const double sign = offset.dot(pseudo) < 0 ? -1.0 : 1.0;
-    best.signed_distance = sign * best_distance;
-    // On the surface itself the offset has no direction; the pseudo-normal stands in for it.
-    best.normal = best_distance > 1e-12 * s.scale ? Vec3(sign * offset / best_distance) : pseudo;
-    return best;
   }
 
-  std::size_t surface_count() const override { return surfaces_.size(); }
-
- private:
   std::vector<Surface> surfaces_;
 };
 

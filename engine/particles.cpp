@@ -25,7 +25,7 @@ void for_each_field(Particles& p, F&& f) {
   f(p.drop_label);
   f(p.id);
   f(p.probe_anchor);
-  f(p.probe_clearance);
+  f(p.probe_candidates);
 }
 
 }  // namespace
@@ -52,8 +52,9 @@ void Particles::add(const Vec3& x, const Vec3& v, double temperature_c) {
   tension[i].setZero();
   drop_label[i] = 0;
   id[i] = next_id++;
-  probe_anchor[i] = x;
-  probe_clearance[i] = 0.0;  // probe on the first step
+  // Far from everywhere, so the first contact stage looks its triangles up.
+  probe_anchor[i] = Vec3::Constant(std::numeric_limits<double>::max());
+  probe_candidates[i] = {};
 }
 
 std::size_t Particles::erase_if(std::span<const std::uint8_t> remove) {

@@ -5,6 +5,7 @@
 #include <span>
 #include <vector>
 
+#include "collision/contact.h"
 #include "engine/model.h"
 
 namespace droplet {
@@ -25,10 +26,10 @@ struct Particles {
   std::vector<Vec3> tension;         // N, Abe's force after the net-force correction
   std::vector<int> drop_label;       // connected drop the particle belongs to (0..drops-1)
   std::vector<std::uint32_t> id;     // stable id, survives erasure
-  // Where the last surface probe was made and how far the surface was at least: until a
-  // particle has moved (clearance - kernel support) from there, no surface can be in reach.
+  // The triangles near where a particle was when they were last looked up (collision/contact.h):
+  // reused until it has moved farther from that anchor than the look-up's skin.
   std::vector<Vec3> probe_anchor;    // m
-  std::vector<double> probe_clearance; // m
+  std::vector<collision::TriangleCandidates> probe_candidates;
 
   std::uint32_t next_id = 0;         // id the next added particle gets
 

@@ -85,16 +85,17 @@ void Simulation::drift(double dt) {
   }
 }
 
-// Probes the surfaces for the particles that may be within the kernel support of one, pushes
-// particles closer than the contact radius back out along the normal, removes their inward
-// normal velocity (keeping `restitution` of it) and damps the tangential velocity of touching
-// particles by `friction`.
+// Finds the nearest surface point of each particle within the kernel support, pushes particles
+// closer than the contact radius back out along the normal, removes their inward normal
+// velocity (keeping `restitution` of it) and damps the tangential velocity of touching
+// particles at the rate `friction`.
 void Simulation::resolve_contacts() {
   StageTimer timer(profile_.contact);
   Particles& p = particles_;
   const double support = constants_.kernel.support();
-  const double range = 2.0 * support;  // the extra support is a skin: fewer re-probes
-  const double dt = std::max(last_dt_, 0.0);
+  // Triangles are looked up within support + skin and reused until a particle moved a skin.
+  const double skin = support;
+  const double dt = last_dt_;
   const auto n = static_cast<std::int64_t>(p.size());
 #pragma omp parallel for schedule(dynamic, 64)
   for (std::int64_t ii = 0; ii < n; ++ii) {
@@ -103,21 +104,22 @@ void Simulation::resolve_contacts() {
     p.wall_surface[i] = -1;
     p.wall_distance[i] = std::numeric_limits<double>::infinity();
     if (!solids_) continue;
-    if ((p.position[i] - p.probe_anchor[i]).norm() < p.probe_clearance[i] - support) continue;
-
-    const collision::SurfaceProbe probe = solids_->probe(p.position[i], range);
-    p.probe_anchor[i] = p.position[i];
-    if (probe.surface < 0) {
-      p.probe_clearance[i] = range;
-      continue;
+    collision::TriangleCandidates& candidates = p.probe_candidates[i];
+    if (candidates.count < 0 || (p.position[i] - p.probe_anchor[i]).norm() > skin) {
+      solids_->find_candidates(p.position[i], support + skin, candidates);
+      p.probe_anchor[i] = p.position[i];
     }
+    if (candidates.count == 0) continue;
+    const collision::SurfaceProbe probe =
+        candidates.count < 0 ? solids_->probe(p.position[i], support)
+                             : solids_->probe_candidates(p.position[i], support, candidates);
+    if (probe.surface < 0) continue;
+
     double d = probe.signed_distance;
     const Vec3& normal = probe.normal;
-    p.probe_clearance[i] = std::max(d, 0.0);
     const SurfaceMaterial& material = model_.surfaces[static_cast<std::size_t>(probe.surface)];
     if (d < constants_.contact_radius) {
       p.position[i] += (constants_.contact_radius - d) * normal;
-      p.probe_anchor[i] = p.position[i];
       d = constants_.contact_radius;
       const double vn = p.velocity[i].dot(normal);
       if (vn < 0.0) p.velocity[i] -= (1.0 + material.restitution) * vn * normal;
@@ -129,11 +131,9 @@ void Simulation::resolve_contacts() {
         p.velocity[i] -= tangential * (material.friction * dt / (1.0 + material.friction * dt));
       }
     }
-    if (d < support) {
-      p.wall_surface[i] = probe.surface;
-      p.wall_distance[i] = d;
-      p.wall_normal[i] = normal;
-    }
+    p.wall_surface[i] = probe.surface;
+    p.wall_distance[i] = d;
+    p.wall_normal[i] = normal;
   }
 }
 
