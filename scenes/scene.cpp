@@ -83,7 +83,7 @@ surfaces:
     rotation_deg: [0.0, 0.0, 0.0]  # deg, extra rotation about x, y, z
     temperature: 25.0            # degC, t_s
     conductivity_l: 0.05         # 1/s, l of Hirayama et al. (surface to particle)
-    friction: 0.0                # fraction of tangential velocity removed per contact step
+    friction: 0.0                # 1/s, rate at which touching particles lose tangential speed
     restitution: 0.0             # fraction of normal velocity kept on impact
 
 stop_when_evaporated: true       # end early once every particle has evaporated
@@ -368,7 +368,7 @@ void read_map(const Field& f, const std::vector<Key>& keys) {
 void read_material(std::vector<Key>& keys, SurfaceMaterial& m) {
   keys.push_back(num("temperature", m.temperature, kTemperature, "degC"));
   keys.push_back(num("conductivity_l", m.conductivity_l, Range{0.0, 1.0, false, true}, "1/s"));
-  keys.push_back(num("friction", m.friction, kUnit));
+  keys.push_back(num("friction", m.friction, kNonNegative, "1/s"));
   keys.push_back(num("restitution", m.restitution, kUnit));
 }
 

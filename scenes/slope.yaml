@@ -59,7 +59,7 @@ surfaces:
     rotation_deg: [0.0, 0.0, 0.0]  # deg, extra rotation about x, y, z
     temperature: 25.0            # degC, t_s
     conductivity_l: 0.05         # 1/s, l of Hirayama et al. (surface to particle)
-    friction: 0.0                # fraction of tangential velocity removed per contact step
+    friction: 0.0                # 1/s, rate at which touching particles lose tangential speed
     restitution: 0.0             # fraction of normal velocity kept on impact
 
 stop_when_evaporated: true       # end early once every particle has evaporated
