@@ -18,6 +18,11 @@ find_package(assimp 5.2 REQUIRED CONFIG)
 find_package(yaml-cpp REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(OpenMP REQUIRED)
+# Bullet in double precision, to match our doubles. Debian's BulletConfig.cmake (plain
+# find_package) describes the float build; the float64 build is only described by pkg-config,
+# which also adds -DBT_USE_DOUBLE_PRECISION. Mixing the two links and crashes at run time.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 
 # Flags for our own targets only (third-party headers are included as SYSTEM).
 add_library(droplet_flags INTERFACE)

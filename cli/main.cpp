@@ -12,6 +12,7 @@ namespace {
 
 // Exit codes: 0 done, 1 bad input (scene, mesh, parameters), 2 usage, 3 numerical failure.
 constexpr int kBadInput = 1;
+constexpr int kUsage = 2;
 constexpr int kBlewUp = 3;
 
 std::vector<droplet::scenes::Override> parse_overrides(const std::vector<std::string>& sets) {
@@ -52,7 +53,9 @@ int run_command(const std::string& scene_file, std::string output_dir,
               << ", integrate " << r.profile.integrate << "\n"
               << "output: " << output_dir << "/\n"
               << "  droplet.pvd          open in ParaView (particles over time + surfaces)\n"
-              << "  frames/frame_*.vtp   particles: temperature, velocity, neighbour_count, in_contact, id\n"
+              << "  frames/frame_*.vtp   particles: temperature, velocity, density, pressure,\n"
+              << "                       neighbour_count, in_contact, tension, id\n"
+              << "  surfaces.vtp         the solid surfaces\n"
               << "  series.csv           one row per frame\n"
               << "  scene.yaml           the scene as run (rerun: droplet run " << output_dir
               << "/scene.yaml)\n";
@@ -82,7 +85,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   bool quiet = false;
   CLI::App* run = app.add_subcommand("run", "Run a scene (the built-in sliding, evaporating drop without one)");
-  run->add_option("scene", scene_file, "Scene file (YAML); omit for the built-in default")->check(CLI::ExistingFile);
+  // No CLI11 file check: load_scene names an unreadable file and exits with kBadInput.
+  run->add_option("scene", scene_file, "Scene file (YAML); omit for the built-in default");
   run->add_option("-o,--output", output_dir, "Output folder (default: droplet-out/<scene name>)");
   run->add_option("--set", sets, "Override a scene field: key=value, e.g. surfaces.0.slope_deg=45")
       ->take_all();
@@ -93,7 +97,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help is a "parse error" with exit code 0; every real one is a usage error.
+    return app.exit(e) == 0 ? 0 : kUsage;
   }
   if (*print) {
     std::cout << droplet::scenes::default_scene_yaml();

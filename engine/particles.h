@@ -23,7 +23,7 @@ struct Particles {
   std::vector<Vec3> wall_normal;     // unit, from that surface towards the particle
   std::vector<int> wall_surface;     // index of that surface, -1 if none within reach
   std::vector<std::uint8_t> in_contact; // 1 while touching a solid surface (gets Q_is)
-  std::vector<Vec3> tension;         // N, Abe's force after the net-force correction
+  std::vector<Vec3> tension;         // N, Abe's raw force F_i (before the per-drop net-force removal)
   std::vector<int> drop_label;       // connected drop the particle belongs to (0..drops-1)
   std::vector<std::uint32_t> id;     // stable id, survives erasure
   // The triangles near where a particle was when they were last looked up (collision/contact.h):

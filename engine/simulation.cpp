@@ -40,7 +40,7 @@ Simulation::Simulation(Model model, std::unique_ptr<collision::ContactBackend> s
     throw std::invalid_argument("Simulation: one SurfaceMaterial per collision surface expected");
   }
   // Forces of the initial state, so the first half kick has an acceleration to use.
-  resolve_contacts();
+  resolve_contacts(0.0);
   remove_outside_domain();
   find_neighbours();
   compute_forces();
@@ -52,7 +52,7 @@ void Simulation::step() {
   const double dt = stable_time_step(model_, constants_, particles_);
   kick(0.5 * dt);              // v += a dt/2, Sato drag over dt/2
   drift(dt);                   // x += v dt
-  resolve_contacts();          // surfaces: distance, push-out, contact flags
+  resolve_contacts(dt);        // surfaces: distance, push-out, contact flags
   remove_outside_domain();
   find_neighbours();
   compute_forces();            // density, pressure, Abe tension, a
@@ -88,14 +88,13 @@ void Simulation::drift(double dt) {
 // Finds the nearest surface point of each particle within the kernel support, pushes particles
 // closer than the contact radius back out along the normal, removes their inward normal
 // velocity (keeping `restitution` of it) and damps the tangential velocity of touching
-// particles at the rate `friction`.
-void Simulation::resolve_contacts() {
+// particles at the rate `friction` over the step dt.
+void Simulation::resolve_contacts(double dt) {
   StageTimer timer(profile_.contact);
   Particles& p = particles_;
   const double support = constants_.kernel.support();
   // Triangles are looked up within support + skin and reused until a particle moved a skin.
   const double skin = support;
-  const double dt = last_dt_;
   const auto n = static_cast<std::int64_t>(p.size());
 #pragma omp parallel for schedule(dynamic, 64)
   for (std::int64_t ii = 0; ii < n; ++ii) {

@@ -55,7 +55,7 @@ class Simulation {
  private:
   void kick(double dt);
   void drift(double dt);
-  void resolve_contacts();
+  void resolve_contacts(double dt);
   void remove_outside_domain();
   void find_neighbours();
   void compute_forces();

@@ -29,7 +29,7 @@ name: default-slope
 threads: 0                       # worker threads; 0 = all hardware threads
 
 time:
-  end: 6.0                       # s, simulated time to stop at
+  end: 4.0                       # s, simulated time to stop at (it is gone by about 2 s)
   output_interval: 0.05          # s, simulated time between output frames
 
 # Particles leaving this box are removed. It holds the whole plate (length 0.08 at 30 deg
@@ -57,12 +57,13 @@ model:
   tension_c: 8.0e-5              # N, c of Abe et al. eq. (1)
   neighbour_threshold: 0         # N of Abe et al.; 0 = 0.75 * full lattice neighbour count
   remove_net_tension: true       # subtract each drop's mean tension force
-  drag_kr: 0.0                   # N, k_r of Sato et al. eq. (2); 0 = no contact-angle drag
+  drag_kr: 7.0e-7                # N, k_r of Sato et al. eq. (2); 0 = no contact-angle drag
+                                 # (without it the drop accelerates off the plate in 0.2 s)
   drag_velocity_epsilon: 1.0e-3  # m/s, regularises the velocity direction near v = 0
   conductivity_k: 0.601          # 1/s, k of Hirayama et al. (particle to particle)
   evaporation_temperature: 30.0  # degC, a particle reaching it is erased
-  heat_time_scale: 40.0          # multiplies dt in the heat equations (1 = the paper);
-                                 # 40 makes the drop evaporate in seconds, not minutes
+  heat_time_scale: 30.0          # multiplies dt in the heat equations (1 = the paper);
+                                 # 30 makes the drop evaporate in seconds, not minutes
   neighbour_heat_rule: paper     # paper (one-sided, as published) | symmetric
 
 # The drop's centre sits radius + dx/2 above the plate along its normal (sin 30, 0, cos 30),
@@ -81,7 +82,7 @@ surfaces:
     width: 0.03                  # m, across the slope
     position: [0.0, 0.0, 0.0]    # m, plate centre
     rotation_deg: [0.0, 0.0, 0.0]  # deg, extra rotation about x, y, z
-    temperature: 25.0            # degC, t_s
+    temperature: 35.0            # degC, t_s: at air temperature, as in a warm room
     conductivity_l: 0.05         # 1/s, l of Hirayama et al. (surface to particle)
     friction: 0.0                # 1/s, rate at which touching particles lose tangential speed
     restitution: 0.0             # fraction of normal velocity kept on impact

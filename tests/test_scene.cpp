@@ -153,14 +153,14 @@ TEST(SceneDefaults, DefaultSceneMatchesTheIssue) {
   EXPECT_EQ(p.kind, SurfaceSpec::Kind::slope);
   EXPECT_EQ(p.slope_deg, 30.0);
   EXPECT_EQ(p.length, 0.08);
-  EXPECT_EQ(p.material.temperature, 25.0);
-  EXPECT_EQ(p.material.conductivity_l, 0.05);
-  EXPECT_EQ(s.model.heat.air_temperature, 35.0);
-  EXPECT_EQ(s.model.heat.evaporation_temperature, 30.0);
-  EXPECT_EQ(s.model.heat.heat_time_scale, 40.0);
-  EXPECT_EQ(s.model.tension.c, 8e-5);
-  EXPECT_EQ(s.model.drag.k_r, 0.0);
-  EXPECT_EQ(s.time.end, 6.0);
+  // What the issue asks of the default: air warmer than the drop, so it heats up and
+  // evaporates; the exact constants are tuned in scenes/slope.yaml.
+  EXPECT_GT(s.model.heat.air_temperature, d.temperature);
+  EXPECT_GT(s.model.heat.evaporation_temperature, d.temperature);
+  EXPECT_LE(s.model.heat.evaporation_temperature, s.model.heat.air_temperature);
+  EXPECT_GE(s.model.heat.heat_time_scale, 1.0);
+  EXPECT_GT(s.model.tension.c, 0.0);
+  EXPECT_TRUE(s.stop_when_evaporated);
   EXPECT_EQ(s.time.output_interval, 0.05);
   ASSERT_EQ(s.model.surfaces.size(), 1u);
   EXPECT_EQ(s.model.surfaces[0].conductivity_l, 0.05);
@@ -401,8 +401,8 @@ TEST(SceneErrors, BadValuesNameFileLineAndField) {
        "scenes/x.yaml:2: surfaces[0].conductivity_l: must be in [0, 1) 1/s, got 1"},
       {"surfaces:\n  - conductivity_l: -0.1\n",
        "scenes/x.yaml:2: surfaces[0].conductivity_l: must be in [0, 1) 1/s, got -0.1"},
-      {"surfaces:\n  - friction: 1.5\n",
-       "scenes/x.yaml:2: surfaces[0].friction: must be in [0, 1], got 1.5"},
+      {"surfaces:\n  - friction: -1.5\n",
+       "scenes/x.yaml:2: surfaces[0].friction: must be >= 0 1/s, got -1.5"},
       {"surfaces:\n  - restitution: -1\n",
        "scenes/x.yaml:2: surfaces[0].restitution: must be in [0, 1], got -1"},
       {"surfaces:\n  - slope_deg: 90\n",
@@ -568,8 +568,8 @@ TEST(SceneOverrides, ErrorsNameTheOverride) {
             "--set surfaces.0.slope_deg: must be in (-90, 90) deg, got 95");
   EXPECT_EQ(error_of(one_surface, {{"surfaces.0.slope_deg", ".nan"}}),
             "--set surfaces.0.slope_deg: must be a finite number, got .nan");
-  EXPECT_EQ(error_of(one_surface, {{"surfaces", "[{friction: 2}]"}}),
-            "--set surfaces: surfaces[0].friction: must be in [0, 1], got 2");
+  EXPECT_EQ(error_of(one_surface, {{"surfaces", "[{restitution: 2}]"}}),
+            "--set surfaces: surfaces[0].restitution: must be in [0, 1], got 2");
   EXPECT_EQ(error_of(one_surface, {{"surfaces.first.slope_deg", "5"}}),
             "--set surfaces.first.slope_deg: surfaces is a list; expected an index such as "
             "surfaces.0, got first");

@@ -17,13 +17,14 @@ namespace {
 constexpr double kRadius = 1.0e-3;
 constexpr double kSpacing = 2.0e-4;
 
+// The plate (10 cm long) and the domain hold a drop sliding freely for 0.1 s (2.5 cm).
 std::string plate_scene(double slope_deg, double end_time) {
   // The drop starts resting on the plate: its centre R + dx/2 above it along the normal.
   const double a = slope_deg * std::numbers::pi / 180.0;
   const double lift = kRadius + 0.5 * kSpacing;
   return "name: test\n"
          "time: { end: " + std::to_string(end_time) + ", output_interval: 0.1 }\n"
-         "domain: { min: [-0.03, -0.03, -0.03], max: [0.03, 0.03, 0.03] }\n"
+         "domain: { min: [-0.06, -0.03, -0.04], max: [0.06, 0.03, 0.04] }\n"
          "fluid: { particle_spacing: " + std::to_string(kSpacing) + " }\n"
          "model: { tension_c: 1.0e-5, evaporation_temperature: 100 }\n"
          "drops:\n"
@@ -31,7 +32,7 @@ std::string plate_scene(double slope_deg, double end_time) {
          std::to_string(lift * std::sin(a)) + ", 0, " + std::to_string(lift * std::cos(a)) +
          "], temperature: 20 }\n"
          "surfaces:\n"
-         "  - { slope_deg: " + std::to_string(slope_deg) + ", length: 0.04, width: 0.02 }\n"
+         "  - { slope_deg: " + std::to_string(slope_deg) + ", length: 0.1, width: 0.02 }\n"
          "air: { temperature: 20 }\n";
 }
 
@@ -71,16 +72,18 @@ TEST(SimulationPhysics, DropOnLevelPlateStaysOnItAndDoesNotWander) {
 }
 
 TEST(SimulationPhysics, DropOnThirtyDegreeSlopeMovesDownTheSlope) {
-  const scenes::Scene scene = scenes::parse_scene(plate_scene(30.0, 0.5), "slope.yaml");
+  const scenes::Scene scene = scenes::parse_scene(plate_scene(30.0, 0.1), "slope.yaml");
   BuiltScene built = build_scene(scene);
   Simulation& sim = *built.simulation;
   const Vec3 start = centroid(sim.particles());
-  run_until(sim, 0.5);
+  const std::size_t initial = sim.particles().size();
+  run_until(sim, 0.1);
+  ASSERT_EQ(sim.particles().size(), initial) << "particles left the plate";
   const double a = 30.0 * std::numbers::pi / 180.0;
   const Vec3 downhill(std::cos(a), 0.0, -std::sin(a));
   const double travelled = (centroid(sim.particles()) - start).dot(downhill);
   // Gravity along the slope is g sin 30 = 4.9 m/s^2: sliding freely the drop would cover
-  // 0.6 m in 0.5 s. Viscosity and wall friction slow it, but a drop that moves at all covers
+  // 25 mm in 0.1 s. Viscosity and wall friction slow it, but a drop that moves at all covers
   // more than one radius; one that is stuck or sliding sideways does not.
   EXPECT_GT(travelled, kRadius);
   EXPECT_GT(lowest_signed_distance(sim), 0.0);
