@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
@@ -16,6 +17,9 @@ std::string number(double value) {
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
   return std::string(buffer, result.ptr);
 }
+
+// As number(), but an undefined value is `nan` whatever its sign bit.
+std::string number_or_nan(double value) { return std::isnan(value) ? "nan" : number(value); }
 
 std::ofstream open_for_writing(const std::filesystem::path& path) {
   std::ofstream out(path);
@@ -41,6 +45,7 @@ FrameSummary summarize(const Simulation& sim) {
   s.particles = p.size();
   s.evaporated = sim.evaporated();
   s.left_domain = sim.left_domain();
+  s.drop = measure_drop(p, measure_settings(sim.model(), sim.constants()));
   if (p.size() == 0) return s;
   s.temp_min = std::numeric_limits<double>::infinity();
   s.temp_max = -std::numeric_limits<double>::infinity();
@@ -141,7 +146,8 @@ RunOutput::RunOutput(std::filesystem::path dir, const scenes::Scene& scene,
   series_ = open_for_writing(dir_ / "series.csv");
   series_ << "time,particles,evaporated,left_domain,temp_mean,temp_min,temp_max,centroid_x,"
              "centroid_y,centroid_z,speed_mean,velocity_x,velocity_y,velocity_z,"
-             "contact_particles,surface_particles,kinetic_energy\n";
+             "contact_particles,surface_particles,kinetic_energy,contact_angle_deg,base_radius,"
+             "height,advancing_deg,receding_deg,wetted_area,volume\n";
 }
 
 void RunOutput::write_frame(const Simulation& sim) {
@@ -159,7 +165,11 @@ void RunOutput::write_frame(const Simulation& sim) {
           << number(s.centroid.z()) << ',' << number(s.speed_mean) << ','
           << number(s.centroid_velocity.x()) << ',' << number(s.centroid_velocity.y()) << ','
           << number(s.centroid_velocity.z()) << ',' << s.contact_particles << ','
-          << s.surface_particles << ',' << number(s.kinetic_energy) << '\n';
+          << s.surface_particles << ',' << number(s.kinetic_energy) << ','
+          << number_or_nan(s.drop.contact_angle_deg) << ',' << number_or_nan(s.drop.base_radius)
+          << ',' << number_or_nan(s.drop.height) << ',' << number_or_nan(s.drop.advancing_deg)
+          << ',' << number_or_nan(s.drop.receding_deg) << ','
+          << number_or_nan(s.drop.wetted_area) << ',' << number_or_nan(s.drop.volume) << '\n';
   series_.flush();
   ++frame_;
 }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "collision/triangle_mesh.h"
+#include "engine/measure.h"
 #include "engine/simulation.h"
 #include "scenes/scene.h"
 
@@ -30,6 +31,9 @@ struct FrameSummary {
   std::size_t contact_particles = 0;  // touching a surface
   std::size_t surface_particles = 0;  // N_i < N
   double kinetic_energy = 0;     // J
+  // Contact angles, base radius, height, wetted area and volume of the largest drop
+  // (engine/measure.h); NaN where undefined, written as `nan`.
+  DropMeasures drop;
 };
 
 FrameSummary summarize(const Simulation& sim);

@@ -7,6 +7,7 @@ add_library(droplet_engine
   sato_drag.cpp
   hirayama_heat.cpp
   seeding.cpp
+  measure.cpp
   simulation.cpp
 )
 target_include_directories(droplet_engine PUBLIC ${PROJECT_SOURCE_DIR})
