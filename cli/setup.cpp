@@ -25,7 +25,11 @@ BuiltScene build_scene(const scenes::Scene& scene) {
   for (const scenes::SurfaceSpec& spec : scene.surfaces) built.surfaces.push_back(build_surface(spec));
 
   std::unique_ptr<collision::ContactBackend> solids;
-  if (!built.surfaces.empty()) solids = collision::make_fcl_backend(built.surfaces);
+  if (!built.surfaces.empty()) {
+    solids = scene.collision.backend == scenes::CollisionBackend::bullet
+                 ? collision::make_bullet_backend(built.surfaces)
+                 : collision::make_fcl_backend(built.surfaces);
+  }
 
   const double dx = scene.model.fluid.particle_spacing;
   Particles particles;

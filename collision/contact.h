@@ -49,4 +49,8 @@ class ContactBackend {
 // FCL's distance query is wrong for penetrating spheres).
 std::unique_ptr<ContactBackend> make_fcl_backend(std::vector<TriangleMesh> surfaces);
 
+// Bullet backend: the same answers as FCL's (shared exact code); a quantized
+// btBvhTriangleMeshShape per mesh finds the candidate triangles by their boxes.
+std::unique_ptr<ContactBackend> make_bullet_backend(std::vector<TriangleMesh> surfaces);
+
 }  // namespace droplet::collision

@@ -38,6 +38,14 @@ struct SurfaceSpec {
   SurfaceMaterial material;        // temperature, conductivity_l, friction, restitution
 };
 
+// Which library finds the triangles near a particle (collision/contact.h). Both give the same
+// contacts, distances and normals (they share the exact closest-point code); they differ in speed.
+enum class CollisionBackend { fcl, bullet };
+
+struct CollisionSpec {
+  CollisionBackend backend = CollisionBackend::fcl;
+};
+
 struct TimeSpec {
   double end = 4.0;                // s, simulated time to stop at
   double output_interval = 0.05;   // s, simulated time between output frames
@@ -48,6 +56,7 @@ struct Scene {
   Model model;                     // model.surfaces is filled from surfaces[i].material
   std::vector<DropSpec> drops;
   std::vector<SurfaceSpec> surfaces;
+  CollisionSpec collision;
   TimeSpec time;
   int threads = 0;                 // 0 = all hardware threads
   bool stop_when_evaporated = true;// end the run early once no particle is left

@@ -3,9 +3,13 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <random>
+#include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "collision/contact.h"
 #include "collision/triangle_mesh.h"
@@ -403,6 +407,370 @@ TEST(CollisionThreads, ConcurrentProbesMatchSerial) {
   }
   EXPECT_GT(hits, 1000);
 }
+
+// ---------------------------------------------------------------------------------------------
+// FCL and Bullet behind one interface. Both backends run the same exact closest-point and sign
+// code on the triangles their broad phase finds, so they can only differ if a broad phase
+// misses a triangle: their answers must agree to round-off on every point.
+
+using Factory = std::unique_ptr<ContactBackend> (*)(std::vector<TriangleMesh>);
+
+struct NamedFactory {
+  const char* name;
+  Factory make;
+};
+
+// For test names (gtest would print the bytes of the function pointer).
+void PrintTo(const NamedFactory& f, std::ostream* os) { *os << f.name; }
+
+const NamedFactory kBackends[] = {{"Fcl", &make_fcl_backend}, {"Bullet", &make_bullet_backend}};
+
+// A bumpy, scratched plate: a height field over [-w/2, w/2]^2 with sinusoidal bumps, V-grooves
+// narrower than a particle (with their edges and bottoms as grid lines, so they are sharp),
+// random vertex jitter and a random diagonal in every cell. Front side up; open boundary.
+TriangleMesh make_grooved_plate(double w, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> jitter(-2e-5, 2e-5);
+  const double groove_width = 2e-4, groove_depth = 3e-4, groove_pitch = 3e-3;
+  std::vector<double> xs;
+  for (int i = 0; i <= 40; ++i) xs.push_back(-w / 2 + w * i / 40);
+  for (double x0 = -w / 2 + 1.7e-3; x0 < w / 2 - 1e-3; x0 += groove_pitch)
+    for (double dx : {-groove_width / 2, 0.0, groove_width / 2}) xs.push_back(x0 + dx);
+  std::sort(xs.begin(), xs.end());
+  xs.erase(std::unique(xs.begin(), xs.end(), [](double a, double b) { return std::abs(a - b) < 2e-5; }), xs.end());
+  const int ny = 40;
+  const auto groove = [&](double x) {
+    for (double x0 = -w / 2 + 1.7e-3; x0 < w / 2 - 1e-3; x0 += groove_pitch) {
+      const double t = std::abs(x - x0) / (groove_width / 2);
+      if (t < 1) return -groove_depth * (1 - t);
+    }
+    return 0.0;
+  };
+  TriangleMesh m;
+  m.name = "grooved";
+  for (double x : xs)
+    for (int j = 0; j <= ny; ++j) {
+      const double y = -w / 2 + w * j / ny;
+      const double z = 4e-4 * std::sin(2 * kPi * x / 5e-3) * std::cos(2 * kPi * y / 7e-3) + groove(x) + jitter(rng);
+      m.vertices.emplace_back(x, y, z);
+    }
+  const auto at = [&](int i, int j) { return i * (ny + 1) + j; };
+  std::bernoulli_distribution diagonal(0.5);
+  for (int i = 0; i + 1 < int(xs.size()); ++i)
+    for (int j = 0; j < ny; ++j) {
+      const int a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
+      if (diagonal(rng)) {
+        m.triangles.emplace_back(a, b, c);
+        m.triangles.emplace_back(a, c, d);
+      } else {
+        m.triangles.emplace_back(a, b, d);
+        m.triangles.emplace_back(b, c, d);
+      }
+    }
+  return m;
+}
+
+struct ComparisonCase {
+  std::string name;
+  std::vector<TriangleMesh> surfaces;
+  double radius;  // particle-like radius of the queries, m
+};
+
+std::vector<ComparisonCase> comparison_cases() {
+  std::vector<ComparisonCase> cases;
+  for (double slope : {0.0, 30.0, 60.0})
+    cases.push_back({"plate" + std::to_string(int(slope)),
+                     {make_slope_plate(slope, 0.08, 0.03, Vec3(0.01, -0.005, 0.002), 8)}, 1.7e-4});
+  cases.push_back({"icosphere", {make_icosphere(1e-3, 4, Vec3(0.01, -0.004, 0.002))}, 4e-5});
+  cases.push_back({"icosphere_inward", {flipped(make_icosphere(2e-3, 3, Vec3(-0.01, 0.004, 0.0)))}, 1e-4});
+  cases.push_back({"grooved", {make_grooved_plate(0.02, 99)}, 1.65e-4});
+  std::vector<TriangleMesh> several = {make_slope_plate(0, 0.01, 0.01, Vec3::Zero(), 8),
+                                       flipped(make_slope_plate(0, 0.01, 0.01, Vec3(0, 0, 6e-4), 8)),
+                                       make_icosphere(1e-3, 3, Vec3(0.002, 0, 1e-3)),
+                                       make_cube(1e-3)};
+  cases.push_back({"several", several, 1.65e-4});
+  return cases;
+}
+
+// Points outside, touching and penetrating: a random spot on a random triangle, moved along a
+// random direction near that triangle's normal by a signed distance of up to +-3 radius.
+std::vector<Vec3> points_near(const std::vector<TriangleMesh>& surfaces, double radius, int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<Vec3> points;
+  for (int i = 0; i < n; ++i) {
+    const TriangleMesh& m = surfaces[std::size_t(u(rng) * double(surfaces.size())) % surfaces.size()];
+    const int t = int(u(rng) * double(m.triangles.size())) % int(m.triangles.size());
+    double b1 = u(rng), b2 = u(rng);
+    if (b1 + b2 > 1) b1 = 1 - b1, b2 = 1 - b2;
+    const Eigen::Vector3i& f = m.triangles[t];
+    const Vec3 spot = m.vertices[f[0]] + b1 * (m.vertices[f[1]] - m.vertices[f[0]]) +
+                      b2 * (m.vertices[f[2]] - m.vertices[f[0]]);
+    Vec3 dir = (face_normal(m, t) + 0.7 * random_direction(rng)).normalized();
+    double h = 0;
+    switch (i % 4) {
+      case 0: h = radius * (1 + 2 * u(rng)); break;  // outside, up to 3 radius
+      case 1:                                        // touching: at radius (1 +- 1e-6) from it
+        h = radius * (1 + 1e-6 * (2 * u(rng) - 1));
+        dir = face_normal(m, t);
+        break;
+      case 2: h = radius * (2 * u(rng) - 1); break;    // penetrating, either side
+      default: h = -radius * (1 + 2 * u(rng)); break;  // behind the surface
+    }
+    points.push_back(spot + h * dir);
+  }
+  return points;
+}
+
+std::vector<std::pair<int, int>> sorted_pairs(const TriangleCandidates& c) {
+  std::vector<std::pair<int, int>> pairs;
+  for (int k = 0; k < c.count; ++k) pairs.emplace_back(c.surface[k], c.triangle[k]);
+  std::sort(pairs.begin(), pairs.end());
+  return pairs;
+}
+
+TEST(CollisionBackends, FclAndBulletAgreeOnProbes) {
+  for (const ComparisonCase& c : comparison_cases()) {
+    SCOPED_TRACE(c.name);
+    const auto fcl = make_fcl_backend(c.surfaces);
+    const auto bullet = make_bullet_backend(c.surfaces);
+    ASSERT_EQ(bullet->surface_count(), c.surfaces.size());
+    int hits = 0, negative = 0, same_distance = 0, same_normal = 0;
+    const std::vector<Vec3> points = points_near(c.surfaces, c.radius, 4000, 17);
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      for (const double range : {2.0 * c.radius, 5.0 * c.radius}) {
+        const SurfaceProbe a = fcl->probe(points[i], range);
+        const SurfaceProbe b = bullet->probe(points[i], range);
+        ASSERT_EQ(a.surface, b.surface) << "point " << i << " range " << range;
+        if (a.surface < 0) continue;
+        ++hits;
+        negative += a.signed_distance < 0;
+        EXPECT_NEAR(a.signed_distance, b.signed_distance, 1e-12) << "point " << i;
+        EXPECT_LT((a.normal - b.normal).norm(), 1e-12) << "point " << i;
+        same_distance += a.signed_distance == b.signed_distance;
+        same_normal += a.normal == b.normal;
+      }
+    }
+    EXPECT_GT(hits, 3000);
+    EXPECT_GT(negative, 1000);
+    // Same code on the same triangle gives the same bits. Only an exact tie can pick another
+    // triangle: a point nearest to a shared edge is at the same distance from both triangles,
+    // whose closest points differ in the last bit, and the first one reported wins (the two
+    // broad phases report in different orders). Seen: a few in 10^4, normals 1e-16 apart.
+    EXPECT_GE(same_distance, hits - hits / 1000);
+    EXPECT_GE(same_normal, hits - hits / 100);
+  }
+}
+
+TEST(CollisionBackends, FclAndBulletFindTheSameCandidates) {
+  for (const ComparisonCase& c : comparison_cases()) {
+    SCOPED_TRACE(c.name);
+    const auto fcl = make_fcl_backend(c.surfaces);
+    const auto bullet = make_bullet_backend(c.surfaces);
+    int compared = 0, non_empty = 0, overflowed = 0;
+    const std::vector<Vec3> points = points_near(c.surfaces, c.radius, 3000, 23);
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      for (const double radius : {c.radius, 2.0 * c.radius, 4.0 * c.radius}) {
+        TriangleCandidates a, b;
+        fcl->find_candidates(points[i], radius, a);
+        bullet->find_candidates(points[i], radius, b);
+        if (a.count < 0 || b.count < 0) {
+          EXPECT_EQ(a.count, b.count) << "point " << i << " radius " << radius;
+          ++overflowed;
+          continue;
+        }
+        ASSERT_EQ(sorted_pairs(a), sorted_pairs(b)) << "point " << i << " radius " << radius;
+        ++compared;
+        non_empty += a.count > 0;
+        // And the candidates answer as the full probe does, for both.
+        const SurfaceProbe pa = fcl->probe_candidates(points[i], radius, a);
+        const SurfaceProbe pb = bullet->probe_candidates(points[i], radius, b);
+        const SurfaceProbe full = bullet->probe(points[i], radius);
+        ASSERT_EQ(pa.surface, full.surface);
+        ASSERT_EQ(pb.surface, full.surface);
+        if (full.surface >= 0) {
+          EXPECT_NEAR(pa.signed_distance, full.signed_distance, 1e-12);
+          EXPECT_NEAR(pb.signed_distance, full.signed_distance, 1e-12);
+        }
+      }
+    }
+    EXPECT_GT(compared, 3000);
+    EXPECT_GT(non_empty, 1000);
+    RecordProperty(c.name + "_overflowed", overflowed);
+  }
+}
+
+TEST(CollisionBackends, BulletHandlesTinyAndFarMeshes) {
+  // Bullet pads its tree by 1 unit and widens boxes thinner than 0.002 units; the backend
+  // rescales each mesh so neither matters. A 10-micrometre sphere far from the origin:
+  const Vec3 centre(123.0, -45.0, 6.0);
+  const TriangleMesh tiny = make_icosphere(1e-5, 3, centre);
+  const auto fcl = make_fcl_backend({tiny});
+  const auto bullet = make_bullet_backend({tiny});
+  const std::vector<Vec3> points = points_near({tiny}, 1e-6, 2000, 5);
+  for (const Vec3& p : points) {
+    const SurfaceProbe a = fcl->probe(p, 3e-6), b = bullet->probe(p, 3e-6);
+    ASSERT_EQ(a.surface, b.surface);
+    if (a.surface >= 0) {
+      EXPECT_NEAR(a.signed_distance, b.signed_distance, 1e-17);
+    }
+    TriangleCandidates ca, cb;
+    fcl->find_candidates(p, 1e-6, ca);
+    bullet->find_candidates(p, 1e-6, cb);
+    if (ca.count >= 0 && cb.count >= 0) {
+      EXPECT_EQ(sorted_pairs(ca), sorted_pairs(cb));
+    } else {
+      EXPECT_EQ(ca.count, cb.count);
+    }
+  }
+  EXPECT_EQ(bullet->probe(centre + Vec3(0, 0, 1), 0.5).surface, -1);
+  EXPECT_EQ(bullet->probe(centre, 0).surface, -1);
+}
+
+// The analytic checks above, for each backend.
+class CollisionEachBackend : public testing::TestWithParam<NamedFactory> {};
+
+TEST_P(CollisionEachBackend, MatchesAnalyticPlane) {
+  for (const double slope : {0.0, 30.0}) {
+    const double a = slope * kPi / 180, length = 0.2, width = 0.1, range = 2e-3;
+    const Vec3 centre(0.05, -0.02, 0.01);
+    const auto backend = GetParam().make({make_slope_plate(slope, length, width, centre, 4)});
+    const Eigen::Matrix3d tilt = Eigen::AngleAxisd(a, Vec3::UnitY()).toRotationMatrix();
+    const Vec3 normal(std::sin(a), 0, std::cos(a));
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-0.5, 0.5);
+    for (int i = 0; i < 40; ++i) {
+      const Vec3 spot(0.9 * length * u(rng), 0.9 * width * u(rng), 0);
+      for (double h : {1.5e-3, 1e-6, 0.0, -1e-6, -1e-3}) {
+        const Vec3 p = centre + tilt * (spot + Vec3(0, 0, h));
+        const SurfaceProbe probe = backend->probe(p, range);
+        ASSERT_EQ(probe.surface, 0);
+        EXPECT_NEAR(probe.signed_distance, (p - centre).dot(normal), 1e-12 * range);
+        EXPECT_LT((probe.normal - normal).norm(), 1e-9);
+      }
+      EXPECT_EQ(backend->probe(centre + tilt * (spot + Vec3(0, 0, 2.5e-3)), range).surface, -1);
+      EXPECT_EQ(backend->probe(centre + tilt * (spot - Vec3(0, 0, 2.5e-3)), range).surface, -1);
+    }
+    // Past the down-slope edge: the distance is to the boundary.
+    const Vec3 p = centre + tilt * Vec3(length / 2 + 3e-4, 0.01, -4e-4);
+    const Vec3 q = centre + tilt * Vec3(length / 2, 0.01, 0);
+    EXPECT_NEAR(backend->probe(p, range).signed_distance, -(p - q).norm(), 1e-12 * (p - q).norm());
+  }
+}
+
+TEST_P(CollisionEachBackend, MatchesSphereWithinFacetError) {
+  const double r = 1e-3, range = 0.6e-3;
+  const Vec3 centre(0.01, -0.004, 0.002);
+  const TriangleMesh mesh = make_icosphere(r, 4, centre);
+  const FacetError err = facet_error(mesh, centre, r);
+  const auto backend = GetParam().make({mesh});
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> radius(0.5 * r, 1.5 * r);
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 dir = random_direction(rng);
+    const double rp = radius(rng);
+    const SurfaceProbe probe = backend->probe(centre + rp * dir, range);
+    ASSERT_EQ(probe.surface, 0) << "r = " << rp;
+    EXPECT_GE(probe.signed_distance, rp - r - 1e-15);
+    EXPECT_LE(probe.signed_distance, rp - r + err.depth + 1e-15);
+    const double tolerance = rp >= r ? err.theta : std::asin(std::min(1.0, r * std::sin(err.theta) / rp));
+    EXPECT_LE(angle_between(probe.normal, dir), tolerance + 1e-9) << "r = " << rp;
+  }
+}
+
+TEST_P(CollisionEachBackend, MatchesExactBoxDistance) {
+  const double h = 0.5, range = 0.4;
+  const auto backend = GetParam().make({make_cube(h)});
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-0.85, 0.85);
+  for (int i = 0; i < 5000; ++i) {
+    const Vec3 p(u(rng), u(rng), u(rng));
+    const auto [d, gradient] = box_distance(p, h);
+    const SurfaceProbe probe = backend->probe(p, range);
+    if (std::abs(d) > range) {
+      EXPECT_EQ(probe.surface, -1);
+      continue;
+    }
+    ASSERT_EQ(probe.surface, 0);
+    EXPECT_NEAR(probe.signed_distance, d, 1e-14);
+    if (d > 0) {
+      EXPECT_LT((probe.normal - gradient).norm(), 1e-9) << p.transpose();
+    }
+  }
+}
+
+TEST_P(CollisionEachBackend, SignNextToSharpEdgesOfATetrahedron) {
+  const TriangleMesh tet = make_tetrahedron(1.0);
+  const auto backend = GetParam().make({tet});
+  const double eps = 1e-3, range = 0.1;
+  for (int t = 0; t < 4; ++t) {
+    const Eigen::Vector3i& f = tet.triangles[t];
+    const Vec3 n = face_normal(tet, t);
+    for (int k = 0; k < 3; ++k) {
+      const Vec3& a = tet.vertices[f[k]];
+      const Vec3& b = tet.vertices[f[(k + 1) % 3]];
+      const Vec3 towards_centre = -((a + b) / 2).normalized();
+      const Vec3 edge_point = (a + b) / 2 + eps * (n - 0.05 * towards_centre).normalized();
+      EXPECT_NEAR(backend->probe(edge_point, range).signed_distance, eps, 1e-12);
+      EXPECT_NEAR(backend->probe(a + eps * n, range).signed_distance, eps, 1e-12);
+      EXPECT_LT(backend->probe(0.999 * a, range).signed_distance, 0);
+      EXPECT_LT(backend->probe(0.999 * (a + b) / 2, range).signed_distance, 0);
+    }
+  }
+}
+
+TEST_P(CollisionEachBackend, BadMeshesAreRejected) {
+  TriangleMesh empty;
+  empty.name = "nothing";
+  EXPECT_THROW(GetParam().make({make_cube(1), empty}), MeshError);
+  TriangleMesh bad = make_cube(1);
+  bad.triangles[3][1] = 8;
+  EXPECT_THROW(GetParam().make({bad}), MeshError);
+  TriangleMesh degenerate = make_cube(1);
+  degenerate.triangles[0] = {0, 0, 1};
+  EXPECT_THROW(GetParam().make({degenerate}), MeshError);
+}
+
+TEST_P(CollisionEachBackend, ConcurrentQueriesMatchSerial) {
+  const auto backend = GetParam().make({make_icosphere(1e-3, 4, Vec3(0, 0, 1e-3)),
+                                        make_slope_plate(20, 0.01, 0.01, Vec3::Zero(), 8)});
+  const double range = 2e-4;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-2.5e-3, 2.5e-3);
+  std::vector<Vec3> points(10000);
+  for (Vec3& p : points) p = Vec3(u(rng), u(rng), u(rng) + 1e-3);
+  struct Answer {
+    SurfaceProbe probe;
+    TriangleCandidates candidates;
+  };
+  const auto answer = [&](const Vec3& p) {
+    Answer a;
+    a.probe = backend->probe(p, range);
+    backend->find_candidates(p, 0.5 * range, a.candidates);
+    return a;
+  };
+  std::vector<Answer> serial(points.size()), parallel(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) serial[i] = answer(points[i]);
+  std::vector<std::thread> threads;
+  for (unsigned t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      for (std::size_t i = t; i < points.size(); i += 4) parallel[i] = answer(points[i]);
+    });
+  for (std::thread& th : threads) th.join();
+  int hits = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    ASSERT_EQ(parallel[i].probe.surface, serial[i].probe.surface) << i;
+    ASSERT_EQ(parallel[i].probe.signed_distance, serial[i].probe.signed_distance) << i;
+    ASSERT_EQ(parallel[i].probe.normal, serial[i].probe.normal) << i;
+    ASSERT_EQ(parallel[i].candidates.count, serial[i].candidates.count) << i;
+    ASSERT_EQ(parallel[i].candidates.triangle, serial[i].candidates.triangle) << i;
+    hits += serial[i].probe.surface >= 0;
+  }
+  EXPECT_GT(hits, 1000);
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, CollisionEachBackend, testing::ValuesIn(kBackends),
+                         [](const testing::TestParamInfo<NamedFactory>& p) { return std::string(p.param.name); });
 
 }  // namespace
 }  // namespace droplet::collision

@@ -1,0 +1,5 @@
+# Benchmarks (Google Benchmark). Run e.g. build/release/bench/bench_contact --benchmark_min_time=0.2
+find_package(benchmark REQUIRED)
+
+add_executable(bench_contact bench_contact.cpp)
+target_link_libraries(bench_contact PRIVATE droplet_collision droplet_flags benchmark::benchmark)

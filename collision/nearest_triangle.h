@@ -1,0 +1,80 @@
+// Internal to the collision module: the exact narrow phase that every ContactBackend shares.
+// A backend only finds candidate triangles near a point (its broad phase: FCL, Bullet, ...);
+// the closest point on each triangle, the angle-weighted pseudo-normals and the sign all come
+// from here, so two backends that find the same candidates give bit-identical answers.
+#pragma once
+
+#include <array>
+#include <limits>
+#include <vector>
+
+#include "collision/contact.h"
+#include "collision/triangle_mesh.h"
+
+namespace droplet::collision::detail {
+
+// Which part of a triangle holds the closest point; the sign test needs the pseudo-normal of
+// exactly that part.
+enum class Feature { vertex_a, vertex_b, vertex_c, edge_ab, edge_bc, edge_ca, face };
+
+struct ClosestPoint {
+  Vec3 point;
+  Feature feature;
+};
+
+// Ericson, Real-Time Collision Detection, 5.1.5, with the Voronoi region reported.
+ClosestPoint closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+
+// One mesh with the angle-weighted pseudo-normals of Bærentzen & Aanæs (2005): the sign of
+// (p - q) . n at the closest point q is right for every feature of a closed mesh, where the
+// face normal alone is wrong near edges and vertices.
+struct SurfaceGeometry {
+  TriangleMesh mesh;
+  std::vector<Vec3> face_normals;
+  std::vector<std::array<Vec3, 3>> edge_normals;  // per triangle: edges ab, bc, ca
+  std::vector<Vec3> vertex_normals;
+  double scale = 0;  // bounding-box diagonal, for the "too close to define a direction" test
+
+  const Vec3& pseudo_normal(int triangle, Feature feature) const;
+  // The exact closest point of `p` on one triangle.
+  ClosestPoint closest_point(int triangle, const Vec3& p) const;
+};
+
+// Checks the mesh (throws MeshError naming it: no triangles, non-finite vertices, indices out
+// of range, zero-area triangles) and computes its pseudo-normals.
+SurfaceGeometry make_surface_geometry(TriangleMesh mesh);
+
+// The nearest point among the triangles offered, if within range. One per query (it is the
+// only mutable state of a query, so concurrent queries share nothing mutable).
+class NearestTriangle {
+ public:
+  NearestTriangle(const std::vector<SurfaceGeometry>& surfaces, const Vec3& point, double range)
+      : surfaces_(surfaces), point_(point), range_(range) {}
+
+  void offer(int surface, int triangle);
+  SurfaceProbe result() const;
+
+ private:
+  const std::vector<SurfaceGeometry>& surfaces_;
+  Vec3 point_;
+  double range_;
+  double distance_ = std::numeric_limits<double>::infinity();
+  int surface_ = -1;
+  int triangle_ = -1;
+  Feature feature_ = Feature::face;
+  Vec3 closest_ = Vec3::Zero();
+};
+
+// Appends one candidate, turning the list into "overflowed" (count -1) past its capacity.
+inline void add_candidate(TriangleCandidates& out, int surface, int triangle) {
+  if (out.count < 0) return;
+  if (out.count == TriangleCandidates::kCapacity) {
+    out.count = -1;
+    return;
+  }
+  out.surface[out.count] = surface;
+  out.triangle[out.count] = triangle;
+  ++out.count;
+}
+
+}  // namespace droplet::collision::detail
