@@ -1,0 +1,590 @@
+// End-to-end tests of the `droplet` executable: runs the real binary (DROPLET_BINARY) the way a
+// user does, then checks its exit code, its messages and the files it writes (droplet.pvd,
+// frames/*.vtp, series.csv, scene.yaml). Plus the committed meshes in meshes/.
+//
+// Every run is short (hundredths of a simulated second, or the 0.15 s of
+// scenes/tilted_mesh.yaml), so the whole suite takes seconds.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <numbers>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "collision/triangle_mesh.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using droplet::collision::Vec3;
+
+const fs::path kSource = DROPLET_SOURCE_DIR;
+const fs::path kBinary = DROPLET_BINARY;
+
+// The short run of the built-in default scene used by several tests: 0.02 s, 3 frames.
+const std::vector<std::string> kShort = {"--set", "time.end=0.02", "--set", "time.output_interval=0.01"};
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  ASSERT_TRUE(out.good()) << path;
+}
+
+// Single-quoted for /bin/sh.
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'') {
+      q.append("'\\''");
+    } else {
+      q.push_back(c);
+    }
+  }
+  q.push_back('\'');
+  return q;
+}
+
+struct Result {
+  int exit_code = -1;  // -1: did not exit normally (killed by a signal, e.g. a crash)
+  std::string out, err;
+  std::string command;
+};
+
+std::ostream& operator<<(std::ostream& os, const Result& r) {
+  return os << "command: " << r.command << "\nexit code: " << r.exit_code << "\n--- stdout ---\n"
+            << r.out << "--- stderr ---\n" << r.err;
+}
+
+// Each test works in a fresh folder of its own under the system temp folder; it is removed
+// again when the test passes and kept (for a look at the files) when it fails.
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    // OpenMP threads that busy-wait at every barrier slow a run down many times over when the
+    // cores are shared (ctest -j2 runs two of these at once on two cores); sleeping waits cost
+    // nothing here. An explicit setting in the environment wins.
+    setenv("OMP_WAIT_POLICY", "passive", 0);
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / ("droplet-test-cli-" + std::string(info->test_suite_name()) +
+                                        "." + info->name() + "-" + std::to_string(getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (HasFailure()) {
+      std::cerr << "kept the files of this test in " << dir_ << "\n";
+    } else {
+      fs::remove_all(dir_);
+    }
+  }
+
+  // Runs `droplet args...` with stdout and stderr captured to files in dir_.
+  Result droplet(const std::vector<std::string>& args) {
+    Result r;
+    const int n = calls_++;
+    const fs::path out = dir_ / ("stdout-" + std::to_string(n) + ".txt");
+    const fs::path err = dir_ / ("stderr-" + std::to_string(n) + ".txt");
+    r.command = shell_quote(kBinary.string());
+    for (const std::string& a : args) {
+      r.command += ' ';
+      r.command += shell_quote(a);
+    }
+    const int status =
+        std::system((r.command + " >" + shell_quote(out.string()) + " 2>" + shell_quote(err.string())).c_str());
+    if (status != -1 && WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+    r.out = read_text(out);
+    r.err = read_text(err);
+    return r;
+  }
+
+  Result run(const std::vector<std::string>& args) {
+    std::vector<std::string> all = {"run"};
+    all.insert(all.end(), args.begin(), args.end());
+    return droplet(all);
+  }
+
+  fs::path dir_;
+  int calls_ = 0;
+};
+
+// ----- series.csv -----
+
+struct Series {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+
+  int column(const std::string& name) const {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return static_cast<int>(i);
+    return -1;
+  }
+  double at(std::size_t row, const std::string& name) const { return rows.at(row).at(column(name)); }
+};
+
+std::vector<std::string> split(const std::string& line, char sep) {
+  std::vector<std::string> fields;
+  std::stringstream in(line);
+  std::string f;
+  while (std::getline(in, f, sep)) fields.push_back(f);
+  if (!line.empty() && line.back() == sep) fields.emplace_back();
+  return fields;
+}
+
+// The columns every run must fill with finite numbers, at every frame.
+bool always_defined(const std::string& column) {
+  static const std::vector<std::string> columns = {
+      "time",       "particles",  "evaporated", "left_domain", "temp_mean",         "temp_min",
+      "temp_max",   "centroid_x", "centroid_y", "centroid_z",  "speed_mean",        "velocity_x",
+      "velocity_y", "velocity_z", "contact_particles", "surface_particles", "kinetic_energy"};
+  return std::find(columns.begin(), columns.end(), column) != columns.end();
+}
+
+// Every cell must be a complete number, and finite: only a measurement column other than the
+// ones above may say `nan`, for a quantity that is undefined in that frame (e.g. a contact
+// angle while the drop touches nothing). Reports what is wrong instead of throwing.
+void read_series(const fs::path& path, Series& s) {
+  std::ifstream in(path);
+  ASSERT_TRUE(in) << path << " missing";
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line)) << path << " is empty";
+  s.header = split(line, ',');
+  int line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::vector<std::string> cells = split(line, ',');
+    ASSERT_EQ(cells.size(), s.header.size()) << path << ":" << line_no << ": " << line;
+    std::vector<double> row;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      char* end = nullptr;
+      const double v = std::strtod(cells[i].c_str(), &end);
+      const bool undefined = cells[i] == "nan" && !always_defined(s.header[i]);
+      ASSERT_TRUE(!cells[i].empty() && *end == '\0' && (std::isfinite(v) || undefined))
+          << path << ":" << line_no << ": " << s.header[i] << " = '" << cells[i] << "' is not a finite number";
+      row.push_back(v);
+    }
+    s.rows.push_back(std::move(row));
+  }
+}
+
+// ----- droplet.pvd and the .vtp frames -----
+
+struct PvdEntry {
+  double timestep;
+  int part;
+  std::string file;
+};
+
+std::vector<PvdEntry> read_pvd(const fs::path& path) {
+  const std::string text = read_text(path);
+  std::vector<PvdEntry> entries;
+  const std::regex dataset(R"re(<DataSet\s+timestep="([^"]*)"\s+part="([^"]*)"\s+file="([^"]*)"\s*/>)re");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), dataset); it != std::sregex_iterator(); ++it) {
+    entries.push_back({std::stod((*it)[1]), std::stoi((*it)[2]), (*it)[3]});
+  }
+  return entries;
+}
+
+struct DataArray {
+  std::string name;
+  int components = 1;
+  std::vector<double> values;
+};
+
+struct Vtp {
+  long points = -1;                           // NumberOfPoints of the (single) piece
+  std::map<std::string, DataArray> point_data;
+  std::vector<Vec3> positions;
+};
+
+std::string attribute(const std::string& tag, const std::string& name) {
+  const std::regex re("\\b" + name + "=\"([^\"]*)\"");
+  std::smatch m;
+  return std::regex_search(tag, m, re) ? m[1].str() : std::string();
+}
+
+// The DataArrays between `open` and `close` (e.g. "<PointData", "</PointData>").
+void read_arrays(const fs::path& path, const std::string& text, const std::string& open,
+                 const std::string& close, std::vector<DataArray>& arrays) {
+  const std::size_t begin = text.find(open);
+  ASSERT_NE(begin, std::string::npos) << path << ": no " << open;
+  const std::size_t end = text.find(close, begin);
+  ASSERT_NE(end, std::string::npos) << path << ": no " << close;
+  std::size_t at = begin;
+  while ((at = text.find("<DataArray", at)) < end) {
+    const std::size_t tag_end = text.find('>', at);
+    const std::size_t body_end = text.find("</DataArray>", tag_end);
+    ASSERT_LT(body_end, end) << path << ": unterminated DataArray";
+    const std::string tag = text.substr(at, tag_end - at + 1);
+    EXPECT_EQ(attribute(tag, "format"), "ascii") << path << ": " << tag;
+    DataArray a;
+    a.name = attribute(tag, "Name");
+    const std::string comps = attribute(tag, "NumberOfComponents");
+    if (!comps.empty()) a.components = std::stoi(comps);
+    std::istringstream body(text.substr(tag_end + 1, body_end - tag_end - 1));
+    std::string token;
+    while (body >> token) {
+      char* stop = nullptr;
+      const double v = std::strtod(token.c_str(), &stop);
+      ASSERT_TRUE(*stop == '\0' && std::isfinite(v)) << path << ": array " << a.name << " holds '" << token << "'";
+      a.values.push_back(v);
+    }
+    arrays.push_back(std::move(a));
+    at = body_end;
+  }
+}
+
+// Well-formed VTK XML PolyData with one piece; every point array holds points x components
+// finite values.
+void read_vtp(const fs::path& path, Vtp& v) {
+  ASSERT_TRUE(fs::is_regular_file(path)) << path << " missing";
+  const std::string text = read_text(path);
+  ASSERT_TRUE(text.starts_with("<?xml") || text.starts_with("<VTKFile")) << path;
+  const std::size_t vtk = text.find("<VTKFile");
+  ASSERT_NE(vtk, std::string::npos) << path;
+  const std::string vtk_tag = text.substr(vtk, text.find('>', vtk) - vtk + 1);
+  EXPECT_EQ(attribute(vtk_tag, "type"), "PolyData") << path;
+  EXPECT_NE(text.find("</VTKFile>"), std::string::npos) << path << ": truncated";
+  const std::size_t piece = text.find("<Piece");
+  ASSERT_NE(piece, std::string::npos) << path;
+  EXPECT_EQ(text.find("<Piece", piece + 1), std::string::npos) << path << ": more than one piece";
+  const std::string piece_tag = text.substr(piece, text.find('>', piece) - piece + 1);
+  ASSERT_FALSE(attribute(piece_tag, "NumberOfPoints").empty()) << path;
+  v.points = std::stol(attribute(piece_tag, "NumberOfPoints"));
+
+  std::vector<DataArray> arrays;
+  read_arrays(path, text, "<PointData", "</PointData>", arrays);
+  for (DataArray& a : arrays) {
+    EXPECT_EQ(a.values.size(), static_cast<std::size_t>(v.points * a.components)) << path << ": " << a.name;
+    v.point_data[a.name] = std::move(a);
+  }
+  std::vector<DataArray> points;
+  read_arrays(path, text, "<Points>", "</Points>", points);
+  ASSERT_EQ(points.size(), 1u) << path;
+  ASSERT_EQ(points[0].components, 3) << path;
+  ASSERT_EQ(points[0].values.size(), static_cast<std::size_t>(3 * v.points)) << path;
+  for (long i = 0; i < v.points; ++i)
+    v.positions.emplace_back(points[0].values[3 * i], points[0].values[3 * i + 1], points[0].values[3 * i + 2]);
+}
+
+// What a finished run must have written into `out`, checked file against file: the .pvd
+// names one .vtp per series.csv row, at the row's time and with the row's particle count.
+struct RunFiles {
+  Series series;
+  std::vector<Vtp> frames;
+};
+
+void check_run_output(const fs::path& out, RunFiles& files) {
+  for (const char* name : {"droplet.pvd", "scene.yaml", "series.csv"})
+    ASSERT_TRUE(fs::is_regular_file(out / name)) << (out / name) << " missing";
+
+  ASSERT_NO_FATAL_FAILURE(read_series(out / "series.csv", files.series));
+  const Series& s = files.series;
+  for (const char* column : {"time", "particles", "evaporated", "left_domain", "temp_mean", "centroid_x",
+                             "centroid_y", "centroid_z", "speed_mean"})
+    ASSERT_GE(s.column(column), 0) << "series.csv has no column " << column;
+  ASSERT_GE(s.rows.size(), 2u);
+  const double initial = s.at(0, "particles");
+  EXPECT_GT(initial, 0);
+  for (std::size_t i = 0; i < s.rows.size(); ++i) {
+    if (i > 0) {
+      EXPECT_GT(s.at(i, "time"), s.at(i - 1, "time")) << "row " << i;
+    }
+    // Every particle is still there, has evaporated or has left the domain.
+    EXPECT_EQ(s.at(i, "particles") + s.at(i, "evaporated") + s.at(i, "left_domain"), initial) << "row " << i;
+  }
+  EXPECT_EQ(s.at(0, "time"), 0.0);
+
+  const std::vector<PvdEntry> pvd = read_pvd(out / "droplet.pvd");
+  std::vector<PvdEntry> particle_frames;
+  for (const PvdEntry& e : pvd) {
+    EXPECT_TRUE(fs::is_regular_file(out / e.file)) << "droplet.pvd names " << e.file << ", which is missing";
+    if (e.part == 0) particle_frames.push_back(e);
+  }
+  ASSERT_EQ(particle_frames.size(), s.rows.size()) << "one .vtp frame per series.csv row";
+  for (std::size_t i = 0; i < particle_frames.size(); ++i) {
+    const PvdEntry& e = particle_frames[i];
+    EXPECT_TRUE(e.file.ends_with(".vtp")) << e.file;
+    EXPECT_EQ(e.timestep, s.at(i, "time")) << e.file;
+    Vtp v;
+    ASSERT_NO_FATAL_FAILURE(read_vtp(out / e.file, v));
+    EXPECT_EQ(v.points, static_cast<long>(s.at(i, "particles"))) << e.file;
+    for (const char* array : {"temperature", "velocity", "neighbour_count", "in_contact", "id"})
+      EXPECT_TRUE(v.point_data.count(array)) << e.file << " has no point array " << array;
+    if (v.point_data.count("velocity")) {
+      EXPECT_EQ(v.point_data["velocity"].components, 3);
+    }
+    files.frames.push_back(std::move(v));
+  }
+}
+
+// ----- a. the built-in default scene -----
+
+TEST_F(Cli, DefaultSceneShortRunWritesConsistentOutput) {
+  const fs::path out = dir_ / "out";
+  std::vector<std::string> args = {"-q", "-o", out.string()};
+  args.insert(args.end(), kShort.begin(), kShort.end());
+  const Result r = run(args);
+  ASSERT_EQ(r.exit_code, 0) << r;
+  EXPECT_NE(r.out.find("built-in default"), std::string::npos) << r;
+
+  RunFiles files;
+  ASSERT_NO_FATAL_FAILURE(check_run_output(out, files));
+  // Frames at 0, 0.01 and 0.02 s (the last step may overshoot 0.02 a little).
+  EXPECT_EQ(files.series.rows.size(), 3u);
+  EXPECT_GE(files.series.rows.back()[files.series.column("time")], 0.02);
+  EXPECT_TRUE(fs::is_regular_file(out / "surfaces.vtp"));
+  // The first frame is the seeded drop at rest, at its initial temperature.
+  EXPECT_EQ(files.series.at(0, "speed_mean"), 0.0);
+  EXPECT_EQ(files.series.at(0, "temp_mean"), 20.0);
+  // The scene as run records the overrides.
+  const std::string scene = read_text(out / "scene.yaml");
+  EXPECT_NE(scene.find("  end: 0.02\n"), std::string::npos) << scene;
+  EXPECT_NE(scene.find("  output_interval: 0.01\n"), std::string::npos) << scene;
+}
+
+// ----- b. determinism through the CLI: the written scene.yaml reruns to the same result -----
+
+TEST_F(Cli, WrittenSceneReRunsToAnIdenticalSeries) {
+  const fs::path first = dir_ / "first", second = dir_ / "second";
+  std::vector<std::string> args = {"-q", "-o", first.string()};
+  args.insert(args.end(), kShort.begin(), kShort.end());
+  const Result a = run(args);
+  ASSERT_EQ(a.exit_code, 0) << a;
+
+  // Same overrides again (they are already in the written file, so this changes nothing),
+  // same machine, same thread count (threads: 0 = all hardware threads, both times).
+  args = {(first / "scene.yaml").string(), "-q", "-o", second.string()};
+  args.insert(args.end(), kShort.begin(), kShort.end());
+  const Result b = run(args);
+  ASSERT_EQ(b.exit_code, 0) << b;
+
+  RunFiles files;
+  ASSERT_NO_FATAL_FAILURE(check_run_output(second, files));
+  const std::string series = read_text(first / "series.csv");
+  EXPECT_EQ(read_text(second / "series.csv"), series);
+  // The frames, too, and the scene written back is the one read (to_yaml is a fixed point).
+  for (const auto& entry : fs::directory_iterator(first / "frames"))
+    EXPECT_EQ(read_text(second / "frames" / entry.path().filename()), read_text(entry.path())) << entry.path();
+  EXPECT_EQ(read_text(second / "scene.yaml"), read_text(first / "scene.yaml"));
+}
+
+// ----- c. a scene with a mesh surface: scenes/tilted_mesh.yaml -----
+
+TEST_F(Cli, TiltedMeshSceneSlidesDownhillAndStaysOnThePlate) {
+  const fs::path out = dir_ / "out";
+  const Result r = run({(kSource / "scenes" / "tilted_mesh.yaml").string(), "-q", "-o", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r;
+  // ../meshes/tilted_plate.obj is found relative to the scene file, not the working folder.
+  EXPECT_NE(r.out.find("surface 0 (tilted_plate): 36 triangles"), std::string::npos) << r;
+
+  RunFiles files;
+  ASSERT_NO_FATAL_FAILURE(check_run_output(out, files));
+  const Series& s = files.series;
+  EXPECT_EQ(s.rows.size(), 7u);  // 0, 0.025, ..., 0.15 s
+  // The mesh path is written absolute, so the written scene reruns from any folder.
+  const std::string mesh = (kSource / "meshes" / "tilted_plate.obj").lexically_normal().string();
+  EXPECT_NE(read_text(out / "scene.yaml").find(mesh), std::string::npos) << mesh;
+
+  // Why these hold: the plate is frictionless (friction 0), there is no contact-angle drag
+  // (drag_kr 0) and the drop's net tension is removed, so nothing balances the down-slope
+  // component of gravity, g sin 20 = 3.4 m/s^2: the centroid must move downhill, +x and -z.
+  // Sliding freely it would cover 0.5 g sin 20 t^2 = 38 mm in 0.15 s (it does, about 37 mm);
+  // 10 mm leaves room for the drop settling onto the plate and for numerical dissipation. The
+  // contact keeps every particle on the front (upper) side, at least the contact radius
+  // dx/2 = 0.165 mm above the plane, and the scene ends while the drop is still on the plate
+  // (the plate is 50 mm long in front of it), so nothing falls off or leaves the domain.
+  const double a = 20.0 * std::numbers::pi / 180.0;
+  const Vec3 normal(std::sin(a), 0.0, std::cos(a));     // the plate's front side
+  const Vec3 downhill(std::cos(a), 0.0, -std::sin(a));  // along the plate
+  const std::size_t last = s.rows.size() - 1;
+  const Vec3 c0(s.at(0, "centroid_x"), s.at(0, "centroid_y"), s.at(0, "centroid_z"));
+  const Vec3 c1(s.at(last, "centroid_x"), s.at(last, "centroid_y"), s.at(last, "centroid_z"));
+  EXPECT_GT(c1.x(), c0.x());
+  EXPECT_LT(c1.z(), c0.z());
+  EXPECT_GT((c1 - c0).dot(downhill), 0.010);
+  EXPECT_NEAR(c1.y(), 0.0, 1e-6);  // the scene is mirror symmetric in y
+  EXPECT_EQ(s.at(last, "particles"), s.at(0, "particles"));
+  EXPECT_EQ(s.at(last, "left_domain"), 0.0);
+  EXPECT_EQ(s.at(last, "evaporated"), 0.0);
+  for (std::size_t f = 0; f < files.frames.size(); ++f) {
+    double lowest = 1.0, farthest = 0.0, widest = 0.0;
+    for (const Vec3& x : files.frames[f].positions) {
+      lowest = std::min(lowest, x.dot(normal));
+      farthest = std::max(farthest, std::abs(x.dot(downhill)));
+      widest = std::max(widest, std::abs(x.y()));
+    }
+    EXPECT_GT(lowest, 0.0) << "frame " << f << ": a particle is below the plate";
+    EXPECT_LT(farthest, 0.030) << "frame " << f << ": a particle is past the end of the plate";
+    EXPECT_LT(widest, 0.015) << "frame " << f << ": a particle is past the side of the plate";
+  }
+}
+
+// ----- d. bad input: exit code 1, and a message that says where and what -----
+
+TEST_F(Cli, MisspeltFieldNamesFileLineAndField) {
+  const fs::path top = dir_ / "top.yaml";
+  write_text(top, "name: typo\ntime:\n  end: 0.01\ntiem: 3\n");
+  Result r = run({top.string(), "-q", "-o", (dir_ / "out").string()});
+  EXPECT_EQ(r.exit_code, 1) << r;
+  EXPECT_NE(r.err.find(top.string() + ":4: tiem: unknown field"), std::string::npos) << r;
+  EXPECT_NE(r.err.find("did you mean time?"), std::string::npos) << r;
+
+  const fs::path nested = dir_ / "nested.yaml";
+  write_text(nested, "name: typo\n\nmodel: { tension_cc: 1 }\n");
+  r = run({nested.string(), "-q", "-o", (dir_ / "out").string()});
+  EXPECT_EQ(r.exit_code, 1) << r;
+  EXPECT_NE(r.err.find(nested.string() + ":3: model.tension_cc: unknown field"), std::string::npos) << r;
+  EXPECT_NE(r.err.find("did you mean tension_c?"), std::string::npos) << r;
+  EXPECT_FALSE(fs::exists(dir_ / "out")) << "no output for a scene that was not run";
+}
+
+TEST_F(Cli, MissingSceneFileNamesThePath) {
+  const fs::path missing = dir_ / "no-such-scene.yaml";
+  const Result r = run({missing.string(), "-q", "-o", (dir_ / "out").string()});
+  EXPECT_NE(r.exit_code, 0) << r;
+  EXPECT_NE(r.exit_code, -1) << r;  // an error exit, not a crash
+  EXPECT_NE(r.err.find(missing.string()), std::string::npos) << r;
+}
+
+TEST_F(Cli, NegativeRadiusIsAnErrorNamingTheField) {
+  // An override's error names the override (docs/scene-format.md, "Overrides") ...
+  Result r = run({"-q", "-o", (dir_ / "out").string(), "--set", "drops.0.radius=-1"});
+  EXPECT_EQ(r.exit_code, 1) << r;
+  EXPECT_NE(r.err.find("drops.0.radius: must be > 0"), std::string::npos) << r;
+  // ... a whole list set from the command line and a file name the field as drops[0].radius.
+  r = run({"-q", "-o", (dir_ / "out").string(), "--set", "drops=[{radius: -1}]"});
+  EXPECT_EQ(r.exit_code, 1) << r;
+  EXPECT_NE(r.err.find("drops[0].radius: must be > 0"), std::string::npos) << r;
+  const fs::path file = dir_ / "radius.yaml";
+  write_text(file, "drops:\n  - shape: sphere\n    radius: -1.0e-3\n");
+  r = run({file.string(), "-q", "-o", (dir_ / "out").string()});
+  EXPECT_EQ(r.exit_code, 1) << r;
+  EXPECT_NE(r.err.find(file.string() + ":3: drops[0].radius: must be > 0"), std::string::npos) << r;
+}
+
+TEST_F(Cli, NanIsAnError) {
+  for (const char* value : {"nan", ".nan", "NaN", ".inf"}) {
+    const Result r = run({"-q", "-o", (dir_ / "out").string(), "--set", std::string("model.tension_c=") + value});
+    EXPECT_EQ(r.exit_code, 1) << r;
+    EXPECT_NE(r.err.find("model.tension_c"), std::string::npos) << r;
+  }
+  const Result r = run({"-q", "-o", (dir_ / "out").string(), "--set", "model.tension_c=.nan"});
+  EXPECT_NE(r.err.find("must be a finite number"), std::string::npos) << r;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+TEST_F(Cli, MissingMeshFileNamesTheMeshPath) {
+  const fs::path scene = dir_ / "mesh.yaml";
+  write_text(scene, "name: missing-mesh\nsurfaces:\n  - mesh: meshes/not-there.obj\n");
+  const Result r = run({scene.string(), "-q", "-o", (dir_ / "out").string()});
+  EXPECT_EQ(r.exit_code, 1) << r;
+  // Relative to the scene file's folder, written out absolute.
+  const std::string mesh = (dir_ / "meshes" / "not-there.obj").lexically_normal().string();
+  EXPECT_NE(r.err.find(mesh + ": file not found"), std::string::npos) << r;
+}
+
+TEST_F(Cli, MalformedSetIsBadInputAndUnknownOptionIsUsage) {
+  Result r = run({"-q", "-o", (dir_ / "out").string(), "--set", "time.end"});
+  EXPECT_EQ(r.exit_code, 1) << r;
+  EXPECT_NE(r.err.find("--set time.end: expected key=value"), std::string::npos) << r;
+  r = run({"--no-such-option"});
+  EXPECT_EQ(r.exit_code, 2) << r;
+  EXPECT_NE(r.err.find("--no-such-option"), std::string::npos) << r;
+  r = droplet({});
+  EXPECT_EQ(r.exit_code, 2) << r;  // a subcommand is required
+}
+
+TEST_F(Cli, BlowUpExitsWithCode3) {
+  // 100 m/s is beyond 10 x the sound speed (2.8 m/s), the engine's limit for a sane state.
+  const Result r = run({"-q", "-o", (dir_ / "out").string(), "--set", "drops.0.velocity=[100, 0, 0]",
+                        "--set", "time.end=0.01"});
+  EXPECT_EQ(r.exit_code, 3) << r;
+  EXPECT_NE(r.err.find("simulation blew up"), std::string::npos) << r;
+}
+
+// ----- e. default-scene -----
+
+// tests/test_scene.cpp checks that scenes/slope.yaml parses to the built-in default; this
+// checks that the `default-scene` command prints it, comments and all.
+TEST_F(Cli, DefaultScenePrintsScenesSlopeYaml) {
+  const Result r = droplet({"default-scene"});
+  ASSERT_EQ(r.exit_code, 0) << r;
+  EXPECT_EQ(r.out, read_text(kSource / "scenes" / "slope.yaml"));
+  EXPECT_EQ(r.err, "");
+}
+
+// ----- the committed meshes (meshes/, written by scripts/make-meshes.py) -----
+
+// Each file loads through the CLI with its documented size and units ...
+TEST_F(Cli, CommittedMeshesLoad) {
+  const fs::path scene = dir_ / "meshes.yaml";
+  const std::string m = (kSource / "meshes").string();
+  write_text(scene, "drops: []\n"
+                    "surfaces:\n"
+                    "  - { mesh: \"" + m + "/tilted_plate.obj\" }\n"
+                    "  - { mesh: \"" + m + "/level_plate.stl\", scale: 0.001 }\n"
+                    "  - { mesh: \"" + m + "/bowl.ply\" }\n");
+  const Result r = run({scene.string(), "-q", "-o", (dir_ / "out").string()});
+  ASSERT_EQ(r.exit_code, 0) << r;
+  EXPECT_NE(r.out.find("surface 0 (tilted_plate): 36 triangles"), std::string::npos) << r;
+  EXPECT_NE(r.out.find("surface 1 (level_plate): 32 triangles"), std::string::npos) << r;
+  EXPECT_NE(r.out.find("surface 2 (bowl): 360 triangles"), std::string::npos) << r;
+}
+
+// ... and is wound counter-clockwise seen from the side a drop sits on, which the contact
+// takes for the front (outside) side.
+TEST_F(Cli, CommittedMeshesFaceTheDrop) {
+  using droplet::collision::TriangleMesh;
+  auto normal = [](const TriangleMesh& mesh, const Eigen::Vector3i& t) {
+    const Vec3& a = mesh.vertices[t[0]];
+    return Vec3((mesh.vertices[t[1]] - a).cross(mesh.vertices[t[2]] - a).normalized());
+  };
+  const double a = 20.0 * std::numbers::pi / 180.0;
+
+  TriangleMesh plate = droplet::collision::load_mesh(kSource / "meshes" / "tilted_plate.obj");
+  EXPECT_TRUE(plate.bounds_min().isApprox(Vec3(-0.03 * std::cos(a), -0.015, -0.03 * std::sin(a)), 1e-6));
+  EXPECT_TRUE(plate.bounds_max().isApprox(Vec3(0.03 * std::cos(a), 0.015, 0.03 * std::sin(a)), 1e-6));
+  for (const auto& t : plate.triangles)
+    EXPECT_GT(normal(plate, t).dot(Vec3(std::sin(a), 0.0, std::cos(a))), 1.0 - 1e-9);
+
+  TriangleMesh level = droplet::collision::load_mesh(kSource / "meshes" / "level_plate.stl");
+  droplet::collision::transform_mesh(level, 0.001, Vec3::Zero(), Vec3::Zero());  // mm -> m
+  EXPECT_TRUE(level.bounds_min().isApprox(Vec3(-0.02, -0.02, 0.0), 1e-9));
+  EXPECT_TRUE(level.bounds_max().isApprox(Vec3(0.02, 0.02, 0.0), 1e-9));
+  for (const auto& t : level.triangles) EXPECT_GT(normal(level, t).z(), 1.0 - 1e-9);
+
+  // The inside of a sphere of radius 0.04 m centred 0.04 m above the origin, up to 0.02 m
+  // from the axis: every normal points up and towards that centre.
+  TriangleMesh bowl = droplet::collision::load_mesh(kSource / "meshes" / "bowl.ply");
+  EXPECT_NEAR(bowl.bounds_min().z(), 0.0, 1e-9);
+  EXPECT_NEAR(bowl.bounds_max().z(), 0.04 - std::sqrt(0.04 * 0.04 - 0.02 * 0.02), 1e-6);
+  EXPECT_NEAR(bowl.bounds_max().x(), 0.02, 1e-6);
+  const Vec3 centre(0.0, 0.0, 0.04);
+  for (const auto& t : bowl.triangles) {
+    const Vec3 n = normal(bowl, t);
+    const Vec3 mid = (bowl.vertices[t[0]] + bowl.vertices[t[1]] + bowl.vertices[t[2]]) / 3.0;
+    EXPECT_GT(n.z(), 0.0);
+    EXPECT_GT(n.dot((centre - mid).normalized()), 0.99);
+  }
+}
+
+}  // namespace
