@@ -41,3 +41,8 @@ if(DROPLET_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+
+option(DROPLET_BUILD_BENCH "Build the Google Benchmark programs (bench/)" ON)
+if(DROPLET_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

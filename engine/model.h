@@ -27,7 +27,9 @@ struct FluidParams {
 struct TensionParams {
   double c = 8.0e-5;                   // N, the paper's c
   int neighbour_threshold = 0;         // the paper's N; 0 = 0.75 * full lattice neighbour count
-  bool remove_net_force = true;        // subtract each drop's mean tension (docs/model.md)
+  // false = the paper's force as written; true subtracts each drop's mean tension, without
+  // which a drop propels itself (docs/model.md, section 3).
+  bool remove_net_force = false;
 };
 
 // Sato et al. dynamic contact angle drag, eq. (2): R_i = k_r |v_i . f_i| (-v_i).

@@ -66,6 +66,10 @@ model:
                                  # 30 makes the drop evaporate in seconds, not minutes
   neighbour_heat_rule: paper     # paper (one-sided, as published) | symmetric
 
+collision:
+  backend: fcl                   # fcl | bullet: the library that finds the triangles near a
+                                 # particle; both give the same contacts, they differ in speed
+
 # The drop's centre sits radius + dx/2 above the plate along its normal (sin 30, 0, cos 30),
 # 15 mm up-slope from the plate centre along (-cos 30, 0, sin 30).
 drops:
@@ -567,6 +571,14 @@ Scene read_scene(const Field& root, const std::filesystem::path& base) {
                              }},
                         });
                   }),
+          section("collision",
+                  [&](const Field& k) {
+                    read_map(k, {{"backend", [&](const Field& e) {
+                                    s.collision.backend = e.choice({"fcl", "bullet"}) == 0
+                                                              ? CollisionBackend::fcl
+                                                              : CollisionBackend::bullet;
+                                  }}});
+                  }),
           section("surfaces",
                   [&](const Field& k) {
                     if (k.node.IsNull()) return;
@@ -802,6 +814,8 @@ std::string to_yaml(const Scene& s) {
   o << "  heat_time_scale: " << fmt(m.heat.heat_time_scale) << "\n";
   o << "  neighbour_heat_rule: "
     << (m.heat.neighbour_rule == NeighbourHeatRule::symmetric ? "symmetric" : "paper") << "\n";
+  o << "collision:\n";
+  o << "  backend: " << (s.collision.backend == CollisionBackend::bullet ? "bullet" : "fcl") << "\n";
   o << "drops:" << (s.drops.empty() ? " []" : "") << "\n";
   for (const DropSpec& d : s.drops) {
     const bool sphere = d.shape == DropSpec::Shape::sphere;

@@ -42,6 +42,10 @@ model:
                                  # 30 makes the drop evaporate in seconds, not minutes
   neighbour_heat_rule: paper     # paper (one-sided, as published) | symmetric
 
+collision:
+  backend: fcl                   # fcl | bullet: the library that finds the triangles near a
+                                 # particle; both give the same contacts, they differ in speed
+
 # The drop's centre sits radius + dx/2 above the plate along its normal (sin 30, 0, cos 30),
 # 15 mm up-slope from the plate centre along (-cos 30, 0, sin 30).
 drops:

@@ -7,7 +7,10 @@ function(droplet_test name)
   target_compile_definitions(${name} PRIVATE
     DROPLET_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     DROPLET_BINARY="$<TARGET_FILE:droplet>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # Passive OpenMP waiting: ctest -j2 runs two multithreaded tests on two cores, and spinning
+  # workers of one test would steal the cores of the other (25x slower, measured).
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT 600 ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 endfunction()
 
 droplet_test(test_collision droplet_collision)
@@ -18,4 +21,7 @@ droplet_test(test_neighbour_grid droplet_engine)
 droplet_test(test_hirayama_heat droplet_engine)
 droplet_test(test_abe_tension droplet_engine)
 droplet_test(test_sato_drag droplet_engine)
+droplet_test(test_measure droplet_engine)
 droplet_test(test_simulation droplet_app)
+droplet_test(test_cli droplet_app)
+add_dependencies(test_cli droplet)  # runs the real executable (DROPLET_BINARY)

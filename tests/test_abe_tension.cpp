@@ -60,6 +60,7 @@ TEST(AbeTension, NetForceOfEachDropIsRemoved) {
   cloud.connect(2.6 * dx);
   TensionParams params;
   params.c = 1e-4;
+  params.remove_net_force = true;
   compute_abe_tension(params, 60, cloud.nl, cloud.p);
   const int drops = label_drops(cloud.nl, cloud.p);
   ASSERT_EQ(drops, 2);

@@ -115,7 +115,7 @@ air: { temperature: 41.5 }
 model:
   tension_c: 7.2e-5
   neighbour_threshold: 17
-  remove_net_tension: false
+  remove_net_tension: true
   drag_kr: 1.5e-6
   drag_velocity_epsilon: 2.0e-3
   conductivity_k: 0.55
@@ -216,7 +216,7 @@ TEST(SceneKeys, EveryDocumentedKeyLandsInItsField) {
   EXPECT_EQ(m.heat.air_temperature, 41.5);
   EXPECT_EQ(m.tension.c, 7.2e-5);
   EXPECT_EQ(m.tension.neighbour_threshold, 17);
-  EXPECT_FALSE(m.tension.remove_net_force);
+  EXPECT_TRUE(m.tension.remove_net_force);
   EXPECT_EQ(m.drag.k_r, 1.5e-6);
   EXPECT_EQ(m.drag.velocity_epsilon, 2.0e-3);
   EXPECT_EQ(m.heat.conductivity_k, 0.55);
@@ -647,6 +647,38 @@ TEST(SceneFiles, SessileIsLevelAtRestWithoutEvaporation) {
   EXPECT_EQ(s.surfaces[0].material.temperature, 20.0);
   EXPECT_EQ(s.model.heat.evaporation_temperature, 100.0);
   EXPECT_EQ(s.time.end, 1.0);
+}
+
+TEST(SceneCollision, BackendIsReadAndWrittenBack) {
+  EXPECT_EQ(parse_scene("name: a\n", "x.yaml").collision.backend, CollisionBackend::fcl);
+  EXPECT_EQ(default_scene().collision.backend, CollisionBackend::fcl);
+  EXPECT_EQ(load_scene(kSource / "scenes" / "slope.yaml").collision.backend, CollisionBackend::fcl);
+  EXPECT_EQ(parse_scene("collision:\n", "x.yaml").collision.backend, CollisionBackend::fcl);
+  EXPECT_EQ(parse_scene("collision: { backend: fcl }\n", "x.yaml").collision.backend,
+            CollisionBackend::fcl);
+
+  const Scene s = parse_scene("name: a\ncollision: { backend: bullet }\n", "x.yaml");
+  EXPECT_EQ(s.collision.backend, CollisionBackend::bullet);
+  const std::string yaml = to_yaml(s);
+  EXPECT_NE(yaml.find("\ncollision:\n  backend: bullet\n"), std::string::npos) << yaml;
+  EXPECT_EQ(parse_scene(yaml, "y.yaml").collision.backend, CollisionBackend::bullet);
+  EXPECT_NE(to_yaml(default_scene()).find("\ncollision:\n  backend: fcl\n"), std::string::npos);
+
+  EXPECT_EQ(default_scene({{"collision.backend", "bullet"}}).collision.backend,
+            CollisionBackend::bullet);
+}
+
+TEST(SceneCollision, UnknownBackendNamesLineAndAllowedValues) {
+  EXPECT_EQ(error_of("name: a\ncollision:\n  backend: bulet\n"),
+            "scenes/x.yaml:3: collision.backend: expected one of fcl | bullet, got \"bulet\"");
+  EXPECT_EQ(error_of("name: a\ncollision: { backend: [fcl] }\n"),
+            "scenes/x.yaml:2: collision.backend: expected one of fcl | bullet, got a list of 1");
+  EXPECT_EQ(error_of("name: a\n\ncollision:\n  backnd: bullet\n"),
+            "scenes/x.yaml:4: collision.backnd: unknown field (did you mean backend?)");
+  EXPECT_EQ(error_of("collision: bullet\n"),
+            "scenes/x.yaml:1: collision: expected a map with keys backend, got \"bullet\"");
+  EXPECT_EQ(error_of("name: a\n", {{"collision.backend", "Bullet"}}),
+            "--set collision.backend: expected one of fcl | bullet, got \"Bullet\"");
 }
 
 }  // namespace

@@ -26,7 +26,7 @@ std::string plate_scene(double slope_deg, double end_time) {
          "time: { end: " + std::to_string(end_time) + ", output_interval: 0.1 }\n"
          "domain: { min: [-0.06, -0.03, -0.04], max: [0.06, 0.03, 0.04] }\n"
          "fluid: { particle_spacing: " + std::to_string(kSpacing) + " }\n"
-         "model: { tension_c: 1.0e-5, evaporation_temperature: 100 }\n"
+         "model: { tension_c: 1.0e-5, remove_net_tension: true, evaporation_temperature: 100 }\n"
          "drops:\n"
          "  - { radius: " + std::to_string(kRadius) + ", position: [" +
          std::to_string(lift * std::sin(a)) + ", 0, " + std::to_string(lift * std::cos(a)) +
@@ -94,7 +94,8 @@ TEST(SimulationPhysics, DropInWarmAirEvaporatesFromItsSurfaceUntilNoneIsLeft) {
   const std::string yaml =
       "time: { end: 100, output_interval: 1 }\n"
       "fluid: { particle_spacing: 2.0e-4, gravity: [0, 0, 0] }\n"
-      "model: { tension_c: 1.0e-5, evaporation_temperature: 30, heat_time_scale: 200 }\n"
+      "model: { tension_c: 1.0e-5, remove_net_tension: true, evaporation_temperature: 30,\n"
+      "         heat_time_scale: 200 }\n"
       "air: { temperature: 40 }\n"
       "drops: [ { radius: 1.0e-3, temperature: 20 } ]\n"
       "surfaces: []\n";
@@ -128,9 +129,11 @@ TEST(SimulationPhysics, DropInWarmAirEvaporatesFromItsSurfaceUntilNoneIsLeft) {
   EXPECT_EQ(sim.evaporated(), initial);
 }
 
-std::vector<double> state_after(int threads, int steps) {
+std::vector<double> state_after(int threads, int steps,
+                                scenes::CollisionBackend backend = scenes::CollisionBackend::fcl) {
   omp_set_num_threads(threads);
-  const scenes::Scene scene = scenes::parse_scene(plate_scene(30.0, 1.0), "det.yaml");
+  scenes::Scene scene = scenes::parse_scene(plate_scene(30.0, 1.0), "det.yaml");
+  scene.collision.backend = backend;
   BuiltScene built = build_scene(scene);
   for (int s = 0; s < steps; ++s) built.simulation->step();
   std::vector<double> state;
@@ -147,6 +150,13 @@ std::vector<double> state_after(int threads, int steps) {
 TEST(SimulationDeterminism, SameThreadCountGivesIdenticalState) {
   const int threads = std::max(2, omp_get_num_procs());
   EXPECT_EQ(state_after(threads, 300), state_after(threads, 300));
+}
+
+TEST(SimulationDeterminism, FclAndBulletGiveIdenticalState) {
+  // Both backends share the exact closest-point code and break exact ties the same way; they
+  // differ only in how they find the candidate triangles, so a whole run must agree bit for bit.
+  EXPECT_EQ(state_after(2, 300, scenes::CollisionBackend::fcl),
+            state_after(2, 300, scenes::CollisionBackend::bullet));
 }
 
 TEST(SimulationDeterminism, OneAndTwoThreadsGiveIdenticalState) {
