@@ -28,7 +28,10 @@ air:
   temperature: 20.0              # degC, t_a = drop temperature: no heat flows
 
 model:
-  tension_c: 8.0e-5              # N, c
+  tension_c: 2.4e-4              # N, c: settles near 50 degrees at this resolution (R/6).
+                                 # At 8e-5 (the slope scene's value, held there by Sato drag)
+                                 # a drop at rest on a level plate spreads into a film three
+                                 # particles thick that tears into droplets within 0.1 s.
   neighbour_threshold: 0         # N; 0 = automatic
   remove_net_tension: true
   drag_kr: 0.0                   # N, k_r
