@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "cli/measure.h"
 #include "cli/run.h"
 #include "collision/triangle_mesh.h"
 #include "engine/simulation.h"
@@ -47,6 +48,10 @@ int run_command(const std::string& scene_file, std::string output_dir,
               << "final: particles " << f.particles << ", evaporated " << f.evaporated
               << ", left domain " << f.left_domain << ", mean temperature " << f.temp_mean
               << " degC, centroid [" << f.centroid.transpose() << "] m\n"
+              << "final drop: contact angle " << f.drop.contact_angle_deg << " deg (advancing "
+              << f.drop.advancing_deg << ", receding " << f.drop.receding_deg << " deg), base radius "
+              << f.drop.base_radius << " m, height " << f.drop.height << " m, wetted area "
+              << f.drop.wetted_area << " m^2, volume " << f.drop.volume << " m^3\n"
               << "stage seconds: contact " << r.profile.contact << ", neighbours "
               << r.profile.neighbours << ", density " << r.profile.density << ", tension "
               << r.profile.tension << ", forces " << r.profile.forces << ", heat " << r.profile.heat
@@ -54,9 +59,11 @@ int run_command(const std::string& scene_file, std::string output_dir,
               << "output: " << output_dir << "/\n"
               << "  droplet.pvd          open in ParaView (particles over time + surfaces)\n"
               << "  frames/frame_*.vtp   particles: temperature, velocity, density, pressure,\n"
-              << "                       neighbour_count, in_contact, tension, id\n"
+              << "                       neighbour_count, wall_* (distance -1: none near),\n"
+              << "                       in_contact, tension, drop_label, id\n"
               << "  surfaces.vtp         the solid surfaces\n"
-              << "  series.csv           one row per frame\n"
+              << "  series.csv           one row per frame (measure again: droplet measure "
+              << output_dir << ")\n"
               << "  scene.yaml           the scene as run (rerun: droplet run " << output_dir
               << "/scene.yaml)\n";
     return 0;
@@ -70,6 +77,16 @@ int run_command(const std::string& scene_file, std::string output_dir,
     std::cerr << "\nerror: " << e.what() << "\n";
     return kBlewUp;
   } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kBadInput;
+  }
+}
+
+int measure_command(const std::string& dir) {
+  try {
+    droplet::measure_output(dir, std::cout);
+    return 0;
+  } catch (const std::exception& e) {  // SceneError, FrameError, I/O: the message names the path
     std::cerr << "error: " << e.what() << "\n";
     return kBadInput;
   }
@@ -94,6 +111,13 @@ int main(int argc, char** argv) {
 
   CLI::App* print = app.add_subcommand("default-scene", "Print the built-in default scene as YAML");
 
+  std::string measure_dir;
+  CLI::App* measure = app.add_subcommand(
+      "measure", "Measure the drop again from a run's saved frames: OUTDIR/measures.csv");
+  // No CLI11 existence check: measure_output names a missing folder and exits with kBadInput.
+  measure->add_option("outdir", measure_dir, "Output folder of a run (holds droplet.pvd, scene.yaml)")
+      ->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -104,5 +128,6 @@ int main(int argc, char** argv) {
     std::cout << droplet::scenes::default_scene_yaml();
     return 0;
   }
+  if (*measure) return measure_command(measure_dir);
   return run_command(scene_file, output_dir, sets, quiet);
 }

@@ -7,19 +7,27 @@
 #include <limits>
 #include <stdexcept>
 
+#include "cli/frame_io.h"
+
 namespace droplet {
 
 namespace {
 
-// Shortest text that reads back to the same double: output is exact and deterministic.
-std::string number(double value) {
-  char buffer[32];
+// Shortest text that reads back to the same double (cli/frame_io.h): output is exact and
+// deterministic, and droplet measure reads the frames back bit for bit.
+std::string number(double value) { return format_number(value); }
+
+// As number(), but an undefined value is `nan` whatever its sign bit.
+std::string number_or_nan(double value) { return format_number_or_nan(value); }
+
+// An integer as an integer: a shortest double writes 100000 as `1e+05`, and VTK's ascii reader
+// then fails on the whole integer array (and so the frame).
+template <typename T>
+std::string integer(T value) {
+  char buffer[24];
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
   return std::string(buffer, result.ptr);
 }
-
-// As number(), but an undefined value is `nan` whatever its sign bit.
-std::string number_or_nan(double value) { return std::isnan(value) ? "nan" : number(value); }
 
 std::ofstream open_for_writing(const std::filesystem::path& path) {
   std::ofstream out(path);
@@ -70,6 +78,13 @@ FrameSummary summarize(const Simulation& sim) {
   return s;
 }
 
+// Every field droplet measure needs (engine/measure.h) is written, so that a frame read back
+// (cli/frame_io.h) measures exactly as the run did: position, velocity, neighbour_count,
+// wall_neighbours, wall_distance, wall_normal, in_contact, drop_label; besides those, the
+// fields a user looks at in ParaView. Floating point with the shortest round-trip text,
+// integers as integers. wall_distance is kFarFromWalls (-1) where no surface is within reach
+// (+infinity in memory; every value in a frame is finite); wall_surface is -1 there too, and
+// wall_normal is that of the last surface found.
 void write_particles_vtp(const std::filesystem::path& path, const Particles& p) {
   std::ofstream out = open_for_writing(path);
   const std::size_t n = p.size();
@@ -78,18 +93,27 @@ void write_particles_vtp(const std::filesystem::path& path, const Particles& p) 
       << "<Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n
       << "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
       << "<PointData Scalars=\"temperature\" Vectors=\"velocity\">\n";
-  auto scalar = [&](const auto& v) { out << number(static_cast<double>(v)) << ' '; };
+  auto scalar = [&](double v) { out << number(v) << ' '; };
+  auto whole = [&](auto v) { out << integer(+v) << ' '; };  // + : a uint8_t as a number
   auto vector = [&](const Vec3& v) {
     out << number(v.x()) << ' ' << number(v.y()) << ' ' << number(v.z()) << ' ';
+  };
+  auto distance = [&](double d) {
+    scalar(d == std::numeric_limits<double>::infinity() ? kFarFromWalls : d);
   };
   data_array(out, "Float64", "temperature", 1, p.temperature, scalar);
   data_array(out, "Float64", "velocity", 3, p.velocity, vector);
   data_array(out, "Float64", "density", 1, p.density, scalar);
   data_array(out, "Float64", "pressure", 1, p.pressure, scalar);
-  data_array(out, "Int32", "neighbour_count", 1, p.neighbour_count, scalar);
-  data_array(out, "UInt8", "in_contact", 1, p.in_contact, scalar);
+  data_array(out, "Int32", "neighbour_count", 1, p.neighbour_count, whole);
+  data_array(out, "Float64", "wall_neighbours", 1, p.wall_neighbours, scalar);
+  data_array(out, "Float64", "wall_distance", 1, p.wall_distance, distance);
+  data_array(out, "Float64", "wall_normal", 3, p.wall_normal, vector);
+  data_array(out, "Int32", "wall_surface", 1, p.wall_surface, whole);
+  data_array(out, "UInt8", "in_contact", 1, p.in_contact, whole);
   data_array(out, "Float64", "tension", 3, p.tension, vector);
-  data_array(out, "UInt32", "id", 1, p.id, scalar);
+  data_array(out, "Int32", "drop_label", 1, p.drop_label, whole);
+  data_array(out, "UInt32", "id", 1, p.id, whole);
   out << "</PointData>\n<Points>\n";
   data_array(out, "Float64", "position", 3, p.position, vector);
   out << "</Points>\n<Verts>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";

@@ -1,5 +1,6 @@
 #include "engine/abe_tension.h"
 
+#include <algorithm>
 #include <numeric>
 
 namespace droplet {
@@ -21,7 +22,11 @@ void compute_abe_tension(const TensionParams& params, int neighbour_threshold,
     }
     const double length = inward.norm();
     // A particle surrounded evenly has no inward direction and so no tension.
-    if (length > 1e-9 * count) p.tension[i] = (params.c / count) * (inward / length);
+    if (length <= 1e-9 * count) continue;
+    const double fade = params.threshold_ramp > 0.0
+                            ? std::min(1.0, (neighbour_threshold - count) / params.threshold_ramp)
+                            : 1.0;
+    p.tension[i] = (fade * params.c / count) * (inward / length);
   }
 }
 

@@ -30,11 +30,18 @@ struct TensionParams {
   // false = the paper's force as written; true subtracts each drop's mean tension, without
   // which a drop propels itself (docs/model.md, section 3).
   bool remove_net_force = false;
+  // 0 = the paper's hard switch at N. > 0: the force fades linearly to zero over this many
+  // neighbours below N, so a particle crossing the threshold is not kicked (docs/model.md, 3).
+  double threshold_ramp = 0.0;
 };
 
 // Sato et al. dynamic contact angle drag, eq. (2): R_i = k_r |v_i . f_i| (-v_i).
 struct DragParams {
-  double k_r = 0.0;                    // N
+  double k_r = 0.0;                    // N, per particle that feels tension (the paper)
+  // Beyond the paper: drag per unit length of contact line, N/m, on the particles of the
+  // contact line only (touching the solid and exposed); each gets contact_line_k * dx, so the
+  // total does not change with the particle spacing (docs/model.md, section 4).
+  double contact_line_k = 0.0;
   double velocity_epsilon = 1.0e-3;    // m/s, regularises the unit velocity near v = 0
 };
 

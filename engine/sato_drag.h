@@ -10,6 +10,13 @@
 //
 // which is the explicit update when dt * gamma << 1, never reverses a velocity and is stable
 // at any k_r (an explicit drag flips velocities once dt * gamma > 2).
+//
+// Beyond the paper (DragParams::contact_line_k, N/m): the paper's k_r acts on every particle
+// that feels tension, which with a fluid-only N_i is the whole free surface and the whole base,
+// and its total grows as (R/dx)^2. The contact-line drag acts only on contact-line particles:
+// touching the solid (in_contact) and exposed (N_i + wall share < N), one row of them along
+// the line, each with coefficient contact_line_k * dx, so the total is contact_line_k times the
+// line's length at any spacing. Both terms add up in the same implicit update.
 #pragma once
 
 #include "engine/model.h"
@@ -17,7 +24,9 @@
 
 namespace droplet {
 
-// Reads tension. Updates velocity. `dt` in s, `particle_mass` in kg.
-void apply_sato_drag(const DragParams& params, double particle_mass, double dt, Particles& p);
+// Reads tension, in_contact, neighbour_count, wall_neighbours. Updates velocity. `dt` in s,
+// `particle_mass` in kg, `particle_spacing` in m, `neighbour_threshold` the paper's N.
+void apply_sato_drag(const DragParams& params, double particle_mass, double particle_spacing,
+                     int neighbour_threshold, double dt, Particles& p);
 
 }  // namespace droplet

@@ -72,7 +72,8 @@ void Simulation::kick(double dt) {
     const auto k = static_cast<std::size_t>(i);
     particles_.velocity[k] += dt * particles_.acceleration[k];
   }
-  apply_sato_drag(model_.drag, constants_.particle_mass, dt, particles_);
+  apply_sato_drag(model_.drag, constants_.particle_mass, model_.fluid.particle_spacing,
+                  constants_.neighbour_threshold, dt, particles_);
 }
 
 void Simulation::drift(double dt) {

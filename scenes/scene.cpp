@@ -554,7 +554,11 @@ Scene read_scene(const Field& root, const std::filesystem::path& base) {
                             num("tension_c", m.tension.c, kNonNegative, "N"),
                             whole("neighbour_threshold", m.tension.neighbour_threshold, 0),
                             flag("remove_net_tension", m.tension.remove_net_force),
+                            num("tension_threshold_ramp", m.tension.threshold_ramp, kNonNegative,
+                                "neighbours"),
                             num("drag_kr", m.drag.k_r, kNonNegative, "N"),
+                            num("drag_contact_line_kr", m.drag.contact_line_k, kNonNegative,
+                                "N/m"),
                             num("drag_velocity_epsilon", m.drag.velocity_epsilon, kPositive, "m/s"),
                             num("conductivity_k", m.heat.conductivity_k, kNonNegative, "1/s"),
                             {"evaporation_temperature",
@@ -807,7 +811,9 @@ std::string to_yaml(const Scene& s) {
   o << "  tension_c: " << fmt(m.tension.c) << "\n";
   o << "  neighbour_threshold: " << m.tension.neighbour_threshold << "\n";
   o << "  remove_net_tension: " << (m.tension.remove_net_force ? "true" : "false") << "\n";
+  o << "  tension_threshold_ramp: " << fmt(m.tension.threshold_ramp) << "\n";
   o << "  drag_kr: " << fmt(m.drag.k_r) << "\n";
+  o << "  drag_contact_line_kr: " << fmt(m.drag.contact_line_k) << "\n";
   o << "  drag_velocity_epsilon: " << fmt(m.drag.velocity_epsilon) << "\n";
   o << "  conductivity_k: " << fmt(m.heat.conductivity_k) << "\n";
   o << "  evaporation_temperature: " << fmt(m.heat.evaporation_temperature) << "\n";

@@ -587,4 +587,95 @@ TEST_F(Cli, CommittedMeshesFaceTheDrop) {
   }
 }
 
+// ----- f. droplet measure: the drop measures again, from the saved frames -----
+
+// The lines of a text file, without their line ends.
+std::vector<std::string> read_lines(const fs::path& path) {
+  std::vector<std::string> lines;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) lines.push_back(line);
+  return lines;
+}
+
+// The honest check that a frame holds everything the measures need: measured again from the
+// frames, every column equals series.csv's as text, so the same doubles to the last bit (both
+// files write shortest round-trip numbers), including where a measure is `nan`.
+TEST_F(Cli, MeasureFromFramesEqualsSeriesBitForBit) {
+  const fs::path out = dir_ / "out";
+  const Result r = run({"-q", "-o", out.string(), "--set", "time.end=0.03", "--set", "time.output_interval=0.01"});
+  ASSERT_EQ(r.exit_code, 0) << r;
+  EXPECT_NE(r.out.find("final drop: contact angle "), std::string::npos) << r;
+  EXPECT_NE(r.out.find(" m^2, volume "), std::string::npos) << r;
+
+  const Result m = droplet({"measure", out.string()});
+  ASSERT_EQ(m.exit_code, 0) << m;
+  EXPECT_NE(m.out.find("written: " + (out / "measures.csv").string()), std::string::npos) << m;
+  EXPECT_NE(m.out.find("contact deg  advancing deg  receding deg"), std::string::npos) << m;
+
+  const std::vector<std::string> measures = read_lines(out / "measures.csv");
+  const std::vector<std::string> series = read_lines(out / "series.csv");
+  ASSERT_FALSE(measures.empty()) << "measures.csv is empty";
+  ASSERT_FALSE(series.empty());
+  EXPECT_EQ(measures[0], "time,particles,contact_angle_deg,base_radius,height,advancing_deg,"
+                         "receding_deg,wetted_area,volume");
+  // One row per frame: 0, 0.01, 0.02, 0.03 s, as in series.csv and droplet.pvd.
+  ASSERT_EQ(measures.size(), 5u);
+  ASSERT_EQ(measures.size(), series.size());
+  std::size_t frames = 0;
+  for (const PvdEntry& e : read_pvd(out / "droplet.pvd")) frames += e.part == 0;
+  EXPECT_EQ(frames, measures.size() - 1);
+
+  const std::vector<std::string> m_header = split(measures[0], ','), s_header = split(series[0], ',');
+  for (std::size_t row = 1; row < measures.size(); ++row) {
+    const std::vector<std::string> m_cells = split(measures[row], ','), s_cells = split(series[row], ',');
+    ASSERT_EQ(m_cells.size(), m_header.size()) << "measures.csv row " << row << ": " << measures[row];
+    for (std::size_t c = 0; c < m_header.size(); ++c) {
+      const auto it = std::find(s_header.begin(), s_header.end(), m_header[c]);
+      ASSERT_NE(it, s_header.end()) << "series.csv has no column " << m_header[c];
+      const auto sc = static_cast<std::size_t>(it - s_header.begin());
+      ASSERT_LT(sc, s_cells.size()) << "series.csv row " << row;
+      EXPECT_EQ(m_cells[c], s_cells[sc]) << "row " << row << ", column " << m_header[c];
+    }
+  }
+  // Not a comparison of nan with nan only: by 0.03 s the drop sits on the plate.
+  const std::vector<std::string> last = split(measures.back(), ',');
+  EXPECT_NE(last[2], "nan") << measures.back();
+  EXPECT_NE(last[5], "nan") << measures.back();
+}
+
+TEST_F(Cli, MeasureBrokenFrameIsAnErrorNamingTheFrame) {
+  const fs::path out = dir_ / "out";
+  std::vector<std::string> args = {"-q", "-o", out.string()};
+  args.insert(args.end(), kShort.begin(), kShort.end());
+  const Result r = run(args);
+  ASSERT_EQ(r.exit_code, 0) << r;
+
+  const fs::path frame = out / "frames" / "frame_00001.vtp";
+  const std::string text = read_text(frame);
+  ASSERT_GT(text.size(), 100u);
+  write_text(frame, text.substr(0, text.size() / 2));  // as if the disk filled up mid-frame
+  const Result m = droplet({"measure", out.string()});
+  EXPECT_EQ(m.exit_code, 1) << m;
+  EXPECT_NE(m.err.find("error: " + frame.string() + ": "), std::string::npos) << m;
+  EXPECT_FALSE(fs::exists(out / "measures.csv")) << "no measures from a broken run folder";
+}
+
+TEST_F(Cli, MeasureMissingFolderOrPvdNamesThePath) {
+  const fs::path missing = dir_ / "no-such-run";
+  Result m = droplet({"measure", missing.string()});
+  EXPECT_EQ(m.exit_code, 1) << m;
+  EXPECT_NE(m.err.find(missing.string()), std::string::npos) << m;
+
+  // A folder, but not a run's: no droplet.pvd.
+  const fs::path empty = dir_ / "empty";
+  fs::create_directories(empty);
+  m = droplet({"measure", empty.string()});
+  EXPECT_EQ(m.exit_code, 1) << m;
+  EXPECT_NE(m.err.find((empty / "droplet.pvd").string()), std::string::npos) << m;
+
+  m = droplet({"measure"});
+  EXPECT_EQ(m.exit_code, 2) << m;  // the folder is required: a usage error
+}
+
 }  // namespace

@@ -1,0 +1,252 @@
+// cli/frame_io: a frame written by cli/output.cpp's writer reads back to the same particles, bit
+// for bit, awkward values included; a broken frame or .pvd is an error naming the file and what
+// is wrong.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include "cli/frame_io.h"
+#include "cli/output.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using droplet::FrameError;
+using droplet::Particles;
+using droplet::Vec3;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+// The same double, to the bit (-0 differs from 0, every NaN payload counts).
+::testing::AssertionResult same_bits(double a, double b) {
+  if (std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b))
+    return ::testing::AssertionSuccess();
+  std::ostringstream text;
+  text.precision(17);
+  text << a << " and " << b << " differ in their bits";
+  return ::testing::AssertionFailure() << text.str();
+}
+
+void expect_same(const Vec3& a, const Vec3& b, const std::string& what) {
+  for (int k = 0; k < 3; ++k) EXPECT_TRUE(same_bits(a[k], b[k])) << what << "[" << k << "]";
+}
+
+class FrameIo : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("droplet-test-frame-io-" + std::string(info->name()) + "-" + std::to_string(getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  fs::path dir_;
+};
+
+// Four particles with the values a shortest-text writer and reader could get wrong.
+Particles awkward_particles() {
+  Particles p;
+  for (int i = 0; i < 4; ++i) p.add(Vec3::Zero(), Vec3::Zero(), 20.0);
+  p.position[0] = Vec3(-0.0, 1e-300, -1e300);
+  p.position[1] = Vec3(0.1 + 0.2, std::nextafter(1.0, 2.0), 4.9406564584124654e-324);  // a denormal
+  p.position[2] = Vec3(-1.7976931348623157e308, 2.2250738585072014e-308, 123456789.123456789);
+  p.position[3] = Vec3(1.0 / 3.0, -2.0 / 3.0, 1e22);
+  p.velocity[0] = Vec3(-0.0, 0.0, -1e-17);
+  p.velocity[3] = Vec3(3e-5, -7.25, 100000.0);
+  p.density = {998.2071, -0.0, 1e-300, 1000.0000000000001};
+  p.pressure = {-0.0, -1234.5678, 1e15, 5e-324};
+  p.temperature = {20.0, -273.15, 99.99999999999999, 1e-7};
+  p.neighbour_count = {0, 59, 60, 2147483647};
+  p.wall_neighbours = {0.0, 12.345678901234567, -0.0, 1e-300};
+  p.wall_distance = {kInf, 0.000165, 1e-300, kInf};
+  p.wall_normal = {Vec3::Zero(), Vec3(0.5, -0.0, std::sqrt(0.75)), Vec3(-1.0, 0.0, 0.0),
+                   Vec3(0.0, 0.0, 1.0)};
+  p.wall_surface = {-1, 0, 7, -1};
+  p.in_contact = {0, 1, 1, 0};
+  p.tension[2] = Vec3(1e-300, -1e-300, -0.0);
+  p.drop_label = {0, 3, 2147483647, 0};
+  // Ids a shortest double would write as 1e+05 / 4.294967295e+09 / 1e+09.
+  p.id = {100000, 4294967295u, 1000000000, 0};
+  p.next_id = 0;  // a written frame does not say; read_frame sets one past the largest id
+  return p;
+}
+
+TEST_F(FrameIo, AwkwardValuesReadBackBitForBit) {
+  const Particles p = awkward_particles();
+  const fs::path frame = dir_ / "frame.vtp";
+  droplet::write_particles_vtp(frame, p);
+  const Particles q = droplet::read_frame(frame);
+
+  ASSERT_EQ(q.size(), p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const std::string at = "particle " + std::to_string(i) + ": ";
+    expect_same(q.position[i], p.position[i], at + "position");
+    expect_same(q.velocity[i], p.velocity[i], at + "velocity");
+    expect_same(q.wall_normal[i], p.wall_normal[i], at + "wall_normal");
+    expect_same(q.tension[i], p.tension[i], at + "tension");
+    EXPECT_TRUE(same_bits(q.density[i], p.density[i])) << at << "density";
+    EXPECT_TRUE(same_bits(q.pressure[i], p.pressure[i])) << at << "pressure";
+    EXPECT_TRUE(same_bits(q.temperature[i], p.temperature[i])) << at << "temperature";
+    EXPECT_TRUE(same_bits(q.wall_neighbours[i], p.wall_neighbours[i])) << at << "wall_neighbours";
+    EXPECT_TRUE(same_bits(q.wall_distance[i], p.wall_distance[i])) << at << "wall_distance";
+    EXPECT_EQ(q.neighbour_count[i], p.neighbour_count[i]) << at;
+    EXPECT_EQ(q.wall_surface[i], p.wall_surface[i]) << at;
+    EXPECT_EQ(q.in_contact[i], p.in_contact[i]) << at;
+    EXPECT_EQ(q.drop_label[i], p.drop_label[i]) << at;
+    EXPECT_EQ(q.id[i], p.id[i]) << at;
+    // Not in a frame: as Particles::add leaves them.
+    EXPECT_EQ(q.acceleration[i], Vec3::Zero()) << at;
+    EXPECT_EQ(q.probe_candidates[i].count, 0) << at;
+    EXPECT_EQ(q.probe_anchor[i], Vec3::Constant(std::numeric_limits<double>::max()))
+        << at << "the first contact stage must look the triangles up afresh";
+  }
+  // One past the largest id, wrapping as Particles::add's next_id++ does.
+  EXPECT_EQ(q.next_id, 0u);
+
+  // Written again, the frame is the same file: nothing was lost or rounded on the way.
+  droplet::write_particles_vtp(dir_ / "again.vtp", q);
+  EXPECT_EQ(read_text(dir_ / "again.vtp"), read_text(frame));
+}
+
+// The writer keeps the files readable by VTK's ascii parser (ParaView): no `inf`, and integers
+// as integers.
+TEST_F(FrameIo, WrittenTextHasNoInfAndIntegersAsIntegers) {
+  const fs::path frame = dir_ / "frame.vtp";
+  droplet::write_particles_vtp(frame, awkward_particles());
+  const std::string text = read_text(frame);
+  EXPECT_EQ(text.find("inf"), std::string::npos);
+  const std::size_t id = text.find("Name=\"id\"");
+  ASSERT_NE(id, std::string::npos);
+  const std::size_t body = text.find('>', id) + 1;
+  EXPECT_EQ(text.substr(body, text.find("</DataArray>", body) - body),
+            "\n100000 4294967295 1000000000 0 \n");
+  // Far from every wall: the documented sentinel.
+  const std::size_t distance = text.find("Name=\"wall_distance\"");
+  ASSERT_NE(distance, std::string::npos);
+  const std::size_t d_body = text.find('>', distance) + 1;
+  EXPECT_TRUE(text.substr(d_body).starts_with("\n-1 0.000165 1e-300 -1 \n"))
+      << text.substr(d_body, 40);
+}
+
+TEST_F(FrameIo, EmptyFrameReadsBackEmpty) {
+  const fs::path frame = dir_ / "empty.vtp";
+  droplet::write_particles_vtp(frame, Particles{});
+  const Particles q = droplet::read_frame(frame);
+  EXPECT_EQ(q.size(), 0u);
+  EXPECT_EQ(q.id.size(), 0u);
+}
+
+// The message of the FrameError that `f` throws ("" if it throws none).
+template <typename F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const FrameError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST_F(FrameIo, BrokenFramesAreErrorsNamingFileAndProblem) {
+  const fs::path frame = dir_ / "frame.vtp";
+  droplet::write_particles_vtp(frame, awkward_particles());
+  const std::string good = read_text(frame);
+  auto read = [&] { droplet::read_frame(frame); };
+
+  const fs::path missing = dir_ / "missing.vtp";
+  EXPECT_EQ(error_of([&] { droplet::read_frame(missing); }), missing.string() + ": file not found");
+
+  // Cut anywhere: an error, never a short or garbled particle set.
+  for (std::size_t length : {std::size_t{0}, std::size_t{10}, good.size() / 3, good.size() / 2,
+                             good.size() - 20, good.size() - 3}) {
+    write_text(frame, good.substr(0, length));
+    const std::string message = error_of(read);
+    EXPECT_TRUE(message.starts_with(frame.string() + ": "))
+        << "cut at " << length << ": '" << message << "'";
+  }
+
+  auto edited = [&](const std::string& from, const std::string& to) {
+    std::string text = good;
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+    write_text(frame, text);
+    return error_of(read);
+  };
+  EXPECT_EQ(edited("Name=\"drop_label\"", "Name=\"label\""),
+            frame.string() +
+                ": no point array 'drop_label' (a frame written by an older droplet? "
+                "rerun the scene to write it)");
+  EXPECT_EQ(edited("100000 4294967295", "1e+05 4294967295"),
+            frame.string() + ": point array 'id': value 0 '1e+05' is not an integer");
+  EXPECT_EQ(
+      edited("100000 4294967295", "100000 4294967296"),
+      frame.string() + ": point array 'id': value 1 '4294967296' is not in the range of UInt32");
+  EXPECT_EQ(edited("\n-1 0.000165", "\n-1 x0.000165"),
+            frame.string() + ": point array 'wall_distance': value 1 'x0.000165' is not a number");
+  EXPECT_EQ(
+      edited("\n-1 0.000165", "\n0.000165"),
+      frame.string() + ": point array 'wall_distance' holds 3 values, expected 4 (4 points x 1)");
+  EXPECT_EQ(edited("NumberOfPoints=\"4\"", "NumberOfPoints=\"four\""),
+            frame.string() + ": <Piece> has no valid NumberOfPoints");
+}
+
+TEST_F(FrameIo, SeriesPvdListsTheParticleFramesInOrder) {
+  const fs::path pvd = dir_ / "droplet.pvd";
+  write_text(
+      pvd,
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n"
+      "<DataSet timestep=\"0\" part=\"0\" file=\"frames/frame_00000.vtp\"/>\n"
+      "<DataSet timestep=\"0.010017121455171241\" part=\"0\" file=\"frames/frame_00001.vtp\"/>\n"
+      "<DataSet timestep=\"0\" part=\"1\" file=\"surfaces.vtp\"/>\n"
+      "</Collection>\n</VTKFile>\n");
+  const auto frames = droplet::read_series_pvd(pvd);
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_EQ(frames[0].time, 0.0);
+  EXPECT_EQ(frames[0].file, "frames/frame_00000.vtp");
+  EXPECT_TRUE(same_bits(frames[1].time, 0.010017121455171241));
+  EXPECT_EQ(frames[1].file, "frames/frame_00001.vtp");
+
+  write_text(
+      pvd,
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n"
+      "<DataSet timestep=\"soon\" part=\"0\" file=\"frames/frame_00000.vtp\"/>\n");
+  EXPECT_EQ(error_of([&] { droplet::read_series_pvd(pvd); }),
+            pvd.string() + ": no </Collection> (file truncated?)");
+  write_text(
+      pvd,
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n"
+      "<DataSet timestep=\"soon\" part=\"0\" file=\"frames/frame_00000.vtp\"/>\n"
+      "</Collection>\n</VTKFile>\n");
+  EXPECT_TRUE(error_of([&] {
+                droplet::read_series_pvd(pvd);
+              }).starts_with(pvd.string() + ": DataSet without a valid timestep"));
+  const fs::path missing = dir_ / "none.pvd";
+  EXPECT_EQ(error_of([&] { droplet::read_series_pvd(missing); }),
+            missing.string() + ": file not found");
+}
+
+}  // namespace
