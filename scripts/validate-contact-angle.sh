@@ -40,7 +40,7 @@ for ramp in "${ramps[@]}"; do
       t >= t_end / 2 {
         a = $col["contact_angle_deg"]
         if (a != "nan") { n++; s += a; ss += a * a }
-        b += $col["base_radius"]; h += $col["height"]; k++
+        if (a != "nan") { b += $col["base_radius"]; h += $col["height"]; nb++ }; k++
         cp += $col["contact_particles"]; v += $col["speed_mean"]
         if (t < 3 * t_end / 4) { ke1 += $col["kinetic_energy"]; n1++ } else { ke2 += $col["kinetic_energy"]; n2++ }
       }
@@ -48,7 +48,7 @@ for ramp in "${ramps[@]}"; do
         mean = s / n; var = (ss / n - mean * mean) * n / (n - 1); if (var < 0) var = 0
         # Frames 0.02 s apart are correlated; this is the naive standard error.
         printf "| %s | %s | %.1f | %.1f | %.2f | %.2f | %.0f | %.1f | %.2f | %.3f |\n", ramp, c,
-               mean, sqrt(var / n), 1e3 * b / k, 1e3 * h / k, cp / k, 1e3 * v / k,
+               mean, sqrt(var / n), 1e3 * b / nb, 1e3 * h / nb, cp / k, 1e3 * v / k,
                (ke2 / n2) / (ke1 / n1), 1e3 * sqrt((x - x0)^2 + (y - y0)^2)
       }' "$dir/series.csv"
   done

@@ -43,8 +43,10 @@ echo '```'
 echo
 echo "Each row ran \`OMP_WAIT_POLICY=PASSIVE $droplet run $scene -q -o $out/NAME --set threads=1\`"
 echo "followed by the overrides in its first column. Lifetimes are the first output frame"
-echo "(every $interval s) at which the share of particles evaporated reached 50 % and 100 %,"
-echo "counted from t = 0 (the landing is included); \`>\` means not reached by time.end = $t_end s."
+echo "(every $interval s) at which the first particle, 50 % and 100 % of the particles had"
+echo "evaporated, counted from t = 0 (the landing is included); \`>\` means not reached by"
+echo "time.end = $t_end s. Every source is at 20 degC or above; a run in which a particle"
+echo "cooled below 20 degC (overshoot of the explicit update) would say so after its row."
 echo
 
 # run NAME OVERRIDE... : runs once per NAME and prints one table row.
@@ -70,23 +72,30 @@ row() {
     NR == 2 { n0 = $col["particles"]; lo = $col["temp_min"] }
     {
       t = $col["time"]; e = $col["evaporated"]; left = $col["particles"]
+      if (t1 == "" && e > 0) t1 = t
       if (t50 == "" && 2 * e >= n0) t50 = t
       if (t100 == "" && left == 0) t100 = t
-      if ($col["temp_min"] < lo && left > 0) lo = $col["temp_min"]
+      if (left > 0 && $col["temp_min"] < lo) lo = $col["temp_min"]
       if ($col["left_domain"] > 0) lost = $col["left_domain"]
+      # After landing (15 ms), frames in which no particle touches the plate.
+      if (t > 0.015 && left > 0) { frames++; if ($col["contact_particles"] == 0) hover++ }
     }
     END {
+      s1 = t1 == "" ? sprintf("> %s", t_end) : sprintf("%.4f", t1)
       s50 = t50 == "" ? sprintf("> %s", t_end) : sprintf("%.4f", t50)
       s100 = t100 == "" ? sprintf("> %s (%d left)", t_end, left) : sprintf("%.4f", t100)
-      printf "| %s | %s | %s | %d | %.1f | %.2f |%s\n", shown, s50, s100, steps, wall, lo,
-             lost > 0 ? sprintf(" %d left the domain", lost) : ""
+      note = (lost > 0) ? sprintf(" %d left the domain;", lost) : ""
+      if (lo < 20) note = note sprintf(" cooled to %.3f degC, below every source;", lo)
+      printf "| %s | %s | %s | %s | %.0f %% | %d | %.1f |%s\n", shown, s1, s50, s100,
+             (frames > 0) ? 100 * hover / frames : 0, steps, wall, note
       print name, (t50 == "" ? 1e9 : t50), (t100 == "" ? 1e9 : t100) > "/dev/stderr"
     }' "$dir/series.csv" 2>> "$out/lifetimes.txt"
 }
 
 header() {
-  echo "| overrides | 50 % gone (s) | 100 % gone (s) | steps | wall (s) | lowest particle temperature (degC) |"
-  echo "|---|---|---|---|---|---|"
+  printf '%s' "| overrides | first particle gone (s) | 50 % gone (s) | 100 % gone (s) "
+  echo "| frames without plate contact after 15 ms | steps | wall (s) |"
+  echo "|---|---|---|---|---|---|---|"
 }
 
 # monotonic TITLE NAME... : checks that both lifetimes fall strictly along the names.
@@ -145,19 +154,23 @@ echo "### Heat bookkeeping"
 echo
 echo "From \`OMP_WAIT_POLICY=PASSIVE $heat_tests --gtest_filter='HeatPhysics.*Rule*'\`"
 echo "(tests/test_heat_physics.cpp; the CLI does not write Simulation::heat_total()). The drop"
-echo "(20 degC, 515 particles) in air at 40 degC, heat_time_scale 1000, nothing evaporating,"
-echo "600 steps (about 0.02 s: it lands and warms). cool-plate: plate 10 degC, l = 0.3;"
-echo "warm-plate: plate 40 degC, l = 0.05 (the base case above). Sums over particles and steps"
-echo "of the temperature increments, degC x particles. drift = change of sum t_i - (air + solid);"
-echo "bound = the rounding bound the test derives (see the test); created = between / (|air| + |solid|)."
+echo "(20 degC, 515 particles) in air at 40 degC, heat_time_scale 500, nothing evaporating"
+echo "(evaporation_temperature 1000), 600 steps (about 0.02 s: it lands and warms)."
+echo "cool-plate: plate 10 degC, l = 0.3; warm-plate: plate 40 degC, l = 0.05 (the base case"
+echo "above). air, solid, between: sums over particles and steps of the temperature increments"
+echo "Q_ia, Q_is, Q_ij (Simulation::heat_total(), degC x particles). drift = change of sum t_i -"
+echo "(air + solid); bound = the worst-case rounding bound the test derives for it;"
+echo "created = between / (|air| + |solid|)."
 echo
 echo "| rule | case | air | solid | change of sum t_i | between particles | drift | bound | created |"
 echo "|---|---|---|---|---|---|---|---|---|"
-OMP_WAIT_POLICY=PASSIVE "$heat_tests" --gtest_filter='HeatPhysics.*Rule*' > "$out/bookkeeping.log" 2>&1 ||
-  echo "| test failed, see $out/bookkeeping.log |"
-awk '/^bookkeeping / {
+OMP_WAIT_POLICY=PASSIVE "$heat_tests" --gtest_filter='HeatPhysics.*Rule*' \
+  > "$out/bookkeeping.log" 2>&1 || echo "| test failed, see $out/bookkeeping.log |"
+awk 'function abs(x) { return x < 0 ? -x : x }
+  /^bookkeeping / {
     for (i = 2; i <= NF; i++) { split($i, kv, "="); v[kv[1]] = kv[2] }
-    created = v["between"] / ((v["air"] < 0 ? -v["air"] : v["air"]) + (v["solid"] < 0 ? -v["solid"] : v["solid"]))
-    printf "| %s | %s | %.2f | %.2f | %.2f | %.3g | %.3g | %.2g | %.1f %% |\n", v["rule"], v["case"],
-           v["air"], v["solid"], v["change"], v["between"], v["drift"], v["bound"], 100 * created
+    created = v["between"] / (abs(v["air"]) + abs(v["solid"]))
+    printf "| %s | %s | %.2f | %.2f | %.2f | %.3g | %.3g | %.2g | %.3g %% |\n",
+           v["rule"], v["case"], v["air"], v["solid"], v["change"], v["between"], v["drift"], v["bound"],
+           100 * created
   }' "$out/bookkeeping.log"
