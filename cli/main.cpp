@@ -2,7 +2,9 @@
 // drag, heat transfer and evaporation).
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <optional>
 
+#include "cli/calibrate.h"
 #include "cli/measure.h"
 #include "cli/run.h"
 #include "collision/triangle_mesh.h"
@@ -11,10 +13,12 @@
 
 namespace {
 
-// Exit codes: 0 done, 1 bad input (scene, mesh, parameters), 2 usage, 3 numerical failure.
+// Exit codes: 0 done, 1 bad input (scene, mesh, parameters), 2 usage, 3 numerical failure,
+// 4 a contact angle that calibration cannot reach.
 constexpr int kBadInput = 1;
 constexpr int kUsage = 2;
 constexpr int kBlewUp = 3;
+constexpr int kUnreachable = 4;
 
 std::vector<droplet::scenes::Override> parse_overrides(const std::vector<std::string>& sets) {
   std::vector<droplet::scenes::Override> overrides;
@@ -33,11 +37,12 @@ int run_command(const std::string& scene_file, std::string output_dir,
   using namespace droplet;
   try {
     const auto overrides = parse_overrides(sets);
-    const scenes::Scene scene =
+    scenes::Scene scene =
         scene_file.empty() ? scenes::default_scene(overrides) : scenes::load_scene(scene_file, overrides);
     if (output_dir.empty()) output_dir = "droplet-out/" + scene.name;
     std::cout << "scene: " << (scene_file.empty() ? "built-in default (" + scene.name + ")" : scene_file)
               << "\n";
+    resolve_calibration(scene, std::cout);  // surfaces[i].contact_angle_deg: c from the cache
     RunOptions options;
     options.output_dir = output_dir;
     options.progress = !quiet;
@@ -76,6 +81,9 @@ int run_command(const std::string& scene_file, std::string output_dir,
   } catch (const SimulationError& e) {
     std::cerr << "\nerror: " << e.what() << "\n";
     return kBlewUp;
+  } catch (const CalibrationError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kUnreachable;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kBadInput;
@@ -87,6 +95,22 @@ int measure_command(const std::string& dir) {
     droplet::measure_output(dir, std::cout);
     return 0;
   } catch (const std::exception& e) {  // SceneError, FrameError, I/O: the message names the path
+    std::cerr << "error: " << e.what() << "\n";
+    return kBadInput;
+  }
+}
+
+int calibrate(const std::string& scene_file, const std::vector<std::string>& sets,
+              std::optional<double> angle, bool recalibrate) {
+  using namespace droplet;
+  try {
+    const auto overrides = parse_overrides(sets);
+    const scenes::Scene scene =
+        scene_file.empty() ? scenes::default_scene(overrides) : scenes::load_scene(scene_file, overrides);
+    std::cout << "scene: " << (scene_file.empty() ? "built-in default (" + scene.name + ")" : scene_file)
+              << "\n";
+    return calibrate_command(scene, angle, recalibrate, std::cout, std::cerr);
+  } catch (const std::exception& e) {  // SceneError, MeshError: the message names the file
     std::cerr << "error: " << e.what() << "\n";
     return kBadInput;
   }
@@ -118,6 +142,22 @@ int main(int argc, char** argv) {
   measure->add_option("outdir", measure_dir, "Output folder of a run (holds droplet.pvd, scene.yaml)")
       ->required();
 
+  std::string calibrate_scene;
+  std::vector<std::string> calibrate_sets;
+  double contact_angle = 0.0;
+  bool recalibrate = false;
+  CLI::App* calibrate_app = app.add_subcommand(
+      "calibrate",
+      "Find the model.tension_c that gives a static contact angle on a level plate (cached)");
+  CLI::Option* angle_option = calibrate_app->add_option(
+      "--contact-angle", contact_angle,
+      "Contact angle to reach, deg in (0, 180); default: the scene's surfaces[i].contact_angle_deg");
+  calibrate_app->add_option("scene", calibrate_scene,
+                            "Scene file whose first drop, fluid and model.* tension keys are used; "
+                            "omit for the built-in default");
+  calibrate_app->add_option("--set", calibrate_sets, "Override a scene field: key=value")->take_all();
+  calibrate_app->add_flag("--recalibrate", recalibrate, "Run the calibration even if it is cached");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -129,5 +169,10 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (*measure) return measure_command(measure_dir);
+  if (*calibrate_app) {
+    return calibrate(calibrate_scene, calibrate_sets,
+                     angle_option->count() > 0 ? std::optional<double>(contact_angle) : std::nullopt,
+                     recalibrate);
+  }
   return run_command(scene_file, output_dir, sets, quiet);
 }

@@ -411,6 +411,8 @@ SurfaceSpec read_surface(const Field& f, const std::filesystem::path& base) {
        only(!is_mesh, slope_only, [&](const Field& k) { s.width = k.number(kPositive, "m"); })},
       vec("position", s.position, kAny, "m"),
       vec("rotation_deg", s.rotation_deg, kAny, "deg"),
+      {"contact_angle_deg",
+       [&](const Field& k) { s.contact_angle_deg = k.number(Range{0.0, 180.0, true, true}, "deg"); }},
   };
   read_material(keys, s.material);
   if (!f.node.IsMap())
@@ -588,8 +590,33 @@ Scene read_scene(const Field& root, const std::filesystem::path& base) {
                     if (k.node.IsNull()) return;
                     if (!k.node.IsSequence())
                       k.fail("expected a list of surfaces, got " + describe(k.node));
-                    for (std::size_t i = 0; i < k.node.size(); ++i)
-                      s.surfaces.push_back(read_surface(k.element(i), base));
+                    // The first surface that sets contact_angle_deg, for the check below.
+                    std::optional<Field> first;
+                    for (std::size_t i = 0; i < k.node.size(); ++i) {
+                      const Field e = k.element(i);
+                      s.surfaces.push_back(read_surface(e, base));
+                      if (!s.surfaces.back().contact_angle_deg) continue;
+                      const YAML::Node& map = e.node;  // const: operator[] must not insert
+                      Path p = e.path;
+                      p.push_back({"contact_angle_deg"});
+                      Field a{e.ctx, map["contact_angle_deg"], std::move(p),
+                              line_of(map["contact_angle_deg"], e.line)};
+                      if (!first) {
+                        first = std::move(a);
+                        continue;
+                      }
+                      const double angle = *s.surfaces.back().contact_angle_deg;
+                      const double want = s.surfaces[static_cast<std::size_t>(
+                                                         first->path[1].index)]
+                                              .contact_angle_deg.value();
+                      if (angle != want) {
+                        const std::string* key = first->ctx->override_for(first->path);
+                        a.fail(fmt(angle) + " deg differs from " + file_style(first->path) + " " +
+                               fmt(want) + " deg (" +
+                               (key ? "--set " + *key : "line " + std::to_string(first->line)) +
+                               "); different contact angles per surface are not supported yet");
+                      }
+                    }
                   }),
           section("drops",
                   [&](const Field& k) {
@@ -852,6 +879,7 @@ std::string to_yaml(const Scene& s) {
     o << "    conductivity_l: " << fmt(su.material.conductivity_l) << "\n";
     o << "    friction: " << fmt(su.material.friction) << "\n";
     o << "    restitution: " << fmt(su.material.restitution) << "\n";
+    if (su.contact_angle_deg) o << "    contact_angle_deg: " << fmt(*su.contact_angle_deg) << "\n";
   }
   o << "stop_when_evaporated: " << (s.stop_when_evaporated ? "true" : "false") << "\n";
   return o.str();

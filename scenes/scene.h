@@ -36,6 +36,10 @@ struct SurfaceSpec {
   Vec3 position{0.0, 0.0, 0.0};    // m, translation (slope: centre of the plate)
   Vec3 rotation_deg{0.0, 0.0, 0.0};// deg, about x, y, z
   SurfaceMaterial material;        // temperature, conductivity_l, friction, restitution
+  // deg, in (0, 180): the static contact angle wanted on this surface; the program replaces
+  // model.tension_c by the c calibrated for it (cli/calibrate.h). Unset = use tension_c.
+  // For now every surface that sets it must give the same angle.
+  std::optional<double> contact_angle_deg;
 };
 
 // Which library finds the triangles near a particle (collision/contact.h). Both give the same

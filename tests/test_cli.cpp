@@ -18,11 +18,13 @@
 #include <iostream>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "cli/calibrate.h"
 #include "collision/triangle_mesh.h"
 
 namespace {
@@ -676,6 +678,224 @@ TEST_F(Cli, MeasureMissingFolderOrPvdNamesThePath) {
 
   m = droplet({"measure"});
   EXPECT_EQ(m.exit_code, 2) << m;  // the folder is required: a usage error
+}
+
+// ----- g. droplet calibrate: c for a contact angle, and the cache a scene's contact_angle_deg uses -----
+
+// A coarse drop, cheap enough for CI: 1 mm at dx 0.25 mm (256 particles) on a level 3 cm plate,
+// with the threshold ramp (docs/validation.md: with it the angle rises steadily with c up to
+// about 150 deg). time.end 0.4 s is the calibration's settling time for a 1 mm drop, so a run of
+// this scene is the settling run of its calibration.
+const char* const kCoarseLevelDrop = R"(name: calibrate-level
+threads: 1
+time: { end: 0.4, output_interval: 0.02 }
+domain: { min: [-0.02, -0.02, -0.01], max: [0.02, 0.02, 0.02] }
+fluid: { particle_spacing: 2.5e-4 }
+model: { remove_net_tension: true, tension_threshold_ramp: 15, evaporation_temperature: 100 }
+air: { temperature: 20 }
+drops: [ { radius: 1.0e-3, position: [0, 0, 1.125e-3], temperature: 20 } ]
+surfaces: [ { slope_deg: 0, length: 0.03, width: 0.03, temperature: 20 } ]
+)";
+
+// Each test gets a fresh, empty cache folder: XDG_CACHE_HOME in dir_, for the children too.
+class CliCalibrate : public Cli {
+ protected:
+  void SetUp() override {
+    Cli::SetUp();
+    if (const char* old = std::getenv("XDG_CACHE_HOME")) saved_ = old;
+    cache_home_ = dir_ / "cache";
+    setenv("XDG_CACHE_HOME", cache_home_.c_str(), 1);
+  }
+  void TearDown() override {
+    if (saved_) {
+      setenv("XDG_CACHE_HOME", saved_->c_str(), 1);
+    } else {
+      unsetenv("XDG_CACHE_HOME");
+    }
+    Cli::TearDown();
+  }
+  fs::path cache_file() const { return cache_home_ / "droplet" / "calibration.yaml"; }
+
+  fs::path cache_home_;
+  std::optional<std::string> saved_;
+};
+
+// The c of the result line `model.tension_c: <c>  # gives DEG deg ...` as written, or "".
+std::string result_c(const std::string& out, const std::string& deg) {
+  const std::regex line("model\\.tension_c: ([-+0-9.eE]+)  # gives " + deg + " deg for a ");
+  std::smatch m;
+  return std::regex_search(out, m, line) ? m[1].str() : std::string();
+}
+
+// The issue's promise, end to end: calibrate once (trials printed), a second time from the cache
+// (no trials), then a run of the same scene with contact_angle_deg reaches the angle within 5 deg.
+// About 25 s on one core: two or three settling runs of 0.4 s in the calibration, one in the run.
+TEST_F(CliCalibrate, CalibrateThenCacheThenRunReachesTheAngle) {
+  const fs::path scene = dir_ / "level.yaml";
+  write_text(scene, kCoarseLevelDrop);
+
+  const Result first = droplet({"calibrate", "--contact-angle", "90", scene.string()});
+  ASSERT_EQ(first.exit_code, 0) << first;
+  EXPECT_NE(first.out.find("trial 1: c = "), std::string::npos) << first;
+  const std::regex trial_line(R"(trial \d+: c = \S+ N: angle \d+\.\d \+- \d+\.\d deg, \d+\.\d contact particles, \d+\.\d s wall)");
+  EXPECT_TRUE(std::regex_search(first.out, trial_line)) << first;
+  const std::string c = result_c(first.out, "90");
+  ASSERT_FALSE(c.empty()) << first;
+  EXPECT_GT(std::stod(c), 0.0) << first;
+  EXPECT_LT(std::stod(c), 1e-3) << first;
+  EXPECT_NE(first.out.find("stored in the calibration cache " + cache_file().string()), std::string::npos)
+      << first;
+  ASSERT_TRUE(fs::is_regular_file(cache_file())) << first;
+  EXPECT_TRUE(first.err.empty()) << first;
+
+  const Result second = droplet({"calibrate", "--contact-angle", "90", scene.string()});
+  ASSERT_EQ(second.exit_code, 0) << second;
+  EXPECT_NE(second.out.find("used the cached calibration from " + cache_file().string()), std::string::npos)
+      << second;
+  EXPECT_EQ(second.out.find("trial "), std::string::npos) << "no settling run the second time\n" << second;
+  EXPECT_EQ(result_c(second.out, "90"), c) << second;
+
+  const fs::path out = dir_ / "out";
+  const Result r = run({scene.string(), "-q", "-o", out.string(), "--set", "surfaces.0.contact_angle_deg=90"});
+  ASSERT_EQ(r.exit_code, 0) << r;
+  EXPECT_NE(r.out.find("from the cache " + cache_file().string()), std::string::npos) << r;
+  EXPECT_EQ(r.out.find("calibrating"), std::string::npos) << r;
+  // The run's scene.yaml has the calibrated c, and keeps the angle it came from.
+  const std::string written = read_text(out / "scene.yaml");
+  EXPECT_NE(written.find("\n  tension_c: " + c + "\n"), std::string::npos) << written;
+  EXPECT_NE(written.find("\n    contact_angle_deg: 90\n"), std::string::npos) << written;
+
+  // The static angle: the mean over the second half of the run, as the calibration measures it.
+  Series series;
+  ASSERT_NO_FATAL_FAILURE(read_series(out / "series.csv", series));
+  const double end = series.at(series.rows.size() - 1, "time");
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t i = 0; i < series.rows.size(); ++i) {
+    const double angle = series.at(i, "contact_angle_deg");
+    if (series.at(i, "time") >= 0.5 * end && std::isfinite(angle)) sum += angle, ++n;
+  }
+  ASSERT_GE(n, 8) << "frames with a contact angle in the second half";
+  EXPECT_NEAR(sum / n, 90.0, 5.0);
+}
+
+TEST_F(CliCalibrate, BadAngleOrSceneIsBadInput) {
+  Result r = droplet({"calibrate", "--contact-angle", "180"});
+  EXPECT_EQ(r.exit_code, 1) << r;
+  EXPECT_NE(r.err.find("--contact-angle must be in (0, 180) deg, got 180"), std::string::npos) << r;
+  r = droplet({"calibrate", "--contact-angle", "0"});
+  EXPECT_EQ(r.exit_code, 1) << r;
+  r = droplet({"calibrate", "--contact-angle", "-20"});
+  EXPECT_EQ(r.exit_code, 1) << r;
+  r = droplet({"calibrate"});  // no angle given, and the default scene sets none
+  EXPECT_EQ(r.exit_code, 1) << r;
+  EXPECT_NE(r.err.find("give --contact-angle DEG"), std::string::npos) << r;
+  r = droplet({"calibrate", "--contact-angle", "90", (dir_ / "missing.yaml").string()});
+  EXPECT_EQ(r.exit_code, 1) << r;
+  EXPECT_NE(r.err.find("missing.yaml: cannot read scene file"), std::string::npos) << r;
+  r = droplet({"calibrate", "--contact-angle", "90", "--set", "drops=[]"});
+  EXPECT_EQ(r.exit_code, 1) << r;
+  EXPECT_NE(r.err.find("no drop"), std::string::npos) << r;
+  r = droplet({"calibrate", "--contact-angle", "wet"});
+  EXPECT_EQ(r.exit_code, 2) << r;  // not a number: a usage error
+  // Disagreeing angles stop a run before anything is simulated or calibrated.
+  r = run({"-q", "-o", (dir_ / "out").string(), "--set", "surfaces=[{contact_angle_deg: 90}, {contact_angle_deg: 60}]"});
+  EXPECT_EQ(r.exit_code, 1) << r;
+  EXPECT_NE(r.err.find("different contact angles per surface are not supported yet"), std::string::npos) << r;
+  EXPECT_FALSE(fs::exists(cache_file()));
+}
+
+// The cache file itself, in-process: entries by key, rewritten atomically, a broken file ignored
+// with a warning, and where it lives.
+TEST_F(CliCalibrate, CacheStoresFindsAndSurvivesABrokenFile) {
+  std::string why;
+  const std::optional<droplet::CalibrationCache> cache = droplet::CalibrationCache::open_default(why);
+  ASSERT_TRUE(cache.has_value()) << why;
+  EXPECT_EQ(cache->path(), cache_file());
+
+  droplet::CalibrationCache c(cache_file());
+  std::string warning;
+  EXPECT_FALSE(c.find("a", warning).has_value());  // no file yet: nothing, quietly
+  EXPECT_TRUE(warning.empty()) << warning;
+  const std::string key_a = "calibration_method: 1\ntarget_deg: 90.0\nname: \"x: y\"\n  indented: [1, 2]\n";
+  c.store({key_a, 90.0, 3.7e-5, 90.6885334165, 0.417, 1e-3, 2.5e-4});
+  c.store({"b\n", 60.0, 1.2e-5, 61.0, 0.5, 1e-3, 2e-4});
+  c.store({key_a, 90.0, 3.8e-5, 89.9, 0.3, 1e-3, 2.5e-4});  // replaces the first
+  const auto a = c.find(key_a, warning);
+  ASSERT_TRUE(a.has_value());
+  EXPECT_TRUE(warning.empty()) << warning;
+  EXPECT_EQ(a->tension_c, 3.8e-5);
+  EXPECT_EQ(a->angle_deg, 89.9);
+  EXPECT_EQ(a->particle_spacing, 2.5e-4);
+  const auto b = c.find("b\n", warning);
+  ASSERT_TRUE(b.has_value());
+  EXPECT_EQ(b->tension_c, 1.2e-5);
+  EXPECT_FALSE(c.find("b", warning).has_value());  // the whole key must match
+  for (const auto& e : fs::directory_iterator(cache_file().parent_path()))
+    EXPECT_EQ(e.path(), cache_file()) << "a temporary file was left behind";
+
+  write_text(cache_file(), "entries: [ {key: 1, tension_c: [\n");
+  warning.clear();
+  EXPECT_FALSE(c.find(key_a, warning).has_value());
+  EXPECT_NE(warning.find(cache_file().string() + ": ignoring the calibration cache"), std::string::npos)
+      << warning;
+  c.store({key_a, 90.0, 3.7e-5, 90.0, 0.4, 1e-3, 2.5e-4});  // a broken file is replaced
+  warning.clear();
+  EXPECT_TRUE(c.find(key_a, warning).has_value()) << warning;
+
+  // Not writable: XDG_CACHE_HOME and HOME both under a plain file.
+  const fs::path file = dir_ / "a-file";
+  write_text(file, "x");
+  const std::string home = std::getenv("HOME") ? std::getenv("HOME") : "";
+  setenv("XDG_CACHE_HOME", (file / "cache").c_str(), 1);
+  setenv("HOME", file.c_str(), 1);
+  const auto none = droplet::CalibrationCache::open_default(why);
+  setenv("HOME", home.c_str(), 1);
+  EXPECT_FALSE(none.has_value());
+  EXPECT_NE(why.find("is not writable"), std::string::npos) << why;
+  // A relative XDG_CACHE_HOME is ignored (XDG spec), HOME's .cache used.
+  setenv("XDG_CACHE_HOME", "relative/cache", 1);
+  setenv("HOME", dir_.c_str(), 1);
+  const auto fallback = droplet::CalibrationCache::open_default(why);
+  setenv("HOME", home.c_str(), 1);
+  ASSERT_TRUE(fallback.has_value()) << why;
+  EXPECT_EQ(fallback->path(), dir_ / ".cache" / "droplet" / "calibration.yaml");
+}
+
+// The settling scene and its key: built from what decides the angle, and nothing else.
+TEST(Calibration, SettlingSceneKeepsWhatMattersAndTheKeyIgnoresC) {
+  using namespace droplet;
+  const scenes::Scene base = scenes::parse_scene(
+      std::string(kCoarseLevelDrop) + "collision: { backend: bullet }\n", "x.yaml",
+      {{"model.tension_c", "5e-5"}, {"fluid.gravity", "[1, 0, -5]"}, {"air.temperature", "40"},
+       {"model.drag_kr", "1e-6"}, {"surfaces.0.friction", "2"}, {"surfaces.0.contact_angle_deg", "70"}});
+  const scenes::Scene s = settling_scene(base);
+  EXPECT_EQ(s.threads, 1);
+  EXPECT_NEAR(s.time.end, 0.4 * std::sqrt(9.81 / std::sqrt(26.0)), 1e-3);  // sqrt(R / g)
+  EXPECT_EQ(s.model.fluid.particle_spacing, 2.5e-4);
+  EXPECT_NEAR(s.model.fluid.gravity.z(), -std::sqrt(26.0), 1e-12);  // straight down, |g| kept
+  EXPECT_EQ(s.model.tension.threshold_ramp, 15.0);
+  EXPECT_TRUE(s.model.tension.remove_net_force);
+  EXPECT_EQ(s.model.drag.k_r, 0.0);
+  EXPECT_EQ(s.model.heat.air_temperature, 20.0);
+  EXPECT_EQ(s.collision.backend, scenes::CollisionBackend::bullet);
+  ASSERT_EQ(s.surfaces.size(), 1u);
+  EXPECT_EQ(s.surfaces[0].slope_deg, 0.0);
+  EXPECT_EQ(s.surfaces[0].material.friction, 2.0);
+  EXPECT_FALSE(s.surfaces[0].contact_angle_deg.has_value());
+  ASSERT_EQ(s.drops.size(), 1u);
+  EXPECT_EQ(s.drops[0].radius, 1e-3);
+  // The key: the same whatever c, different for another target, spacing or ramp.
+  scenes::Scene other_c = base;
+  other_c.model.tension.c = 9e-5;
+  const std::string key = calibration_key(s, 70.0);
+  EXPECT_EQ(calibration_key(settling_scene(other_c), 70.04), key);
+  EXPECT_NE(calibration_key(s, 70.1), key);
+  scenes::Scene ramp = base;
+  ramp.model.tension.threshold_ramp = 0.0;
+  EXPECT_NE(calibration_key(settling_scene(ramp), 70.0), key);
+  EXPECT_EQ(key.find("tension_c"), std::string::npos) << key;
+  EXPECT_NE(key.find("target_deg: 70.0\n"), std::string::npos) << key;
 }
 
 }  // namespace

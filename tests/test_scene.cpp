@@ -84,6 +84,7 @@ void expect_same(const Scene& a, const Scene& b) {
     EXPECT_EQ(s.material.conductivity_l, t.material.conductivity_l);
     EXPECT_EQ(s.material.friction, t.material.friction);
     EXPECT_EQ(s.material.restitution, t.material.restitution);
+    EXPECT_EQ(s.contact_angle_deg, t.contact_angle_deg);
   }
 }
 
@@ -685,6 +686,89 @@ TEST(SceneCollision, UnknownBackendNamesLineAndAllowedValues) {
             "scenes/x.yaml:1: collision: expected a map with keys backend, got \"bullet\"");
   EXPECT_EQ(error_of("name: a\n", {{"collision.backend", "Bullet"}}),
             "--set collision.backend: expected one of fcl | bullet, got \"Bullet\"");
+}
+
+// ----- surfaces[i].contact_angle_deg (the calibrated contact angle, cli/calibrate.h) -----
+
+TEST(SceneContactAngle, ReadAndWrittenBackOnlyWhenSet) {
+  const Scene none = parse_scene("surfaces:\n  - { slope_deg: 0 }\n", "x.yaml");
+  ASSERT_EQ(none.surfaces.size(), 1u);
+  EXPECT_FALSE(none.surfaces[0].contact_angle_deg.has_value());  // absent = not set
+  EXPECT_EQ(to_yaml(none).find("contact_angle_deg"), std::string::npos);
+
+  const Scene s = parse_scene(
+      "surfaces:\n  - { slope_deg: 0, contact_angle_deg: 72.5 }\n"
+      "  - { mesh: a.stl, contact_angle_deg: 72.5 }\n  - { slope_deg: 10 }\n",
+      "/d/x.yaml");
+  ASSERT_EQ(s.surfaces.size(), 3u);
+  EXPECT_EQ(s.surfaces[0].contact_angle_deg, 72.5);
+  EXPECT_EQ(s.surfaces[1].contact_angle_deg, 72.5);  // mesh surfaces take it too
+  EXPECT_FALSE(s.surfaces[2].contact_angle_deg.has_value());
+  const std::string yaml = to_yaml(s);
+  EXPECT_NE(yaml.find("\n    restitution: 0\n    contact_angle_deg: 72.5\n  - mesh:"),
+            std::string::npos)
+      << yaml;
+  const Scene t = parse_scene(yaml, "/elsewhere/y.yaml");
+  expect_same(t, s);
+  EXPECT_EQ(to_yaml(t), yaml);
+  // Through --set, as `droplet run --set surfaces.0.contact_angle_deg=90` does.
+  const Scene o = parse_scene("surfaces:\n  - { slope_deg: 0 }\n", "x.yaml",
+                              {{"surfaces.0.contact_angle_deg", "90"}});
+  EXPECT_EQ(o.surfaces[0].contact_angle_deg, 90.0);
+  // Near the ends of the open range.
+  EXPECT_EQ(parse_scene("surfaces: [ { contact_angle_deg: 0.5 } ]\n", "x.yaml")
+                .surfaces[0]
+                .contact_angle_deg,
+            0.5);
+  EXPECT_EQ(parse_scene("surfaces: [ { contact_angle_deg: 179.5 } ]\n", "x.yaml")
+                .surfaces[0]
+                .contact_angle_deg,
+            179.5);
+}
+
+TEST(SceneContactAngle, OutOfRangeIsAnErrorNamingLineAndField) {
+  const BadCase cases[] = {
+      {"surfaces:\n  - slope_deg: 0\n    contact_angle_deg: 180\n",
+       "scenes/x.yaml:3: surfaces[0].contact_angle_deg: must be in (0, 180) deg, got 180"},
+      {"surfaces:\n  - { contact_angle_deg: 0 }\n",
+       "scenes/x.yaml:2: surfaces[0].contact_angle_deg: must be in (0, 180) deg, got 0"},
+      {"surfaces:\n  - { contact_angle_deg: -30 }\n",
+       "scenes/x.yaml:2: surfaces[0].contact_angle_deg: must be in (0, 180) deg, got -30"},
+      {"surfaces:\n  - { contact_angle_deg: wet }\n",
+       "scenes/x.yaml:2: surfaces[0].contact_angle_deg: expected a number (deg), got \"wet\""},
+      {"surfaces:\n  - { contact_angle_deg: .nan }\n",
+       "scenes/x.yaml:2: surfaces[0].contact_angle_deg: must be a finite number, got .nan"},
+      {"surfaces:\n  - { contact_angel_deg: 90 }\n",
+       "scenes/x.yaml:2: surfaces[0].contact_angel_deg: unknown field (did you mean "
+       "contact_angle_deg?)"},
+  };
+  for (const BadCase& c : cases) EXPECT_EQ(error_of(c.yaml), c.expected) << c.yaml;
+  EXPECT_EQ(error_of("surfaces:\n  - { slope_deg: 0 }\n", {{"surfaces.0.contact_angle_deg", "200"}}),
+            "--set surfaces.0.contact_angle_deg: must be in (0, 180) deg, got 200");
+}
+
+TEST(SceneContactAngle, DisagreeingSurfacesAreAnErrorNamingBothFields) {
+  // Per-surface wettability is not modelled yet: one c for the whole scene.
+  EXPECT_EQ(error_of("name: a\nsurfaces:\n  - slope_deg: 0\n    contact_angle_deg: 90\n"
+                     "  - slope_deg: 10\n  - slope_deg: 20\n    contact_angle_deg: 60\n"),
+            "scenes/x.yaml:7: surfaces[2].contact_angle_deg: 60 deg differs from "
+            "surfaces[0].contact_angle_deg 90 deg (line 4); different contact angles per surface "
+            "are not supported yet");
+  // Agreeing ones, and ones that leave it unset, are fine.
+  EXPECT_EQ(error_of("surfaces:\n  - { contact_angle_deg: 90 }\n  - { slope_deg: 5 }\n"
+                     "  - { contact_angle_deg: 90.0 }\n"),
+            "");
+  // Through --set: the override is named instead of a line.
+  const char* two = "surfaces:\n  - { contact_angle_deg: 90 }\n  - { slope_deg: 5 }\n";
+  EXPECT_EQ(error_of(two, {{"surfaces.1.contact_angle_deg", "100"}}),
+            "--set surfaces.1.contact_angle_deg: 100 deg differs from "
+            "surfaces[0].contact_angle_deg 90 deg (line 2); different contact angles per surface "
+            "are not supported yet");
+  EXPECT_EQ(error_of("surfaces:\n  - { slope_deg: 0 }\n  - { contact_angle_deg: 90 }\n",
+                     {{"surfaces.0.contact_angle_deg", "100"}}),
+            "scenes/x.yaml:3: surfaces[1].contact_angle_deg: 90 deg differs from "
+            "surfaces[0].contact_angle_deg 100 deg (--set surfaces.0.contact_angle_deg); "
+            "different contact angles per surface are not supported yet");
 }
 
 }  // namespace
