@@ -3,3 +3,6 @@ find_package(benchmark REQUIRED)
 
 add_executable(bench_contact bench_contact.cpp)
 target_link_libraries(bench_contact PRIVATE droplet_collision droplet_flags benchmark::benchmark)
+
+add_executable(bench_engine bench_engine.cpp)
+target_link_libraries(bench_engine PRIVATE droplet_engine droplet_flags benchmark::benchmark)

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <omp.h>
+
 namespace droplet {
 
 void NeighbourGrid::build(std::span<const Vec3> positions, double radius, NeighbourLists& out) {
@@ -44,40 +46,58 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
   }
   for (std::size_t c = 0; c < static_cast<std::size_t>(cells); ++c) cell_start_[c + 1] += cell_start_[c];
   sorted_.resize(n);
+  sorted_position_.resize(n);
   {
     std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) sorted_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint32_t slot = fill[cell_of_[i]]++;
+      sorted_[slot] = static_cast<std::uint32_t>(i);
+      sorted_position_[slot] = positions[i];  // a cell's positions side by side for the scan
+    }
   }
 
   const double r2 = radius * radius;
-  // Visits the neighbours of i in a fixed order; used twice (count, then fill).
-  auto visit = [&](std::size_t i, auto&& emit) {
+  // Visits the neighbours of i in a fixed order: cell by cell, ascending index within a cell.
+  auto visit = [&](std::size_t i, std::vector<std::uint32_t>& found) {
     const Vec3& xi = positions[i];
     const std::int64_t cx = cell_coord(xi, 0), cy = cell_coord(xi, 1), cz = cell_coord(xi, 2);
     for (std::int64_t z = std::max<std::int64_t>(cz - 1, 0); z <= std::min(cz + 1, dims[2] - 1); ++z)
-      for (std::int64_t y = std::max<std::int64_t>(cy - 1, 0); y <= std::min(cy + 1, dims[1] - 1); ++y)
-        for (std::int64_t x = std::max<std::int64_t>(cx - 1, 0); x <= std::min(cx + 1, dims[0] - 1); ++x) {
-          const std::size_t c = static_cast<std::size_t>((z * dims[1] + y) * dims[0] + x);
-          for (std::uint32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
-            const std::uint32_t j = sorted_[s];
-            if (j != i && (positions[j] - xi).squaredNorm() < r2) emit(j);
-          }
+      for (std::int64_t y = std::max<std::int64_t>(cy - 1, 0); y <= std::min(cy + 1, dims[1] - 1); ++y) {
+        // The three cells along x are consecutive, so one run of slots covers them.
+        const std::int64_t x0 = std::max<std::int64_t>(cx - 1, 0), x1 = std::min(cx + 1, dims[0] - 1);
+        const std::size_t row = static_cast<std::size_t>((z * dims[1] + y) * dims[0]);
+        const std::uint32_t begin = cell_start_[row + static_cast<std::size_t>(x0)];
+        const std::uint32_t stop = cell_start_[row + static_cast<std::size_t>(x1) + 1];
+        for (std::uint32_t s = begin; s < stop; ++s) {
+          const std::uint32_t j = sorted_[s];
+          if (j != i && (sorted_position_[s] - xi).squaredNorm() < r2) found.push_back(j);
         }
+      }
   };
 
+  // One pass: each thread lists the neighbours of its own contiguous block of particles, then
+  // the blocks are joined in particle order, so the result does not depend on the thread count.
   const auto ni = static_cast<std::int64_t>(n);
-#pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < ni; ++i) {
-    std::uint32_t count = 0;
-    visit(static_cast<std::size_t>(i), [&](std::uint32_t) { ++count; });
-    out.offset[static_cast<std::size_t>(i) + 1] = count;
+#pragma omp parallel
+  {
+#pragma omp single
+    thread_found_.resize(static_cast<std::size_t>(omp_get_num_threads()));
+    std::vector<std::uint32_t>& found = thread_found_[static_cast<std::size_t>(omp_get_thread_num())];
+    found.clear();
+#pragma omp for schedule(static)
+    for (std::int64_t i = 0; i < ni; ++i) {
+      const std::size_t before = found.size();
+      visit(static_cast<std::size_t>(i), found);
+      out.offset[static_cast<std::size_t>(i) + 1] = static_cast<std::uint32_t>(found.size() - before);
+    }
   }
   for (std::size_t i = 0; i < n; ++i) out.offset[i + 1] += out.offset[i];
   out.index.resize(out.offset[n]);
-#pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < ni; ++i) {
-    std::uint32_t slot = out.offset[static_cast<std::size_t>(i)];
-    visit(static_cast<std::size_t>(i), [&](std::uint32_t j) { out.index[slot++] = j; });
+  // With a static schedule thread t holds a block of lower indices than thread t + 1.
+  std::size_t at = 0;
+  for (const std::vector<std::uint32_t>& found : thread_found_) {
+    std::copy(found.begin(), found.end(), out.index.begin() + static_cast<std::ptrdiff_t>(at));
+    at += found.size();
   }
 }
 

@@ -33,6 +33,8 @@ class NeighbourGrid {
   std::vector<std::uint32_t> cell_of_;      // cell index of each particle
   std::vector<std::uint32_t> cell_start_;   // first sorted slot of each cell, size cells + 1
   std::vector<std::uint32_t> sorted_;       // particle indices sorted by cell
+  std::vector<Vec3> sorted_position_;       // their positions, in the same order
+  std::vector<std::vector<std::uint32_t>> thread_found_;  // per thread, its block's lists
 };
 
 // The same answer by checking every pair: the reference the grid is tested against.
