@@ -51,13 +51,19 @@ int run_command(const std::string& scene_file, std::string output_dir,
     std::cout << "done: t = " << f.time << " s, " << r.steps << " steps, " << r.frames
               << " frames in " << r.wall_seconds << " s wall\n"
               << "final: particles " << f.particles << ", evaporated " << f.evaporated
-              << ", left domain " << f.left_domain << ", mean temperature " << f.temp_mean
-              << " degC, centroid [" << f.centroid.transpose() << "] m\n"
-              << "final drop: contact angle " << f.drop.contact_angle_deg << " deg (advancing "
-              << f.drop.advancing_deg << ", receding " << f.drop.receding_deg << " deg), base radius "
-              << f.drop.base_radius << " m, height " << f.drop.height << " m, wetted area "
-              << f.drop.wetted_area << " m^2, volume " << f.drop.volume << " m^3\n"
-              << "stage seconds: contact " << r.profile.contact << ", neighbours "
+              << ", left domain " << f.left_domain;
+    if (f.particles == 0) {
+      std::cout << " (no drop left to measure)\n";
+    } else {
+      std::cout << ", mean temperature " << f.temp_mean << " degC, centroid ["
+                << f.centroid.transpose() << "] m\n"
+                << "final drop: contact angle " << f.drop.contact_angle_deg
+                << " deg (advancing " << f.drop.advancing_deg << ", receding "
+                << f.drop.receding_deg << " deg), base radius " << f.drop.base_radius
+                << " m, height " << f.drop.height << " m, wetted area " << f.drop.wetted_area
+                << " m^2, volume " << f.drop.volume << " m^3\n";
+    }
+    std::cout << "stage seconds: contact " << r.profile.contact << ", neighbours "
               << r.profile.neighbours << ", density " << r.profile.density << ", tension "
               << r.profile.tension << ", forces " << r.profile.forces << ", heat " << r.profile.heat
               << ", integrate " << r.profile.integrate << "\n"
