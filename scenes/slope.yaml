@@ -33,6 +33,8 @@ model:
   tension_c: 8.0e-5              # N, c of Abe et al. eq. (1)
   neighbour_threshold: 0         # N of Abe et al.; 0 = 0.75 * full lattice neighbour count
   remove_net_tension: true       # subtract each drop's mean tension force
+  tension_threshold_ramp: 15     # neighbours; fade Abe's force out below N instead of a hard
+                                 # switch (0 = the paper): a calmer drop, see docs/validation.md
   drag_kr: 7.0e-7                # N, k_r of Sato et al. eq. (2); 0 = no contact-angle drag
                                  # (without it the drop accelerates off the plate in 0.2 s)
   drag_velocity_epsilon: 1.0e-3  # m/s, regularises the velocity direction near v = 0
