@@ -28,12 +28,11 @@ air:
   temperature: 20.0              # degC, t_a = drop temperature: no heat flows
 
 model:
-  tension_c: 2.4e-4              # N, c: settles near 50 degrees at this resolution (R/6).
-                                 # At 8e-5 (the slope scene's value, held there by Sato drag)
-                                 # a drop at rest on a level plate spreads into a film three
-                                 # particles thick that tears into droplets within 0.1 s.
+  tension_c: 1.79e-4             # N, c: about 90 degrees for this drop at this spacing, from
+                                 # droplet calibrate --contact-angle 90 scenes/sessile.yaml
   neighbour_threshold: 0         # N; 0 = automatic
   remove_net_tension: true
+  tension_threshold_ramp: 15     # neighbours; fade the force out below N (0 = the paper's switch)
   drag_kr: 0.0                   # N, k_r
   drag_velocity_epsilon: 1.0e-3  # m/s
   conductivity_k: 0.601          # 1/s, k
