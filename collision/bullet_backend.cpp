@@ -125,9 +125,7 @@ class BulletBackend final : public ContactBackend {
 
   SurfaceProbe probe_candidates(const Vec3& point, double range,
                                 const TriangleCandidates& candidates) const override {
-    NearestTriangle nearest(surfaces_, point, range);
-    for (int k = 0; k < candidates.count; ++k) nearest.offer(candidates.surface[k], candidates.triangle[k]);
-    return nearest.result();
+    return detail::nearest_among(surfaces_, point, range, candidates);
   }
 
   std::size_t surface_count() const override { return surfaces_.size(); }

@@ -65,6 +65,15 @@ class NearestTriangle {
   Vec3 closest_ = Vec3::Zero();
 };
 
+// The nearest point among a list of candidates (which must not have overflowed): the
+// probe_candidates of every backend.
+inline SurfaceProbe nearest_among(const std::vector<SurfaceGeometry>& surfaces, const Vec3& point,
+                                  double range, const TriangleCandidates& candidates) {
+  NearestTriangle nearest(surfaces, point, range);
+  for (int k = 0; k < candidates.count; ++k) nearest.offer(candidates.surface[k], candidates.triangle[k]);
+  return nearest.result();
+}
+
 // Appends one candidate, turning the list into "overflowed" (count -1) past its capacity.
 inline void add_candidate(TriangleCandidates& out, int surface, int triangle) {
   if (out.count < 0) return;
