@@ -34,6 +34,7 @@ endif()
 add_subdirectory(engine)
 add_subdirectory(collision)
 add_subdirectory(scenes)
+add_subdirectory(render)
 add_subdirectory(cli)
 
 if(DROPLET_BUILD_TESTS)

@@ -1,7 +1,7 @@
 # Everything `droplet` does, as a library the end-to-end tests call in-process too.
-add_library(droplet_app setup.cpp output.cpp run.cpp frame_io.cpp measure.cpp calibrate.cpp)
+add_library(droplet_app setup.cpp output.cpp run.cpp frame_io.cpp measure.cpp calibrate.cpp render.cpp)
 target_include_directories(droplet_app PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(droplet_app PUBLIC droplet_engine droplet_scenes droplet_collision PRIVATE droplet_flags yaml-cpp)
+target_link_libraries(droplet_app PUBLIC droplet_engine droplet_scenes droplet_collision droplet_render PRIVATE droplet_flags yaml-cpp)
 
-add_executable(droplet main.cpp)
+add_executable(droplet main.cpp render_commands.cpp)
 target_link_libraries(droplet PRIVATE droplet_app droplet_flags CLI11::CLI11)

@@ -6,6 +6,7 @@
 
 #include "cli/calibrate.h"
 #include "cli/measure.h"
+#include "cli/render_commands.h"
 #include "cli/run.h"
 #include "collision/triangle_mesh.h"
 #include "engine/simulation.h"
@@ -33,7 +34,8 @@ std::vector<droplet::scenes::Override> parse_overrides(const std::vector<std::st
 }
 
 int run_command(const std::string& scene_file, std::string output_dir,
-                const std::vector<std::string>& sets, bool quiet) {
+                const std::vector<std::string>& sets, bool quiet,
+                const droplet::RenderCommands& render_commands) {
   using namespace droplet;
   try {
     const auto overrides = parse_overrides(sets);
@@ -46,6 +48,7 @@ int run_command(const std::string& scene_file, std::string output_dir,
     RunOptions options;
     options.output_dir = output_dir;
     options.progress = !quiet;
+    options.images = render_commands.run_images();
     const RunResult r = run_scene(scene, options, std::cout);
     const FrameSummary& f = r.final_frame;
     std::cout << "done: t = " << f.time << " s, " << r.steps << " steps, " << r.frames
@@ -138,6 +141,8 @@ int main(int argc, char** argv) {
   run->add_option("--set", sets, "Override a scene field: key=value, e.g. surfaces.0.slope_deg=45")
       ->take_all();
   run->add_flag("-q,--quiet", quiet, "No progress bar");
+  // `render`, `plot` and run's --images (cli/render_commands.cpp).
+  droplet::RenderCommands render_commands(app, *run);
 
   CLI::App* print = app.add_subcommand("default-scene", "Print the built-in default scene as YAML");
 
@@ -175,10 +180,11 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (*measure) return measure_command(measure_dir);
+  if (const auto code = render_commands.dispatch()) return *code;
   if (*calibrate_app) {
     return calibrate(calibrate_scene, calibrate_sets,
                      angle_option->count() > 0 ? std::optional<double>(contact_angle) : std::nullopt,
                      recalibrate);
   }
-  return run_command(scene_file, output_dir, sets, quiet);
+  return run_command(scene_file, output_dir, sets, quiet, render_commands);
 }

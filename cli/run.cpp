@@ -78,8 +78,14 @@ RunResult run_scene(const scenes::Scene& scene, const RunOptions& options, std::
       << sim.constants().neighbour_threshold << ", threads " << omp_get_max_threads() << "\n";
 
   RunOutput output(options.output_dir, scene, built.surfaces);
+  std::optional<FrameImager> imager;
+  if (options.images) imager.emplace(scene, built.surfaces, options.output_dir, *options.images);
+  auto write_frame = [&] {
+    output.write_frame(sim);
+    if (imager) imager->write(sim, output.frames() - 1);
+  };
   Progress progress(options.progress, scene.time.end);
-  output.write_frame(sim);
+  write_frame();
   long frame_index = 1;  // next frame at frame_index * interval: no drift from summing
   bool last_step_written = true;
   while (sim.time() < scene.time.end) {
@@ -87,13 +93,13 @@ RunResult run_scene(const scenes::Scene& scene, const RunOptions& options, std::
     sim.step();
     last_step_written = false;
     if (sim.time() >= frame_index * scene.time.output_interval) {
-      output.write_frame(sim);
+      write_frame();
       last_step_written = true;
       while (frame_index * scene.time.output_interval <= sim.time()) ++frame_index;
     }
     progress.update(sim, wall());
   }
-  if (!last_step_written) output.write_frame(sim);  // the final state fell between two frames
+  if (!last_step_written) write_frame();  // the final state fell between two frames
   progress.update(sim, wall(), true);
   progress.finish();
 
@@ -103,6 +109,13 @@ RunResult run_scene(const scenes::Scene& scene, const RunOptions& options, std::
   result.frames = output.frames();
   result.wall_seconds = wall();
   result.profile = sim.profile();
+  if (imager) {
+    result.images = imager->images();
+    result.image_seconds = imager->seconds();
+    log << "images: " << result.images << " in " << result.image_seconds << " s wall ("
+        << 100.0 * result.image_seconds / result.wall_seconds << "% of the run), "
+        << (options.output_dir / "images").string() << "/\n";
+  }
   return result;
 }
 

@@ -3,8 +3,10 @@
 
 #include <filesystem>
 #include <iosfwd>
+#include <optional>
 
 #include "cli/output.h"
+#include "cli/render.h"
 #include "scenes/scene.h"
 
 namespace droplet {
@@ -12,6 +14,7 @@ namespace droplet {
 struct RunOptions {
   std::filesystem::path output_dir;
   bool progress = true;        // a progress line on stderr
+  std::optional<ImageOptions> images;  // a PNG of each frame as it is written (cli/render.h)
 };
 
 struct RunResult {
@@ -20,6 +23,8 @@ struct RunResult {
   int frames = 0;
   double wall_seconds = 0;
   StageProfile profile;
+  int images = 0;              // PNGs written by RunOptions::images
+  double image_seconds = 0;    // wall time they took, s (included in wall_seconds)
 };
 
 // Throws scenes::SceneError, collision::MeshError, SimulationError, std::runtime_error (I/O).

@@ -6,6 +6,8 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libfcl-dev libbullet-dev libassimp-dev
   libyaml-cpp-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libpng-dev
+  povray  # optional for the build: `droplet render --povray` renders with it (15 small packages)
 )
 
 missing=()

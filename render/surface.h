@@ -1,0 +1,54 @@
+// The water surface of a frame: a closed triangle mesh around the particles, from a smoothed
+// particle field (docs/rendering.md).
+//
+//   phi(x) = sum_j dx^3 W(|x - x_j|, h)     W: the cubic B-spline kernel, support 2h, integral 1
+//
+// Each particle stands for a cube of volume dx^3, and W integrates to 1, so phi averages 1 inside
+// a lattice of particles and 0 far from it; across a flat face, by the mirror symmetry of the
+// lattice, phi = 1/2 halfway between the last particle layer and the next (empty) one. The
+// surface is the level phi = 1/2: a uniform block of particles encloses N dx^3.
+//
+// The level set is extracted on a grid of spacing dx/2, padded by 2h + 2 cells beyond the
+// particles so that phi < 1/2 on the whole grid boundary and the surface is closed. Each grid
+// cube is cut into the six tetrahedra around its main diagonal (Kuhn / Freudenthal), which tile
+// space consistently, and each tetrahedron is cut by the level set (marching tetrahedra): no
+// ambiguous cases, so no table choices that could leave holes between cubes, and vertices on
+// shared grid edges are shared, so the mesh is watertight by construction.
+#pragma once
+
+#include <filesystem>
+#include <span>
+#include <vector>
+
+#include "collision/triangle_mesh.h"
+
+namespace droplet::render {
+
+using Vec3 = Eigen::Vector3d;
+
+struct SurfaceSettings {
+  double particle_spacing = 3.3e-4;  // m, dx: volume dx^3 per particle
+  double smoothing_factor = 1.2;     // h / dx: larger is smoother, but rounds edges more
+  double grid_factor = 0.5;          // grid spacing / dx
+};
+
+// Vertex normals (unit, outward) alongside the mesh, for smooth shading in POV-Ray.
+struct WaterSurface {
+  collision::TriangleMesh mesh;      // counter-clockwise seen from outside (the air)
+  std::vector<Vec3> normals;         // one per vertex
+};
+
+// The surface around `positions` (m); empty when there are no particles.
+WaterSurface water_surface(std::span<const Vec3> positions, const SurfaceSettings& settings);
+
+// Volume enclosed by a closed, outward-oriented mesh (divergence theorem), m^3.
+double enclosed_volume(const collision::TriangleMesh& mesh);
+
+// Every edge is shared by exactly two triangles, once in each direction (a closed, consistently
+// oriented 2-manifold edge structure).
+bool is_watertight(const collision::TriangleMesh& mesh);
+
+// Binary little-endian PLY: float x y z nx ny nz per vertex (metres), int triangles.
+void write_ply(const std::filesystem::path& path, const WaterSurface& surface);
+
+}  // namespace droplet::render
