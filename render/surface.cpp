@@ -145,7 +145,7 @@ WaterSurface water_surface(std::span<const Vec3> positions, const SurfaceSetting
             const int low = (a & b) == a ? a : b, high = low == a ? b : a;
             return vertex_on(node[low], high ^ low, corner_index(a), corner_index(b), phi[a], phi[b]);
           };
-          auto mid = [&](int a, int b) { return 0.5 * (corner(a) + corner(b)); };
+          auto mid = [&](int a, int b) -> Vec3 { return 0.5 * (corner(a) + corner(b)); };
           // Orientation from the edge midpoints (never degenerate), so that every triangle faces
           // from the inside corners to the outside ones.
           Vec3 in_centre = Vec3::Zero(), out_centre = Vec3::Zero();

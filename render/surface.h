@@ -28,7 +28,7 @@ using Vec3 = Eigen::Vector3d;
 
 struct SurfaceSettings {
   double particle_spacing = 3.3e-4;  // m, dx: volume dx^3 per particle
-  double smoothing_factor = 1.2;     // h / dx: larger is smoother, but rounds edges more
+  double smoothing_factor = 1.0;     // h / dx: larger is smoother, but rounds edges more
   double grid_factor = 0.5;          // grid spacing / dx
 };
 

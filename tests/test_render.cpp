@@ -1,0 +1,312 @@
+// render/: PNG files, the colour map and colour bar, pseudo-colour pictures (size, particles
+// drawn, hot and cold ends), the water surface (volume and watertightness on a sphere, a
+// sessile cap and a block of particles), PLY and POV-Ray files, and plots.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "collision/triangle_mesh.h"
+#include "render/colormap.h"
+#include "render/image.h"
+#include "render/picture.h"
+#include "render/plot.h"
+#include "render/povray.h"
+#include "render/raster.h"
+#include "render/surface.h"
+#include "render/text.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace droplet::render;
+using droplet::collision::TriangleMesh;
+
+constexpr double kDx = 3.3e-4;  // m, the default particle spacing
+
+fs::path temp_path(const std::string& name) {
+  return fs::temp_directory_path() / ("droplet-test-render-" + std::to_string(getpid()) + "-" + name);
+}
+
+// Lattice particles (spacing kDx) whose centres satisfy `inside`, within [-extent, extent]^3.
+template <class Inside>
+std::vector<Vec3> lattice(double extent, Inside inside) {
+  std::vector<Vec3> points;
+  const int n = static_cast<int>(std::ceil(extent / kDx));
+  for (int k = -n; k <= n; ++k)
+    for (int j = -n; j <= n; ++j)
+      for (int i = -n; i <= n; ++i) {
+        const Vec3 x = kDx * Vec3(i, j, k);
+        if (inside(x)) points.push_back(x);
+      }
+  return points;
+}
+
+double particle_volume(const std::vector<Vec3>& points) {
+  return static_cast<double>(points.size()) * kDx * kDx * kDx;
+}
+
+WaterSurface surface_of(const std::vector<Vec3>& points) {
+  SurfaceSettings settings;
+  settings.particle_spacing = kDx;
+  return water_surface(points, settings);
+}
+
+PictureSettings small_picture(const Vec3& lo, const Vec3& hi) {
+  PictureSettings s;
+  s.width = 320;
+  s.height = 180;
+  s.camera = frame_box(lo, hi, default_view_direction(), 30.0, 320.0 / 180.0);
+  s.particle_radius = 0.5 * kDx;
+  s.value_min = 20.0;
+  s.value_max = 30.0;
+  return s;
+}
+
+int pixel(double v) { return static_cast<int>(std::floor(v)); }
+
+TEST(Png, WritesAndReadsBackTheSizeAndPixels) {
+  Image image(37, 21, {10, 20, 30});
+  image.set(5, 7, {250, 0, 1});
+  const fs::path path = temp_path("roundtrip.png");
+  write_png(path, image);
+  const Image back = read_png(path);
+  fs::remove(path);
+  EXPECT_EQ(back.width, 37);
+  EXPECT_EQ(back.height, 21);
+  EXPECT_EQ(back.at(5, 7), (Rgb{250, 0, 1}));
+  EXPECT_EQ(back.at(0, 0), (Rgb{10, 20, 30}));
+}
+
+TEST(Png, UnwritablePathNamesIt) {
+  try {
+    write_png("/nonexistent-folder/x.png", Image(4, 4));
+    FAIL() << "no ImageError";
+  } catch (const ImageError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent-folder/x.png"), std::string::npos);
+  }
+}
+
+TEST(ColourMap, ColdEndIsBlueHotEndIsRedNanIsGrey) {
+  const Rgb cold = colour_map(0.0), hot = colour_map(1.0);
+  EXPECT_GT(cold.b, cold.r);
+  EXPECT_GT(hot.r, hot.b);
+  EXPECT_EQ(colour_map(std::nan("")), kNoValue);
+  EXPECT_EQ(colour_map(-5.0), cold);  // clamped
+  EXPECT_EQ(colour_of(30.0, 20.0, 30.0), hot);
+}
+
+TEST(ColourMap, NiceTicksLieInTheRangeOnRoundSteps) {
+  const std::vector<double> ticks = nice_ticks(20.0, 29.0, 6);
+  ASSERT_GE(ticks.size(), 4u);
+  EXPECT_DOUBLE_EQ(ticks.front(), 20.0);
+  EXPECT_LE(ticks.back(), 29.0);
+  EXPECT_DOUBLE_EQ(ticks[1] - ticks[0], 2.0);
+  EXPECT_EQ(tick_label(22.0, 2.0), "22");
+  EXPECT_EQ(tick_label(0.25, 0.05), "0.25");
+  double lo = 5.0, hi = 5.0;
+  usable_range(lo, hi);
+  EXPECT_LT(lo, 5.0);
+  EXPECT_GT(hi, 5.0);
+}
+
+TEST(Text, WidthAndPixelsDrawn) {
+  EXPECT_EQ(text_width("ab", 2), (2 * kGlyphAdvance - 1) * 2);
+  Image image(60, 20);
+  draw_text(image, 1, 1, "t = 0.5 s", 1, {0, 0, 0});
+  int dark = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) dark += image.at(x, y) == Rgb{0, 0, 0};
+  EXPECT_GT(dark, 20);
+}
+
+TEST(Picture, HasTheSizeAndDrawsParticlesOverTheBackground) {
+  const std::vector<Vec3> positions = {Vec3(0, 0, 0)};
+  const std::vector<double> values = {25.0};
+  const PictureSettings s = small_picture(Vec3::Constant(-1e-3), Vec3::Constant(1e-3));
+  const Image with = draw_particles(s, positions, values, {});
+  const Image without = draw_particles(s, {}, {}, {});
+  EXPECT_EQ(with.width, 320);
+  EXPECT_EQ(with.height, 180);
+  const View view(s.camera, s.width, s.height);
+  const Vec3 c = view.to_camera(positions[0]);
+  const int x = pixel(view.pixel_x(c)), y = pixel(view.pixel_y(c));
+  EXPECT_NE(with.at(x, y), without.at(x, y)) << "no particle drawn at its projected centre";
+  int differing = 0;
+  for (int py = 0; py < s.height; ++py)
+    for (int px = 0; px < s.width; ++px) differing += with.at(px, py) != without.at(px, py);
+  // A sphere of radius dx/2 on a 2 mm box framed in 180 pixels: a disc of some 8 pixels across.
+  EXPECT_GT(differing, 20);
+  EXPECT_LT(differing, 2000);
+}
+
+TEST(Picture, HotterParticleIsDrawnAtTheHotEnd) {
+  const std::vector<Vec3> positions = {Vec3(-6e-4, 0, 0), Vec3(6e-4, 0, 0)};
+  const std::vector<double> values = {20.0, 30.0};  // cold, hot: the ends of the range
+  const PictureSettings s = small_picture(Vec3::Constant(-1e-3), Vec3::Constant(1e-3));
+  const Image image = draw_particles(s, positions, values, {});
+  const View view(s.camera, s.width, s.height);
+  auto at = [&](const Vec3& p) {
+    const Vec3 c = view.to_camera(p);
+    return image.at(pixel(view.pixel_x(c)), pixel(view.pixel_y(c)));
+  };
+  const Rgb cold = at(positions[0]), hot = at(positions[1]);
+  EXPECT_GT(hot.r, hot.b + 60) << int(hot.r) << " " << int(hot.g) << " " << int(hot.b);
+  EXPECT_GT(cold.b, cold.r + 60) << int(cold.r) << " " << int(cold.g) << " " << int(cold.b);
+}
+
+TEST(Picture, SolidSurfaceIsGreyAndHiddenBehindParticles) {
+  const TriangleMesh plate = droplet::collision::make_slope_plate(0.0, 0.01, 0.01, Vec3(0, 0, -kDx), 2);
+  const std::vector<Vec3> positions = {Vec3(0, 0, 0)};
+  const std::vector<double> values = {30.0};
+  const PictureSettings s = small_picture(Vec3::Constant(-1e-3), Vec3::Constant(1e-3));
+  const Image image = draw_particles(s, positions, values, {plate});
+  const View view(s.camera, s.width, s.height);
+  const Vec3 c = view.to_camera(positions[0]);
+  const Rgb centre = image.at(pixel(view.pixel_x(c)), pixel(view.pixel_y(c)));
+  EXPECT_GT(centre.r, centre.b + 60) << "the particle in front of the plate";
+  const Vec3 off = view.to_camera(Vec3(1.5e-3, -1.5e-3, -kDx));
+  const Rgb solid = image.at(pixel(view.pixel_x(off)), pixel(view.pixel_y(off)));
+  EXPECT_NEAR(solid.r, solid.b, 12) << "grey";
+  EXPECT_NEAR(solid.g, solid.b, 12) << "grey";
+}
+
+TEST(Surface, SphereOfParticlesEnclosesTheirVolumeAndIsWatertight) {
+  const double radius = 2e-3;  // the default drop
+  const std::vector<Vec3> points = lattice(radius, [&](const Vec3& x) { return x.norm() <= radius; });
+  const WaterSurface s = surface_of(points);
+  ASSERT_FALSE(s.mesh.triangles.empty());
+  EXPECT_TRUE(is_watertight(s.mesh));
+  const double volume = enclosed_volume(s.mesh);
+  EXPECT_GT(volume, 0.0);
+  EXPECT_NEAR(volume / particle_volume(points), 1.0, 0.10);
+  EXPECT_EQ(s.normals.size(), s.mesh.vertices.size());
+  // Normals point outwards: away from the centre.
+  for (std::size_t i = 0; i < s.mesh.vertices.size(); i += 50)
+    EXPECT_GT(s.normals[i].dot(s.mesh.vertices[i].normalized()), 0.5);
+}
+
+TEST(Surface, SessileCapEnclosesTheParticlesVolumeAndIsWatertight) {
+  // The default drop (2 mm radius) as a 60-degree cap on the plate z = 0: a sphere of radius
+  // 3.71 mm about z = -R cos 60 cut by the plate; lattice layers at dx/2 + k dx above the plate,
+  // as the seeding leaves particles dx/2 clear of a surface.
+  const double radius = 3.71e-3;
+  const Vec3 centre(0, 0, -0.5 * radius);
+  std::vector<Vec3> points = lattice(4e-3, [&](const Vec3& x) {
+    const Vec3 y = x + Vec3(0, 0, 0.5 * kDx);
+    return (y - centre).norm() <= radius && y.z() > 0.0;
+  });
+  for (Vec3& x : points) x.z() += 0.5 * kDx;
+  const WaterSurface s = surface_of(points);
+  EXPECT_TRUE(is_watertight(s.mesh));
+  EXPECT_NEAR(enclosed_volume(s.mesh) / particle_volume(points), 1.0, 0.10);
+  // The base is on the plate: the iso-surface lies halfway between the lowest layer and the next.
+  EXPECT_NEAR(s.mesh.bounds_min().z(), 0.0, 0.25 * kDx);
+}
+
+TEST(Surface, BlockFacesLieHalfASpacingOutsideTheParticles) {
+  // The level 1/2 puts a flat face halfway between the last layer and the next, so a uniform
+  // block encloses N dx^3 but for its rounded edges and corners (radius ~h): within 5% here.
+  const double half = 1.5e-3;
+  const std::vector<Vec3> points =
+      lattice(half, [&](const Vec3& x) { return x.cwiseAbs().maxCoeff() <= half; });
+  const WaterSurface s = surface_of(points);
+  EXPECT_TRUE(is_watertight(s.mesh));
+  const double face = 4 * kDx + 0.5 * kDx;  // 9 layers: -4 dx .. 4 dx
+  for (int axis = 0; axis < 3; ++axis) {
+    EXPECT_NEAR(s.mesh.bounds_max()[axis], face, 0.05 * kDx) << axis;
+    EXPECT_NEAR(s.mesh.bounds_min()[axis], -face, 0.05 * kDx) << axis;
+  }
+  EXPECT_NEAR(enclosed_volume(s.mesh) / particle_volume(points), 1.0, 0.05);
+}
+
+TEST(Surface, DisorderedParticlesAndTwoDropsStayWatertight) {
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> jitter(-0.25 * kDx, 0.25 * kDx);
+  std::vector<Vec3> points = lattice(1.2e-3, [](const Vec3& x) { return x.norm() <= 1.2e-3; });
+  const std::size_t one = points.size();
+  for (std::size_t i = 0; i < one; ++i) points.push_back(points[i] + Vec3(4e-3, 0, 0));
+  for (Vec3& x : points) x += Vec3(jitter(random), jitter(random), jitter(random));
+  const WaterSurface s = surface_of(points);
+  EXPECT_TRUE(is_watertight(s.mesh));
+  EXPECT_NEAR(enclosed_volume(s.mesh) / particle_volume(points), 1.0, 0.10);
+}
+
+TEST(Surface, NoParticlesNoSurface) {
+  EXPECT_TRUE(surface_of({}).mesh.triangles.empty());
+}
+
+TEST(Surface, WatertightCheckFindsHolesAndFlippedTriangles) {
+  TriangleMesh sphere = droplet::collision::make_icosphere(1.0, 2, Vec3::Zero());
+  EXPECT_TRUE(is_watertight(sphere));
+  EXPECT_NEAR(enclosed_volume(sphere), 4.0 / 3.0 * std::numbers::pi, 0.2);
+  TriangleMesh flipped = sphere;
+  std::swap(flipped.triangles[3][0], flipped.triangles[3][1]);
+  EXPECT_FALSE(is_watertight(flipped));
+  TriangleMesh holed = sphere;
+  holed.triangles.pop_back();
+  EXPECT_FALSE(is_watertight(holed));
+}
+
+TEST(Surface, PlyReadsBackThroughAssimp) {
+  const std::vector<Vec3> points = lattice(1e-3, [](const Vec3& x) { return x.norm() <= 1e-3; });
+  const WaterSurface s = surface_of(points);
+  const fs::path path = temp_path("water.ply");
+  write_ply(path, s);
+  const TriangleMesh back = droplet::collision::load_mesh(path);
+  fs::remove(path);
+  // assimp welds and drops degenerate slivers; the mesh is the same up to those.
+  EXPECT_GT(back.triangles.size(), s.mesh.triangles.size() * 9 / 10);
+  EXPECT_LE(back.triangles.size(), s.mesh.triangles.size());
+  EXPECT_NEAR((back.bounds_max() - s.mesh.bounds_max()).norm(), 0.0, 1e-6);
+}
+
+TEST(Povray, SceneHasWaterWithRefractionSolidCameraAndLights) {
+  const std::vector<Vec3> points = lattice(1e-3, [](const Vec3& x) { return x.norm() <= 1e-3; });
+  const WaterSurface water = surface_of(points);
+  const TriangleMesh plate = droplet::collision::make_slope_plate(0.0, 0.01, 0.01, Vec3(0, 0, -1e-3), 1);
+  PovrayFrame frame;
+  frame.camera = frame_box(Vec3::Constant(-1e-3), Vec3::Constant(1e-3), default_view_direction(), 30, 16.0 / 9);
+  const fs::path path = temp_path("frame.pov");
+  write_povray_scene(path, frame, water, {plate});
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  fs::remove(path);
+  const std::string pov = text.str();
+  for (const char* part : {"camera", "light_source", "mesh2", "normal_vectors", "ior 1.33",
+                           "plane", "sky_sphere", "inside_vector"}) {
+    EXPECT_NE(pov.find(part), std::string::npos) << part;
+  }
+  EXPECT_EQ(pov.find("#include"), std::string::npos) << "needs no include files";
+  // Two meshes: the plate and the water; the water has every triangle.
+  EXPECT_NE(pov.find("face_indices { " + std::to_string(water.mesh.triangles.size())), std::string::npos);
+}
+
+TEST(Plot, ImageHasTheSizeAndDrawsTheLinesAndLegend) {
+  PlotPanel panel{"Temperature", "time (s)", "temperature (degC)", {}};
+  PlotSeries a{"mean", {0, 1, 2, 3}, {20, 21, std::nan(""), 23}, series_colour(1)};
+  panel.series.push_back(a);
+  const Image image = plot_image(640, 400, {panel});
+  EXPECT_EQ(image.width, 640);
+  EXPECT_EQ(image.height, 400);
+  int red = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const Rgb c = image.at(x, y);
+      red += c.r > 150 && c.g < 90 && c.b < 90;
+    }
+  EXPECT_GT(red, 100) << "the line and its legend sample";
+  const Image empty = plot_image(300, 200, {PlotPanel{"nothing", "x", "y", {}}});
+  EXPECT_EQ(empty.width, 300);
+}
+
+}  // namespace
