@@ -1,0 +1,220 @@
+// End-to-end tests of the pictures: a tiny run of the default scene, then `droplet render` and
+// `droplet plot` on it (the real executable, DROPLET_BINARY), and `droplet run --images`; plus
+// the bad-input messages and exit codes. In-process: render_output's colour bar range.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli/frame_io.h"
+#include "cli/render.h"
+#include "render/image.h"
+#include "render/surface.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kBinary = DROPLET_BINARY;
+
+// The default scene for 0.02 s with frames every 0.01 s: 3 frames in about a second.
+const std::vector<std::string> kTiny = {"run", "-q", "--set", "time.end=0.02", "--set",
+                                        "time.output_interval=0.01", "--set", "threads=1"};
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'') {
+      q.append("'\\''");
+    } else {
+      q.push_back(c);
+    }
+  }
+  q.push_back('\'');
+  return q;
+}
+
+struct Result {
+  int exit_code = -1;  // -1: did not exit normally (a crash)
+  std::string out, err;
+};
+
+class CliRender : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    setenv("OMP_WAIT_POLICY", "passive", 0);
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("droplet-test-cli-render-" + std::string(info->name()) + "-" + std::to_string(getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (HasFailure()) {
+      std::cerr << "kept the files of this test in " << dir_ << "\n";
+    } else {
+      fs::remove_all(dir_);
+    }
+  }
+  Result droplet(const std::vector<std::string>& args) {
+    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+    std::string command = shell_quote(kBinary.string());
+    for (const std::string& a : args) {
+      command += ' ';
+      command += shell_quote(a);
+    }
+    const int status = std::system(
+        (command + " >" + shell_quote(out.string()) + " 2>" + shell_quote(err.string())).c_str());
+    Result r;
+    if (status != -1 && WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+    r.out = read_text(out);
+    r.err = read_text(err);
+    return r;
+  }
+  // A tiny run into dir_/run; returns its folder.
+  fs::path tiny_run(std::vector<std::string> extra = {}) {
+    std::vector<std::string> args = kTiny;
+    args.push_back("-o");
+    args.push_back((dir_ / "run").string());
+    args.insert(args.end(), extra.begin(), extra.end());
+    const Result r = droplet(args);
+    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+    return dir_ / "run";
+  }
+  fs::path dir_;
+};
+
+TEST_F(CliRender, RenderWritesImagesAndSurfacesForEveryFrame) {
+  const fs::path run = tiny_run();
+  const Result r = droplet({"render", run.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  for (int frame = 0; frame < 3; ++frame) {
+    char image[32], surface[32];
+    std::snprintf(image, sizeof image, "frame_%05d.png", frame);
+    std::snprintf(surface, sizeof surface, "water_%05d.ply", frame);
+    const droplet::render::Image png = droplet::render::read_png(run / "images" / image);
+    EXPECT_EQ(png.width, 1280);
+    EXPECT_EQ(png.height, 720);
+    ASSERT_TRUE(fs::exists(run / "surfaces" / surface)) << surface;
+  }
+  EXPECT_FALSE(fs::exists(run / "images" / "frame_00003.png"));
+  EXPECT_FALSE(fs::exists(run / "povray")) << "only with --povray";
+}
+
+TEST_F(CliRender, ColourBarRangeIsTheDataRangeOverAllFrames) {
+  const fs::path run = tiny_run();
+  double lo = INFINITY, hi = -INFINITY;
+  for (const droplet::SeriesFrame& f : droplet::read_series_pvd(run / "droplet.pvd")) {
+    for (double t : droplet::read_frame(run / f.file).temperature) {
+      lo = std::min(lo, t);
+      hi = std::max(hi, t);
+    }
+  }
+  droplet::RenderOptions options;
+  options.surfaces = false;
+  options.image.width = 320;
+  options.image.height = 180;
+  std::ostringstream log;
+  const droplet::RenderReport report = droplet::render_output(run, options, log);
+  EXPECT_EQ(report.frames, 3);
+  if (hi > lo) {
+    EXPECT_DOUBLE_EQ(report.value_min, lo);
+    EXPECT_DOUBLE_EQ(report.value_max, hi);
+  } else {
+    EXPECT_LT(report.value_min, lo);
+    EXPECT_GT(report.value_max, hi);
+  }
+  EXPECT_EQ(droplet::render::read_png(run / "images" / "frame_00002.png").width, 320);
+}
+
+TEST_F(CliRender, PovraySurfacesSizeAndColourByAreHonoured) {
+  const fs::path run = tiny_run();
+  const Result r = droplet({"render", run.string(), "--povray", "--surfaces", "--size", "96x64",
+                            "--color-by", "speed"});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_TRUE(fs::exists(run / "povray" / "frame_00002.pov"));
+  EXPECT_NE(read_text(run / "povray" / "frame_00000.pov").find("ior 1.33"), std::string::npos);
+  EXPECT_FALSE(fs::exists(run / "images")) << "--povray --surfaces alone: no images";
+  // povray renders when installed, or the message says how to get it.
+  if (r.out.find("rendered with") != std::string::npos) {
+    EXPECT_EQ(droplet::render::read_png(run / "povray" / "frame_00000.png").width, 96);
+  } else {
+    EXPECT_NE(r.out.find("apt-get install povray"), std::string::npos) << r.out;
+  }
+  const Result movie = droplet({"render", run.string(), "--movie", "--size", "96x64"});
+  ASSERT_EQ(movie.exit_code, 0) << movie.out << movie.err;
+  EXPECT_TRUE(fs::exists(run / "movie.mp4") || movie.out.find("ffmpeg is not installed") != std::string::npos)
+      << movie.out;
+}
+
+TEST_F(CliRender, PlotWritesFourPlotsOfTheRequestedSize) {
+  const fs::path run = tiny_run();
+  const Result r = droplet({"plot", run.string(), "--size", "800x500"});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  for (const char* name : {"particles_volume.png", "temperature.png", "contact_angles.png", "speed.png"}) {
+    const droplet::render::Image png = droplet::render::read_png(run / "plots" / name);
+    EXPECT_EQ(png.width, 800) << name;
+    EXPECT_EQ(png.height, 500) << name;
+  }
+}
+
+TEST_F(CliRender, RunWithImagesWritesOnePerFrameAndSaysWhatItCost) {
+  const fs::path run = tiny_run({"--images", "--size", "320x180"});
+  for (const char* name : {"frame_00000.png", "frame_00001.png", "frame_00002.png"})
+    EXPECT_EQ(droplet::render::read_png(run / "images" / name).height, 180) << name;
+  EXPECT_NE(read_text(dir_ / "stdout.txt").find("images: 3 in"), std::string::npos);
+}
+
+TEST_F(CliRender, BadInputIsNamedWithExitCodeOne) {
+  const fs::path missing = dir_ / "no-such-run";
+  Result r = droplet({"render", missing.string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("no-such-run: no such folder"), std::string::npos) << r.err;
+  r = droplet({"plot", missing.string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("no-such-run"), std::string::npos) << r.err;
+  fs::create_directories(dir_ / "empty");
+  r = droplet({"render", (dir_ / "empty").string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("droplet.pvd: file not found"), std::string::npos) << r.err;
+  r = droplet({"render", (dir_ / "empty").string(), "--size", "12xx"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("--size 12xx"), std::string::npos) << r.err;
+  r = droplet({"render", (dir_ / "empty").string(), "--color-by", "colour"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("--color-by colour: no such point field"), std::string::npos) << r.err;
+  r = droplet({"render", (dir_ / "empty").string(), "--camera", "1,2"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("--camera 1,2"), std::string::npos) << r.err;
+  r = droplet({"run", "--images", "--color-by", "nope", "-o", (dir_ / "r").string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("--color-by nope"), std::string::npos) << r.err;
+  r = droplet({"render"});
+  EXPECT_EQ(r.exit_code, 2) << "usage: OUTDIR missing";
+}
+
+TEST_F(CliRender, UnknownFieldListsTheChoices) {
+  try {
+    droplet::point_field_title("colour");
+    FAIL() << "no RenderError";
+  } catch (const droplet::RenderError& e) {
+    EXPECT_NE(std::string(e.what()).find("temperature, speed"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
