@@ -33,7 +33,7 @@ Rgb series_colour(int index) {
 }
 
 void draw_plot(Image& image, int x0, int y0, int x1, int y1, const PlotPanel& panel) {
-  const int scale = std::max(1, std::min(x1 - x0, 2 * (y1 - y0)) / 600);
+  const int scale = std::max(1, std::min(x1 - x0, 2 * (y1 - y0)) / 500);
   const int th = text_height(scale);
   // Plot area: room for the title above, numbers and the title below and on the left.
   const int left = x0 + 16 * scale + th + 44 * scale, right = x1 - 16 * scale;
