@@ -73,7 +73,7 @@ PictureSettings small_picture(const Vec3& lo, const Vec3& hi) {
 
 int pixel(double v) { return static_cast<int>(std::floor(v)); }
 
-TEST(Png, WritesAndReadsBackTheSizeAndPixels) {
+TEST(RenderPng, WritesAndReadsBackTheSizeAndPixels) {
   Image image(37, 21, {10, 20, 30});
   image.set(5, 7, {250, 0, 1});
   const fs::path path = temp_path("roundtrip.png");
@@ -86,7 +86,7 @@ TEST(Png, WritesAndReadsBackTheSizeAndPixels) {
   EXPECT_EQ(back.at(0, 0), (Rgb{10, 20, 30}));
 }
 
-TEST(Png, UnwritablePathNamesIt) {
+TEST(RenderPng, UnwritablePathNamesIt) {
   try {
     write_png("/nonexistent-folder/x.png", Image(4, 4));
     FAIL() << "no ImageError";
@@ -95,7 +95,7 @@ TEST(Png, UnwritablePathNamesIt) {
   }
 }
 
-TEST(ColourMap, ColdEndIsBlueHotEndIsRedNanIsGrey) {
+TEST(RenderColourMap, ColdEndIsBlueHotEndIsRedNanIsGrey) {
   const Rgb cold = colour_map(0.0), hot = colour_map(1.0);
   EXPECT_GT(cold.b, cold.r);
   EXPECT_GT(hot.r, hot.b);
@@ -104,7 +104,7 @@ TEST(ColourMap, ColdEndIsBlueHotEndIsRedNanIsGrey) {
   EXPECT_EQ(colour_of(30.0, 20.0, 30.0), hot);
 }
 
-TEST(ColourMap, NiceTicksLieInTheRangeOnRoundSteps) {
+TEST(RenderColourMap, NiceTicksLieInTheRangeOnRoundSteps) {
   const std::vector<double> ticks = nice_ticks(20.0, 29.0, 6);
   ASSERT_GE(ticks.size(), 4u);
   EXPECT_DOUBLE_EQ(ticks.front(), 20.0);
@@ -118,7 +118,7 @@ TEST(ColourMap, NiceTicksLieInTheRangeOnRoundSteps) {
   EXPECT_GT(hi, 5.0);
 }
 
-TEST(Text, WidthAndPixelsDrawn) {
+TEST(RenderText, WidthAndPixelsDrawn) {
   EXPECT_EQ(text_width("ab", 2), (2 * kGlyphAdvance - 1) * 2);
   Image image(60, 20);
   draw_text(image, 1, 1, "t = 0.5 s", 1, {0, 0, 0});
@@ -128,7 +128,7 @@ TEST(Text, WidthAndPixelsDrawn) {
   EXPECT_GT(dark, 20);
 }
 
-TEST(Picture, HasTheSizeAndDrawsParticlesOverTheBackground) {
+TEST(RenderPicture, HasTheSizeAndDrawsParticlesOverTheBackground) {
   const std::vector<Vec3> positions = {Vec3(0, 0, 0)};
   const std::vector<double> values = {25.0};
   const PictureSettings s = small_picture(Vec3::Constant(-1e-3), Vec3::Constant(1e-3));
@@ -148,7 +148,7 @@ TEST(Picture, HasTheSizeAndDrawsParticlesOverTheBackground) {
   EXPECT_LT(differing, 2000);
 }
 
-TEST(Picture, HotterParticleIsDrawnAtTheHotEnd) {
+TEST(RenderPicture, HotterParticleIsDrawnAtTheHotEnd) {
   const std::vector<Vec3> positions = {Vec3(-6e-4, 0, 0), Vec3(6e-4, 0, 0)};
   const std::vector<double> values = {20.0, 30.0};  // cold, hot: the ends of the range
   const PictureSettings s = small_picture(Vec3::Constant(-1e-3), Vec3::Constant(1e-3));
@@ -163,7 +163,7 @@ TEST(Picture, HotterParticleIsDrawnAtTheHotEnd) {
   EXPECT_GT(cold.b, cold.r + 60) << int(cold.r) << " " << int(cold.g) << " " << int(cold.b);
 }
 
-TEST(Picture, SolidSurfaceIsGreyAndHiddenBehindParticles) {
+TEST(RenderPicture, SolidSurfaceIsGreyAndHiddenBehindParticles) {
   const TriangleMesh plate = droplet::collision::make_slope_plate(0.0, 0.01, 0.01, Vec3(0, 0, -kDx), 2);
   const std::vector<Vec3> positions = {Vec3(0, 0, 0)};
   const std::vector<double> values = {30.0};
@@ -179,7 +179,7 @@ TEST(Picture, SolidSurfaceIsGreyAndHiddenBehindParticles) {
   EXPECT_NEAR(solid.g, solid.b, 12) << "grey";
 }
 
-TEST(Surface, SphereOfParticlesEnclosesTheirVolumeAndIsWatertight) {
+TEST(RenderSurface, SphereOfParticlesEnclosesTheirVolumeAndIsWatertight) {
   const double radius = 2e-3;  // the default drop
   const std::vector<Vec3> points = lattice(radius, [&](const Vec3& x) { return x.norm() <= radius; });
   const WaterSurface s = surface_of(points);
@@ -194,7 +194,7 @@ TEST(Surface, SphereOfParticlesEnclosesTheirVolumeAndIsWatertight) {
     EXPECT_GT(s.normals[i].dot(s.mesh.vertices[i].normalized()), 0.5);
 }
 
-TEST(Surface, SessileCapEnclosesTheParticlesVolumeAndIsWatertight) {
+TEST(RenderSurface, SessileCapEnclosesTheParticlesVolumeAndIsWatertight) {
   // The default drop (2 mm radius) as a 60-degree cap on the plate z = 0: a sphere of radius
   // 3.71 mm about z = -R cos 60 cut by the plate; lattice layers at dx/2 + k dx above the plate,
   // as the seeding leaves particles dx/2 clear of a surface.
@@ -212,7 +212,7 @@ TEST(Surface, SessileCapEnclosesTheParticlesVolumeAndIsWatertight) {
   EXPECT_NEAR(s.mesh.bounds_min().z(), 0.0, 0.25 * kDx);
 }
 
-TEST(Surface, BlockFacesLieHalfASpacingOutsideTheParticles) {
+TEST(RenderSurface, BlockFacesLieHalfASpacingOutsideTheParticles) {
   // The level 1/2 puts a flat face halfway between the last layer and the next, so a uniform
   // block encloses N dx^3 but for its rounded edges and corners (radius ~h): within 5% here.
   const double half = 1.5e-3;
@@ -228,7 +228,7 @@ TEST(Surface, BlockFacesLieHalfASpacingOutsideTheParticles) {
   EXPECT_NEAR(enclosed_volume(s.mesh) / particle_volume(points), 1.0, 0.05);
 }
 
-TEST(Surface, DisorderedParticlesAndTwoDropsStayWatertight) {
+TEST(RenderSurface, DisorderedParticlesAndTwoDropsStayWatertight) {
   std::mt19937 random(7);
   std::uniform_real_distribution<double> jitter(-0.25 * kDx, 0.25 * kDx);
   std::vector<Vec3> points = lattice(1.2e-3, [](const Vec3& x) { return x.norm() <= 1.2e-3; });
@@ -240,11 +240,11 @@ TEST(Surface, DisorderedParticlesAndTwoDropsStayWatertight) {
   EXPECT_NEAR(enclosed_volume(s.mesh) / particle_volume(points), 1.0, 0.10);
 }
 
-TEST(Surface, NoParticlesNoSurface) {
+TEST(RenderSurface, NoParticlesNoSurface) {
   EXPECT_TRUE(surface_of({}).mesh.triangles.empty());
 }
 
-TEST(Surface, WatertightCheckFindsHolesAndFlippedTriangles) {
+TEST(RenderSurface, WatertightCheckFindsHolesAndFlippedTriangles) {
   TriangleMesh sphere = droplet::collision::make_icosphere(1.0, 2, Vec3::Zero());
   EXPECT_TRUE(is_watertight(sphere));
   EXPECT_NEAR(enclosed_volume(sphere), 4.0 / 3.0 * std::numbers::pi, 0.2);
@@ -256,7 +256,7 @@ TEST(Surface, WatertightCheckFindsHolesAndFlippedTriangles) {
   EXPECT_FALSE(is_watertight(holed));
 }
 
-TEST(Surface, PlyReadsBackThroughAssimp) {
+TEST(RenderSurface, PlyReadsBackThroughAssimp) {
   const std::vector<Vec3> points = lattice(1e-3, [](const Vec3& x) { return x.norm() <= 1e-3; });
   const WaterSurface s = surface_of(points);
   const fs::path path = temp_path("water.ply");
@@ -269,7 +269,7 @@ TEST(Surface, PlyReadsBackThroughAssimp) {
   EXPECT_NEAR((back.bounds_max() - s.mesh.bounds_max()).norm(), 0.0, 1e-6);
 }
 
-TEST(Povray, SceneHasWaterWithRefractionSolidCameraAndLights) {
+TEST(RenderPovray, SceneHasWaterWithRefractionSolidCameraAndLights) {
   const std::vector<Vec3> points = lattice(1e-3, [](const Vec3& x) { return x.norm() <= 1e-3; });
   const WaterSurface water = surface_of(points);
   const TriangleMesh plate = droplet::collision::make_slope_plate(0.0, 0.01, 0.01, Vec3(0, 0, -1e-3), 1);
@@ -291,7 +291,7 @@ TEST(Povray, SceneHasWaterWithRefractionSolidCameraAndLights) {
   EXPECT_NE(pov.find("face_indices { " + std::to_string(water.mesh.triangles.size())), std::string::npos);
 }
 
-TEST(Plot, ImageHasTheSizeAndDrawsTheLinesAndLegend) {
+TEST(RenderPlot, ImageHasTheSizeAndDrawsTheLinesAndLegend) {
   PlotPanel panel{"Temperature", "time (s)", "temperature (degC)", {}};
   PlotSeries a{"mean", {0, 1, 2, 3}, {20, 21, std::nan(""), 23}, series_colour(1)};
   panel.series.push_back(a);
