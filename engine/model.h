@@ -33,6 +33,13 @@ struct TensionParams {
   // 0 = the paper's hard switch at N. > 0: the force fades linearly to zero over this many
   // neighbours below N, so a particle crossing the threshold is not kicked (docs/model.md, 3).
   double threshold_ramp = 0.0;
+  // 0 = the paper: c is a force in newtons, whatever the spacing. > 0 (N/m, beyond the paper):
+  // c = c_per_length * dx, so the drop's shape does not change with the spacing
+  // (docs/model.md, section 3); tension_c is then ignored.
+  double c_per_length = 0.0;
+  double c_at(double particle_spacing) const {
+    return c_per_length > 0.0 ? c_per_length * particle_spacing : c;
+  }
 };
 
 // Sato et al. dynamic contact angle drag, eq. (2): R_i = k_r |v_i . f_i| (-v_i).
@@ -42,6 +49,11 @@ struct DragParams {
   // contact line only (touching the solid and exposed); each gets contact_line_k * dx, so the
   // total does not change with the particle spacing (docs/model.md, section 4).
   double contact_line_k = 0.0;
+  // Beyond the paper: contact-line friction, Pa s (force per unit length of line per unit
+  // speed): a contact-line particle gets -contact_line_friction * dx * |v_i . f_i| * v, linear
+  // in its speed, so a drop slides at a speed that falls as 1/friction instead of being held
+  // by a Coulomb-like threshold (docs/model.md, section 4).
+  double contact_line_friction = 0.0;
   double velocity_epsilon = 1.0e-3;    // m/s, regularises the unit velocity near v = 0
 };
 

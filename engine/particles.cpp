@@ -22,6 +22,7 @@ void for_each_field(Particles& p, F&& f) {
   f(p.wall_surface);
   f(p.in_contact);
   f(p.tension);
+  f(p.line_friction);
   f(p.drop_label);
   f(p.id);
   f(p.probe_anchor);
@@ -50,6 +51,7 @@ void Particles::add(const Vec3& x, const Vec3& v, double temperature_c) {
   wall_surface[i] = -1;
   in_contact[i] = 0;
   tension[i].setZero();
+  line_friction[i] = 0.0;
   drop_label[i] = 0;
   id[i] = next_id++;
   // Far from everywhere, so the first contact stage looks its triangles up.

@@ -24,6 +24,9 @@ struct Particles {
   std::vector<int> wall_surface;     // index of that surface, -1 if none within reach
   std::vector<std::uint8_t> in_contact; // 1 while touching a solid surface (gets Q_is)
   std::vector<Vec3> tension;         // N, Abe's raw force F_i (before the per-drop net-force removal)
+  // kg/s, the contact-line friction coefficient spread onto this particle from the contact line
+  // near it (DragParams::contact_line_friction; 0 without it)
+  std::vector<double> line_friction;
   std::vector<int> drop_label;       // connected drop the particle belongs to (0..drops-1)
   std::vector<std::uint32_t> id;     // stable id, survives erasure
   // The triangles near where a particle was when they were last looked up (collision/contact.h):

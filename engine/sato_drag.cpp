@@ -1,28 +1,76 @@
 #include "engine/sato_drag.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace droplet {
 
+namespace {
+
+bool on_contact_line(int neighbour_threshold, const Particles& p, std::size_t i) {
+  return p.in_contact[i] && p.tension[i].squaredNorm() > 0.0 &&
+         p.neighbour_count[i] + p.wall_neighbours[i] < neighbour_threshold;
+}
+
+}  // namespace
+
+void spread_contact_line_friction(const DragParams& params, const CubicSplineKernel& kernel,
+                                  double particle_spacing, int neighbour_threshold,
+                                  const NeighbourLists& nl, Particles& p,
+                                  std::vector<double>& scratch) {
+  std::fill(p.line_friction.begin(), p.line_friction.end(), 0.0);
+  if (params.contact_line_friction <= 0.0) return;
+  const auto n = static_cast<std::int64_t>(p.size());
+  const double eps2 = params.velocity_epsilon * params.velocity_epsilon;
+  const double self_weight = kernel.value(0.0);
+  // Pass 1: each line particle's share of line, dx |v_i . f_i|, divided by the kernel weight it
+  // is spread over, S_i = W(0) + sum_k W(r_ik). Zero off the line.
+  scratch.assign(p.size(), 0.0);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    if (!on_contact_line(neighbour_threshold, p, i)) continue;
+    const Vec3& v = p.velocity[i];
+    const double cos_angle =
+        std::abs(v.dot(p.tension[i])) / (std::sqrt(v.squaredNorm() + eps2) * p.tension[i].norm());
+    double weight = self_weight;
+    for (std::uint32_t k : nl.of(i)) weight += kernel.value((p.position[k] - p.position[i]).norm());
+    scratch[i] = particle_spacing * cos_angle / weight;
+  }
+  // Pass 2, gathered so that each particle sums in its own neighbour order (deterministic):
+  // particle j gets sum over line particles i near it of share_i W_ij / S_i; what one line
+  // particle hands out sums to its share.
+#pragma omp parallel for schedule(static)
+  for (std::int64_t jj = 0; jj < n; ++jj) {
+    const auto j = static_cast<std::size_t>(jj);
+    double line_length = scratch[j] * self_weight;  // m of contact line this particle stands for
+    for (std::uint32_t i : nl.of(j)) {
+      if (scratch[i] > 0.0) line_length += scratch[i] * kernel.value((p.position[i] - p.position[j]).norm());
+    }
+    p.line_friction[j] = params.contact_line_friction * line_length;
+  }
+}
+
 void apply_sato_drag(const DragParams& params, double particle_mass, double particle_spacing,
                      int neighbour_threshold, double dt, Particles& p) {
-  if (params.k_r <= 0.0 && params.contact_line_k <= 0.0) return;
+  const bool friction = params.contact_line_friction > 0.0;
+  if (params.k_r <= 0.0 && params.contact_line_k <= 0.0 && !friction) return;
   const double line_k = params.contact_line_k * particle_spacing;  // N per line particle
   const double eps2 = params.velocity_epsilon * params.velocity_epsilon;
   const auto n = static_cast<std::int64_t>(p.size());
 #pragma omp parallel for schedule(static)
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
-    const double f = p.tension[i].norm();
-    if (f == 0.0) continue;
     Vec3& v = p.velocity[i];
-    const double speed_reg = std::sqrt(v.squaredNorm() + eps2);
-    const double cos_angle = std::abs(v.dot(p.tension[i])) / (speed_reg * f);
-    const bool on_line =
-        p.in_contact[i] && p.neighbour_count[i] + p.wall_neighbours[i] < neighbour_threshold;
-    const double k = params.k_r + (on_line ? line_k : 0.0);  // N
-    const double gamma = k * cos_angle / (particle_mass * speed_reg);  // 1/s
-    v /= 1.0 + dt * gamma;
+    double gamma = friction ? p.line_friction[i] / particle_mass : 0.0;  // 1/s
+    const double f = p.tension[i].norm();
+    if (f > 0.0) {
+      const double speed_reg = std::sqrt(v.squaredNorm() + eps2);
+      const double cos_angle = std::abs(v.dot(p.tension[i])) / (speed_reg * f);
+      const double k = params.k_r + (on_contact_line(neighbour_threshold, p, i) ? line_k : 0.0);  // N
+      gamma += k * cos_angle / (particle_mass * speed_reg);
+    }
+    if (gamma > 0.0) v /= 1.0 + dt * gamma;
   }
 }
 

@@ -11,21 +11,43 @@
 // which is the explicit update when dt * gamma << 1, never reverses a velocity and is stable
 // at any k_r (an explicit drag flips velocities once dt * gamma > 2).
 //
-// Beyond the paper (DragParams::contact_line_k, N/m): the paper's k_r acts on every particle
-// that feels tension, which with a fluid-only N_i is the whole free surface and the whole base,
-// and its total grows as (R/dx)^2. The contact-line drag acts only on contact-line particles:
-// touching the solid (in_contact) and exposed (N_i + wall share < N), one row of them along
-// the line, each with coefficient contact_line_k * dx, so the total is contact_line_k times the
-// line's length at any spacing. Both terms add up in the same implicit update.
+// Beyond the paper, two terms on the contact line (docs/model.md, section 4). The paper's k_r
+// acts on every particle that feels tension, which with a fluid-only N_i is the whole free
+// surface and the whole base, so its total grows as (R/dx)^2. Contact-line particles are those
+// touching the solid (in_contact), feeling tension and exposed (N_i + wall share < N); each
+// stands for dx of line.
+//  - contact_line_k (N/m): Sato's form on each line particle alone, k * dx * |v_i . f_i| (-v_i),
+//    so the total is k times the line's length at any spacing.
+//  - contact_line_friction (Pa s): a friction linear in the speed. Line particle i stands for
+//    l_i = dx |v_i . f_i| of line (Sato's weighting: the line moving normal to itself is
+//    resisted, the line sliding along itself is not). l_i is spread over i's kernel
+//    neighbourhood, particle j getting l_i W_ij / S_i with S_i = W(0) + sum_k W(r_ik), and j
+//    feels -friction * L_j * v_j with L_j the line length spread onto it. The total is
+//    friction x line length x speed; spread, no single particle gets a rate so large that it is
+//    held in place and torn from its drop (measured unspread: docs/validation.md).
+// All terms share the implicit update above.
 #pragma once
 
+#include <vector>
+
+#include "engine/kernel.h"
 #include "engine/model.h"
+#include "engine/neighbour_grid.h"
 #include "engine/particles.h"
 
 namespace droplet {
 
-// Reads tension, in_contact, neighbour_count, wall_neighbours. Updates velocity. `dt` in s,
-// `particle_mass` in kg, `particle_spacing` in m, `neighbour_threshold` the paper's N.
+// Writes line_friction (kg/s) from the contact line; reads position, velocity, tension,
+// in_contact, neighbour_count, wall_neighbours. `scratch` is reused storage. Called after the
+// neighbours and the tension of a force pass.
+void spread_contact_line_friction(const DragParams& params, const CubicSplineKernel& kernel,
+                                  double particle_spacing, int neighbour_threshold,
+                                  const NeighbourLists& nl, Particles& p,
+                                  std::vector<double>& scratch);
+
+// Reads tension, in_contact, neighbour_count, wall_neighbours, line_friction. Updates velocity
+// over `dt` (s); `particle_mass` in kg, `particle_spacing` in m, `neighbour_threshold` the
+// paper's N.
 void apply_sato_drag(const DragParams& params, double particle_mass, double particle_spacing,
                      int neighbour_threshold, double dt, Particles& p);
 

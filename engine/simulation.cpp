@@ -27,11 +27,18 @@ class StageTimer {
   std::chrono::steady_clock::time_point start_;
 };
 
+// Abe's c in newtons for this spacing (TensionParams::c_per_length).
+Model with_tension_in_newtons(Model model) {
+  model.tension.c = model.tension.c_at(model.fluid.particle_spacing);
+  model.tension.c_per_length = 0.0;
+  return model;
+}
+
 }  // namespace
 
 Simulation::Simulation(Model model, std::unique_ptr<collision::ContactBackend> solids,
                        Particles initial, double largest_drop_size)
-    : model_(std::move(model)),
+    : model_(with_tension_in_newtons(std::move(model))),
       constants_(model_, largest_drop_size),
       solids_(std::move(solids)),
       particles_(std::move(initial)),
@@ -168,6 +175,9 @@ void Simulation::compute_forces() {
     compute_abe_tension(model_.tension, constants_.neighbour_threshold, neighbours_, particles_);
     const int drops = label_drops(neighbours_, particles_);
     net_tension_ = net_tension_per_drop(model_.tension, drops, particles_);
+    spread_contact_line_friction(model_.drag, constants_.kernel, model_.fluid.particle_spacing,
+                                 constants_.neighbour_threshold, neighbours_, particles_,
+                                 line_friction_scratch_);
   }
   StageTimer timer(profile_.forces);
   compute_fluid_forces(model_, constants_, neighbours_, net_tension_, particles_);

@@ -70,6 +70,7 @@ class Simulation {
   NeighbourLists neighbours_;
   std::vector<Vec3> net_tension_;
   std::vector<double> heat_scratch_;
+  std::vector<double> line_friction_scratch_;
   std::vector<std::uint8_t> erase_flags_;
   double time_ = 0.0;
   double last_dt_ = 0.0;

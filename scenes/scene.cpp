@@ -560,9 +560,13 @@ Scene read_scene(const Field& root, const std::filesystem::path& base) {
                             flag("remove_net_tension", m.tension.remove_net_force),
                             num("tension_threshold_ramp", m.tension.threshold_ramp, kNonNegative,
                                 "neighbours"),
+                            num("tension_c_per_length", m.tension.c_per_length, kNonNegative,
+                                "N/m"),
                             num("drag_kr", m.drag.k_r, kNonNegative, "N"),
                             num("drag_contact_line_kr", m.drag.contact_line_k, kNonNegative,
                                 "N/m"),
+                            num("drag_contact_line_friction", m.drag.contact_line_friction,
+                                kNonNegative, "Pa s"),
                             num("drag_velocity_epsilon", m.drag.velocity_epsilon, kPositive, "m/s"),
                             num("conductivity_k", m.heat.conductivity_k, kNonNegative, "1/s"),
                             {"evaporation_temperature",
@@ -843,6 +847,7 @@ std::string to_yaml(const Scene& s) {
   o << "  tension_threshold_ramp: " << fmt(m.tension.threshold_ramp) << "\n";
   o << "  drag_kr: " << fmt(m.drag.k_r) << "\n";
   o << "  drag_contact_line_kr: " << fmt(m.drag.contact_line_k) << "\n";
+  o << "  drag_contact_line_friction: " << fmt(m.drag.contact_line_friction) << "\n";
   o << "  drag_velocity_epsilon: " << fmt(m.drag.velocity_epsilon) << "\n";
   o << "  conductivity_k: " << fmt(m.heat.conductivity_k) << "\n";
   o << "  evaporation_temperature: " << fmt(m.heat.evaporation_temperature) << "\n";

@@ -5,7 +5,7 @@
 # Each run is one thread; OMP_WAIT_POLICY=PASSIVE so that runs beside other work do not spin.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-droplet=build/release/cli/droplet
+droplet=${DROPLET:-build/release/cli/droplet}
 out=${OUT:-/tmp/droplet-validate/contact-angle}
 t_end=${T_END:-0.6}
 cs=${CS:-"1e-5 2e-5 4e-5 7e-5 1e-4 1.5e-4"}

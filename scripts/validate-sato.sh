@@ -18,7 +18,7 @@
 # Needs build/release/cli/droplet (cmake --build build/release --target droplet).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-droplet=build/release/cli/droplet
+droplet=${DROPLET:-build/release/cli/droplet}
 out=${OUT:-/tmp/droplet-validate/sato}
 t_end=${T_END:-0.5}
 interval=${INTERVAL:-0.005}
@@ -29,6 +29,7 @@ fine=${FINE:-1.333e-4}
 radius=1.0e-3
 krs=${KRS:-"0 1e-7 1.5e-7 2e-7 3e-7"}
 klines=${KLINES:-"0 1e-1 3e-1 1 3"}
+frictions=${FRICTIONS:-"0 0.03 0.1 0.3 1 3"}
 angles=${ANGLES:-"0 10 20 30 45 60"}
 k_threshs=${K_THRESH:-"3e-1 1"}
 k_pin_line=${K_PIN_LINE:-1}
@@ -164,6 +165,16 @@ echo
 
 for part in "${parts[@]}"; do
   case $part in
+  f)
+    echo "### f. 30 degree slope, contact-line friction (model.drag_contact_line_friction, Pa s)"
+    echo
+    header_a "friction (Pa s)"
+    for k in $frictions; do
+      if [ "$k" = 0 ]; then run kr_0 30 "$spacing" model.drag_kr=0 && stats kr_0 30 0
+      else run "fr_$k" 30 "$spacing" "model.drag_contact_line_friction=$k" && stats "fr_$k" 30 "$k"; fi
+    done
+    echo
+    ;;
   a)
     echo "### a. 30 degree slope, paper's k_r (model.drag_kr, N)"
     echo

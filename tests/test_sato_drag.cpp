@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "engine/neighbour_grid.h"
 #include "engine/sato_drag.h"
 
 namespace droplet {
@@ -100,6 +101,113 @@ TEST(SatoDrag, ContactLineDragSparesTheBaseInteriorAndTheFreeSurface) {
   EXPECT_LT(p.velocity[0].x(), 0.01);
   EXPECT_EQ(p.velocity[1].x(), 0.01);
   EXPECT_EQ(p.velocity[2].x(), 0.01);
+}
+
+// A slab of fluid resting on z = 0, three layers deep, with a contact-line row (y = 0, bottom
+// layer) that moves along x with tension pointing back into the drop; the rest is interior.
+struct LineSlab {
+  Particles p;
+  NeighbourLists nl;
+  std::size_t line_particles = 0;
+};
+
+LineSlab line_slab(double length, double dx, double speed) {
+  LineSlab s;
+  const int count = static_cast<int>(std::lround(length / dx));
+  for (int z = 0; z < 3; ++z)
+    for (int y = 0; y < 4; ++y)
+      for (int x = 0; x < count; ++x) {
+        s.p.add(Vec3((x + 0.5) * dx, y * dx, (z + 0.5) * dx), Vec3(speed, 0, 0), 20.0);
+        const std::size_t i = s.p.size() - 1;
+        s.p.neighbour_count[i] = 70;  // interior: at or above N
+        if (z == 0 && y == 0) {
+          s.p.tension[i] = Vec3(-1, 0, 1).normalized() * 1e-6;
+          s.p.in_contact[i] = 1;
+          s.p.neighbour_count[i] = 30;
+          s.p.wall_neighbours[i] = 20.0;  // 50 < N: exposed, on the contact line
+          ++s.line_particles;
+        }
+      }
+  NeighbourGrid grid;
+  grid.build(s.p.position, CubicSplineKernel(1.3 * dx).support(), s.nl);
+  return s;
+}
+
+void spread(const DragParams& params, double dx, LineSlab& s) {
+  std::vector<double> scratch;
+  spread_contact_line_friction(params, CubicSplineKernel(1.3 * dx), dx, kThreshold, s.nl, s.p,
+                               scratch);
+}
+
+// Total drag, N, that one small step dt took out of the slab's momentum along x.
+double total_drag(const LineSlab& s, double m, double speed, double dt, bool line_only = false) {
+  double force = 0.0;
+  for (std::size_t i = 0; i < s.p.size(); ++i) {
+    if (!line_only || s.p.in_contact[i]) force += m * (speed - s.p.velocity[i].x()) / dt;
+  }
+  return force;
+}
+
+TEST(SatoDrag, ContactLineFrictionIsSpreadNearTheLineOnly) {
+  DragParams params;
+  params.contact_line_friction = 1.0;
+  const double dx = 1e-4;
+  LineSlab s = line_slab(1e-3, dx, 0.01);
+  spread(params, dx, s);
+  apply_sato_drag(params, 1e-9, dx, kThreshold, 1e-4, s.p);
+  const double support = CubicSplineKernel(1.3 * dx).support();
+  int slowed_off_line = 0;
+  for (std::size_t i = 0; i < s.p.size(); ++i) {
+    // The line runs along x at y = 0, z = dx/2.
+    const double from_line = std::hypot(s.p.position[i].y(), s.p.position[i].z() - 0.5 * dx);
+    if (from_line >= support) {
+      EXPECT_EQ(s.p.velocity[i].x(), 0.01) << "particle " << i << " is beyond the kernel";
+    } else {
+      EXPECT_LT(s.p.velocity[i].x(), 0.01) << "particle " << i << " is near the line";
+      if (!s.p.in_contact[i]) ++slowed_off_line;
+    }
+  }
+  EXPECT_GT(slowed_off_line, 0);
+}
+
+// The friction form is a force per unit length of line that grows linearly with the speed:
+// spread or not, the total over all particles is friction * length * |v.f| * speed, at any
+// spacing and any speed; and it is spread, so the line particles do not carry it alone.
+TEST(SatoDrag, ContactLineFrictionIsForcePerLengthProportionalToSpeed) {
+  DragParams params;
+  params.contact_line_friction = 0.5;  // Pa s
+  params.velocity_epsilon = 1e-9;
+  const double length = 2e-3, rho = 1000.0;
+  const double cos_angle = std::sqrt(0.5);
+  for (double dx : {1e-4, 5e-5, 2.5e-5}) {
+    for (double speed : {1e-3, 1e-2, 1e-1}) {
+      LineSlab s = line_slab(length, dx, speed);
+      spread(params, dx, s);
+      const double m = rho * dx * dx * dx, dt = 1e-12;
+      apply_sato_drag(params, m, dx, kThreshold, dt, s.p);
+      const double force = total_drag(s, m, speed, dt), on_line = total_drag(s, m, speed, dt, true);
+      const double expected = params.contact_line_friction * length * cos_angle * speed;
+      EXPECT_NEAR(force, expected, 1e-4 * expected) << "dx " << dx << ", speed " << speed;
+      EXPECT_LT(on_line, 0.5 * expected) << "dx " << dx;
+    }
+  }
+}
+
+// Implicit: however strong, the friction slows a particle and never turns it back; over a step
+// dt each velocity falls by exactly 1 / (1 + dt line_friction / m).
+TEST(SatoDrag, ContactLineFrictionIsImplicitAndStableAtAnyStrength) {
+  const double dx = 1e-4, m = 1000.0 * dx * dx * dx, dt = 1e-5;
+  for (double friction : {1e-3, 1.0, 1e4}) {
+    DragParams params;
+    params.contact_line_friction = friction;
+    LineSlab s = line_slab(1e-3, dx, 0.02);
+    spread(params, dx, s);
+    apply_sato_drag(params, m, dx, kThreshold, dt, s.p);
+    for (std::size_t i = 0; i < s.p.size(); ++i) {
+      EXPECT_GT(s.p.velocity[i].x(), 0.0);
+      EXPECT_NEAR(s.p.velocity[i].x(), 0.02 / (1.0 + dt * s.p.line_friction[i] / m), 1e-15);
+    }
+  }
 }
 
 }  // namespace

@@ -130,10 +130,12 @@ TEST(SimulationPhysics, DropInWarmAirEvaporatesFromItsSurfaceUntilNoneIsLeft) {
 }
 
 std::vector<double> state_after(int threads, int steps,
-                                scenes::CollisionBackend backend = scenes::CollisionBackend::fcl) {
+                                scenes::CollisionBackend backend = scenes::CollisionBackend::fcl,
+                                double contact_line_friction = 0.0) {
   omp_set_num_threads(threads);
   scenes::Scene scene = scenes::parse_scene(plate_scene(30.0, 1.0), "det.yaml");
   scene.collision.backend = backend;
+  scene.model.drag.contact_line_friction = contact_line_friction;
   BuiltScene built = build_scene(scene);
   for (int s = 0; s < steps; ++s) built.simulation->step();
   std::vector<double> state;
@@ -163,6 +165,24 @@ TEST(SimulationDeterminism, OneAndTwoThreadsGiveIdenticalState) {
   // Every sum runs over a particle's own neighbours in a fixed order, so the thread count
   // cannot change the result.
   EXPECT_EQ(state_after(1, 200), state_after(2, 200));
+}
+
+TEST(SimulationDeterminism, ContactLineFrictionIsTheSameOnOneAndTwoThreads) {
+  // The friction is spread by a gather over each particle's own neighbour list.
+  const auto one = state_after(1, 200, scenes::CollisionBackend::fcl, 1.0);
+  EXPECT_EQ(one, state_after(2, 200, scenes::CollisionBackend::fcl, 1.0));
+  EXPECT_NE(one, state_after(1, 200));  // and it does act
+}
+
+TEST(SimulationModel, TensionPerLengthIsCTimesTheSpacing) {
+  // model.tension_c_per_length = s gives c = s * dx in newtons, whatever tension_c says.
+  const double per_length = 0.1;  // N/m
+  scenes::Scene scene = scenes::parse_scene(plate_scene(0.0, 0.01), "level.yaml");
+  scene.model.tension.c = 1.0;     // ignored
+  scene.model.tension.c_per_length = per_length;
+  const BuiltScene built = build_scene(scene);
+  EXPECT_DOUBLE_EQ(built.simulation->model().tension.c, per_length * kSpacing);
+  EXPECT_EQ(built.simulation->model().tension.c_per_length, 0.0);
 }
 
 }  // namespace
