@@ -1,6 +1,7 @@
 add_library(droplet_collision
   triangle_mesh.cpp
   mesh_io.cpp
+  child_process.cpp
   nearest_triangle.cpp
   fcl_backend.cpp
   bullet_backend.cpp

@@ -39,11 +39,18 @@ TriangleMesh make_slope_plate(double slope_deg, double length, double width, con
 // triangles), outward normals.
 TriangleMesh make_icosphere(double radius, int subdivisions, const Vec3& centre);
 
+// How to read a mesh file.
+struct MeshImportOptions {
+  // s: assimp runs in a child process, which is stopped (and the load fails) after this long.
+  double timeout_seconds = 30.0;
+};
+
 // Loads every triangle of a mesh file through assimp (OBJ, STL, PLY and whatever else it
 // reads), flattening the node hierarchy, welding duplicate vertices and dropping degenerate
 // triangles. Throws MeshError naming `path` when the file is missing, unreadable, holds no
-// triangles or has non-finite coordinates.
-TriangleMesh load_mesh(const std::filesystem::path& path);
+// triangles or has non-finite coordinates, and when the importer crashes, hangs past the
+// timeout or sends back garbage (it runs in a child process, so none of that harms this one).
+TriangleMesh load_mesh(const std::filesystem::path& path, const MeshImportOptions& options = {});
 
 // x -> rotation * (scale * x) + translation, applied to every vertex. rotation_deg are
 // intrinsic rotations about x, then y, then z (degrees).

@@ -1,9 +1,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <csignal>
 #include <cstring>
+#include <thread>
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -11,6 +16,7 @@
 #include <sstream>
 #include <string>
 
+#include "collision/child_process.h"
 #include "collision/contact.h"
 #include "collision/triangle_mesh.h"
 
@@ -237,6 +243,119 @@ TEST_F(MeshIo, NoTriangles) {
   // assimp itself rejects a mesh without faces.
   expect_mesh_error(write("vertices_only.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"), "assimp could not read it");
   expect_mesh_error(write("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n"), "contains no triangles");
+}
+
+// ---------------------------------------------------------------------------------------------
+// The importer runs in a child process: whatever it does, this process gets an answer.
+
+TEST(ChildProcess, HandsBackWhatTheChildWrote) {
+  const ChildOutcome out = run_in_child([](int fd) { write_all(fd, std::string(300000, 'x')); }, 10.0);
+  EXPECT_EQ(out.end, ChildOutcome::End::exited);
+  EXPECT_EQ(out.code, 0);
+  EXPECT_EQ(out.data, std::string(300000, 'x'));  // more than a pipe buffer holds
+}
+
+TEST(ChildProcess, ACrashIsReportedWithItsSignal) {
+  const ChildOutcome segv = run_in_child([](int) { std::raise(SIGSEGV); }, 10.0);
+  EXPECT_EQ(segv.end, ChildOutcome::End::signalled);
+  EXPECT_EQ(signal_name(segv.code), "SIGSEGV");
+  const ChildOutcome abrt = run_in_child([](int fd) { write_all(fd, "half"); std::abort(); }, 10.0);
+  EXPECT_EQ(abrt.end, ChildOutcome::End::signalled);
+  EXPECT_EQ(signal_name(abrt.code), "SIGABRT");
+  EXPECT_EQ(abrt.data, "half");
+}
+
+TEST(ChildProcess, AHangIsStoppedAtTheTimeout) {
+  const auto start = std::chrono::steady_clock::now();
+  const ChildOutcome out = run_in_child([](int) { std::this_thread::sleep_for(std::chrono::seconds(30)); }, 0.3);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(out.end, ChildOutcome::End::timed_out);
+  EXPECT_GE(seconds, 0.3);
+  EXPECT_LT(seconds, 5.0);
+  // Also when the child closes its end of the pipe and then hangs.
+  const ChildOutcome closed = run_in_child([](int fd) { ::close(fd); std::this_thread::sleep_for(std::chrono::seconds(30)); }, 0.3);
+  EXPECT_EQ(closed.end, ChildOutcome::End::timed_out);
+}
+
+TEST(ChildProcess, AThrowingChildExitsWithCode2) {
+  const ChildOutcome out = run_in_child([](int) { throw std::runtime_error("no"); }, 10.0);
+  EXPECT_EQ(out.end, ChildOutcome::End::exited);
+  EXPECT_EQ(out.code, 2);
+}
+
+// Files made to break importers: each is a MeshError naming the file, and this process lives.
+void expect_any_mesh_error(const fs::path& path) {
+  try {
+    load_mesh(path);
+    ADD_FAILURE() << path << " loaded";
+  } catch (const MeshError& e) {
+    EXPECT_THAT(e.what(), testing::StartsWith(path.string() + ": ")) << e.what();
+  }
+}
+
+TEST_F(MeshIo, CraftedBadFiles) {
+  // A binary STL that promises 1000 triangles and holds 2.
+  std::string stl = cube_binary_stl();
+  std::uint32_t promised = 1000;
+  std::memcpy(stl.data() + 80, &promised, 4);
+  expect_any_mesh_error(write("truncated.stl", stl.substr(0, 84 + 2 * 50)));
+  expect_any_mesh_error(write("cut.stl", cube_binary_stl().substr(0, 84 + 50 * 5 + 17)));
+  // PLY headers that lie.
+  expect_any_mesh_error(write("header.ply", "ply\nformat ascii 1.0\nelement vertex 99999\nproperty float x\nend_header\n1 2 3\n"));
+  expect_any_mesh_error(write("noformat.ply", "ply\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                              "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                                              "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n"));
+  expect_any_mesh_error(write("binary.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+                                            "property float y\nproperty float z\nelement face 1\n"
+                                            "property list uchar int vertex_indices\nend_header\n" + garbage(20, 7)));
+  expect_any_mesh_error(write("listbomb.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                              "property float z\nelement face 1\nproperty list uint int vertex_indices\n"
+                                              "end_header\n0 0 0\n1 0 0\n0 1 0\n4000000000 0 1 2\n"));
+  // Random bytes under the extensions of several importers, and empty files.
+  unsigned seed = 10;
+  for (const char* ext : {".3mf", ".ply", ".obj", ".stl", ".glb", ".gltf", ".fbx", ".dae", ".3ds", ".off"}) {
+    expect_any_mesh_error(write(std::string("random") + ext, garbage(2048, ++seed)));
+    expect_any_mesh_error(write(std::string("empty") + ext, ""));
+  }
+  // A zip that is not a 3MF package, a glTF that points outside its buffer.
+  expect_any_mesh_error(write("notzip.3mf", "PK\x03\x04" + garbage(500, 99)));
+  expect_any_mesh_error(write("bad.gltf", R"({"asset":{"version":"2.0"},"buffers":[{"byteLength":1000000,"uri":"data:application/octet-stream;base64,AAAA"}],)"
+                                          R"("bufferViews":[{"buffer":0,"byteLength":1000000}],"accessors":[{"bufferView":0,"componentType":5126,"count":83333,"type":"VEC3"}],)"
+                                          R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],"nodes":[{"mesh":0}],"scenes":[{"nodes":[0]}],"scene":0})"));
+  // An OBJ whose faces point at vertices that do not exist.
+  expect_any_mesh_error(write("faces.obj", "v 0 0 0\nv 1 0 0\nf 1 2 3\nf -9 2 1\n"));
+  // NaN and infinity in an OBJ.
+  expect_mesh_error(write("nan2.obj", "v 0 0 0\nv 1 0 nan\nv 0 1 0\nf 1 2 3\n"), "non-finite coordinate");
+  expect_mesh_error(write("inf.obj", "v 0 0 0\nv 1 0 0\nv 0 inf 0\nf 1 2 3\n"), "non-finite coordinate");
+  expect_mesh_error(write("huge.obj", "v 0 0 0\nv 1e39 0 0\nv 0 1 0\nf 1 2 3\n"), "non-finite coordinate");
+}
+
+// Files on which Debian's assimp 5.2.5 itself fails hard (tests/data/README.md).
+const fs::path kData = fs::path(DROPLET_SOURCE_DIR) / "tests" / "data";
+
+TEST(MeshImportIsolation, AnImporterThatAbortsIsAMeshError) {
+  // assimp's 3MF reader hits ai_assert (abort) when the package names a model part it lacks.
+  expect_mesh_error(kData / "missing_model.3mf", "the importer (assimp) crashed (SIGABRT) reading " +
+                                                     (kData / "missing_model.3mf").string());
+}
+
+TEST(MeshImportIsolation, AnImporterThatHangsIsStopped) {
+  // A binary PLY face whose vertex list claims 2^31 - 1 entries: assimp reads on and on.
+  const fs::path ply = kData / "endless_face_list.ply";
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    load_mesh(ply, MeshImportOptions{.timeout_seconds = 1.0});
+    ADD_FAILURE() << "loaded";
+  } catch (const MeshError& e) {
+    EXPECT_THAT(e.what(), testing::StartsWith(ply.string() + ": the importer (assimp) did not finish within 1 s"));
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10.0);
+}
+
+TEST(MeshImportIsolation, AThreeMfFileLoads) {
+  const TriangleMesh mesh = load_mesh(kData / "triangle.3mf");
+  ASSERT_EQ(mesh.triangles.size(), 1u);
+  EXPECT_EQ(mesh.vertices.size(), 3u);
 }
 
 }  // namespace
