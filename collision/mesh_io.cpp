@@ -12,7 +12,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <map>
+#include <bit>
+#include <limits>
+#include <unordered_map>
 #include <sstream>
 #include <string>
 
@@ -274,33 +276,232 @@ RawScene import_raw(const std::filesystem::path& path, double timeout_seconds) {
   return decode(where, child.data);
 }
 
+std::string quoted_list(const std::vector<std::string>& names) {
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "\"" : ", \"") + n + "\"";
+  return list.empty() ? "(none)" : list;
+}
+
+// Grid hashing with cells of the tolerance: a vertex joins the first earlier one within
+// `tol` found among the 27 cells around it.
+class Welder {
+ public:
+  explicit Welder(double tol) : tol_(tol) {}
+
+  // Index (into points()) of the vertex v becomes.
+  int add(const Vec3& v) {
+    if (tol_ <= 0) return add_exact(v);
+    const Key k = key(v);
+    if (const int found = find_in(k, v); found >= 0) return found;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          if (dx == 0 && dy == 0 && dz == 0) continue;
+          if (const int found = find_in({k[0] + dx, k[1] + dy, k[2] + dz}, v); found >= 0) return found;
+        }
+    const int index = int(points_.size());
+    points_.push_back(v);
+    next_.push_back(-1);
+    auto [it, inserted] = head_.try_emplace(k, index);
+    if (!inserted) {
+      next_[index] = it->second;
+      it->second = index;
+    }
+    return index;
+  }
+  const std::vector<Vec3>& points() const { return points_; }
+
+ private:
+  using Key = std::array<std::int64_t, 3>;
+  struct Hash {
+    std::size_t operator()(const Key& k) const {
+      return std::size_t(k[0] * 73856093LL ^ k[1] * 19349663LL ^ k[2] * 83492791LL);
+    }
+  };
+  Key key(const Vec3& v) const {
+    return {std::int64_t(std::floor(v.x() / tol_)), std::int64_t(std::floor(v.y() / tol_)),
+            std::int64_t(std::floor(v.z() / tol_))};
+  }
+  int find_in(const Key& k, const Vec3& v) const {
+    const auto it = head_.find(k);
+    if (it == head_.end()) return -1;
+    for (int i = it->second; i >= 0; i = next_[std::size_t(i)])
+      if ((points_[std::size_t(i)] - v).squaredNorm() <= tol_ * tol_) return i;
+    return -1;
+  }
+  int add_exact(const Vec3& v) {
+    const Key k{std::bit_cast<std::int64_t>(v.x()), std::bit_cast<std::int64_t>(v.y()),
+                std::bit_cast<std::int64_t>(v.z())};
+    const auto [it, inserted] = head_.try_emplace(k, int(points_.size()));
+    if (inserted) points_.push_back(v);
+    return it->second;
+  }
+
+  double tol_;
+  std::vector<Vec3> points_;
+  std::vector<int> next_;
+  std::unordered_map<Key, int, Hash> head_;
+};
+
 }  // namespace
 
-TriangleMesh load_mesh(const std::filesystem::path& path, const MeshImportOptions& options) {
-  const RawScene raw = import_raw(path, options.timeout_seconds);
-  const std::string where = path.string();
-  TriangleMesh mesh;
-  // Exact weld across all meshes and nodes.
-  std::map<std::array<double, 3>, int> index_of;
-  auto weld = [&](const Vec3& v) {
-    const auto [it, inserted] = index_of.try_emplace({v.x(), v.y(), v.z()}, int(mesh.vertices.size()));
-    if (inserted) mesh.vertices.push_back(v);
-    return it->second;
+MeshReport analyse_mesh(const TriangleMesh& mesh) {
+  MeshReport r;
+  r.triangles = mesh.triangles.size();
+  r.vertices = mesh.vertices.size();
+  if (!mesh.vertices.empty()) {
+    r.bounds_min = mesh.bounds_min();
+    r.bounds_max = mesh.bounds_max();
+  }
+  // Every edge as (low, high) vertex index, sorted: equal edges end up side by side.
+  std::vector<std::uint64_t> edges;
+  edges.reserve(3 * mesh.triangles.size());
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      const auto a = std::uint32_t(t[k]), b = std::uint32_t(t[(k + 1) % 3]);
+      edges.push_back(std::uint64_t(std::min(a, b)) << 32 | std::max(a, b));
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  // Boundary loops: connected groups of boundary edges (union-find over their vertices).
+  std::vector<int> parent(mesh.vertices.size(), -1);
+  auto root = [&parent](int v) {
+    while (parent[std::size_t(v)] != v) v = parent[std::size_t(v)] = parent[std::size_t(parent[std::size_t(v)])];
+    return v;
   };
+  for (std::size_t i = 0; i < edges.size();) {
+    std::size_t j = i;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    const std::size_t count = j - i;
+    if (count == 1) {
+      ++r.boundary_edges;
+      const int a = int(edges[i] >> 32), b = int(edges[i] & 0xffffffffu);
+      for (const int v : {a, b})
+        if (parent[std::size_t(v)] < 0) parent[std::size_t(v)] = v;
+      const int ra = root(a), rb = root(b);
+      if (ra != rb) parent[std::size_t(ra)] = rb;
+    } else if (count > 2) {
+      ++r.non_manifold_edges;
+    }
+    i = j;
+  }
+  for (std::size_t v = 0; v < parent.size(); ++v)
+    if (parent[v] >= 0 && root(int(v)) == int(v)) ++r.holes;
+  return r;
+}
+
+ImportedMesh import_mesh(const std::filesystem::path& path, const MeshImportOptions& options) {
+  RawScene raw = import_raw(path, options.timeout_seconds);
+  const std::string where = path.string();
+  if (!(options.scale > 0) || !std::isfinite(options.scale))
+    fail(where, "the scale must be a positive finite number");
+
+  // Which parts to keep; a name the file lacks is an error that lists what it has.
+  const std::size_t parts = raw.part_names.size();
+  std::vector<bool> keep(parts, true);
+  auto select = [&](const std::vector<std::string>& wanted, const std::vector<std::string>& have,
+                    const char* field, const char* what) {
+    if (wanted.empty()) return;
+    for (const std::string& w : wanted) {
+      if (std::find(have.begin(), have.end(), w) == have.end()) {
+        std::vector<std::string> unique;
+        for (const std::string& h : have)
+          if (std::find(unique.begin(), unique.end(), h) == unique.end()) unique.push_back(h);
+        throw MeshSelectionError(where + ": has no " + what + " named \"" + w + "\"; expected one of: " +
+                                     quoted_list(unique),
+                                 field);
+      }
+    }
+    for (std::size_t p = 0; p < parts; ++p)
+      if (std::find(wanted.begin(), wanted.end(), have[p]) == wanted.end()) keep[p] = false;
+  };
+  select(options.parts, raw.part_names, "parts", "mesh (part)");
+  select(options.materials, raw.material_names, "materials", "material");
+
+  // To metres and z up.
+  Eigen::Matrix3d to_ours = options.scale * Eigen::Matrix3d::Identity();
+  if (options.up_axis == UpAxis::y) to_ours = options.scale * Eigen::Matrix3d{{1, 0, 0}, {0, 0, -1}, {0, 1, 0}};
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  std::vector<bool> used(raw.vertices.size(), false);
   for (const auto& t : raw.triangles) {
-    const Vec3& a = raw.vertices[t[0]];
-    const Vec3& b = raw.vertices[t[1]];
-    const Vec3& c = raw.vertices[t[2]];
+    if (!keep[t[3]]) continue;
+    for (int k = 0; k < 3; ++k) used[t[std::size_t(k)]] = true;
+  }
+  for (std::size_t v = 0; v < raw.vertices.size(); ++v) {
+    raw.vertices[v] = to_ours * raw.vertices[v];
+    if (!raw.vertices[v].allFinite()) fail(where, "a vertex is not finite after scaling to metres");
+    if (used[v]) lo = lo.cwiseMin(raw.vertices[v]), hi = hi.cwiseMax(raw.vertices[v]);
+  }
+
+  ImportedMesh out;
+  MeshReport& report = out.report;
+  TriangleMesh& mesh = out.mesh;
+  mesh.name = path.stem().string();
+  mesh.part_names = raw.part_names;
+  mesh.material_names = raw.material_names;
+  const double diagonal = std::isfinite(lo.x()) ? (hi - lo).norm() : 0.0;
+  report.weld_tolerance = kWeldRelativeTolerance * diagonal;
+
+  // Weld the used vertices, then drop triangles without area.
+  Welder welder(report.weld_tolerance);
+  std::vector<int> welded_index(raw.vertices.size(), -1);
+  std::size_t used_count = 0;
+  for (std::size_t v = 0; v < raw.vertices.size(); ++v) {
+    if (!used[v]) continue;
+    ++used_count;
+    welded_index[v] = welder.add(raw.vertices[v]);
+  }
+  report.welded = used_count - welder.points().size();
+  const std::vector<Vec3>& points = welder.points();
+  std::vector<int> final_index(points.size(), -1);
+  for (const auto& t : raw.triangles) {
+    if (!keep[t[3]]) continue;
+    const int ia = welded_index[t[0]], ib = welded_index[t[1]], ic = welded_index[t[2]];
+    const Vec3& a = points[std::size_t(ia)];
+    const Vec3& b = points[std::size_t(ib)];
+    const Vec3& c = points[std::size_t(ic)];
     const double longest = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
     // Twice the area against the longest edge squared: zero-area and needle triangles whose
     // height is below round-off of the coordinates have no usable normal.
-    if (!((b - a).cross(c - a).norm() > 1e-12 * longest)) continue;
-    const int ia = weld(a), ib = weld(b), ic = weld(c);
-    mesh.triangles.emplace_back(ia, ib, ic);
+    if (ia == ib || ib == ic || ic == ia || !((b - a).cross(c - a).norm() > 1e-12 * longest)) {
+      ++report.dropped;
+      continue;
+    }
+    Eigen::Vector3i tri;
+    for (int k = 0; k < 3; ++k) {
+      int& f = final_index[std::size_t(std::array{ia, ib, ic}[std::size_t(k)])];
+      if (f < 0) {
+        f = int(mesh.vertices.size());
+        mesh.vertices.push_back(points[std::size_t(std::array{ia, ib, ic}[std::size_t(k)])]);
+      }
+      tri[k] = f;
+    }
+    mesh.triangles.push_back(tri);
+    mesh.part.push_back(int(t[3]));
   }
-  if (mesh.triangles.empty()) fail(where, "contains no triangles");
-  mesh.name = path.stem().string();
-  return mesh;
+  if (mesh.triangles.empty()) {
+    std::string why = "contains no triangles";
+    if (report.dropped > 0) why += " (" + std::to_string(report.dropped) + " without area were dropped)";
+    if (!options.parts.empty() || !options.materials.empty()) why += " in the selected parts / materials";
+    fail(where, why);
+  }
+
+  const MeshReport edges = analyse_mesh(mesh);
+  report.triangles = edges.triangles;
+  report.vertices = edges.vertices;
+  report.boundary_edges = edges.boundary_edges;
+  report.holes = edges.holes;
+  report.non_manifold_edges = edges.non_manifold_edges;
+  report.bounds_min = edges.bounds_min;
+  report.bounds_max = edges.bounds_max;
+  for (std::size_t p = 0; p < parts; ++p)
+    report.parts.push_back({raw.part_names[p], raw.material_names[p], 0, bool(keep[p])});
+  for (const int p : mesh.part) ++report.parts[std::size_t(p)].triangles;
+  return out;
+}
+
+TriangleMesh load_mesh(const std::filesystem::path& path, const MeshImportOptions& options) {
+  return import_mesh(path, options).mesh;
 }
 
 }  // namespace droplet::collision

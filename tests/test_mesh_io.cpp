@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -12,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <random>
 #include <sstream>
 #include <string>
@@ -328,6 +331,242 @@ TEST_F(MeshIo, CraftedBadFiles) {
   expect_mesh_error(write("nan2.obj", "v 0 0 0\nv 1 0 nan\nv 0 1 0\nf 1 2 3\n"), "non-finite coordinate");
   expect_mesh_error(write("inf.obj", "v 0 0 0\nv 1 0 0\nv 0 inf 0\nf 1 2 3\n"), "non-finite coordinate");
   expect_mesh_error(write("huge.obj", "v 0 0 0\nv 1e39 0 0\nv 0 1 0\nf 1 2 3\n"), "non-finite coordinate");
+}
+
+
+// ---------------------------------------------------------------------------------------------
+// Provenance, clean-up and the report.
+
+// A plate of n x n quads on [0, n]^2 at z = 0 (upward normals), minus the quads in `holes`
+// (indices j * n + i), as OBJ text.
+std::string plate_obj(int n, const std::vector<int>& holes = {}) {
+  std::ostringstream s;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) s << "v " << i << " " << j << " 0\n";
+  auto v = [n](int i, int j) { return j * (n + 1) + i + 1; };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
+      if (std::find(holes.begin(), holes.end(), j * n + i) == holes.end())
+        s << "f " << v(i, j) << " " << v(i + 1, j) << " " << v(i + 1, j + 1) << " " << v(i, j + 1) << "\n";
+  return s.str();
+}
+
+TEST_F(MeshIo, ClosedCubeHasNoBoundaryAndTheStlCornersAreWelded) {
+  // An STL repeats every corner: 36 file vertices become 8, 28 welded.
+  const ImportedMesh m = import_mesh(write("cube.stl", cube_ascii_stl()));
+  EXPECT_EQ(m.report.triangles, 12u);
+  EXPECT_EQ(m.report.vertices, 8u);
+  EXPECT_EQ(m.report.welded, 28u);
+  EXPECT_EQ(m.report.dropped, 0u);
+  EXPECT_EQ(m.report.boundary_edges, 0u);
+  EXPECT_EQ(m.report.holes, 0u);
+  EXPECT_EQ(m.report.non_manifold_edges, 0u);
+  EXPECT_LT((m.report.bounds_min - lo).norm(), 1e-12);
+  EXPECT_LT((m.report.bounds_max - (lo + Vec3::Ones())).norm(), 1e-12);
+  EXPECT_NEAR(m.report.weld_tolerance, kWeldRelativeTolerance * std::sqrt(3.0), 1e-15);
+}
+
+TEST_F(MeshIo, OpenPlateHasOneBoundaryLoopAndEachHoleAddsOne) {
+  const MeshReport plate = import_mesh(write("plate.obj", plate_obj(4))).report;
+  EXPECT_EQ(plate.triangles, 32u);
+  EXPECT_EQ(plate.boundary_edges, 16u);
+  EXPECT_EQ(plate.holes, 1u);  // the rim
+  // Two interior quads removed, not touching each other or the rim: two more loops of 4 edges.
+  const MeshReport holed = import_mesh(write("holed.obj", plate_obj(5, {1 * 5 + 1, 3 * 5 + 3}))).report;
+  EXPECT_EQ(holed.triangles, 46u);
+  EXPECT_EQ(holed.boundary_edges, 20u + 8u);
+  EXPECT_EQ(holed.holes, 3u);
+  EXPECT_EQ(holed.non_manifold_edges, 0u);
+}
+
+TEST_F(MeshIo, NonManifoldEdgesAreCountedNotRepaired) {
+  // Three triangles on the edge (0,0,0)-(1,0,0): a fin.
+  const std::string obj = "v 0 0 0\nv 1 0 0\nv 0.5 1 0\nv 0.5 -1 0\nv 0.5 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n";
+  const MeshReport r = import_mesh(write("fin.obj", obj)).report;
+  EXPECT_EQ(r.triangles, 3u);
+  EXPECT_EQ(r.non_manifold_edges, 1u);
+  EXPECT_EQ(r.boundary_edges, 6u);
+}
+
+TEST_F(MeshIo, VerticesWithinTheToleranceAreWeldedAndFartherOnesAreNot) {
+  // Two triangles meeting along x = 1; the second's copy of the shared edge is off by d.
+  auto two = [](double d) {
+    std::ostringstream s;
+    s.precision(17);
+    s << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv " << 1 + d << " " << d << " 0\nv 2 0 0\nv " << 1 + d << " " << 1 + d
+      << " 0\nf 1 2 3\nf 4 5 6\n";
+    return s.str();
+  };
+  const double tol = kWeldRelativeTolerance * std::sqrt(5.0);  // bbox 2 x 1
+  const MeshReport near = import_mesh(write("near.obj", two(0.3 * tol))).report;
+  EXPECT_EQ(near.vertices, 4u);
+  EXPECT_EQ(near.welded, 2u);
+  EXPECT_EQ(near.boundary_edges, 4u);
+  const MeshReport far = import_mesh(write("far.obj", two(3 * tol))).report;
+  EXPECT_EQ(far.vertices, 6u);
+  EXPECT_EQ(far.welded, 0u);
+  EXPECT_EQ(far.boundary_edges, 6u);  // a crack: both edges stay boundary
+}
+
+TEST_F(MeshIo, DegenerateTrianglesAreCounted) {
+  const std::string extra = "v 9 9 9\nv 10 10 10\nv 11 11 11\nf 9 10 11\nf 1 1 2\n";
+  const MeshReport r = import_mesh(write("slivers.obj", cube_obj() + extra)).report;
+  EXPECT_EQ(r.dropped, 2u);
+  EXPECT_EQ(r.triangles, 12u);
+}
+
+std::string two_material_obj() {
+  // The cube's lower three faces in material "steel" (object bottom_half), the upper three in
+  // "rubber" (object top_half).
+  std::string obj = cube_obj();
+  obj = "mtllib two.mtl\n" + obj;
+  obj.replace(obj.find("o bottom_half\n"), 14, "o bottom_half\nusemtl steel\n");
+  obj.replace(obj.find("o top_half\n"), 11, "o top_half\nusemtl rubber\n");
+  return obj;
+}
+const char* const kTwoMtl = "newmtl steel\nKd 0.5 0.5 0.5\nnewmtl rubber\nKd 0.1 0.1 0.1\n";
+
+TEST_F(MeshIo, EachTriangleKeepsItsPartAndMaterial) {
+  write("two.mtl", kTwoMtl);
+  const ImportedMesh m = import_mesh(write("two.obj", two_material_obj()));
+  ASSERT_EQ(m.mesh.part.size(), m.mesh.triangles.size());
+  ASSERT_EQ(m.report.parts.size(), 2u);
+  std::map<std::string, std::string> material_of;
+  for (const MeshPart& p : m.report.parts) {
+    material_of[p.name] = p.material;
+    EXPECT_EQ(p.triangles, 6u) << p.name;
+    EXPECT_TRUE(p.selected);
+  }
+  EXPECT_EQ(material_of["bottom_half"], "steel");
+  EXPECT_EQ(material_of["top_half"], "rubber");
+  // bottom_half holds quads 0, 1, 2: the faces z = lo.z, z = lo.z + 1 and y = lo.y.
+  for (std::size_t t = 0; t < m.mesh.triangles.size(); ++t) {
+    const Eigen::Vector3i& tri = m.mesh.triangles[t];
+    const Vec3 centre = (m.mesh.vertices[tri[0]] + m.mesh.vertices[tri[1]] + m.mesh.vertices[tri[2]]) / 3;
+    const bool steel = std::abs(centre.z() - lo.z()) < 1e-12 || std::abs(centre.z() - lo.z() - 1) < 1e-12 ||
+                       std::abs(centre.y() - lo.y()) < 1e-12;
+    EXPECT_EQ(m.mesh.material_names[std::size_t(m.mesh.part[t])], steel ? "steel" : "rubber") << t;
+  }
+}
+
+TEST_F(MeshIo, PartsAndMaterialsSelectTriangles) {
+  write("two.mtl", kTwoMtl);
+  const fs::path obj = write("two.obj", two_material_obj());
+  const ImportedMesh top = import_mesh(obj, {.parts = {"top_half"}});
+  EXPECT_EQ(top.report.triangles, 6u);
+  EXPECT_EQ(top.report.holes, 1u);  // half a cube: one rim
+  EXPECT_FALSE(top.report.parts[0].selected && top.report.parts[1].selected);
+  EXPECT_EQ(import_mesh(obj, {.materials = {"steel"}}).report.triangles, 6u);
+  EXPECT_EQ(import_mesh(obj, {.materials = {"steel", "rubber"}}).report.triangles, 12u);
+  try {
+    import_mesh(obj, {.parts = {"lid"}});
+    ADD_FAILURE() << "selected a part that is not there";
+  } catch (const MeshSelectionError& e) {
+    EXPECT_EQ(e.field, "parts");
+    EXPECT_EQ(std::string(e.what()),
+              obj.string() + ": has no mesh (part) named \"lid\"; expected one of: \"bottom_half\", \"top_half\"");
+  }
+  try {
+    import_mesh(obj, {.materials = {"glass"}});
+    ADD_FAILURE() << "selected a material that is not there";
+  } catch (const MeshSelectionError& e) {
+    EXPECT_EQ(e.field, "materials");
+    EXPECT_THAT(e.what(), HasSubstr("no material named \"glass\"; expected one of: \"steel\", \"rubber\""));
+  }
+  // Both selections at once keep what both allow: nothing here.
+  try {
+    import_mesh(obj, {.parts = {"top_half"}, .materials = {"steel"}});
+    ADD_FAILURE() << "an empty selection loaded";
+  } catch (const MeshError& e) {
+    EXPECT_EQ(std::string(e.what()), obj.string() + ": contains no triangles in the selected parts / materials");
+  }
+}
+
+TEST_F(MeshIo, UnitsAndUpAxis) {
+  const fs::path obj = write("cube.obj", cube_obj());
+  const MeshReport mm = import_mesh(obj, {.scale = 1e-3}).report;
+  EXPECT_LT((mm.bounds_min - 1e-3 * lo).norm(), 1e-15);
+  EXPECT_LT((mm.bounds_max - 1e-3 * (lo + Vec3::Ones())).norm(), 1e-15);
+  // y up: (x, y, z) -> (x, -z, y).
+  const ImportedMesh y = import_mesh(obj, {.up_axis = UpAxis::y});
+  EXPECT_LT((y.report.bounds_min - Vec3(lo.x(), -lo.z() - 1, lo.y())).norm(), 1e-12);
+  EXPECT_LT((y.report.bounds_max - Vec3(lo.x() + 1, -lo.z(), lo.y() + 1)).norm(), 1e-12);
+  // A rotation keeps the winding: the turned cube still has its front outside.
+  const auto backend = make_fcl_backend({y.mesh});
+  const Vec3 centre = 0.5 * (y.report.bounds_min + y.report.bounds_max);
+  EXPECT_NEAR(backend->probe(centre, 1.0).signed_distance, -0.5, 1e-12);
+  EXPECT_NEAR(backend->probe(centre + Vec3(0, 0, 0.7), 1.0).signed_distance, 0.2, 1e-12);
+}
+
+// glTF 2.0 with two meshes in two materials under a translating parent node, the buffer as a
+// data URI (`glb` false) or as the binary chunk of a GLB container.
+std::string base64(const std::string& bytes) {
+  static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    const std::uint32_t n = std::uint32_t(std::uint8_t(bytes[i])) << 16 |
+                            (i + 1 < bytes.size() ? std::uint32_t(std::uint8_t(bytes[i + 1])) << 8 : 0) |
+                            (i + 2 < bytes.size() ? std::uint32_t(std::uint8_t(bytes[i + 2])) : 0);
+    out += table[n >> 18 & 63];
+    out += table[n >> 12 & 63];
+    out += i + 1 < bytes.size() ? table[n >> 6 & 63] : '=';
+    out += i + 2 < bytes.size() ? table[n & 63] : '=';
+  }
+  return out;
+}
+
+std::string gltf(bool glb) {
+  // Two unit right triangles in the z = 0 plane: "left" at x in [0, 1], "right" at x in [2, 3].
+  std::string bin;
+  auto put = [&bin](const auto& v) { bin.append(reinterpret_cast<const char*>(&v), sizeof v); };
+  for (float x0 : {0.0f, 2.0f})
+    for (const auto& p : {std::array{x0, 0.0f, 0.0f}, std::array{x0 + 1, 0.0f, 0.0f}, std::array{x0, 1.0f, 0.0f}})
+      for (float c : p) put(c);
+  std::ostringstream j;
+  j << R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],)"
+    << R"("nodes":[{"name":"root","translation":[0,0,5],"children":[1,2]},{"name":"l","mesh":0},{"name":"r","mesh":1}],)"
+    << R"("materials":[{"name":"steel"},{"name":"rubber"}],)"
+    << R"("meshes":[{"name":"left","primitives":[{"attributes":{"POSITION":0},"material":0}]},)"
+    << R"({"name":"right","primitives":[{"attributes":{"POSITION":1},"material":1}]}],)"
+    << R"("accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},)"
+    << R"({"bufferView":0,"byteOffset":36,"componentType":5126,"count":3,"type":"VEC3","min":[2,0,0],"max":[3,1,0]}],)"
+    << R"("bufferViews":[{"buffer":0,"byteLength":72}],)";
+  if (!glb) {
+    j << R"("buffers":[{"byteLength":72,"uri":"data:application/octet-stream;base64,)" << base64(bin) << R"("}]})";
+    return j.str();
+  }
+  j << R"("buffers":[{"byteLength":72}]})";
+  std::string json = j.str();
+  while (json.size() % 4 != 0) json += ' ';
+  std::string out;
+  auto put32 = [&out](std::uint32_t v) { out.append(reinterpret_cast<const char*>(&v), 4); };
+  put32(0x46546C67);  // "glTF"
+  put32(2);
+  put32(std::uint32_t(12 + 8 + json.size() + 8 + bin.size()));
+  put32(std::uint32_t(json.size()));
+  put32(0x4E4F534A);  // "JSON"
+  out += json;
+  put32(std::uint32_t(bin.size()));
+  put32(0x004E4942);  // "BIN\0"
+  out += bin;
+  return out;
+}
+
+void expect_two_triangles(const ImportedMesh& m) {
+  EXPECT_EQ(m.report.triangles, 2u);
+  EXPECT_LT((m.report.bounds_min - Vec3(0, 0, 5)).norm(), 1e-6);  // the parent's translation
+  EXPECT_LT((m.report.bounds_max - Vec3(3, 1, 5)).norm(), 1e-6);
+  ASSERT_EQ(m.report.parts.size(), 2u);
+  EXPECT_EQ(m.report.parts[0].name, "left");
+  EXPECT_EQ(m.report.parts[0].material, "steel");
+  EXPECT_EQ(m.report.parts[1].name, "right");
+  EXPECT_EQ(m.report.parts[1].material, "rubber");
+  EXPECT_EQ(m.report.holes, 2u);
+}
+
+TEST_F(MeshIo, GltfAndGlb) {
+  expect_two_triangles(import_mesh(write("two.gltf", gltf(false))));
+  expect_two_triangles(import_mesh(write("two.glb", gltf(true))));
 }
 
 // Files on which Debian's assimp 5.2.5 itself fails hard (tests/data/README.md).
