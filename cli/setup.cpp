@@ -1,28 +1,55 @@
 #include "cli/setup.h"
 
 #include <algorithm>
+#include <string>
+#include <utility>
 
 #include "engine/seeding.h"
 
 namespace droplet {
 
-collision::TriangleMesh build_surface(const scenes::SurfaceSpec& spec) {
+collision::ImportedMesh import_surface(const scenes::SurfaceSpec& spec) {
   using Kind = scenes::SurfaceSpec::Kind;
   if (spec.kind == Kind::slope) {
     // Fine enough that no triangle is much larger than a drop (FCL then gets tight boxes).
     collision::TriangleMesh plate = collision::make_slope_plate(
         spec.slope_deg, spec.length, spec.width, Vec3::Zero(), 8);
+    collision::MeshReport report = collision::analyse_mesh(plate);
     collision::transform_mesh(plate, 1.0, spec.rotation_deg, spec.position);
-    return plate;
+    return {std::move(plate), std::move(report)};
   }
-  collision::TriangleMesh mesh = collision::load_mesh(spec.mesh);
-  collision::transform_mesh(mesh, spec.scale, spec.rotation_deg, spec.position);
-  return mesh;
+  collision::MeshImportOptions options;
+  options.scale = spec.scale;
+  options.up_axis = spec.up_axis == scenes::SurfaceSpec::UpAxis::y ? collision::UpAxis::y
+                                                                   : collision::UpAxis::z;
+  options.parts = spec.parts;
+  options.materials = spec.materials;
+  collision::ImportedMesh imported = collision::import_mesh(spec.mesh, options);
+  // Already in metres and z up: only rotation and position are left.
+  collision::transform_mesh(imported.mesh, 1.0, spec.rotation_deg, spec.position);
+  return imported;
+}
+
+collision::TriangleMesh build_surface(const scenes::SurfaceSpec& spec) {
+  return import_surface(spec).mesh;
 }
 
 BuiltScene build_scene(const scenes::Scene& scene) {
   BuiltScene built;
-  for (const scenes::SurfaceSpec& spec : scene.surfaces) built.surfaces.push_back(build_surface(spec));
+  for (std::size_t i = 0; i < scene.surfaces.size(); ++i) {
+    // Mesh errors name the file; these add the scene and the field they came from.
+    const std::string where = (scene.source.empty() ? std::string("<default scene>") : scene.source.string()) +
+                              ": surfaces[" + std::to_string(i) + "].";
+    try {
+      collision::ImportedMesh imported = import_surface(scene.surfaces[i]);
+      built.surfaces.push_back(std::move(imported.mesh));
+      built.reports.push_back(std::move(imported.report));
+    } catch (const collision::MeshSelectionError& e) {
+      throw collision::MeshSelectionError(where + e.field + ": " + e.what(), e.field);
+    } catch (const collision::MeshError& e) {
+      throw collision::MeshError(where + "mesh: " + e.what());
+    }
+  }
 
   std::unique_ptr<collision::ContactBackend> solids;
   if (!built.surfaces.empty()) {

@@ -12,13 +12,19 @@ namespace droplet {
 
 struct BuiltScene {
   std::vector<collision::TriangleMesh> surfaces;  // in metres, as the simulation sees them
+  // One per surface: what the import found and cleaned (for a generated plate only the edge
+  // counts); bounds in metres after scale and up axis, before position and rotation.
+  std::vector<collision::MeshReport> reports;
   std::unique_ptr<Simulation> simulation;
 };
 
 // Throws scenes::SceneError (bad parameters) or collision::MeshError (bad mesh file).
 BuiltScene build_scene(const scenes::Scene& scene);
 
-// The triangle mesh of one surface of a scene, transformed into place.
+// The triangle mesh of one surface of a scene, transformed into place, with its report.
+// A mesh error is a collision::MeshError naming the file (a MeshSelectionError for parts /
+// materials the file does not have).
+collision::ImportedMesh import_surface(const scenes::SurfaceSpec& spec);
 collision::TriangleMesh build_surface(const scenes::SurfaceSpec& spec);
 
 }  // namespace droplet

@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -379,6 +380,23 @@ void read_material(std::vector<Key>& keys, SurfaceMaterial& m) {
   keys.push_back(num("restitution", m.restitution, kUnit));
 }
 
+// A list of names (of parts or materials in a mesh file): non-empty texts, none twice.
+std::vector<std::string> name_list(const Field& f, const std::string& what) {
+  if (!f.node.IsSequence() || f.node.size() == 0)
+    f.fail("expected a non-empty list of names of " + what + ", e.g. [body, lid], got " +
+           describe(f.node));
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < f.node.size(); ++i) {
+    const Field e = f.element(i);
+    if (!e.node.IsScalar() || e.node.Scalar().empty())
+      e.fail("expected a name of one of the " + what + ", got " + describe(e.node));
+    if (std::find(names.begin(), names.end(), e.node.Scalar()) != names.end())
+      e.fail("\"" + e.node.Scalar() + "\" is given twice");
+    names.push_back(e.node.Scalar());
+  }
+  return names;
+}
+
 SurfaceSpec read_surface(const Field& f, const std::filesystem::path& base) {
   SurfaceSpec s;
   if (f.node.IsMap() && f.node["mesh"].IsDefined()) s.kind = SurfaceSpec::Kind::mesh;
@@ -392,6 +410,8 @@ SurfaceSpec read_surface(const Field& f, const std::filesystem::path& base) {
     };
   };
   const char* slope_only = "slope surfaces (this one has mesh:)";
+  const char* mesh_only = "mesh surfaces (ones with mesh:)";
+  std::optional<Field> scale_field;  // `scale`, once read
   std::vector<Key> keys = {
       {"mesh",
        [&](const Field& k) {
@@ -401,8 +421,32 @@ SurfaceSpec read_surface(const Field& f, const std::filesystem::path& base) {
          if (p.is_relative()) p = base / p;
          s.mesh = std::filesystem::absolute(p).lexically_normal();
        }},
-      {"scale", only(is_mesh, "mesh surfaces (ones with mesh:)",
-                     [&](const Field& k) { s.scale = k.number(kPositive); })},
+      {"scale", only(is_mesh, mesh_only,
+                     [&](const Field& k) {
+                       s.scale = k.number(kPositive);
+                       scale_field = k;
+                     })},
+      // After scale (keys are read in this order), so that giving both can be caught.
+      {"units", only(is_mesh, mesh_only,
+                     [&](const Field& k) {
+                       if (scale_field) {
+                         const std::string* key = scale_field->ctx->override_for(scale_field->path);
+                         k.fail("give either scale or units, not both (scale is " +
+                                (key ? "--set " + *key : "on line " + std::to_string(scale_field->line)) +
+                                "); expected one of them");
+                       }
+                       const std::size_t u = k.choice({"m", "cm", "mm", "in"});
+                       s.scale = std::array{1.0, 0.01, 0.001, 0.0254}[u];
+                     })},
+      {"up_axis", only(is_mesh, mesh_only,
+                       [&](const Field& k) {
+                         s.up_axis = k.choice({"y", "z"}) == 0 ? SurfaceSpec::UpAxis::y
+                                                               : SurfaceSpec::UpAxis::z;
+                       })},
+      {"parts", only(is_mesh, mesh_only,
+                     [&](const Field& k) { s.parts = name_list(k, "meshes (parts) of the file"); })},
+      {"materials", only(is_mesh, mesh_only,
+                         [&](const Field& k) { s.materials = name_list(k, "materials of the file"); })},
       {"slope_deg", only(!is_mesh, slope_only,
                          [&](const Field& k) {
                            s.slope_deg = k.number(Range{-90.0, 90.0, true, true}, "deg");
@@ -870,6 +914,13 @@ std::string to_yaml(const Scene& s) {
       o << "  - mesh: " << quoted(std::filesystem::absolute(su.mesh).lexically_normal().string())
         << "\n";
       o << "    scale: " << fmt(su.scale) << "\n";
+      o << "    up_axis: " << (su.up_axis == SurfaceSpec::UpAxis::y ? "y" : "z") << "\n";
+      for (const auto& [key, names] : {std::pair{"parts", &su.parts}, std::pair{"materials", &su.materials}}) {
+        if (names->empty()) continue;
+        o << "    " << key << ": [";
+        for (std::size_t i = 0; i < names->size(); ++i) o << (i ? ", " : "") << quoted((*names)[i]);
+        o << "]\n";
+      }
     } else {
       o << "  - slope_deg: " << fmt(su.slope_deg) << "\n";
       o << "    length: " << fmt(su.length) << "\n";

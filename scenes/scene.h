@@ -32,7 +32,12 @@ struct SurfaceSpec {
   double slope_deg = 30.0;         // deg, slope only
   double length = 0.06;            // m, slope only: extent down the slope
   double width = 0.03;             // m, slope only: extent across the slope
-  double scale = 1.0;              // applied to mesh vertices (e.g. 0.001 for mm)
+  double scale = 1.0;              // metres per file unit, mesh only: `scale`, or `units`
+                                   // (m 1, cm 0.01, mm 0.001, in 0.0254)
+  enum class UpAxis { y, z };
+  UpAxis up_axis = UpAxis::z;      // mesh only: the file's up; y is turned to our z first
+  std::vector<std::string> parts;      // mesh only: assimp mesh names to use; empty = all
+  std::vector<std::string> materials;  // mesh only: material names to use; empty = all
   Vec3 position{0.0, 0.0, 0.0};    // m, translation (slope: centre of the plate)
   Vec3 rotation_deg{0.0, 0.0, 0.0};// deg, about x, y, z
   SurfaceMaterial material;        // temperature, conductivity_l, friction, restitution

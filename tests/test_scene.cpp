@@ -78,6 +78,9 @@ void expect_same(const Scene& a, const Scene& b) {
     EXPECT_EQ(s.length, t.length);
     EXPECT_EQ(s.width, t.width);
     EXPECT_EQ(s.scale, t.scale);
+    EXPECT_EQ(s.up_axis, t.up_axis);
+    EXPECT_EQ(s.parts, t.parts);
+    EXPECT_EQ(s.materials, t.materials);
     EXPECT_EQ(s.position, t.position);
     EXPECT_EQ(s.rotation_deg, t.rotation_deg);
     EXPECT_EQ(s.material.temperature, t.material.temperature);
@@ -611,6 +614,65 @@ TEST(SceneMeshPaths, RelativePathsResolveAgainstTheSceneFolder) {
   EXPECT_TRUE(r.surfaces[0].mesh.is_absolute());
   const Scene again = parse_scene(to_yaml(r), "/somewhere/else.yaml");
   EXPECT_EQ(again.surfaces[0].mesh, r.surfaces[0].mesh);
+}
+
+TEST(SceneMeshImport, UnitsUpAxisPartsAndMaterials) {
+  const Scene s = parse_scene(
+      "surfaces:\n"
+      "  - { mesh: a.stl, units: mm, up_axis: y, parts: [body, \"lid 2\"], materials: [steel] }\n"
+      "  - { mesh: b.obj, units: in }\n"
+      "  - { mesh: c.obj, units: cm }\n"
+      "  - { mesh: d.obj, units: m }\n"
+      "  - { mesh: e.obj, scale: 0.5 }\n",
+      "/data/x.yaml");
+  ASSERT_EQ(s.surfaces.size(), 5u);
+  EXPECT_EQ(s.surfaces[0].scale, 0.001);
+  EXPECT_EQ(s.surfaces[0].up_axis, SurfaceSpec::UpAxis::y);
+  EXPECT_EQ(s.surfaces[0].parts, (std::vector<std::string>{"body", "lid 2"}));
+  EXPECT_EQ(s.surfaces[0].materials, std::vector<std::string>{"steel"});
+  EXPECT_EQ(s.surfaces[1].scale, 0.0254);
+  EXPECT_EQ(s.surfaces[2].scale, 0.01);
+  EXPECT_EQ(s.surfaces[3].scale, 1.0);
+  EXPECT_EQ(s.surfaces[4].scale, 0.5);
+  EXPECT_EQ(s.surfaces[4].up_axis, SurfaceSpec::UpAxis::z);  // the default: our frame
+  EXPECT_TRUE(s.surfaces[4].parts.empty());
+  // Written back (units as the scale they stand for) and read again: the same scene.
+  const std::string yaml = to_yaml(s);
+  EXPECT_NE(yaml.find("    up_axis: y\n    parts: [\"body\", \"lid 2\"]\n    materials: [\"steel\"]\n"),
+            std::string::npos)
+      << yaml;
+  expect_same(s, parse_scene(yaml, "/elsewhere/y.yaml"));
+}
+
+TEST(SceneMeshImport, ErrorsNameTheSurfaceTheFieldAndWhatIsExpected) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"surfaces:\n  - mesh: a.stl\n    scale: 0.001\n    units: mm\n",
+       "scenes/x.yaml:4: surfaces[0].units: give either scale or units, not both (scale is on line "
+       "3); expected one of them"},
+      {"surfaces:\n  - { mesh: a.stl, units: km }\n",
+       "scenes/x.yaml:2: surfaces[0].units: expected one of m | cm | mm | in, got \"km\""},
+      {"surfaces:\n  - { mesh: a.stl, up_axis: x }\n",
+       "scenes/x.yaml:2: surfaces[0].up_axis: expected one of y | z, got \"x\""},
+      {"surfaces:\n  - { slope_deg: 10, units: mm }\n",
+       "scenes/x.yaml:2: surfaces[0].units: only applies to mesh surfaces (ones with mesh:)"},
+      {"surfaces:\n  - { slope_deg: 10, up_axis: y }\n",
+       "scenes/x.yaml:2: surfaces[0].up_axis: only applies to mesh surfaces (ones with mesh:)"},
+      {"surfaces:\n  - { mesh: a.stl, parts: body }\n",
+       "scenes/x.yaml:2: surfaces[0].parts: expected a non-empty list of names of meshes (parts) of "
+       "the file, e.g. [body, lid], got \"body\""},
+      {"surfaces:\n  - { mesh: a.stl, materials: [] }\n",
+       "scenes/x.yaml:2: surfaces[0].materials: expected a non-empty list of names of materials of "
+       "the file, e.g. [body, lid], got a list of 0"},
+      {"surfaces:\n  - { mesh: a.stl, materials: [a, [b]] }\n",
+       "scenes/x.yaml:2: surfaces[0].materials[1]: expected a name of one of the materials of the "
+       "file, got a list of 1"},
+      {"surfaces:\n  - { mesh: a.stl, parts: [a, a] }\n",
+       "scenes/x.yaml:2: surfaces[0].parts[1]: \"a\" is given twice"},
+  };
+  for (const auto& [yaml, expected] : cases) EXPECT_EQ(error_of(yaml), expected) << yaml;
+  EXPECT_EQ(error_of("surfaces:\n  - { mesh: a.stl, units: mm }\n", {{"surfaces.0.scale", "2"}}),
+            "scenes/x.yaml:2: surfaces[0].units: give either scale or units, not both (scale is "
+            "--set surfaces.0.scale); expected one of them");
 }
 
 TEST(SceneFiles, CommittedScenesParse) {
