@@ -1,5 +1,5 @@
 # Everything `droplet` does, as a library the end-to-end tests call in-process too.
-add_library(droplet_app setup.cpp output.cpp run.cpp frame_io.cpp measure.cpp calibrate.cpp)
+add_library(droplet_app setup.cpp output.cpp run.cpp frame_io.cpp measure.cpp calibrate.cpp inspect.cpp)
 target_include_directories(droplet_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(droplet_app PUBLIC droplet_engine droplet_scenes droplet_collision PRIVATE droplet_flags yaml-cpp)
 

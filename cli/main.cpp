@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "cli/calibrate.h"
+#include "cli/inspect.h"
 #include "cli/measure.h"
 #include "cli/run.h"
 #include "collision/triangle_mesh.h"
@@ -164,6 +165,14 @@ int main(int argc, char** argv) {
   calibrate_app->add_option("--set", calibrate_sets, "Override a scene field: key=value")->take_all();
   calibrate_app->add_flag("--recalibrate", recalibrate, "Run the calibration even if it is cached");
 
+  // droplet inspect MESH: what a mesh file holds and what its import cleans (cli/inspect.h).
+  std::string inspect_file, inspect_units = "m", inspect_up_axis = "z";
+  CLI::App* inspect_app = app.add_subcommand(
+      "inspect", "Print a mesh file's parts, materials, triangles, bounding box, holes and non-manifold edges");
+  inspect_app->add_option("mesh", inspect_file, "Mesh file (OBJ, STL, PLY, glTF, ...)")->required();
+  inspect_app->add_option("--units", inspect_units, "The file's length unit: m | cm | mm | in (default m)");
+  inspect_app->add_option("--up-axis", inspect_up_axis, "The file's up axis: y | z (default z)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -174,6 +183,8 @@ int main(int argc, char** argv) {
     std::cout << droplet::scenes::default_scene_yaml();
     return 0;
   }
+  if (*inspect_app)
+    return droplet::inspect_command(inspect_file, inspect_units, inspect_up_axis, std::cout, std::cerr);
   if (*measure) return measure_command(measure_dir);
   if (*calibrate_app) {
     return calibrate(calibrate_scene, calibrate_sets,

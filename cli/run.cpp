@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "cli/inspect.h"
 #include "cli/setup.h"
 
 namespace droplet {
@@ -67,12 +68,7 @@ RunResult run_scene(const scenes::Scene& scene, const RunOptions& options, std::
 
   BuiltScene built = build_scene(scene);
   Simulation& sim = *built.simulation;
-  for (std::size_t i = 0; i < built.surfaces.size(); ++i) {
-    const auto& mesh = built.surfaces[i];
-    const Vec3 lo = mesh.bounds_min(), hi = mesh.bounds_max();
-    log << "surface " << i << " (" << mesh.name << "): " << mesh.triangles.size()
-        << " triangles, bounds [" << lo.transpose() << "] .. [" << hi.transpose() << "] m\n";
-  }
+  describe_surfaces(built, scene, log);  // triangles, bounds, clean-up, warnings
   log << "particles: " << sim.particles().size() << ", spacing " << scene.model.fluid.particle_spacing
       << " m, sound speed " << sim.constants().sound_speed << " m/s, neighbour threshold N = "
       << sim.constants().neighbour_threshold << ", threads " << omp_get_max_threads() << "\n";

@@ -1,0 +1,179 @@
+// End to end: `droplet inspect MESH` and the per-surface lines of `droplet run`, through the
+// real executable (DROPLET_BINARY).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kSource = DROPLET_SOURCE_DIR;
+const fs::path kBinary = DROPLET_BINARY;
+
+struct Result {
+  int exit_code = -1;  // -1: did not exit normally (a crash)
+  std::string out, err, command;
+};
+
+std::ostream& operator<<(std::ostream& os, const Result& r) {
+  return os << "command: " << r.command << "\nexit code: " << r.exit_code << "\n--- stdout ---\n"
+            << r.out << "--- stderr ---\n" << r.err;
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+class Inspect : public testing::Test {
+ protected:
+  void SetUp() override {
+    setenv("OMP_WAIT_POLICY", "passive", 0);
+    const auto* info = testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / ("droplet-test-inspect-" + std::string(info->name()) + "-" +
+                                        std::to_string(getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  fs::path write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir_ / name, std::ios::binary) << text;
+    return dir_ / name;
+  }
+  Result droplet(const std::vector<std::string>& args) {
+    Result r;
+    const int n = calls_++;
+    const fs::path out = dir_ / ("stdout-" + std::to_string(n));
+    const fs::path err = dir_ / ("stderr-" + std::to_string(n));
+    r.command = shell_quote(kBinary.string());
+    for (const std::string& a : args) {
+      r.command += ' ';
+      r.command += shell_quote(a);
+    }
+    const int status = std::system((r.command + " >" + shell_quote(out.string()) + " 2>" + shell_quote(err.string())).c_str());
+    if (status != -1 && WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+    r.out = read_text(out);
+    r.err = read_text(err);
+    return r;
+  }
+  bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+  fs::path dir_;
+  int calls_ = 0;
+};
+
+// A 40 x 20 (file units) plate at z = 0 of two quads: "left" in material "steel", "right" in
+// "rubber", written as OBJ with its .mtl.
+fs::path two_material_plate(const Inspect& t, const std::function<fs::path(const std::string&, const std::string&)>& write) {
+  (void)t;
+  write("plate.mtl", "newmtl steel\nKd 0.6 0.6 0.6\nnewmtl rubber\nKd 0.1 0.1 0.1\n");
+  return write("plate.obj",
+               "mtllib plate.mtl\n"
+               "v -20 -10 0\nv 0 -10 0\nv 0 10 0\nv -20 10 0\nv 20 -10 0\nv 20 10 0\n"
+               "o left\nusemtl steel\nf 1 2 3 4\n"
+               "o right\nusemtl rubber\nf 2 5 6 3\n");
+}
+
+TEST_F(Inspect, PrintsPartsMaterialsTrianglesBoundsAndHoles) {
+  const fs::path obj = two_material_plate(*this, [this](const std::string& n, const std::string& s) { return write(n, s); });
+  const Result r = droplet({"inspect", obj.string(), "--units", "mm"});
+  ASSERT_EQ(r.exit_code, 0) << r;
+  EXPECT_TRUE(has(r.out, "parts (assimp meshes): 2\n")) << r;
+  EXPECT_TRUE(has(r.out, "\"left\", material \"steel\": 2 triangles\n")) << r;
+  EXPECT_TRUE(has(r.out, "\"right\", material \"rubber\": 2 triangles\n")) << r;
+  EXPECT_TRUE(has(r.out, "materials: \"steel\", \"rubber\"\n")) << r;
+  // 8 file vertices (each object has its own copy of the shared edge), welded to 6.
+  EXPECT_TRUE(has(r.out, "triangles: 4 (dropped 0 without area), vertices: 6 (welded 2 duplicates")) << r;
+  EXPECT_TRUE(has(r.out, "bounding box: [-0.02, -0.01, 0] .. [0.02, 0.01, 0] m, size [0.04, 0.02, 0] m\n")) << r;
+  EXPECT_TRUE(has(r.out, "holes: 1 boundary loop (6 boundary edges;")) << r;
+  EXPECT_TRUE(has(r.out, "non-manifold edges: 0")) << r;
+  EXPECT_TRUE(r.err.empty()) << r;
+}
+
+TEST_F(Inspect, UpAxisYTurnsTheFileToZUp) {
+  const fs::path obj = two_material_plate(*this, [this](const std::string& n, const std::string& s) { return write(n, s); });
+  // (x, y, z) -> (x, -z, y): the plate in the file's xy plane stands up in our xz plane.
+  const Result r = droplet({"inspect", obj.string(), "--up-axis", "y"});
+  ASSERT_EQ(r.exit_code, 0) << r;
+  EXPECT_TRUE(has(r.out, "bounding box: [-20, 0, -10] .. [20, 0, 10] m")) << r;
+}
+
+TEST_F(Inspect, BadFilesExitWithOneAndNameTheFile) {
+  const fs::path garbage = write("garbage.ply", std::string("ply\nformat ascii 1.0\nelement vertex 3\n") + "\x01\x02\x03");
+  Result r = droplet({"inspect", garbage.string()});
+  EXPECT_EQ(r.exit_code, 1) << r;
+  EXPECT_EQ(r.err.rfind("error: " + garbage.string() + ": ", 0), 0u) << r;
+  EXPECT_TRUE(r.out.empty()) << r;
+
+  // assimp aborts on this one; the import runs in a child process, droplet reports it.
+  const fs::path aborts = kSource / "tests" / "data" / "missing_model.3mf";
+  r = droplet({"inspect", aborts.string()});
+  EXPECT_EQ(r.exit_code, 1) << r;
+  EXPECT_TRUE(has(r.err, "error: " + aborts.string() + ": the importer (assimp) crashed (SIGABRT) reading")) << r;
+
+  r = droplet({"inspect", (dir_ / "nowhere.stl").string()});
+  EXPECT_EQ(r.exit_code, 1) << r;
+  EXPECT_TRUE(has(r.err, (dir_ / "nowhere.stl").string() + ": file not found")) << r;
+
+  r = droplet({"inspect", write("nan.obj", "v 0 0 0\nv 1 0 0\nv 0 nan 0\nf 1 2 3\n").string()});
+  EXPECT_EQ(r.exit_code, 1) << r;
+  EXPECT_TRUE(has(r.err, "vertex 2 has a non-finite coordinate")) << r;
+
+  r = droplet({"inspect", write("empty.stl", "").string()});
+  EXPECT_EQ(r.exit_code, 1) << r;
+  EXPECT_TRUE(has(r.err, "empty.stl: assimp could not read it")) << r;
+
+  r = droplet({"inspect", garbage.string(), "--units", "km"});
+  EXPECT_EQ(r.exit_code, 1) << r;
+  EXPECT_TRUE(has(r.err, "--units: expected one of m | cm | mm | in, got \"km\"")) << r;
+}
+
+TEST_F(Inspect, RunPrintsWhatWasCleanedAndWarnsAboutAMeshInTheWrongUnits) {
+  const fs::path obj = two_material_plate(*this, [this](const std::string& n, const std::string& s) { return write(n, s); });
+  // No units: the 40 mm plate is read as 40 m, far larger than the 0.1 m domain.
+  const fs::path scene = write("s.yaml", "name: s\ndrops: []\ntime: { end: 0.001 }\nsurfaces:\n  - { mesh: plate.obj }\n");
+  Result r = droplet({"run", scene.string(), "-q", "-o", (dir_ / "out").string(), "--set", "threads=1"});
+  ASSERT_EQ(r.exit_code, 0) << r;
+  EXPECT_TRUE(has(r.out, "surface 0 (plate): 4 triangles, bounds [-20, -10, 0] .. [20, 10, 0] m\n")) << r;
+  EXPECT_TRUE(has(r.out, "  cleaned: welded 2 duplicate vertices, dropped 0 triangles without area; 1 boundary loop (6 edges), 0 non-manifold edges\n")) << r;
+  EXPECT_TRUE(has(r.out, "  parts: \"left\" (\"steel\", 2) \"right\" (\"rubber\", 2)\n")) << r;
+  EXPECT_TRUE(has(r.out, "warning: surface 0 (plate) is 40 m across, 400 times the domain (0.1 m): is the file in mm or cm? set units: mm")) << r;
+
+  // With units: mm and one part: no warning.
+  r = droplet({"run", scene.string(), "-q", "-o", (dir_ / "out").string(), "--set", "threads=1", "--set",
+               "surfaces.0={mesh: plate.obj, units: mm, parts: [right]}"});
+  ASSERT_EQ(r.exit_code, 0) << r;
+  EXPECT_TRUE(has(r.out, "surface 0 (plate): 2 triangles, bounds [0, -0.01, 0] .. [0.02, 0.01, 0] m\n")) << r;
+  EXPECT_FALSE(has(r.out, "warning:")) << r;
+}
+
+TEST_F(Inspect, RunNamesTheSceneTheFieldAndTheNamesTheFileHas) {
+  two_material_plate(*this, [this](const std::string& n, const std::string& s) { return write(n, s); });
+  const fs::path scene = write("s.yaml", "drops: []\nsurfaces:\n  - { mesh: plate.obj, units: mm, materials: [glass] }\n");
+  const Result r = droplet({"run", scene.string(), "-q", "-o", (dir_ / "out").string(), "--set", "threads=1"});
+  EXPECT_EQ(r.exit_code, 1) << r;
+  EXPECT_TRUE(has(r.err, "error: " + scene.string() + ": surfaces[0].materials: " + (dir_ / "plate.obj").string() +
+                             ": has no material named \"glass\"; expected one of: \"steel\", \"rubber\"\n"))
+      << r;
+}
+
+}  // namespace
