@@ -14,6 +14,7 @@ signed distance) of collision::TriangleMesh. The script checks this before writi
 
 import math
 import os
+import struct
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -146,6 +147,230 @@ def ply_text(vertices, triangles, header):
     return "\n".join(lines) + "\n"
 
 
+# ---------------------------------------------------------------------------------------------
+# Imported-surface assets (issue "Real imported surfaces"): a CAD-like part, a grooved plate, a
+# bumpy surface and a two-material plate.
+
+def binary_stl(vertices, triangles, name):
+    out = bytearray((name.encode("ascii") + b" " * 80)[:80])
+    out += struct.pack("<I", len(triangles))
+    for t in triangles:
+        out += struct.pack("<3f", *unit_normal(vertices, t))
+        for i in t:
+            out += struct.pack("<3f", *vertices[i])
+        out += b"\0\0"
+    return bytes(out)
+
+
+def binary_ply(vertices, triangles, header):
+    """Big-endian: Debian's assimp 5.2.5 skips whitespace bytes after end_header, so a binary
+    body that starts with 0x0a (-0.02f little-endian does) is read one byte off. The check
+    below makes sure the body does not start with one."""
+    lines = ["ply", "format binary_big_endian 1.0"]
+    lines += ["comment " + h for h in header]
+    lines += ["element vertex %d" % len(vertices),
+              "property float x", "property float y", "property float z",
+              "element face %d" % len(triangles),
+              "property list uchar int vertex_indices",
+              "end_header"]
+    out = bytearray(("\n".join(lines) + "\n").encode("ascii"))
+    body = len(out)
+    for v in vertices:
+        out += struct.pack(">3f", *v)
+    for t in triangles:
+        out += struct.pack(">B3i", 3, *t)
+    assert out[body] not in b" \t\r\n\v\f", "binary PLY body starts with a whitespace byte"
+    return bytes(out)
+
+
+def closed_check(triangles):
+    """Every directed edge once, and its reverse once: a closed, consistently wound shell."""
+    directed = {}
+    for t in triangles:
+        for k in range(3):
+            e = (t[k], t[(k + 1) % 3])
+            assert e not in directed, "edge %r twice in one direction" % (e,)
+            directed[e] = True
+    for (a, b) in directed:
+        assert (b, a) in directed, "open edge %r" % ((a, b),)
+
+
+def signed_volume(vertices, triangles):
+    vol = 0.0
+    for t in triangles:
+        a, b, c = (vertices[i] for i in t)
+        vol += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
+                + a[2] * (b[0] * c[1] - b[1] * c[0])) / 6.0
+    return vol
+
+
+def panel_profile():
+    """Top line of the CAD part's cross-section in the xz plane (mm): a 10 mm flat at z = 18,
+    a fillet of radius 8 into a 30 degree slope 28 mm long, a fillet of radius 8 back to a
+    6 mm level lip. Returns points (x, z) and the unit upward normals there."""
+    pts, normals = [], []
+    x, z, heading = -30.0, 18.0, 0.0  # heading: angle of the tangent below +x (rad)
+
+    def emit():
+        pts.append((x, z))
+        normals.append((math.sin(heading), math.cos(heading)))
+
+    def straight(length, step=1.0):
+        nonlocal x, z
+        n = max(1, int(round(length / step)))
+        for _ in range(n):
+            x += length / n * math.cos(heading)
+            z -= length / n * math.sin(heading)
+            emit()
+
+    def arc(radius, turn, step_deg=3.0):
+        """turn > 0 bends downwards (a convex edge), < 0 upwards (a concave fillet)."""
+        nonlocal x, z, heading
+        n = max(1, int(round(abs(math.degrees(turn)) / step_deg)))
+        # Centre below the line (s = 1) for a downward bend, above it (s = -1) for an upward
+        # one; the point of heading h is centre + s R (sin h, cos h).
+        s = 1.0 if turn > 0 else -1.0
+        cx = x - s * radius * math.sin(heading)
+        cz = z - s * radius * math.cos(heading)
+        for k in range(1, n + 1):
+            h = heading + turn * k / n
+            pts.append((cx + s * radius * math.sin(h), cz + s * radius * math.cos(h)))
+            normals.append((math.sin(h), math.cos(h)))
+        heading += turn
+        x, z = pts[-1]
+
+    emit()
+    straight(10.0)
+    arc(8.0, math.radians(30.0))
+    straight(28.0)
+    arc(8.0, -math.radians(30.0))
+    straight(6.0)
+    return pts, normals
+
+
+def cad_part():
+    """A 30 mm wide, 2 mm thick curved panel (mm, z up): the profile above extruded along y,
+    with its underside offset 2 mm along the normals; a closed solid."""
+    top, normals = panel_profile()
+    thickness, width, cells_y = 2.0, 30.0, 12
+    bottom = [(p[0] - thickness * n[0], p[1] - thickness * n[1]) for p, n in zip(top, normals)]
+    m = len(top)
+    vertices = []
+    for j in range(cells_y + 1):
+        y = width * (j / cells_y - 0.5)
+        for (px, pz) in top:
+            vertices.append((px, y, pz))
+        for (px, pz) in bottom:
+            vertices.append((px, y, pz))
+
+    def T(i, j):
+        return j * 2 * m + i
+
+    def B(i, j):
+        return j * 2 * m + m + i
+
+    tris = []
+    for j in range(cells_y):
+        for i in range(m - 1):
+            # Top: seen from above, +x then +y is counter-clockwise.
+            tris.append((T(i, j), T(i + 1, j), T(i + 1, j + 1)))
+            tris.append((T(i, j), T(i + 1, j + 1), T(i, j + 1)))
+            tris.append((B(i, j), B(i + 1, j + 1), B(i + 1, j)))
+            tris.append((B(i, j), B(i, j + 1), B(i + 1, j + 1)))
+        # The two ends of the profile (x = first and last point).
+        tris.append((T(0, j), T(0, j + 1), B(0, j + 1)))
+        tris.append((T(0, j), B(0, j + 1), B(0, j)))
+        last = m - 1
+        tris.append((T(last, j), B(last, j + 1), T(last, j + 1)))
+        tris.append((T(last, j), B(last, j), B(last, j + 1)))
+    # Side caps at y = -width/2 (j = 0, facing -y) and +width/2 (facing +y): strips between
+    # the top and bottom lines.
+    for i in range(m - 1):
+        tris.append((T(i, 0), B(i, 0), B(i + 1, 0)))
+        tris.append((T(i, 0), B(i + 1, 0), T(i + 1, 0)))
+        tris.append((T(i, cells_y), B(i + 1, cells_y), B(i, cells_y)))
+        tris.append((T(i, cells_y), T(i + 1, cells_y), B(i + 1, cells_y)))
+    closed_check(tris)
+    assert signed_volume(vertices, tris) > 0, "inside out"
+    for t in tris:
+        unit_normal(vertices, t)  # no degenerate triangle
+    return vertices, tris
+
+
+def grooved_plate(length, width, grooves, cells_y, step=1.0):
+    """A level sheet on [-length/2, length/2] x [-width/2, width/2] at z = 0 (mm) with straight
+    grooves along y: `grooves` is a list of (x centre, width, depth). Vertical groove walls.
+    The profile in x is extruded along y; triangles face up."""
+    profile = [(-length / 2, 0.0)]
+    x = -length / 2
+    for (xc, w, d) in sorted(grooves):
+        a, b = xc - w / 2, xc + w / 2
+        n = max(1, int(math.ceil((a - x) / step)))
+        for k in range(1, n + 1):
+            profile.append((x + (a - x) * k / n, 0.0))
+        profile += [(a, -d), (b, -d), (b, 0.0)]
+        x = b
+    n = max(1, int(math.ceil((length / 2 - x) / step)))
+    for k in range(1, n + 1):
+        profile.append((x + (length / 2 - x) * k / n, 0.0))
+    m = len(profile)
+    vertices = []
+    for j in range(cells_y + 1):
+        y = width * (j / cells_y - 0.5)
+        for (px, pz) in profile:
+            vertices.append((px, y, pz))
+    tris = []
+    for j in range(cells_y):
+        for i in range(m - 1):
+            a, b = j * m + i, j * m + i + 1
+            c, d = (j + 1) * m + i + 1, (j + 1) * m + i
+            # Counter-clockwise seen from the fluid side (above, or from inside the groove
+            # for the walls): (a, b, c) with b after a along the profile and c across in +y.
+            tris.append((a, b, c))
+            tris.append((a, c, d))
+    return vertices, tris
+
+
+def bumpy(size, cells, bumps):
+    """A square sheet of side `size` (m) centred at the origin: z = sum of Gaussian bumps
+    (x0, y0, height, radius). Triangles face up."""
+    vertices = []
+    for j in range(cells + 1):
+        for i in range(cells + 1):
+            x = size * (i / cells - 0.5)
+            y = size * (j / cells - 0.5)
+            z = sum(h * math.exp(-((x - x0) ** 2 + (y - y0) ** 2) / (r * r)) for (x0, y0, h, r) in bumps)
+            vertices.append((x, y, z))
+    tris = []
+    n = cells + 1
+    for j in range(cells):
+        for i in range(cells):
+            a = j * n + i
+            tris.append((a, a + 1, a + n + 1))
+            tris.append((a, a + n + 1, a + n))
+    for t in tris:
+        assert unit_normal(vertices, t)[2] > 0
+    return vertices, tris
+
+
+def two_material_obj(length, width, cells_x, cells_y, header):
+    """A level plate in metres, the half x < 0 in material "steel" (object steel_half), the half
+    x > 0 in "ptfe" (object ptfe_half), sharing one vertex list."""
+    v, t, _ = grid_plate(length, width, cells_x, cells_y, 0.0)
+    lines = ["# " + h for h in header]
+    lines.append("mtllib two_materials.mtl")
+    lines += ["v %s %s %s" % tuple(fmt(c) for c in p) for p in v]
+    halves = {"steel": [], "ptfe": []}
+    for tri in t:
+        cx = sum(v[i][0] for i in tri) / 3.0
+        halves["steel" if cx < 0 else "ptfe"].append(tri)
+    for name in ("steel", "ptfe"):
+        lines.append("o %s_half" % name)
+        lines.append("usemtl %s" % name)
+        lines += ["f %d %d %d" % (a + 1, b + 1, c + 1) for (a, b, c) in halves[name]]
+    return "\n".join(lines) + "\n", len(halves["steel"]), len(halves["ptfe"])
+
+
 def build():
     files = {}
 
@@ -175,6 +400,41 @@ def build():
         "lowest point at the origin, rim radius 0.02 m (depth 0.00536 m).",
         "Triangles are counter-clockwise seen from above (inside the dish).",
     ])
+
+    # The CAD-like part: a curved, filleted panel in mm, z up, binary STL.
+    v, t = cad_part()
+    files["cad_part.stl"] = binary_stl(v, t, "cad_part: curved panel with fillets, mm, z up, CC0")
+
+    # The grooved plate, mm: scratches narrower than a particle (0.3 mm) and wider grooves.
+    grooves = [(-9.0, 0.10, 0.05), (-6.0, 0.20, 0.10), (-3.0, 0.25, 0.10),
+               (0.0, 0.60, 0.30), (3.0, 1.00, 0.30), (6.0, 0.15, 0.05), (9.0, 0.60, 0.30)]
+    v, t = grooved_plate(30.0, 20.0, grooves, 10)
+    files["grooved_plate.obj"] = obj_text(v, t, [
+        "grooved_plate.obj: written by scripts/make-meshes.py, CC0 (public domain).",
+        "A level 30 mm x 20 mm sheet at z = 0 in millimetres with straight grooves along y",
+        "(x centre, width, depth in mm): " + ", ".join("(%g, %g, %g)" % g for g in grooves) + ".",
+        "Triangles are counter-clockwise seen from the fluid side (above).",
+    ]).replace("o tilted_plate", "o grooved_plate")
+
+    # A bumpy surface in metres, binary PLY.
+    bumps = [(-0.008, -0.004, 0.0015, 0.004), (0.006, 0.005, 0.002, 0.005),
+             (0.004, -0.008, -0.001, 0.003), (-0.004, 0.009, 0.001, 0.003)]
+    v, t = bumpy(0.04, 60, bumps)
+    files["bumpy.ply"] = binary_ply(v, t, [
+        "bumpy.ply: written by scripts/make-meshes.py, CC0 (public domain).",
+        "A 40 mm square sheet in metres, z = sum of Gaussian bumps and one dip, 60 x 60 quads.",
+    ])
+
+    # The two-material plate, metres: OBJ with its .mtl.
+    text, steel, ptfe = two_material_obj(0.04, 0.02, 8, 4, [
+        "two_materials.obj: written by scripts/make-meshes.py, CC0 (public domain).",
+        "A level 40 mm x 20 mm plate at z = 0 in metres: x < 0 is object steel_half in",
+        "material steel, x > 0 is object ptfe_half in material ptfe (two_materials.mtl).",
+    ])
+    assert steel == ptfe == 32
+    files["two_materials.obj"] = text
+    files["two_materials.mtl"] = ("# two_materials.mtl: written by scripts/make-meshes.py, CC0.\n"
+                                  "newmtl steel\nKd 0.6 0.6 0.65\n\nnewmtl ptfe\nKd 0.95 0.95 0.95\n")
     return files
 
 
@@ -185,16 +445,18 @@ def main(argv):
     stale = []
     for name in sorted(files):
         path = os.path.join(MESHES, name)
+        data = files[name]
+        data = data.encode("utf-8") if isinstance(data, str) else data
         if check:
             try:
-                with open(path, "r", newline="") as f:
-                    if f.read() != files[name]:
+                with open(path, "rb") as f:
+                    if f.read() != data:
                         stale.append(name)
             except OSError:
                 stale.append(name)
             continue
-        with open(path, "w", newline="\n") as f:
-            f.write(files[name])
+        with open(path, "wb") as f:
+            f.write(data)
         print("wrote %s" % os.path.relpath(path))
     if stale:
         print("out of date (rerun scripts/make-meshes.py): " + ", ".join(stale), file=sys.stderr)

@@ -118,7 +118,9 @@ TEST_F(Inspect, UpAxisYTurnsTheFileToZUp) {
 }
 
 TEST_F(Inspect, BadFilesExitWithOneAndNameTheFile) {
-  const fs::path garbage = write("garbage.ply", std::string("ply\nformat ascii 1.0\nelement vertex 3\n") + "\x01\x02\x03");
+  // (A PLY header cut off before end_header makes assimp hang: test_mesh_io checks that with a
+  // short timeout, as the 30 s default would slow this test down.)
+  const fs::path garbage = write("garbage.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n");
   Result r = droplet({"inspect", garbage.string()});
   EXPECT_EQ(r.exit_code, 1) << r;
   EXPECT_EQ(r.err.rfind("error: " + garbage.string() + ": ", 0), 0u) << r;
@@ -174,6 +176,49 @@ TEST_F(Inspect, RunNamesTheSceneTheFieldAndTheNamesTheFileHas) {
   EXPECT_TRUE(has(r.err, "error: " + scene.string() + ": surfaces[0].materials: " + (dir_ / "plate.obj").string() +
                              ": has no material named \"glass\"; expected one of: \"steel\", \"rubber\"\n"))
       << r;
+}
+
+// ----- the committed meshes and scenes of imported surfaces (scripts/make-meshes.py) -----
+
+TEST_F(Inspect, CommittedCadPartIsAClosedSolidInMillimetres) {
+  const Result r = droplet({"inspect", (kSource / "meshes" / "cad_part.stl").string(), "--units", "mm"});
+  ASSERT_EQ(r.exit_code, 0) << r;
+  EXPECT_TRUE(has(r.out, "triangles: 3376 (dropped 0 without area), vertices: 1690")) << r;
+  // x from -30 mm to 18.2 mm, 30 mm wide, 18 mm high: in metres once units: mm is applied.
+  EXPECT_TRUE(has(r.out, "bounding box: [-0.03, -0.015, -0.000143594] .. [0.0182487, 0.015, 0.018] m")) << r;
+  EXPECT_TRUE(has(r.out, "holes: 0 boundary loops (0 boundary edges;")) << r;
+  EXPECT_TRUE(has(r.out, "non-manifold edges: 0")) << r;
+}
+
+TEST_F(Inspect, CommittedSheetsHaveOneRimAndTheirParts) {
+  Result r = droplet({"inspect", (kSource / "meshes" / "grooved_plate.obj").string(), "--units", "mm"});
+  ASSERT_EQ(r.exit_code, 0) << r;
+  EXPECT_TRUE(has(r.out, "triangles: 1020 (dropped 0")) << r;
+  EXPECT_TRUE(has(r.out, "bounding box: [-0.015, -0.01, -0.0003] .. [0.015, 0.01, 0] m")) << r;  // deepest groove 0.3 mm
+  EXPECT_TRUE(has(r.out, "holes: 1 boundary loop")) << r;
+  r = droplet({"inspect", (kSource / "meshes" / "bumpy.ply").string()});
+  ASSERT_EQ(r.exit_code, 0) << r;
+  EXPECT_TRUE(has(r.out, "triangles: 7200 (dropped 0 without area), vertices: 3721")) << r;
+  EXPECT_TRUE(has(r.out, "holes: 1 boundary loop (240 boundary edges;")) << r;
+  r = droplet({"inspect", (kSource / "meshes" / "two_materials.obj").string()});
+  ASSERT_EQ(r.exit_code, 0) << r;
+  EXPECT_TRUE(has(r.out, "\"steel_half\", material \"steel\": 32 triangles")) << r;
+  EXPECT_TRUE(has(r.out, "\"ptfe_half\", material \"ptfe\": 32 triangles")) << r;
+}
+
+// Each scene of an imported surface runs (a few steps: the full runs take 7-45 s on 2 cores,
+// measured) and prints its surfaces.
+TEST_F(Inspect, CommittedImportScenesRun) {
+  for (const char* name : {"cad_part", "grooved", "two_materials"}) {
+    const fs::path scene = kSource / "scenes" / (std::string(name) + ".yaml");
+    const Result r = droplet({"run", scene.string(), "-q", "-o", (dir_ / name).string(), "--set", "threads=1",
+                              "--set", "time.end=0.002"});
+    ASSERT_EQ(r.exit_code, 0) << r;
+    EXPECT_TRUE(has(r.out, "  cleaned: welded ")) << r;
+    EXPECT_FALSE(has(r.out, "warning:")) << r;
+    EXPECT_TRUE(has(r.out, "final: particles ")) << r;
+    EXPECT_FALSE(has(r.out, "final: particles 0,")) << r;  // still on the surface after 2 ms
+  }
 }
 
 }  // namespace

@@ -591,6 +591,17 @@ TEST(MeshImportIsolation, AnImporterThatHangsIsStopped) {
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10.0);
 }
 
+TEST_F(MeshIo, APlyHeaderCutShortIsStopped) {
+  // assimp 5.2.5 does not return on a PLY header that ends before end_header.
+  const fs::path ply = write("cut_header.ply", std::string("ply\nformat ascii 1.0\nelement vertex 3\n") + "\x01\x02\x03");
+  try {
+    load_mesh(ply, MeshImportOptions{.timeout_seconds = 1.0});
+    ADD_FAILURE() << "loaded";
+  } catch (const MeshError& e) {
+    EXPECT_THAT(e.what(), testing::StartsWith(ply.string() + ": the importer (assimp) did not finish within 1 s"));
+  }
+}
+
 TEST(MeshImportIsolation, AThreeMfFileLoads) {
   const TriangleMesh mesh = load_mesh(kData / "triangle.3mf");
   ASSERT_EQ(mesh.triangles.size(), 1u);

@@ -1,0 +1,77 @@
+# A 1.5 mm drop crossing from one material to another on one imported plate:
+# meshes/two_materials.obj, a level 40 mm x 20 mm plate in metres whose half x < 0 is
+# material "steel" and half x > 0 material "ptfe" (two_materials.mtl). The file is loaded
+# twice, each surface keeping one material (`materials:`), so each material gets its own
+# surface parameters: the steel half is warm (40 degC) and slows touching particles
+# (friction 30 1/s), the PTFE half is at air temperature and frictionless. (Tension c, i.e.
+# the wettability, is one for the whole scene for now.) Tilted 15 degrees about y, the drop
+# starts on the steel 8 mm before the border, creeps down warming up (reaching the border at
+# about 0.08 s), speeds up on the PTFE and runs off the lower edge at about 0.18 s (measured),
+# where the run ends (no particle left). All keys: docs/scene-format.md.
+name: two-materials
+threads: 0                       # worker threads; 0 = all hardware threads
+
+time:
+  end: 0.3                       # s, simulated time to stop at
+  output_interval: 0.01          # s, simulated time between output frames
+
+# The tilted plate spans x +-19.3 mm, y +-10 mm, z -5.2 .. 5.2 mm; 1 cm around it.
+domain:
+  min: [-0.03, -0.02, -0.016]    # m, lower corner
+  max: [0.03, 0.02, 0.016]       # m, upper corner
+
+fluid:                           # water, weakly compressible SPH (Monaghan 1992)
+  rest_density: 1000.0           # kg/m^3, rho_0
+  particle_spacing: 3.3e-4       # m, dx
+  smoothing_ratio: 1.3           # h / dx
+  sound_speed: 0.0               # m/s, c_0 of the Tait equation; 0 = automatic
+  tait_gamma: 7.0                # exponent of the Tait equation
+  viscosity_alpha: 0.2           # artificial viscosity alpha
+  kinematic_viscosity: 1.0e-6    # m^2/s, laminar viscosity (water)
+  cfl: 0.25                      # Courant number of the adaptive time step
+  max_time_step: 1.0e-3          # s, upper bound of the time step
+  gravity: [0.0, 0.0, -9.81]     # m/s^2
+
+air:
+  temperature: 20.0              # degC, t_a
+
+model:
+  tension_c: 8.0e-5              # N, c of Abe et al. eq. (1)
+  neighbour_threshold: 0         # N of Abe et al.; 0 = 0.75 * full lattice neighbour count
+  remove_net_tension: true       # subtract each drop's mean tension force (no self-propulsion)
+  drag_kr: 0.0                   # N, k_r of Sato et al. eq. (2); 0 = no contact-angle drag
+  drag_velocity_epsilon: 1.0e-3  # m/s, regularises the velocity direction near v = 0
+  conductivity_k: 0.601          # 1/s, k of Hirayama et al. (particle to particle)
+  evaporation_temperature: 60.0    # degC
+  heat_time_scale: 30.0           # multiplies dt in the heat equations (1 = the paper)
+  neighbour_heat_rule: paper     # paper (one-sided, as published) | symmetric
+
+# The centre sits radius + dx/2 = 1.665 mm above the plate along its normal (sin 15, 0, cos 15),
+# over the plate point x = -8 mm (on the steel), which the tilt moves to
+# (-8 cos 15, 0, 8 sin 15) mm.
+drops:
+  - shape: sphere
+    position: [-0.0072965, 0.0, 0.0036789]  # m, centre
+    radius: 1.5e-3               # m
+    velocity: [0.0, 0.0, 0.0]    # m/s, at rest
+    temperature: 20.0            # degC
+
+surfaces:
+  - mesh: ../meshes/two_materials.obj  # relative to this file's folder (scenes/)
+    materials: [steel]           # only the triangles of material "steel" (x < 0)
+    units: m                     # the file is in metres
+    rotation_deg: [0.0, 15.0, 0.0]  # deg: tilted 15 degrees, descending towards +x
+    temperature: 40.0            # degC, t_s: warm steel
+    conductivity_l: 0.05         # 1/s, l of Hirayama et al.
+    friction: 30.0               # 1/s: touching particles lose tangential speed
+    restitution: 0.0
+  - mesh: ../meshes/two_materials.obj
+    materials: [ptfe]            # only the triangles of material "ptfe" (x > 0)
+    units: m
+    rotation_deg: [0.0, 15.0, 0.0]  # deg: the same placement, so the halves meet
+    temperature: 20.0            # degC, t_s: at air temperature
+    conductivity_l: 0.05         # 1/s
+    friction: 0.0                # 1/s: slippery
+    restitution: 0.0
+
+stop_when_evaporated: true       # end early once every particle has evaporated
