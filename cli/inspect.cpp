@@ -89,7 +89,8 @@ void describe_surfaces(const BuiltScene& built, const scenes::Scene& scene, std:
     const Vec3 lo = mesh.bounds_min(), hi = mesh.bounds_max();
     log << "surface " << i << " (" << mesh.name << "): " << mesh.triangles.size()
         << " triangles, bounds " << vec_text(lo) << " .. " << vec_text(hi) << " m\n";
-    if (i < scene.surfaces.size() && scene.surfaces[i].kind == scenes::SurfaceSpec::Kind::mesh &&
+    const std::size_t spec = i < built.surface_spec.size() ? built.surface_spec[i] : i;
+    if (spec < scene.surfaces.size() && scene.surfaces[spec].kind == scenes::SurfaceSpec::Kind::mesh &&
         i < built.reports.size()) {
       const collision::MeshReport& r = built.reports[i];
       log << "  cleaned: welded " << r.welded << " duplicate vertices, dropped " << r.dropped

@@ -1,6 +1,7 @@
 #include "cli/setup.h"
 
 #include <algorithm>
+#include <functional>
 #include <string>
 #include <utility>
 
@@ -34,16 +35,106 @@ collision::TriangleMesh build_surface(const scenes::SurfaceSpec& spec) {
   return import_surface(spec).mesh;
 }
 
+namespace {
+
+// The triangles of `mesh` whose material name passes `keep`, as a mesh of their own (only the
+// vertices they use), keeping the part of each triangle.
+collision::TriangleMesh material_subset(const collision::TriangleMesh& mesh,
+                                        const std::function<bool(const std::string&)>& keep,
+                                        const std::string& name) {
+  collision::TriangleMesh out;
+  out.name = name;
+  out.part_names = mesh.part_names;
+  out.material_names = mesh.material_names;
+  std::vector<int> index(mesh.vertices.size(), -1);
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    if (!keep(mesh.material_names[static_cast<std::size_t>(mesh.part[t])])) continue;
+    Eigen::Vector3i tri;
+    for (int k = 0; k < 3; ++k) {
+      int& v = index[static_cast<std::size_t>(mesh.triangles[t][k])];
+      if (v < 0) {
+        v = static_cast<int>(out.vertices.size());
+        out.vertices.push_back(mesh.vertices[static_cast<std::size_t>(mesh.triangles[t][k])]);
+      }
+      tri[k] = v;
+    }
+    out.triangles.push_back(tri);
+    out.part.push_back(mesh.part[t]);
+  }
+  return out;
+}
+
+// The report of a subset: its own edges and triangle counts, the import's clean-up counts.
+collision::MeshReport subset_report(const collision::TriangleMesh& subset, const collision::MeshReport& whole) {
+  collision::MeshReport r = collision::analyse_mesh(subset);
+  r.welded = whole.welded;
+  r.dropped = whole.dropped;
+  r.weld_tolerance = whole.weld_tolerance;
+  r.parts = whole.parts;
+  for (collision::MeshPart& p : r.parts) p.triangles = 0;
+  for (const int p : subset.part) ++r.parts[static_cast<std::size_t>(p)].triangles;
+  for (collision::MeshPart& p : r.parts) p.selected = p.selected && p.triangles > 0;
+  return r;
+}
+
+}  // namespace
+
 BuiltScene build_scene(const scenes::Scene& scene) {
   BuiltScene built;
+  Model model = scene.model;  // model.surfaces: one per built surface (material overrides split)
+  model.surfaces.clear();
+  auto add = [&](collision::TriangleMesh mesh, collision::MeshReport report, const SurfaceMaterial& material,
+                 std::size_t spec) {
+    built.surfaces.push_back(std::move(mesh));
+    built.reports.push_back(std::move(report));
+    built.surface_spec.push_back(spec);
+    model.surfaces.push_back(material);
+  };
   for (std::size_t i = 0; i < scene.surfaces.size(); ++i) {
+    const scenes::SurfaceSpec& spec = scene.surfaces[i];
     // Mesh errors name the file; these add the scene and the field they came from.
     const std::string where = (scene.source.empty() ? std::string("<default scene>") : scene.source.string()) +
                               ": surfaces[" + std::to_string(i) + "].";
     try {
-      collision::ImportedMesh imported = import_surface(scene.surfaces[i]);
-      built.surfaces.push_back(std::move(imported.mesh));
-      built.reports.push_back(std::move(imported.report));
+      collision::ImportedMesh imported = import_surface(spec);
+      if (spec.material_overrides.empty()) {
+        add(std::move(imported.mesh), std::move(imported.report), spec.material, i);
+        continue;
+      }
+      // One surface for the materials without an override, then one per override.
+      const std::vector<std::string>& names = imported.mesh.material_names;
+      std::vector<std::string> overridden;
+      for (const auto& o : spec.material_overrides) {
+        if (std::find(names.begin(), names.end(), o.name) == names.end()) {
+          std::string list;
+          for (const std::string& n : names)
+            if (list.find("\"" + n + "\"") == std::string::npos) list += (list.empty() ? "\"" : ", \"") + n + "\"";
+          throw collision::MeshSelectionError(spec.mesh.string() + ": has no material named \"" + o.name +
+                                                  "\"; expected one of: " + list,
+                                              "material_overrides");
+        }
+        overridden.push_back(o.name);
+      }
+      auto is_overridden = [&](const std::string& m) {
+        return std::find(overridden.begin(), overridden.end(), m) != overridden.end();
+      };
+      collision::TriangleMesh rest = material_subset(
+          imported.mesh, [&](const std::string& m) { return !is_overridden(m); }, imported.mesh.name);
+      if (!rest.triangles.empty()) {
+        collision::MeshReport r = subset_report(rest, imported.report);
+        add(std::move(rest), std::move(r), spec.material, i);
+      }
+      for (const auto& o : spec.material_overrides) {
+        collision::TriangleMesh part = material_subset(
+            imported.mesh, [&](const std::string& m) { return m == o.name; }, imported.mesh.name + ":" + o.name);
+        if (part.triangles.empty()) {
+          throw collision::MeshSelectionError(spec.mesh.string() + ": material \"" + o.name +
+                                                  "\" has no triangles among the selected parts / materials",
+                                              "material_overrides");
+        }
+        collision::MeshReport r = subset_report(part, imported.report);
+        add(std::move(part), std::move(r), o.material, i);
+      }
     } catch (const collision::MeshSelectionError& e) {
       throw collision::MeshSelectionError(where + e.field + ": " + e.what(), e.field);
     } catch (const collision::MeshError& e) {
@@ -80,7 +171,7 @@ BuiltScene build_scene(const scenes::Scene& scene) {
                                "fluid.particle_spacing, or entirely inside a surface)");
     }
   }
-  built.simulation = std::make_unique<Simulation>(scene.model, std::move(solids),
+  built.simulation = std::make_unique<Simulation>(std::move(model), std::move(solids),
                                                   std::move(particles), largest);
   return built;
 }

@@ -15,6 +15,10 @@ struct BuiltScene {
   // One per surface: what the import found and cleaned (for a generated plate only the edge
   // counts); bounds in metres after scale and up axis, before position and rotation.
   std::vector<collision::MeshReport> reports;
+  // One per surface: the index of the scene surface (scenes::Scene::surfaces) it came from. A
+  // mesh with material_overrides becomes several surfaces (the materials without an override,
+  // then one per override), each with its own SurfaceMaterial in the simulation's model.
+  std::vector<std::size_t> surface_spec;
   std::unique_ptr<Simulation> simulation;
 };
 

@@ -461,6 +461,29 @@ SurfaceSpec read_surface(const Field& f, const std::filesystem::path& base) {
        [&](const Field& k) { s.contact_angle_deg = k.number(Range{0.0, 180.0, true, true}, "deg"); }},
   };
   read_material(keys, s.material);
+  // Last, so that each override starts from the surface's own (already read) material.
+  keys.push_back(
+      {"material_overrides", only(is_mesh, mesh_only, [&](const Field& k) {
+         if (!k.node.IsMap() || k.node.size() == 0)
+           k.fail("expected a map from material names of the file to their surface parameters, "
+                  "e.g. { ptfe: { friction: 0 } }, got " + describe(k.node));
+         for (const auto& kv : k.node) {
+           Path p = k.path;
+           const int line = line_of(kv.first, k.line);
+           if (!kv.first.IsScalar() || kv.first.Scalar().empty())
+             fail_at(*k.ctx, p, line, "material names must be plain non-empty text");
+           p.push_back({kv.first.Scalar()});
+           SurfaceSpec::MaterialOverride o{kv.first.Scalar(), s.material};
+           std::vector<Key> material_keys;
+           read_material(material_keys, o.material);
+           const Field entry{k.ctx, kv.second, std::move(p), line};
+           if (!kv.second.IsMap())
+             entry.fail("expected a map of temperature, conductivity_l, friction, restitution, got " +
+                        describe(kv.second));
+           read_map(entry, material_keys);
+           s.material_overrides.push_back(std::move(o));
+         }
+       })});
   if (!f.node.IsMap())
     f.fail("expected a map (a slope, or a mesh: surface), got " + describe(f.node));
   read_map(f, keys);
@@ -933,6 +956,13 @@ std::string to_yaml(const Scene& s) {
     o << "    friction: " << fmt(su.material.friction) << "\n";
     o << "    restitution: " << fmt(su.material.restitution) << "\n";
     if (su.contact_angle_deg) o << "    contact_angle_deg: " << fmt(*su.contact_angle_deg) << "\n";
+    if (!su.material_overrides.empty()) o << "    material_overrides:\n";
+    for (const SurfaceSpec::MaterialOverride& mo : su.material_overrides) {
+      o << "      " << quoted(mo.name) << ": { temperature: " << fmt(mo.material.temperature)
+        << ", conductivity_l: " << fmt(mo.material.conductivity_l)
+        << ", friction: " << fmt(mo.material.friction)
+        << ", restitution: " << fmt(mo.material.restitution) << " }\n";
+    }
   }
   o << "stop_when_evaporated: " << (s.stop_when_evaporated ? "true" : "false") << "\n";
   return o.str();

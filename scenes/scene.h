@@ -41,6 +41,14 @@ struct SurfaceSpec {
   Vec3 position{0.0, 0.0, 0.0};    // m, translation (slope: centre of the plate)
   Vec3 rotation_deg{0.0, 0.0, 0.0};// deg, about x, y, z
   SurfaceMaterial material;        // temperature, conductivity_l, friction, restitution
+  // Mesh only: materials of the file (by name) with surface parameters of their own; each
+  // starts as a copy of `material`. At load the file is split into one collision surface for
+  // the triangles of the other materials plus one per entry here (cli/setup.h).
+  struct MaterialOverride {
+    std::string name;
+    SurfaceMaterial material;
+  };
+  std::vector<MaterialOverride> material_overrides;
   // deg, in (0, 180): the static contact angle wanted on this surface; the program replaces
   // model.tension_c by the c calibrated for it (cli/calibrate.h). Unset = use tension_c.
   // For now every surface that sets it must give the same angle.

@@ -1,9 +1,10 @@
 # A 1.5 mm drop crossing from one material to another on one imported plate:
 # meshes/two_materials.obj, a level 40 mm x 20 mm plate in metres whose half x < 0 is
-# material "steel" and half x > 0 material "ptfe" (two_materials.mtl). The file is loaded
-# twice, each surface keeping one material (`materials:`), so each material gets its own
-# surface parameters: the steel half is warm (40 degC) and slows touching particles
-# (friction 30 1/s), the PTFE half is at air temperature and frictionless. (Tension c, i.e.
+# material "steel" and half x > 0 material "ptfe" (two_materials.mtl). `material_overrides`
+# gives the PTFE surface parameters of its own, so the file is split into two collision
+# surfaces at load: the steel half is warm (40 degC) and slows touching particles (friction
+# 30 1/s), the PTFE half is at air temperature and frictionless. (Two surfaces loading the
+# file with `materials: [steel]` and `materials: [ptfe]` would do the same.) (Tension c, i.e.
 # the wettability, is one for the whole scene for now.) Tilted 15 degrees about y, the drop
 # starts on the steel 8 mm before the border, creeps down warming up (reaching the border at
 # about 0.08 s), speeds up on the PTFE and runs off the lower edge at about 0.18 s (measured),
@@ -58,20 +59,15 @@ drops:
 
 surfaces:
   - mesh: ../meshes/two_materials.obj  # relative to this file's folder (scenes/)
-    materials: [steel]           # only the triangles of material "steel" (x < 0)
     units: m                     # the file is in metres
     rotation_deg: [0.0, 15.0, 0.0]  # deg: tilted 15 degrees, descending towards +x
-    temperature: 40.0            # degC, t_s: warm steel
+    temperature: 40.0            # degC, t_s: warm steel (every material without an override)
     conductivity_l: 0.05         # 1/s, l of Hirayama et al.
     friction: 30.0               # 1/s: touching particles lose tangential speed
     restitution: 0.0
-  - mesh: ../meshes/two_materials.obj
-    materials: [ptfe]            # only the triangles of material "ptfe" (x > 0)
-    units: m
-    rotation_deg: [0.0, 15.0, 0.0]  # deg: the same placement, so the halves meet
-    temperature: 20.0            # degC, t_s: at air temperature
-    conductivity_l: 0.05         # 1/s
-    friction: 0.0                # 1/s: slippery
-    restitution: 0.0
+    material_overrides:          # materials of the file with parameters of their own; each
+      ptfe:                      # starts from the surface's values above
+        temperature: 20.0        # degC: at air temperature
+        friction: 0.0            # 1/s: slippery
 
 stop_when_evaporated: true       # end early once every particle has evaporated

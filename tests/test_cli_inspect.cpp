@@ -13,6 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "cli/setup.h"
+#include "scenes/scene.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -174,6 +177,33 @@ TEST_F(Inspect, RunNamesTheSceneTheFieldAndTheNamesTheFileHas) {
   const Result r = droplet({"run", scene.string(), "-q", "-o", (dir_ / "out").string(), "--set", "threads=1"});
   EXPECT_EQ(r.exit_code, 1) << r;
   EXPECT_TRUE(has(r.err, "error: " + scene.string() + ": surfaces[0].materials: " + (dir_ / "plate.obj").string() +
+                             ": has no material named \"glass\"; expected one of: \"steel\", \"rubber\"\n"))
+      << r;
+}
+
+TEST_F(Inspect, MaterialOverridesSplitTheFileIntoSurfacesOfTheirOwn) {
+  two_material_plate(*this, [this](const std::string& n, const std::string& s) { return write(n, s); });
+  const fs::path scene = write("s.yaml",
+                               "drops: []\nsurfaces:\n  - mesh: plate.obj\n    units: mm\n    friction: 5\n"
+                               "    material_overrides: { rubber: { friction: 50 } }\n");
+  Result r = droplet({"run", scene.string(), "-q", "-o", (dir_ / "out").string(), "--set", "threads=1"});
+  ASSERT_EQ(r.exit_code, 0) << r;
+  EXPECT_TRUE(has(r.out, "surface 0 (plate): 2 triangles, bounds [-0.02, -0.01, 0] .. [0, 0.01, 0] m\n")) << r;
+  EXPECT_TRUE(has(r.out, "surface 1 (plate:rubber): 2 triangles, bounds [0, -0.01, 0] .. [0.02, 0.01, 0] m\n")) << r;
+  // In process: each surface has its own material in the simulation's model.
+  const droplet::scenes::Scene parsed = droplet::scenes::load_scene(scene);
+  const droplet::BuiltScene built = droplet::build_scene(parsed);
+  ASSERT_EQ(built.surfaces.size(), 2u);
+  EXPECT_EQ(built.surface_spec, (std::vector<std::size_t>{0, 0}));
+  ASSERT_EQ(built.simulation->model().surfaces.size(), 2u);
+  EXPECT_EQ(built.simulation->model().surfaces[0].friction, 5.0);
+  EXPECT_EQ(built.simulation->model().surfaces[1].friction, 50.0);
+
+  // A material the file does not have.
+  r = droplet({"run", scene.string(), "-q", "-o", (dir_ / "out").string(), "--set", "threads=1", "--set",
+               "surfaces.0.material_overrides={glass: {friction: 1}}"});
+  EXPECT_EQ(r.exit_code, 1) << r;
+  EXPECT_TRUE(has(r.err, scene.string() + ": surfaces[0].material_overrides: " + (dir_ / "plate.obj").string() +
                              ": has no material named \"glass\"; expected one of: \"steel\", \"rubber\"\n"))
       << r;
 }

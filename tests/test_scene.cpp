@@ -675,6 +675,59 @@ TEST(SceneMeshImport, ErrorsNameTheSurfaceTheFieldAndWhatIsExpected) {
             "--set surfaces.0.scale); expected one of them");
 }
 
+TEST(SceneMeshImport, MaterialOverridesStartFromTheSurfaceAndRoundTrip) {
+  const Scene s = parse_scene(
+      "surfaces:\n"
+      "  - mesh: a.obj\n"
+      "    temperature: 40\n"
+      "    friction: 30\n"
+      "    material_overrides:\n"
+      "      ptfe: { friction: 0 }\n"
+      "      \"glass 2\": { temperature: 25, conductivity_l: 0.2, restitution: 0.5 }\n",
+      "/data/x.yaml");
+  const SurfaceSpec& su = s.surfaces.at(0);
+  ASSERT_EQ(su.material_overrides.size(), 2u);
+  EXPECT_EQ(su.material_overrides[0].name, "ptfe");
+  EXPECT_EQ(su.material_overrides[0].material.temperature, 40.0);  // from the surface
+  EXPECT_EQ(su.material_overrides[0].material.friction, 0.0);
+  EXPECT_EQ(su.material_overrides[1].name, "glass 2");
+  EXPECT_EQ(su.material_overrides[1].material.temperature, 25.0);
+  EXPECT_EQ(su.material_overrides[1].material.conductivity_l, 0.2);
+  EXPECT_EQ(su.material_overrides[1].material.friction, 30.0);
+  EXPECT_EQ(su.material_overrides[1].material.restitution, 0.5);
+  EXPECT_EQ(s.model.surfaces.size(), 1u);  // split into collision surfaces only at load
+  const Scene again = parse_scene(to_yaml(s), "/elsewhere/y.yaml");
+  ASSERT_EQ(again.surfaces.at(0).material_overrides.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const auto& a = su.material_overrides[i];
+    const auto& b = again.surfaces[0].material_overrides[i];
+    EXPECT_EQ(a.name, b.name);
+    EXPECT_EQ(a.material.temperature, b.material.temperature);
+    EXPECT_EQ(a.material.conductivity_l, b.material.conductivity_l);
+    EXPECT_EQ(a.material.friction, b.material.friction);
+    EXPECT_EQ(a.material.restitution, b.material.restitution);
+  }
+}
+
+TEST(SceneMeshImport, MaterialOverrideErrorsNameTheMaterialAndField) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"surfaces:\n  - { slope_deg: 10, material_overrides: { a: { friction: 1 } } }\n",
+       "scenes/x.yaml:2: surfaces[0].material_overrides: only applies to mesh surfaces (ones with mesh:)"},
+      {"surfaces:\n  - { mesh: a.obj, material_overrides: [ptfe] }\n",
+       "scenes/x.yaml:2: surfaces[0].material_overrides: expected a map from material names of the "
+       "file to their surface parameters, e.g. { ptfe: { friction: 0 } }, got a list of 1"},
+      {"surfaces:\n  - mesh: a.obj\n    material_overrides:\n      ptfe: { frction: 1 }\n",
+       "scenes/x.yaml:4: surfaces[0].material_overrides.ptfe.frction: unknown field (did you mean "
+       "friction?)"},
+      {"surfaces:\n  - mesh: a.obj\n    material_overrides:\n      ptfe: { conductivity_l: 2 }\n",
+       "scenes/x.yaml:4: surfaces[0].material_overrides.ptfe.conductivity_l: must be in [0, 1) 1/s, got 2"},
+      {"surfaces:\n  - mesh: a.obj\n    material_overrides:\n      ptfe: 3\n",
+       "scenes/x.yaml:4: surfaces[0].material_overrides.ptfe: expected a map of temperature, "
+       "conductivity_l, friction, restitution, got \"3\""},
+  };
+  for (const auto& [yaml, expected] : cases) EXPECT_EQ(error_of(yaml), expected) << yaml;
+}
+
 TEST(SceneFiles, CommittedScenesParse) {
   int count = 0;
   for (const auto& entry : fs::directory_iterator(kSource / "scenes")) {
