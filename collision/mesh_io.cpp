@@ -19,6 +19,7 @@
 #include <string>
 
 #include "collision/child_process.h"
+#include "collision/mesh_io_detail.h"
 #include "collision/triangle_mesh.h"
 
 namespace droplet::collision {
@@ -344,6 +345,10 @@ class Welder {
 };
 
 }  // namespace
+
+std::size_t detail::decode_import_message(const std::string& where, const std::string& data) {
+  return decode(where, data).triangles.size();
+}
 
 MeshReport analyse_mesh(const TriangleMesh& mesh) {
   MeshReport r;

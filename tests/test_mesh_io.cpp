@@ -21,6 +21,7 @@
 
 #include "collision/child_process.h"
 #include "collision/contact.h"
+#include "collision/mesh_io_detail.h"
 #include "collision/triangle_mesh.h"
 
 namespace droplet::collision {
@@ -284,6 +285,50 @@ TEST(ChildProcess, AThrowingChildExitsWithCode2) {
   const ChildOutcome out = run_in_child([](int) { throw std::runtime_error("no"); }, 10.0);
   EXPECT_EQ(out.end, ChildOutcome::End::exited);
   EXPECT_EQ(out.code, 2);
+}
+
+// What the child sends back is checked before it is used: garbage is a MeshError too.
+TEST(ChildProcess, GarbageFromTheImporterIsAMeshError) {
+  auto bytes = [](const auto&... values) {
+    std::string s;
+    (s.append(reinterpret_cast<const char*>(&values), sizeof values), ...);
+    return s;
+  };
+  const std::uint32_t magic = 0x4d525044, end = 0x21444e45;
+  auto error_of = [](const std::string& data) {
+    try {
+      detail::decode_import_message("x.obj", data);
+    } catch (const MeshError& e) {
+      return std::string(e.what());
+    }
+    return std::string("decoded");
+  };
+  // A well-formed message: one part "a"/"m", three vertices, one triangle.
+  const std::string head = bytes(magic, std::uint8_t(0), std::uint32_t(1), std::uint32_t(1)) + "a" +
+                           bytes(std::uint32_t(1)) + "m" + bytes(std::uint64_t(3));
+  std::string verts;
+  for (double c : {0., 0., 0., 1., 0., 0., 0., 1., 0.}) verts += bytes(c);
+  const std::string good = head + verts + bytes(std::uint64_t(1), std::uint32_t(0), std::uint32_t(1),
+                                                std::uint32_t(2), std::uint32_t(0), end);
+  EXPECT_EQ(detail::decode_import_message("x.obj", good), 1u);
+  EXPECT_EQ(error_of(""), "x.obj: the importer sent back malformed data (no header)");
+  EXPECT_EQ(error_of(garbage(1000, 5)), "x.obj: the importer sent back malformed data (no header)");
+  EXPECT_EQ(error_of(bytes(magic, std::uint8_t(7))), "x.obj: the importer sent back malformed data (unknown status 7)");
+  EXPECT_EQ(error_of(bytes(magic, std::uint8_t(1), std::uint32_t(4)) + "bad!"), "x.obj: bad!");
+  EXPECT_EQ(error_of(bytes(magic, std::uint8_t(1), std::uint32_t(400)) + "bad!"),
+            "x.obj: the importer sent back malformed data (truncated error message)");
+  EXPECT_EQ(error_of(bytes(magic, std::uint8_t(0), std::uint32_t(0xffffffff))),
+            "x.obj: the importer sent back malformed data (part count)");
+  for (std::size_t cut = 0; cut < good.size(); ++cut)
+    EXPECT_THAT(error_of(good.substr(0, cut)), testing::StartsWith("x.obj: the importer sent back malformed data")) << cut;
+  EXPECT_EQ(error_of(good + "x"), "x.obj: the importer sent back malformed data (trailing bytes)");
+  const std::string out_of_range = head + verts + bytes(std::uint64_t(1), std::uint32_t(0), std::uint32_t(1),
+                                                        std::uint32_t(3), std::uint32_t(0), end);
+  EXPECT_EQ(error_of(out_of_range), "x.obj: the importer sent back malformed data (an index out of range)");
+  std::string nan_vertex = good;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  nan_vertex.replace(head.size(), 8, bytes(nan));
+  EXPECT_EQ(error_of(nan_vertex), "x.obj: the importer sent back malformed data (a non-finite vertex)");
 }
 
 // Files made to break importers: each is a MeshError naming the file, and this process lives.
