@@ -78,6 +78,9 @@ void expect_same(const Scene& a, const Scene& b) {
     EXPECT_EQ(s.length, t.length);
     EXPECT_EQ(s.width, t.width);
     EXPECT_EQ(s.scale, t.scale);
+    EXPECT_EQ(s.up_axis, t.up_axis);
+    EXPECT_EQ(s.parts, t.parts);
+    EXPECT_EQ(s.materials, t.materials);
     EXPECT_EQ(s.position, t.position);
     EXPECT_EQ(s.rotation_deg, t.rotation_deg);
     EXPECT_EQ(s.material.temperature, t.material.temperature);
@@ -611,6 +614,118 @@ TEST(SceneMeshPaths, RelativePathsResolveAgainstTheSceneFolder) {
   EXPECT_TRUE(r.surfaces[0].mesh.is_absolute());
   const Scene again = parse_scene(to_yaml(r), "/somewhere/else.yaml");
   EXPECT_EQ(again.surfaces[0].mesh, r.surfaces[0].mesh);
+}
+
+TEST(SceneMeshImport, UnitsUpAxisPartsAndMaterials) {
+  const Scene s = parse_scene(
+      "surfaces:\n"
+      "  - { mesh: a.stl, units: mm, up_axis: y, parts: [body, \"lid 2\"], materials: [steel] }\n"
+      "  - { mesh: b.obj, units: in }\n"
+      "  - { mesh: c.obj, units: cm }\n"
+      "  - { mesh: d.obj, units: m }\n"
+      "  - { mesh: e.obj, scale: 0.5 }\n",
+      "/data/x.yaml");
+  ASSERT_EQ(s.surfaces.size(), 5u);
+  EXPECT_EQ(s.surfaces[0].scale, 0.001);
+  EXPECT_EQ(s.surfaces[0].up_axis, SurfaceSpec::UpAxis::y);
+  EXPECT_EQ(s.surfaces[0].parts, (std::vector<std::string>{"body", "lid 2"}));
+  EXPECT_EQ(s.surfaces[0].materials, std::vector<std::string>{"steel"});
+  EXPECT_EQ(s.surfaces[1].scale, 0.0254);
+  EXPECT_EQ(s.surfaces[2].scale, 0.01);
+  EXPECT_EQ(s.surfaces[3].scale, 1.0);
+  EXPECT_EQ(s.surfaces[4].scale, 0.5);
+  EXPECT_EQ(s.surfaces[4].up_axis, SurfaceSpec::UpAxis::z);  // the default: our frame
+  EXPECT_TRUE(s.surfaces[4].parts.empty());
+  // Written back (units as the scale they stand for) and read again: the same scene.
+  const std::string yaml = to_yaml(s);
+  EXPECT_NE(yaml.find("    up_axis: y\n    parts: [\"body\", \"lid 2\"]\n    materials: [\"steel\"]\n"),
+            std::string::npos)
+      << yaml;
+  expect_same(s, parse_scene(yaml, "/elsewhere/y.yaml"));
+}
+
+TEST(SceneMeshImport, ErrorsNameTheSurfaceTheFieldAndWhatIsExpected) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"surfaces:\n  - mesh: a.stl\n    scale: 0.001\n    units: mm\n",
+       "scenes/x.yaml:4: surfaces[0].units: give either scale or units, not both (scale is on line "
+       "3); expected one of them"},
+      {"surfaces:\n  - { mesh: a.stl, units: km }\n",
+       "scenes/x.yaml:2: surfaces[0].units: expected one of m | cm | mm | in, got \"km\""},
+      {"surfaces:\n  - { mesh: a.stl, up_axis: x }\n",
+       "scenes/x.yaml:2: surfaces[0].up_axis: expected one of y | z, got \"x\""},
+      {"surfaces:\n  - { slope_deg: 10, units: mm }\n",
+       "scenes/x.yaml:2: surfaces[0].units: only applies to mesh surfaces (ones with mesh:)"},
+      {"surfaces:\n  - { slope_deg: 10, up_axis: y }\n",
+       "scenes/x.yaml:2: surfaces[0].up_axis: only applies to mesh surfaces (ones with mesh:)"},
+      {"surfaces:\n  - { mesh: a.stl, parts: body }\n",
+       "scenes/x.yaml:2: surfaces[0].parts: expected a non-empty list of names of meshes (parts) of "
+       "the file, e.g. [body, lid], got \"body\""},
+      {"surfaces:\n  - { mesh: a.stl, materials: [] }\n",
+       "scenes/x.yaml:2: surfaces[0].materials: expected a non-empty list of names of materials of "
+       "the file, e.g. [body, lid], got a list of 0"},
+      {"surfaces:\n  - { mesh: a.stl, materials: [a, [b]] }\n",
+       "scenes/x.yaml:2: surfaces[0].materials[1]: expected a name of one of the materials of the "
+       "file, got a list of 1"},
+      {"surfaces:\n  - { mesh: a.stl, parts: [a, a] }\n",
+       "scenes/x.yaml:2: surfaces[0].parts[1]: \"a\" is given twice"},
+  };
+  for (const auto& [yaml, expected] : cases) EXPECT_EQ(error_of(yaml), expected) << yaml;
+  EXPECT_EQ(error_of("surfaces:\n  - { mesh: a.stl, units: mm }\n", {{"surfaces.0.scale", "2"}}),
+            "scenes/x.yaml:2: surfaces[0].units: give either scale or units, not both (scale is "
+            "--set surfaces.0.scale); expected one of them");
+}
+
+TEST(SceneMeshImport, MaterialOverridesStartFromTheSurfaceAndRoundTrip) {
+  const Scene s = parse_scene(
+      "surfaces:\n"
+      "  - mesh: a.obj\n"
+      "    temperature: 40\n"
+      "    friction: 30\n"
+      "    material_overrides:\n"
+      "      ptfe: { friction: 0 }\n"
+      "      \"glass 2\": { temperature: 25, conductivity_l: 0.2, restitution: 0.5 }\n",
+      "/data/x.yaml");
+  const SurfaceSpec& su = s.surfaces.at(0);
+  ASSERT_EQ(su.material_overrides.size(), 2u);
+  EXPECT_EQ(su.material_overrides[0].name, "ptfe");
+  EXPECT_EQ(su.material_overrides[0].material.temperature, 40.0);  // from the surface
+  EXPECT_EQ(su.material_overrides[0].material.friction, 0.0);
+  EXPECT_EQ(su.material_overrides[1].name, "glass 2");
+  EXPECT_EQ(su.material_overrides[1].material.temperature, 25.0);
+  EXPECT_EQ(su.material_overrides[1].material.conductivity_l, 0.2);
+  EXPECT_EQ(su.material_overrides[1].material.friction, 30.0);
+  EXPECT_EQ(su.material_overrides[1].material.restitution, 0.5);
+  EXPECT_EQ(s.model.surfaces.size(), 1u);  // split into collision surfaces only at load
+  const Scene again = parse_scene(to_yaml(s), "/elsewhere/y.yaml");
+  ASSERT_EQ(again.surfaces.at(0).material_overrides.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const auto& a = su.material_overrides[i];
+    const auto& b = again.surfaces[0].material_overrides[i];
+    EXPECT_EQ(a.name, b.name);
+    EXPECT_EQ(a.material.temperature, b.material.temperature);
+    EXPECT_EQ(a.material.conductivity_l, b.material.conductivity_l);
+    EXPECT_EQ(a.material.friction, b.material.friction);
+    EXPECT_EQ(a.material.restitution, b.material.restitution);
+  }
+}
+
+TEST(SceneMeshImport, MaterialOverrideErrorsNameTheMaterialAndField) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"surfaces:\n  - { slope_deg: 10, material_overrides: { a: { friction: 1 } } }\n",
+       "scenes/x.yaml:2: surfaces[0].material_overrides: only applies to mesh surfaces (ones with mesh:)"},
+      {"surfaces:\n  - { mesh: a.obj, material_overrides: [ptfe] }\n",
+       "scenes/x.yaml:2: surfaces[0].material_overrides: expected a map from material names of the "
+       "file to their surface parameters, e.g. { ptfe: { friction: 0 } }, got a list of 1"},
+      {"surfaces:\n  - mesh: a.obj\n    material_overrides:\n      ptfe: { frction: 1 }\n",
+       "scenes/x.yaml:4: surfaces[0].material_overrides.ptfe.frction: unknown field (did you mean "
+       "friction?)"},
+      {"surfaces:\n  - mesh: a.obj\n    material_overrides:\n      ptfe: { conductivity_l: 2 }\n",
+       "scenes/x.yaml:4: surfaces[0].material_overrides.ptfe.conductivity_l: must be in [0, 1) 1/s, got 2"},
+      {"surfaces:\n  - mesh: a.obj\n    material_overrides:\n      ptfe: 3\n",
+       "scenes/x.yaml:4: surfaces[0].material_overrides.ptfe: expected a map of temperature, "
+       "conductivity_l, friction, restitution, got \"3\""},
+  };
+  for (const auto& [yaml, expected] : cases) EXPECT_EQ(error_of(yaml), expected) << yaml;
 }
 
 TEST(SceneFiles, CommittedScenesParse) {
