@@ -912,6 +912,7 @@ std::string to_yaml(const Scene& s) {
   o << "  neighbour_threshold: " << m.tension.neighbour_threshold << "\n";
   o << "  remove_net_tension: " << (m.tension.remove_net_force ? "true" : "false") << "\n";
   o << "  tension_threshold_ramp: " << fmt(m.tension.threshold_ramp) << "\n";
+  o << "  tension_c_per_length: " << fmt(m.tension.c_per_length) << "\n";
   o << "  drag_kr: " << fmt(m.drag.k_r) << "\n";
   o << "  drag_contact_line_kr: " << fmt(m.drag.contact_line_k) << "\n";
   o << "  drag_contact_line_friction: " << fmt(m.drag.contact_line_friction) << "\n";
