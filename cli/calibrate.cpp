@@ -28,7 +28,7 @@ using scenes::Scene;
 
 // Bumped whenever the settling scene or the measurement changes, so old cache entries are not
 // taken for new ones.
-constexpr int kMethodVersion = 1;
+constexpr int kMethodVersion = 2;  // 2: 1.2 s trials, median
 constexpr double kGravity = 9.81;  // m/s^2, the reference of the automatic settling time
 
 std::string num(double x) { return format_number(x); }
@@ -74,6 +74,7 @@ CalibrationTrial run_trial(const Scene& settling, double c, int samples) {
   t.c = c;
   Scene s = settling;
   s.model.tension.c = c;
+  s.model.tension.c_per_length = 0.0;  // c in newtons is the variable
   BuiltScene built = build_scene(s);
   Simulation& sim = *built.simulation;
   t.particles = sim.particles().size();
@@ -117,14 +118,20 @@ CalibrationTrial run_trial(const Scene& settling, double c, int samples) {
     t.outcome = CalibrationTrial::Outcome::no_fit;
     return t;
   }
-  double sum = 0.0;
-  for (double a : angles) sum += a;
-  const double n = static_cast<double>(angles.size());
-  t.angle_deg = sum / n;
-  double ss = 0.0;
-  for (double a : angles) ss += (a - t.angle_deg) * (a - t.angle_deg);
-  // Samples are correlated (a few ms apart); this is the naive standard error.
-  t.angle_se = n > 1 ? std::sqrt(ss / (n - 1) / n) : 0.0;
+  // The median, not the mean: a settling drop has short bursts in which the cap fit reads tens
+  // of degrees off (a 1.2 s trial at c = 2.47e-5 N averaged 38.9 +- 8.2 deg where the frames of
+  // a run of the same drop read 81-88 deg, docs/validation.md "Calibration").
+  std::sort(angles.begin(), angles.end());
+  const std::size_t m = angles.size();
+  t.angle_deg = m % 2 ? angles[m / 2] : 0.5 * (angles[m / 2 - 1] + angles[m / 2]);
+  // Its standard error from the median absolute deviation: 1.4826 MAD estimates the sd of
+  // normal samples, and the median's s.e. is 1.2533 sd / sqrt(n). Samples are correlated (a few
+  // ms apart), so this is a naive one.
+  std::vector<double> deviation(m);
+  for (std::size_t k = 0; k < m; ++k) deviation[k] = std::abs(angles[k] - t.angle_deg);
+  std::sort(deviation.begin(), deviation.end());
+  const double mad = m % 2 ? deviation[m / 2] : 0.5 * (deviation[m / 2 - 1] + deviation[m / 2]);
+  t.angle_se = m > 1 ? 1.2533 * 1.4826 * mad / std::sqrt(static_cast<double>(m)) : 0.0;
   return t;
 }
 
@@ -215,6 +222,7 @@ Scene settling_scene(const Scene& base, const CalibrationOptions& options) {
   s.model.fluid.gravity = Vec3(0.0, 0.0, -g);
   s.model.tension = base.model.tension;
   s.model.tension.c = 0.0;  // the variable
+  s.model.tension.c_per_length = 0.0;
   s.model.drag = DragParams{};
   s.model.drag.k_r = 0.0;
   s.model.drag.contact_line_k = 0.0;
@@ -231,9 +239,11 @@ Scene settling_scene(const Scene& base, const CalibrationOptions& options) {
   double settle = options.settle_time;
   if (!(settle > 0)) {
     // Settling (landing, spreading, the oscillation dying out) takes about 0.1 s for the 1 mm
-    // drop; 0.4 s leaves a calm second half to average. Scaled with sqrt(R / g).
+    // drop, but the contact line keeps creeping for about a second after (docs/validation.md,
+    // "Calibration": 0.4 s trials read 6 deg above what a 4 s run settles to at 60 deg).
+    // 1.2 s averages over 0.6-1.2 s, past most of the creep. Scaled with sqrt(R / g).
     const double g_eff = std::max(g, kGravity / 4.0);
-    settle = round_significant(0.4 * std::sqrt(r / 1.0e-3 * kGravity / g_eff), 3);
+    settle = round_significant(1.2 * std::sqrt(r / 1.0e-3 * kGravity / g_eff), 3);
   }
   s.time.end = settle;
   s.time.output_interval = 0.5 * settle / std::max(options.samples, 1);
@@ -577,6 +587,7 @@ std::optional<CalibrationResult> resolve_calibration(Scene& scene, std::ostream&
   std::optional<CalibrationCache> cache;
   if (const auto e = look_up(cache, key, log)) {
     scene.model.tension.c = e->tension_c;
+    scene.model.tension.c_per_length = 0.0;  // contact_angle_deg wins over both
     log << "contact angle " << num(target) << " deg: model.tension_c = " << num(e->tension_c)
         << " N (calibrated before, measured " << fixed(e->angle_deg, 1)
         << " deg; from the cache " << cache->path().string() << ")\n";
@@ -587,6 +598,7 @@ std::optional<CalibrationResult> resolve_calibration(Scene& scene, std::ostream&
   CalibrationResult r = calibrate_contact_angle(scene, target, log, options);
   store(cache, key, r, log);
   scene.model.tension.c = r.tension_c;
+  scene.model.tension.c_per_length = 0.0;
   log << "contact angle " << num(target) << " deg: model.tension_c = " << num(r.tension_c)
       << " N (measured " << fixed(r.angle_deg, 1) << " +- " << fixed(r.angle_se, 1) << " deg, "
       << r.trials.size() << " trials in " << fixed(r.wall_seconds, 1) << " s)\n";

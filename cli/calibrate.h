@@ -31,7 +31,7 @@ struct CalibrationOptions {
   int max_trials = 8;          // settling runs in all, bracketing included
   int max_expansions = 4;      // steps (x1.1 .. x3) to bracket the target: at most c0 / 81 .. c0 * 81
   double c0 = 0.0;             // N, first c tried; 0 = 3e-5 N * (radius / 1 mm)^3
-  double settle_time = 0.0;    // s, simulated per trial; 0 = 0.4 s * sqrt(R / 1 mm * 9.81 / g)
+  double settle_time = 0.0;    // s, simulated per trial; 0 = 1.2 s * sqrt(R / 1 mm * 9.81 / g)
   int samples = 20;            // measurements over the second half of each trial
 };
 
@@ -45,8 +45,8 @@ struct CalibrationTrial {
   };
   double c = 0.0;                  // N
   Outcome outcome = Outcome::ok;
-  double angle_deg = 0.0;          // mean over the defined samples (NaN unless ok)
-  double angle_se = 0.0;           // deg, naive standard error of that mean
+  double angle_deg = 0.0;          // median of the defined samples (NaN unless ok)
+  double angle_se = 0.0;           // deg, naive standard error of that median (from the MAD)
   double contact_particles = 0.0;  // mean over the samples
   int samples = 0, defined = 0;    // measurements taken, with a defined angle
   std::size_t particles = 0;

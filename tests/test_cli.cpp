@@ -684,11 +684,11 @@ TEST_F(Cli, MeasureMissingFolderOrPvdNamesThePath) {
 
 // A coarse drop, cheap enough for CI: 1 mm at dx 0.25 mm (256 particles) on a level 3 cm plate,
 // with the threshold ramp (docs/validation.md: with it the angle rises steadily with c up to
-// about 150 deg). time.end 0.4 s is the calibration's settling time for a 1 mm drop, so a run of
-// this scene is the settling run of its calibration.
+// about 150 deg). The run is twice the calibration's settling time for a 1 mm drop (1.2 s), so
+// it checks the angle past the end of the trials, where the contact line has crept further.
 const char* const kCoarseLevelDrop = R"(name: calibrate-level
 threads: 1
-time: { end: 0.4, output_interval: 0.02 }
+time: { end: 2.4, output_interval: 0.04 }
 domain: { min: [-0.02, -0.02, -0.01], max: [0.02, 0.02, 0.02] }
 fluid: { particle_spacing: 2.5e-4 }
 model: { remove_net_tension: true, tension_threshold_ramp: 15, evaporation_temperature: 100 }
@@ -729,7 +729,7 @@ std::string result_c(const std::string& out, const std::string& deg) {
 
 // The issue's promise, end to end: calibrate once (trials printed), a second time from the cache
 // (no trials), then a run of the same scene with contact_angle_deg reaches the angle within 5 deg.
-// About 25 s on one core: two or three settling runs of 0.4 s in the calibration, one in the run.
+// About 90 s on one core: two or three settling runs of 1.2 s in the calibration, a 2.4 s run.
 TEST_F(CliCalibrate, CalibrateThenCacheThenRunReachesTheAngle) {
   const fs::path scene = dir_ / "level.yaml";
   write_text(scene, kCoarseLevelDrop);
@@ -871,7 +871,7 @@ TEST(Calibration, SettlingSceneKeepsWhatMattersAndTheKeyIgnoresC) {
        {"model.drag_kr", "1e-6"}, {"surfaces.0.friction", "2"}, {"surfaces.0.contact_angle_deg", "70"}});
   const scenes::Scene s = settling_scene(base);
   EXPECT_EQ(s.threads, 1);
-  EXPECT_NEAR(s.time.end, 0.4 * std::sqrt(9.81 / std::sqrt(26.0)), 1e-3);  // sqrt(R / g)
+  EXPECT_NEAR(s.time.end, 1.2 * std::sqrt(9.81 / std::sqrt(26.0)), 5e-3);  // sqrt(R / g), 3 digits
   EXPECT_EQ(s.model.fluid.particle_spacing, 2.5e-4);
   EXPECT_NEAR(s.model.fluid.gravity.z(), -std::sqrt(26.0), 1e-12);  // straight down, |g| kept
   EXPECT_EQ(s.model.tension.threshold_ramp, 15.0);
