@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -17,7 +18,30 @@ struct SurfaceProbe {
   double signed_distance = 0;  // m, to the nearest surface point; > 0 on the front side
   Vec3 normal = Vec3::Zero();  // unit; from the surface towards the front side at that point
                                // (for a point on the back side it still points to the front)
+  // The surface is an open shell (it has boundary edges): it has no inside, and fluid may sit
+  // on either side. signed_distance and normal still use the front-side convention above;
+  // seen_from turns them into the two-sided answer.
+  bool open = false;
 };
+
+// The probe of `point` as the engine uses it. For a closed surface: unchanged (behind the
+// front side is inside the solid). For an open one the side a point is on is the side it came
+// from, `previous` (its position one step before, or `point` itself): while `previous` lies on
+// the same side of the tangent plane at the closest point q as `point`, the distance is
+// +|point - q| and the normal points from q towards the point (the wall is below a drop under a
+// plate too); when the step went through that plane the distance is -|point - q| and the
+// normal points back towards the side it came from, so the push-out returns it there.
+inline SurfaceProbe seen_from(const SurfaceProbe& probe, const Vec3& point, const Vec3& previous) {
+  if (!probe.open || probe.surface < 0) return probe;
+  const double distance = std::abs(probe.signed_distance);
+  const Vec3 away = probe.signed_distance < 0 ? Vec3(-probe.normal) : probe.normal;  // q -> point
+  const Vec3 closest = point - distance * away;
+  const bool stayed = (previous - closest).dot(away) >= 0;
+  SurfaceProbe out = probe;
+  out.signed_distance = stayed ? distance : -distance;
+  out.normal = stayed ? away : Vec3(-away);
+  return out;
+}
 
 // The triangles that come within some radius of a point, found once through the BVH and then
 // reused while the point stays near where they were found (a Verlet list for triangles): a

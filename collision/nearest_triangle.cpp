@@ -75,6 +75,7 @@ SurfaceGeometry make_surface_geometry(TriangleMesh mesh) {
   s.vertex_normals.assign(mesh.vertices.size(), Vec3::Zero());
 
   std::map<std::pair<int, int>, Vec3> edge_sums;  // keyed by the sorted vertex pair
+  std::map<std::pair<int, int>, int> edge_faces;
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector3i& t = mesh.triangles[i];
     const Vec3 cross = (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
@@ -83,6 +84,7 @@ SurfaceGeometry make_surface_geometry(TriangleMesh mesh) {
     s.face_normals[i] = normal;
     for (int k = 0; k < 3; ++k) {
       edge_sums.try_emplace(std::minmax(t[k], t[(k + 1) % 3]), Vec3::Zero()).first->second += normal;
+      ++edge_faces[std::minmax(t[k], t[(k + 1) % 3])];
       const Vec3 e1 = (mesh.vertices[t[(k + 1) % 3]] - mesh.vertices[t[k]]).normalized();
       const Vec3 e2 = (mesh.vertices[t[(k + 2) % 3]] - mesh.vertices[t[k]]).normalized();
       s.vertex_normals[t[k]] += std::acos(std::clamp(e1.dot(e2), -1.0, 1.0)) * normal;
@@ -95,6 +97,7 @@ SurfaceGeometry make_surface_geometry(TriangleMesh mesh) {
       s.edge_normals[i][k] = edge_sums.at(std::minmax(t[k], t[(k + 1) % 3])).normalized();
   }
   for (Vec3& v : s.vertex_normals) v.normalize();
+  s.open = std::any_of(edge_faces.begin(), edge_faces.end(), [](const auto& e) { return e.second == 1; });
   s.mesh = std::move(mesh);
   return s;
 }
@@ -127,6 +130,7 @@ SurfaceProbe NearestTriangle::result() const {
   const Vec3 offset = point_ - closest_;
   const double sign = offset.dot(pseudo) < 0 ? -1.0 : 1.0;
   best.surface = surface_;
+  best.open = s.open;
   best.signed_distance = sign * distance_;
   // On the surface itself the offset has no direction; the pseudo-normal stands in for it.
   best.normal = distance_ > 1e-12 * s.scale ? Vec3(sign * offset / distance_) : pseudo;

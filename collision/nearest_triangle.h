@@ -34,6 +34,7 @@ struct SurfaceGeometry {
   std::vector<std::array<Vec3, 3>> edge_normals;  // per triangle: edges ab, bc, ca
   std::vector<Vec3> vertex_normals;
   double scale = 0;  // bounding-box diagonal, for the "too close to define a direction" test
+  bool open = false; // some edge has only one triangle: a shell with no inside (SurfaceProbe::open)
 
   const Vec3& pseudo_normal(int triangle, Feature feature) const;
   // The exact closest point of `p` on one triangle.

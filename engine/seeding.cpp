@@ -8,7 +8,8 @@ namespace {
 
 bool clear_of_solids(const Vec3& x, const collision::ContactBackend* solids, double keep_out) {
   if (solids == nullptr) return true;
-  const collision::SurfaceProbe probe = solids->probe(x, keep_out);
+  // Either side of an open surface will do.
+  const collision::SurfaceProbe probe = collision::seen_from(solids->probe(x, keep_out), x, x);
   return probe.surface < 0 || probe.signed_distance >= keep_out;
 }
 

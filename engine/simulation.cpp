@@ -47,6 +47,7 @@ Simulation::Simulation(Model model, std::unique_ptr<collision::ContactBackend> s
     throw std::invalid_argument("Simulation: one SurfaceMaterial per collision surface expected");
   }
   // Forces of the initial state, so the first half kick has an acceleration to use.
+  previous_position_ = particles_.position;
   resolve_contacts(0.0);
   remove_outside_domain();
   find_neighbours();
@@ -86,9 +87,11 @@ void Simulation::kick(double dt) {
 void Simulation::drift(double dt) {
   StageTimer timer(profile_.integrate);
   const auto n = static_cast<std::int64_t>(particles_.size());
+  previous_position_.resize(particles_.size());
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
+    previous_position_[k] = particles_.position[k];
     particles_.position[k] += dt * particles_.velocity[k];
   }
 }
@@ -117,9 +120,11 @@ void Simulation::resolve_contacts(double dt) {
       p.probe_anchor[i] = p.position[i];
     }
     if (candidates.count == 0) continue;
-    const collision::SurfaceProbe probe =
+    // Two-sided for open surfaces: the side the particle was on before the drift.
+    const collision::SurfaceProbe probe = collision::seen_from(
         candidates.count < 0 ? solids_->probe(p.position[i], support)
-                             : solids_->probe_candidates(p.position[i], support, candidates);
+                             : solids_->probe_candidates(p.position[i], support, candidates),
+        p.position[i], previous_position_[i]);
     if (probe.surface < 0) continue;
 
     double d = probe.signed_distance;

@@ -72,6 +72,7 @@ class Simulation {
   std::vector<double> heat_scratch_;
   std::vector<double> line_friction_scratch_;
   std::vector<std::uint8_t> erase_flags_;
+  std::vector<Vec3> previous_position_;  // m, before the last drift: the side of open surfaces
   double time_ = 0.0;
   double last_dt_ = 0.0;
   long steps_ = 0;
