@@ -100,7 +100,10 @@ class BulletBackend final : public ContactBackend {
  public:
   explicit BulletBackend(std::vector<TriangleMesh> meshes) {
     surfaces_.reserve(meshes.size());
-    for (TriangleMesh& m : meshes) surfaces_.push_back(detail::make_surface_geometry(std::move(m)));
+    for (TriangleMesh& m : meshes) {
+      surfaces_.push_back(detail::make_surface_geometry(std::move(m)));
+      open_ = open_ || surfaces_.back().open;
+    }
     // After every surface is in place: Bullet keeps pointers into the mesh arrays.
     bullet_.reserve(surfaces_.size());
     for (const SurfaceGeometry& s : surfaces_) bullet_.push_back(std::make_unique<BulletSurface>(s.mesh));
@@ -130,16 +133,38 @@ class BulletBackend final : public ContactBackend {
 
   std::size_t surface_count() const override { return surfaces_.size(); }
 
+  bool has_open_surfaces() const override { return open_; }
+
+  SegmentCrossing first_crossing(const Vec3& from, const Vec3& to) const override {
+    detail::FirstCrossing first(surfaces_, from, to);
+    if (!open_ || from == to) return first.result();
+    // The segment's own box; the exact test decides.
+    for_each_box(from.cwiseMin(to), from.cwiseMax(to),
+                 [&](int surface, int triangle) { first.offer(surface, triangle); });
+    return first.result();
+  }
+
+  SegmentCrossing first_crossing_candidates(const Vec3& from, const Vec3& to,
+                                            const TriangleCandidates& candidates) const override {
+    return detail::first_crossing_among(surfaces_, from, to, candidates);
+  }
+
  private:
   // Calls f(surface, triangle) for every triangle whose BVH box overlaps the box of the
   // sphere of `radius` about `point` (a superset of the triangles the sphere touches).
   template <typename F>
   void for_each_box_near(const Vec3& point, double radius, F&& f) const {
     if (!(radius > 0)) return;  // as FCL: nothing lies within a radius that is not positive
+    for_each_box(point.array() - radius, point.array() + radius, f);
+  }
+
+  // Calls f(surface, triangle) for every triangle whose BVH box overlaps the box [lo, hi].
+  template <typename F>
+  void for_each_box(const Vec3& box_min, const Vec3& box_max, F&& f) const {
     for (std::size_t si = 0; si < bullet_.size(); ++si) {
       const BulletSurface& b = *bullet_[si];
       const double s = b.scale;
-      const Vec3 lo = (point.array() - radius) * s, hi = (point.array() + radius) * s;
+      const Vec3 lo = box_min * s, hi = box_max * s;
       const btVector3 box_lo(lo.x(), lo.y(), lo.z()), box_hi(hi.x(), hi.y(), hi.z());
       // The tree clamps a query box to its bounds, so one outside them would still visit the
       // leaves along the border.
@@ -152,6 +177,7 @@ class BulletBackend final : public ContactBackend {
 
   std::vector<SurfaceGeometry> surfaces_;
   std::vector<std::unique_ptr<BulletSurface>> bullet_;  // one per surface
+  bool open_ = false;  // some surface is open
 };
 
 }  // namespace

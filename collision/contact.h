@@ -43,6 +43,14 @@ inline SurfaceProbe seen_from(const SurfaceProbe& probe, const Vec3& point, cons
   return out;
 }
 
+// Where a straight step first goes through an open surface (the swept test of the engine).
+struct SegmentCrossing {
+  int surface = -1;            // -1: the segment goes through no open surface
+  int triangle = -1;
+  double fraction = 1;         // where along from -> to the crossing is, in (0, 1]
+  Vec3 normal = Vec3::Zero();  // unit face normal of that triangle, towards `from`'s side
+};
+
 // The triangles that come within some radius of a point, found once through the BVH and then
 // reused while the point stays near where they were found (a Verlet list for triangles): a
 // point that moved by delta from there has every triangle within (radius - delta) in the list.
@@ -66,6 +74,17 @@ class ContactBackend {
   virtual SurfaceProbe probe_candidates(const Vec3& point, double range,
                                         const TriangleCandidates& candidates) const = 0;
   virtual std::size_t surface_count() const = 0;
+  // Whether any surface is open (SurfaceProbe::open); only those are swept.
+  virtual bool has_open_surfaces() const = 0;
+  // The first point where the segment from -> to goes through a triangle of an open surface
+  // (exact segment-triangle test over the triangles the broad phase finds near the segment;
+  // the lowest fraction wins, exact ties the lower (surface, triangle)). A segment that starts
+  // exactly on a triangle's plane does not cross it; one that ends on it does.
+  virtual SegmentCrossing first_crossing(const Vec3& from, const Vec3& to) const = 0;
+  // As first_crossing, but only among `candidates` (not overflowed; every point of the segment
+  // must be within the radius they were found with of where they were found).
+  virtual SegmentCrossing first_crossing_candidates(const Vec3& from, const Vec3& to,
+                                                    const TriangleCandidates& candidates) const = 0;
 };
 
 // FCL backend: an OBBRSS BVH per mesh, a sphere of radius `range` per query (fcl::collide

@@ -36,6 +36,7 @@ class FclBackend final : public ContactBackend {
     for (TriangleMesh& m : meshes) {
       surfaces_.push_back(detail::make_surface_geometry(std::move(m)));
       bvhs_.push_back(make_bvh(surfaces_.back().mesh));
+      open_ = open_ || surfaces_.back().open;
     }
   }
 
@@ -61,6 +62,24 @@ class FclBackend final : public ContactBackend {
   }
 
   std::size_t surface_count() const override { return surfaces_.size(); }
+
+  bool has_open_surfaces() const override { return open_; }
+
+  SegmentCrossing first_crossing(const Vec3& from, const Vec3& to) const override {
+    detail::FirstCrossing first(surfaces_, from, to);
+    if (!open_) return first.result();
+    // The sphere through both ends about the middle, a little larger so that a triangle
+    // touching an end is not lost to round-off; the exact test decides.
+    const double radius = 0.5 * (to - from).norm() * (1 + 1e-9);
+    for_each_triangle_near(0.5 * (from + to), radius, kMaxContacts,
+                           [&](int surface, int triangle) { first.offer(surface, triangle); });
+    return first.result();
+  }
+
+  SegmentCrossing first_crossing_candidates(const Vec3& from, const Vec3& to,
+                                            const TriangleCandidates& candidates) const override {
+    return detail::first_crossing_among(surfaces_, from, to, candidates);
+  }
 
  private:
   // Calls f(surface, triangle) for every triangle FCL finds touching a sphere of `radius`
@@ -93,6 +112,7 @@ class FclBackend final : public ContactBackend {
 
   std::vector<SurfaceGeometry> surfaces_;
   std::vector<std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>>> bvhs_;  // one per surface
+  bool open_ = false;  // some surface is open
 };
 
 }  // namespace

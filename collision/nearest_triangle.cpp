@@ -122,6 +122,37 @@ void NearestTriangle::offer(int surface, int triangle) {
   }
 }
 
+bool segment_crosses_triangle(const Vec3& from, const Vec3& to, const Vec3& a, const Vec3& b,
+                              const Vec3& c, double& fraction, Vec3& normal) {
+  const Vec3 n = (b - a).cross(c - a);
+  const double d0 = (from - a).dot(n), d1 = (to - a).dot(n);
+  if (!((d0 > 0 && d1 <= 0) || (d0 < 0 && d1 >= 0))) return false;
+  // The side of the line from -> to that each edge passes on; all the same (or zero) = inside.
+  const Vec3 e = to - from;
+  const Vec3 fa = a - from, fb = b - from, fc = c - from;
+  const double sab = e.dot(fa.cross(fb)), sbc = e.dot(fb.cross(fc)), sca = e.dot(fc.cross(fa));
+  const bool inside = (sab >= 0 && sbc >= 0 && sca >= 0) || (sab <= 0 && sbc <= 0 && sca <= 0);
+  if (!inside) return false;
+  fraction = d0 / (d0 - d1);
+  normal = (d0 > 0 ? n : Vec3(-n)).normalized();
+  return true;
+}
+
+void FirstCrossing::offer(int surface, int triangle) {
+  const SurfaceGeometry& s = surfaces_[surface];
+  if (!s.open) return;
+  const Eigen::Vector3i& t = s.mesh.triangles[triangle];
+  double fraction = 0;
+  Vec3 normal;
+  if (!segment_crosses_triangle(from_, to_, s.mesh.vertices[t[0]], s.mesh.vertices[t[1]], s.mesh.vertices[t[2]],
+                                fraction, normal))
+    return;
+  const bool first = fraction < best_.fraction || best_.surface < 0 ||
+                     (fraction == best_.fraction &&
+                      std::pair(surface, triangle) < std::pair(best_.surface, best_.triangle));
+  if (first) best_ = {surface, triangle, fraction, normal};
+}
+
 SurfaceProbe NearestTriangle::result() const {
   SurfaceProbe best;
   if (surface_ < 0) return best;

@@ -75,6 +75,37 @@ inline SurfaceProbe nearest_among(const std::vector<SurfaceGeometry>& surfaces, 
   return nearest.result();
 }
 
+// Whether the segment from -> to goes through triangle abc: `from` strictly on one side of its
+// plane, `to` on the other side or on it, and the line through the triangle or its edges. The
+// edge test is a triple product that changes sign exactly when an edge's ends are swapped, so
+// a segment through the edge shared by two triangles of one mesh hits at least one of them (no
+// leak along seams). On a hit: `fraction` along the segment, and the unit face normal towards
+// `from`'s side.
+bool segment_crosses_triangle(const Vec3& from, const Vec3& to, const Vec3& a, const Vec3& b,
+                              const Vec3& c, double& fraction, Vec3& normal);
+
+// The first crossing among the triangles offered (closed surfaces are skipped). One per query.
+class FirstCrossing {
+ public:
+  FirstCrossing(const std::vector<SurfaceGeometry>& surfaces, const Vec3& from, const Vec3& to)
+      : surfaces_(surfaces), from_(from), to_(to) {}
+  void offer(int surface, int triangle);
+  const SegmentCrossing& result() const { return best_; }
+
+ private:
+  const std::vector<SurfaceGeometry>& surfaces_;
+  Vec3 from_, to_;
+  SegmentCrossing best_;
+};
+
+inline SegmentCrossing first_crossing_among(const std::vector<SurfaceGeometry>& surfaces,
+                                            const Vec3& from, const Vec3& to,
+                                            const TriangleCandidates& candidates) {
+  FirstCrossing first(surfaces, from, to);
+  for (int k = 0; k < candidates.count; ++k) first.offer(candidates.surface[k], candidates.triangle[k]);
+  return first.result();
+}
+
 // Appends one candidate, turning the list into "overflowed" (count -1) past its capacity.
 inline void add_candidate(TriangleCandidates& out, int surface, int triangle) {
   if (out.count < 0) return;

@@ -99,13 +99,26 @@ void Simulation::drift(double dt) {
 // Finds the nearest surface point of each particle within the kernel support, pushes particles
 // closer than the contact radius back out along the normal, removes their inward normal
 // velocity (keeping `restitution` of it) and damps the tangential velocity of touching
-// particles at the rate `friction` over the step dt.
+// particles at the rate `friction` over the step dt. Open surfaces are swept first: a particle
+// whose drift went through one is stopped on the side it came from (docs/model.md, section 6).
 void Simulation::resolve_contacts(double dt) {
   StageTimer timer(profile_.contact);
   Particles& p = particles_;
   const double support = constants_.kernel.support();
+  const double radius = constants_.contact_radius;
   // Triangles are looked up within support + skin and reused until a particle moved a skin.
   const double skin = support;
+  const double reach = support + skin;
+  const bool sweep = solids_ && solids_->has_open_surfaces();
+  // The first open-surface crossing of the segment from -> to, from the particle's cached
+  // triangles when the whole segment lies within their reach (a ball holds the segment between
+  // two of its points), else from the broad phase.
+  auto crossing = [&](std::size_t i, const Vec3& from, const Vec3& to) {
+    const collision::TriangleCandidates& c = p.probe_candidates[i];
+    const bool cached = c.count >= 0 && (from - p.probe_anchor[i]).norm() <= reach &&
+                        (to - p.probe_anchor[i]).norm() <= reach;
+    return cached ? solids_->first_crossing_candidates(from, to, c) : solids_->first_crossing(from, to);
+  };
   const auto n = static_cast<std::int64_t>(p.size());
 #pragma omp parallel for schedule(dynamic, 64)
   for (std::int64_t ii = 0; ii < n; ++ii) {
@@ -114,25 +127,45 @@ void Simulation::resolve_contacts(double dt) {
     p.wall_surface[i] = -1;
     p.wall_distance[i] = std::numeric_limits<double>::infinity();
     if (!solids_) continue;
+    const Vec3 from = previous_position_[i];
+    if (sweep && p.position[i] != from) {
+      const collision::SegmentCrossing hit = crossing(i, from, p.position[i]);
+      if (hit.surface >= 0) {
+        // Back along the step to the contact radius from the crossed plane (or to where it
+        // started, if that was closer), and no normal velocity into it.
+        const double start_height = hit.fraction * (from - p.position[i]).dot(hit.normal);
+        const double keep = start_height > radius ? hit.fraction * (1.0 - radius / start_height) : 0.0;
+        p.position[i] = from + keep * (p.position[i] - from);
+        const double vn = p.velocity[i].dot(hit.normal);
+        const double e = model_.surfaces[static_cast<std::size_t>(hit.surface)].restitution;
+        if (vn < 0.0) p.velocity[i] -= (1.0 + e) * vn * hit.normal;
+      }
+    }
     collision::TriangleCandidates& candidates = p.probe_candidates[i];
     if (candidates.count < 0 || (p.position[i] - p.probe_anchor[i]).norm() > skin) {
-      solids_->find_candidates(p.position[i], support + skin, candidates);
+      solids_->find_candidates(p.position[i], reach, candidates);
       p.probe_anchor[i] = p.position[i];
     }
     if (candidates.count == 0) continue;
-    // Two-sided for open surfaces: the side the particle was on before the drift.
-    const collision::SurfaceProbe probe = collision::seen_from(
+    const collision::SurfaceProbe raw =
         candidates.count < 0 ? solids_->probe(p.position[i], support)
-                             : solids_->probe_candidates(p.position[i], support, candidates),
-        p.position[i], previous_position_[i]);
+                             : solids_->probe_candidates(p.position[i], support, candidates);
+    // Two-sided for open surfaces. After the sweep no step has gone through one, so the side a
+    // particle came from is the side it is on now (without open surfaces this changes nothing).
+    const collision::SurfaceProbe probe = collision::seen_from(raw, p.position[i], p.position[i]);
     if (probe.surface < 0) continue;
 
     double d = probe.signed_distance;
     const Vec3& normal = probe.normal;
     const SurfaceMaterial& material = model_.surfaces[static_cast<std::size_t>(probe.surface)];
-    if (d < constants_.contact_radius) {
-      p.position[i] += (constants_.contact_radius - d) * normal;
-      d = constants_.contact_radius;
+    if (d < radius) {
+      const Vec3 pushed = p.position[i] + (radius - d) * normal;
+      // In a scratch narrower than the contact radius the push-out could go through the
+      // opposite wall; then the particle stays where it is, closer than the contact radius.
+      if (!sweep || crossing(i, p.position[i], pushed).surface < 0) {
+        p.position[i] = pushed;
+        d = radius;
+      }
       const double vn = p.velocity[i].dot(normal);
       if (vn < 0.0) p.velocity[i] -= (1.0 + material.restitution) * vn * normal;
     }

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
+#include <vector>
 #include <sstream>
 #include <string>
 
@@ -21,23 +23,26 @@ constexpr double kSpacing = 2.0e-4;
 
 // A level plate at z = 0 (an open surface: 10 mm x 10 mm, front side up), a drop of radius
 // kRadius centred at `centre` with `velocity`, and gravity `gravity_z`.
-std::string under_plate_scene(const Vec3& centre, const Vec3& velocity, double gravity_z) {
+std::string under_plate_scene(const Vec3& centre, const Vec3& velocity, double gravity_z,
+                              double radius = kRadius, const std::string& extra_fluid = "",
+                              double plate = 0.01) {
   std::ostringstream s;
   auto vec = [&](const Vec3& v) { s << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]"; };
   s.precision(17);
   s << "name: test\n"
        "time: { end: 1, output_interval: 0.1 }\n"
        "domain: { min: [-0.03, -0.03, -0.03], max: [0.03, 0.03, 0.03] }\n"
-       "fluid: { particle_spacing: " << kSpacing << ", gravity: [0, 0, " << gravity_z << "] }\n"
+       "fluid: { particle_spacing: " << kSpacing << ", gravity: [0, 0, " << gravity_z << "]" << extra_fluid
+    << " }\n"
        "model: { tension_c: 1.0e-5, remove_net_tension: true, evaporation_temperature: 100 }\n"
        "drops:\n"
-       "  - { radius: " << kRadius << ", position: ";
+       "  - { radius: " << radius << ", position: ";
   vec(centre);
   s << ", velocity: ";
   vec(velocity);
   s << ", temperature: 20 }\n"
        "surfaces:\n"
-       "  - { slope_deg: 0, length: 0.01, width: 0.01 }\n"
+       "  - { slope_deg: 0, length: " << plate << ", width: " << plate << " }\n"
        "air: { temperature: 20 }\n";
   return s.str();
 }
@@ -93,6 +98,65 @@ TEST(ContactOpenSurface, ParticlesBelowThePlateEdgeAreNotPutOnTop) {
     ASSERT_LT(highest_z(sim.particles()), 0.0) << "t = " << sim.time();
   }
 }
+
+struct Shot {
+  double angle_deg;  // from the plate normal, in the x-z plane
+  double speed;      // m/s
+  double side;       // +1: fired down at the front side, -1: fired up at the back side
+};
+
+class ContactThinShell : public testing::TestWithParam<Shot> {};
+
+TEST_P(ContactThinShell, DropsFiredAtAnOpenPlateNeverGoThrough) {
+  // A 0.6 mm drop fired at a 20 mm level plate, with a weak sound speed (0.5 m/s) and a Courant
+  // number of 1, so that a particle moves up to h v / (c0 + v) per step: at 2 m/s 1.04 dx, more
+  // than the contact radius dx/2 (at 1 m/s 0.87 dx), so end-of-step overlap alone would let
+  // particles through. No gravity: only the plate stops them.
+  const Shot shot = GetParam();
+  const double a = shot.angle_deg * std::numbers::pi / 180.0;
+  const double radius = 6e-4, gap = 4e-4;  // the drop's surface starts 0.4 mm from the plate
+  const Vec3 direction(std::sin(a), 0, -shot.side * std::cos(a));
+  const Vec3 centre = -(radius + gap) / std::cos(a) * direction;  // aimed at the plate's centre
+  BuiltScene built = build_scene(scenes::parse_scene(
+      under_plate_scene(centre, shot.speed * direction, 0.0, radius, ", sound_speed: 0.5, cfl: 1", 0.02),
+      "shot.yaml"));
+  Simulation& sim = *built.simulation;
+  const Particles& p = sim.particles();
+  const std::size_t count = p.size();
+  double longest_step = 0;
+  // Until the drop has had time to reach the plate and spread twice over.
+  const double end = 3.0 * (radius + gap) / shot.speed;
+  while (sim.time() < end) {
+    std::vector<Vec3> before = p.position;
+    sim.step();
+    ASSERT_EQ(p.size(), count);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      longest_step = std::max(longest_step, (p.position[i] - before[i]).norm());
+      // Over the plate (it spans +-10 mm; nothing gets near its rim in this time) no particle
+      // is on the far side or on the plate itself.
+      ASSERT_GT(shot.side * p.position[i].z(), 0.0) << "particle " << p.id[i] << " at t = " << sim.time();
+      // and the two-sided distance (re-probed) is positive
+      const auto probe = collision::seen_from(sim.solids()->probe(p.position[i], 1.0), p.position[i], p.position[i]);
+      ASSERT_GT(probe.signed_distance, 0.0);
+      ASSERT_GT(shot.side * probe.normal.z(), 0.0);
+    }
+  }
+  // The plate stopped it: nothing kept going along the plate normal, and some steps were
+  // longer than the contact radius (so the sweep, not the overlap test, held them).
+  if (shot.speed >= 2.0) {
+    EXPECT_GT(longest_step, 0.5 * kSpacing);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Shots, ContactThinShell,
+                         testing::Values(Shot{0, 2.0, 1}, Shot{30, 2.0, 1}, Shot{60, 2.0, 1}, Shot{0, 1.0, 1},
+                                         Shot{30, 3.0, 1}, Shot{0, 2.0, -1}, Shot{45, 2.0, -1}),
+                         [](const testing::TestParamInfo<Shot>& shot_info) {
+                           const Shot& s = shot_info.param;
+                           return std::string(s.side > 0 ? "front" : "back") + "_" +
+                                  std::to_string(int(s.angle_deg)) + "deg_" + std::to_string(int(10 * s.speed)) +
+                                  "dm_s";
+                         });
 
 }  // namespace
 }  // namespace droplet
