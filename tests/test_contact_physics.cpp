@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -156,6 +157,62 @@ INSTANTIATE_TEST_SUITE_P(Shots, ContactThinShell,
                            return std::string(s.side > 0 ? "front" : "back") + "_" +
                                   std::to_string(int(s.angle_deg)) + "deg_" + std::to_string(int(10 * s.speed)) +
                                   "dm_s";
+                         });
+
+// ---------------------------------------------------------------------------------------------
+// Sharp edges, grooves and concave corners: the committed CAD part (a closed solid) and grooved
+// plate (an open sheet), through their own scenes, shortened.
+
+struct HardScene {
+  const char* file;
+  double end;  // s, shortened
+};
+
+class ContactHardGeometry : public testing::TestWithParam<HardScene> {};
+
+TEST_P(ContactHardGeometry, NothingInsideTheSolidOrFasterThanItCouldFall) {
+  const HardScene hs = GetParam();
+  const scenes::Scene scene = scenes::load_scene(std::string(DROPLET_SOURCE_DIR) + "/scenes/" + hs.file,
+                                                 {{"threads", "1"}});
+  BuiltScene built = build_scene(scene);
+  Simulation& sim = *built.simulation;
+  const Particles& p = sim.particles();
+  const collision::ContactBackend& solids = *sim.solids();
+  // The fastest a particle can be without work done on it by the fluid: its start speed plus a
+  // fall from where it started to the bottom of the domain, sqrt(v0^2 + 2 g dz). Pressure and
+  // tension redistribute that energy between particles, so allow twice it.
+  const double g = scene.model.fluid.gravity.norm();
+  double start_energy = 0;  // J/kg, the highest v^2/2 + g z of any particle
+  for (std::size_t i = 0; i < p.size(); ++i)
+    start_energy = std::max(start_energy, 0.5 * p.velocity[i].squaredNorm() + g * (p.position[i].z() - scene.model.domain_min.z()));
+  const double speed_bound = 2.0 * std::sqrt(2.0 * start_energy);
+  // The side of the open surfaces each particle starts on (all front).
+  double fastest = 0, closest = std::numeric_limits<double>::infinity();
+  double next_frame = 0;
+  while (sim.time() < hs.end && p.size() > 0) {
+    sim.step();
+    if (sim.time() < next_frame) continue;
+    next_frame += scene.time.output_interval;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      // The nearest surface point within 10 cm: every point of these parts.
+      const collision::SurfaceProbe probe = solids.probe(p.position[i], 0.1);
+      ASSERT_GE(probe.surface, 0);
+      // Closed solid: not inside. Open sheet: still on the front side it started on.
+      ASSERT_GT(probe.signed_distance, 0.0) << "particle " << p.id[i] << " at t = " << sim.time();
+      closest = std::min(closest, probe.signed_distance);
+      fastest = std::max(fastest, p.velocity[i].norm());
+      ASSERT_LT(p.velocity[i].norm(), speed_bound) << "particle " << p.id[i] << " at t = " << sim.time();
+    }
+  }
+  std::printf("%s: fastest %.3f m/s (bound %.3f), closest to the solid %.3g dx\n", hs.file, fastest, speed_bound,
+              closest / scene.model.fluid.particle_spacing);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, ContactHardGeometry,
+                         testing::Values(HardScene{"cad_part.yaml", 0.06}, HardScene{"grooved.yaml", 0.05}),
+                         [](const testing::TestParamInfo<HardScene>& scene_info) {
+                           std::string name = scene_info.param.file;
+                           return name.substr(0, name.find('.'));
                          });
 
 }  // namespace
