@@ -489,6 +489,12 @@ std::vector<ComparisonCase> comparison_cases() {
                                        make_icosphere(1e-3, 3, Vec3(0.002, 0, 1e-3)),
                                        make_cube(1e-3)};
   cases.push_back({"several", several, 1.65e-4});
+  // The committed meshes of the example scenes, in metres: a closed CAD part with fillets and
+  // sharp lip edges, and an open sheet with scratches and grooves narrower than a spacing.
+  MeshImportOptions mm;
+  mm.scale = 0.001;
+  cases.push_back({"cad_part_stl", {load_mesh(std::string(DROPLET_SOURCE_DIR) + "/meshes/cad_part.stl", mm)}, 1.65e-4});
+  cases.push_back({"grooved_plate_obj", {load_mesh(std::string(DROPLET_SOURCE_DIR) + "/meshes/grooved_plate.obj", mm)}, 1.65e-4});
   return cases;
 }
 
@@ -598,6 +604,86 @@ TEST(CollisionBackends, FclAndBulletFindTheSameCandidates) {
     EXPECT_GT(non_empty, 1000);
     RecordProperty(c.name + "_overflowed", overflowed);
   }
+}
+
+TEST(CollisionBackends, FclAndBulletFindTheSameCrossings) {
+  // Steps of up to 3 radius from points near the surfaces, in random directions: both broad
+  // phases feed the same exact test, so the first crossing is the same in every bit, and the
+  // one found among a point's candidates (when they cover the step) is the same too.
+  for (const ComparisonCase& c : comparison_cases()) {
+    SCOPED_TRACE(c.name);
+    const auto fcl = make_fcl_backend(c.surfaces);
+    const auto bullet = make_bullet_backend(c.surfaces);
+    std::mt19937 rng(31);
+    std::uniform_real_distribution<double> u(0, 1);
+    int crossings = 0, from_candidates = 0;
+    const std::vector<Vec3> points = points_near(c.surfaces, c.radius, 3000, 29);
+    for (const Vec3& from : points) {
+      const Vec3 to = from + 3 * c.radius * u(rng) * random_direction(rng);
+      const SegmentCrossing a = fcl->first_crossing(from, to);
+      const SegmentCrossing b = bullet->first_crossing(from, to);
+      ASSERT_EQ(a.surface, b.surface);
+      ASSERT_EQ(a.triangle, b.triangle);
+      ASSERT_EQ(a.fraction, b.fraction);
+      ASSERT_EQ(a.normal, b.normal);
+      crossings += a.surface >= 0;
+      if (a.surface >= 0) {
+        EXPECT_GT(a.fraction, 0.0);
+        EXPECT_LE(a.fraction, 1.0);
+        EXPECT_NEAR(a.normal.norm(), 1.0, 1e-15);
+        EXPECT_GT((from - to).dot(a.normal), 0.0);  // towards the side the step came from
+      }
+      TriangleCandidates cand;
+      bullet->find_candidates(from, 4 * c.radius, cand);
+      if (cand.count >= 0) {
+        const SegmentCrossing k = bullet->first_crossing_candidates(from, to, cand);
+        ASSERT_EQ(k.surface, a.surface);
+        ASSERT_EQ(k.triangle, a.triangle);
+        ASSERT_EQ(k.fraction, a.fraction);
+        ++from_candidates;
+      }
+    }
+    // Only open surfaces are swept.
+    const bool open = fcl->has_open_surfaces();
+    EXPECT_EQ(open, bullet->has_open_surfaces());
+    if (open) {
+      EXPECT_GT(crossings, 100);
+    } else {
+      EXPECT_EQ(crossings, 0);
+    }
+    RecordProperty(c.name + "_covered_by_candidates", from_candidates);
+  }
+}
+
+TEST(CollisionCrossing, SegmentThroughAPlateAndItsSeams) {
+  // A level plate of 8 x 8 cells (128 triangles): vertical steps through it at random spots,
+  // through cell edges, diagonals and vertices all cross exactly once; steps that start on
+  // the plate or stay on one side do not cross; a cube (closed) is never swept.
+  const auto backend = make_bullet_backend({make_slope_plate(0, 0.08, 0.08, Vec3::Zero(), 8)});
+  ASSERT_TRUE(backend->has_open_surfaces());
+  std::vector<Vec3> spots = {Vec3(0, 0, 0), Vec3(0.01, 0, 0), Vec3(0.01, 0.01, 0), Vec3(0.005, 0.005, 0),
+                             Vec3(0.015, 0.005, 0), Vec3(-0.03, 0.02, 0)};
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-0.039, 0.039);
+  for (int i = 0; i < 200; ++i) spots.emplace_back(u(rng), u(rng), 0);
+  for (const Vec3& spot : spots) {
+    const Vec3 above = spot + Vec3(0, 0, 1e-4), below = spot - Vec3(0, 0, 3e-4);
+    const SegmentCrossing down = backend->first_crossing(above, below);
+    ASSERT_EQ(down.surface, 0) << spot.transpose();
+    EXPECT_NEAR(down.fraction, 0.25, 1e-12);
+    EXPECT_EQ(down.normal, Vec3(0, 0, 1));
+    const SegmentCrossing up = backend->first_crossing(below, above);
+    ASSERT_EQ(up.surface, 0);
+    EXPECT_EQ(up.normal, Vec3(0, 0, -1));
+    EXPECT_EQ(backend->first_crossing(above, above + Vec3(1e-4, 0, 1e-4)).surface, -1);
+    EXPECT_EQ(backend->first_crossing(spot, below).surface, -1);  // starts on the plate
+    EXPECT_EQ(backend->first_crossing(above, spot).surface, 0);   // ends on it
+  }
+  // Beyond the rim there is nothing to cross.
+  EXPECT_EQ(backend->first_crossing(Vec3(0.041, 0, 1e-4), Vec3(0.041, 0, -1e-4)).surface, -1);
+  const auto cube = make_fcl_backend({make_cube(1e-3)});
+  EXPECT_FALSE(cube->has_open_surfaces());
+  EXPECT_EQ(cube->first_crossing(Vec3(0, 0, 2e-3), Vec3(0, 0, 0)).surface, -1);
 }
 
 TEST(CollisionBackends, BulletHandlesTinyAndFarMeshes) {

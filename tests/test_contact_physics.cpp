@@ -160,6 +160,47 @@ INSTANTIATE_TEST_SUITE_P(Shots, ContactThinShell,
                          });
 
 // ---------------------------------------------------------------------------------------------
+// FCL and Bullet through a whole run on the CAD part: they find the same candidate triangles
+// and share the exact narrow phase (ties to the lower index), so every contact flag and every
+// bit of the state agree.
+
+struct RunRecord {
+  std::vector<int> contact_counts;  // particles in contact, every 1 ms
+  std::vector<double> state;        // positions and velocities at the end
+};
+
+RunRecord cad_part_run(scenes::CollisionBackend backend, double end) {
+  scenes::Scene scene = scenes::load_scene(std::string(DROPLET_SOURCE_DIR) + "/scenes/cad_part.yaml", {{"threads", "1"}});
+  scene.collision.backend = backend;
+  BuiltScene built = build_scene(scene);
+  Simulation& sim = *built.simulation;
+  const Particles& p = sim.particles();
+  RunRecord r;
+  double next = 0;
+  while (sim.time() < end) {
+    sim.step();
+    if (sim.time() < next) continue;
+    next += 1e-3;
+    int contacts = 0;
+    for (const std::uint8_t c : p.in_contact) contacts += c;
+    r.contact_counts.push_back(contacts);
+  }
+  for (std::size_t i = 0; i < p.size(); ++i)
+    r.state.insert(r.state.end(), {p.position[i].x(), p.position[i].y(), p.position[i].z(), p.velocity[i].x(),
+                                   p.velocity[i].y(), p.velocity[i].z()});
+  return r;
+}
+
+TEST(ContactBackends, CadPartRunIsBitIdenticalOnFclAndBullet) {
+  const RunRecord fcl = cad_part_run(scenes::CollisionBackend::fcl, 0.02);
+  const RunRecord bullet = cad_part_run(scenes::CollisionBackend::bullet, 0.02);
+  EXPECT_EQ(fcl.contact_counts, bullet.contact_counts);
+  ASSERT_FALSE(fcl.contact_counts.empty());
+  EXPECT_GT(fcl.contact_counts.back(), 50);  // both drops touch the part
+  EXPECT_EQ(fcl.state, bullet.state);
+}
+
+// ---------------------------------------------------------------------------------------------
 // Sharp edges, grooves and concave corners: the committed CAD part (a closed solid) and grooved
 // plate (an open sheet), through their own scenes, shortened.
 
