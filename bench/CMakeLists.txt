@@ -6,3 +6,5 @@ target_link_libraries(bench_contact PRIVATE droplet_collision droplet_flags benc
 
 add_executable(bench_engine bench_engine.cpp)
 target_link_libraries(bench_engine PRIVATE droplet_engine droplet_flags benchmark::benchmark)
+# bench_contact reads the committed meshes (meshes/cad_part.stl, meshes/grooved_plate.obj).
+target_compile_definitions(bench_contact PRIVATE DROPLET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -3,6 +3,8 @@
 //   candidates  find_candidates(2 support) then probe_candidates(support), or probe(support)
 //               when more than TriangleCandidates::kCapacity triangles were found: what the
 //               engine does for a particle whose triangle list is rebuilt
+//   sweep       first_crossing of a step of up to dx/2 from each point (the swept test of open
+//               surfaces when a particle's cached triangles do not cover its step)
 //   build       making the backend (pseudo-normals and BVH)
 // Query points lie near the surface, from 1 support behind it to 1.5 supports in front, with
 // the support of the default scene (2h = 2 * 1.3 * 3.3e-4 m). One thread.
@@ -15,6 +17,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "collision/contact.h"
@@ -35,11 +38,22 @@ struct MeshCase {
 };
 
 // A plate as the default scene makes it (8 x 8 cells, 128 triangles); spheres of 10 mm radius
-// with 20480 and 327680 triangles (edges about 0.38 mm and 0.09 mm).
+// with 20480 and 327680 triangles (edges about 0.38 mm and 0.09 mm); the committed CAD part
+// (3376 triangles, in mm) and grooved plate (1020); a 500k-triangle plate (500 x 500 cells of
+// 0.16 x 0.06 mm, finer than the support).
+TriangleMesh committed(const char* file) {
+  MeshImportOptions mm;
+  mm.scale = 0.001;
+  return load_mesh(std::string(DROPLET_SOURCE_DIR) + "/meshes/" + file, mm);
+}
+
 const MeshCase kMeshes[] = {
     {"plane128", [] { return make_slope_plate(30, 0.08, 0.03, Vec3::Zero(), 8); }},
     {"sphere20k", [] { return make_icosphere(0.01, 5, Vec3::Zero()); }},
     {"sphere320k", [] { return make_icosphere(0.01, 7, Vec3::Zero()); }},
+    {"cad_part", [] { return committed("cad_part.stl"); }},
+    {"grooved", [] { return committed("grooved_plate.obj"); }},
+    {"plate500k", [] { return make_slope_plate(30, 0.08, 0.03, Vec3::Zero(), 500); }},
 };
 
 const TriangleMesh& mesh(int m) {
@@ -115,6 +129,26 @@ void BM_Candidates(benchmark::State& state, Factory make, int m) {
   state.counters["triangles"] = double(mesh(m).triangles.size());
 }
 
+void BM_Sweep(benchmark::State& state, Factory make, int m) {
+  const ContactBackend& b = backend(make, m);
+  const std::vector<Vec3>& pts = points(m);
+  std::mt19937 rng(99);
+  std::normal_distribution<double> gauss;
+  std::vector<Vec3> ends;
+  for (const Vec3& p : pts) ends.push_back(p + 0.25 * kSupport * Vec3(gauss(rng), gauss(rng), gauss(rng)).normalized());
+  std::int64_t crossed = 0;
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const SegmentCrossing c = b.first_crossing(pts[i], ends[i]);
+      benchmark::DoNotOptimize(c);
+      crossed += c.surface >= 0;
+    }
+  }
+  const double queries = double(state.iterations()) * double(pts.size());
+  state.SetItemsProcessed(std::int64_t(queries));
+  state.counters["crossed"] = double(crossed) / queries;
+}
+
 void BM_Build(benchmark::State& state, Factory make, int m) {
   const TriangleMesh& mm = mesh(m);
   for (auto _ : state) {
@@ -132,11 +166,13 @@ const int kRegistered = [] {
       benchmark::RegisterBenchmark(("probe" + suffix).c_str(), BM_Probe, make, m)->Unit(benchmark::kMicrosecond);
       benchmark::RegisterBenchmark(("candidates" + suffix).c_str(), BM_Candidates, make, m)
           ->Unit(benchmark::kMicrosecond);
+      benchmark::RegisterBenchmark(("sweep" + suffix).c_str(), BM_Sweep, make, m)->Unit(benchmark::kMicrosecond);
     }
-  for (const auto& [name, make] : backends)
-    benchmark::RegisterBenchmark((std::string("build/") + name + "/" + kMeshes[2].name).c_str(), BM_Build, make, 2)
-        ->Unit(benchmark::kMillisecond)
-        ->Iterations(2);
+  for (const int m : {2, 5})
+    for (const auto& [name, make] : backends)
+      benchmark::RegisterBenchmark((std::string("build/") + name + "/" + kMeshes[m].name).c_str(), BM_Build, make, m)
+          ->Unit(benchmark::kMillisecond)
+          ->Iterations(2);
   return 0;
 }();
 

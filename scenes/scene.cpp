@@ -70,8 +70,8 @@ model:
   neighbour_heat_rule: paper     # paper (one-sided, as published) | symmetric
 
 collision:
-  backend: fcl                   # fcl | bullet: the library that finds the triangles near a
-                                 # particle; both give the same contacts, they differ in speed
+  backend: bullet                # bullet | fcl: the library that finds the triangles near a
+                                 # particle; both give the same contacts, bullet is 10-20x faster
 
 # The drop's centre sits radius + dx/2 above the plate along its normal (sin 30, 0, cos 30),
 # 15 mm up-slope from the plate centre along (-cos 30, 0, sin 30).

@@ -60,7 +60,8 @@ struct SurfaceSpec {
 enum class CollisionBackend { fcl, bullet };
 
 struct CollisionSpec {
-  CollisionBackend backend = CollisionBackend::fcl;
+  // Bullet by default: the same bits as FCL, 10-20x faster (docs/collision.md).
+  CollisionBackend backend = CollisionBackend::bullet;
 };
 
 struct TimeSpec {

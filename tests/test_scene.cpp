@@ -772,22 +772,22 @@ TEST(SceneFiles, SessileIsLevelAtRestWithoutEvaporation) {
 }
 
 TEST(SceneCollision, BackendIsReadAndWrittenBack) {
-  EXPECT_EQ(parse_scene("name: a\n", "x.yaml").collision.backend, CollisionBackend::fcl);
-  EXPECT_EQ(default_scene().collision.backend, CollisionBackend::fcl);
-  EXPECT_EQ(load_scene(kSource / "scenes" / "slope.yaml").collision.backend, CollisionBackend::fcl);
-  EXPECT_EQ(parse_scene("collision:\n", "x.yaml").collision.backend, CollisionBackend::fcl);
-  EXPECT_EQ(parse_scene("collision: { backend: fcl }\n", "x.yaml").collision.backend,
-            CollisionBackend::fcl);
-
-  const Scene s = parse_scene("name: a\ncollision: { backend: bullet }\n", "x.yaml");
-  EXPECT_EQ(s.collision.backend, CollisionBackend::bullet);
-  const std::string yaml = to_yaml(s);
-  EXPECT_NE(yaml.find("\ncollision:\n  backend: bullet\n"), std::string::npos) << yaml;
-  EXPECT_EQ(parse_scene(yaml, "y.yaml").collision.backend, CollisionBackend::bullet);
-  EXPECT_NE(to_yaml(default_scene()).find("\ncollision:\n  backend: fcl\n"), std::string::npos);
-
-  EXPECT_EQ(default_scene({{"collision.backend", "bullet"}}).collision.backend,
+  EXPECT_EQ(parse_scene("name: a\n", "x.yaml").collision.backend, CollisionBackend::bullet);
+  EXPECT_EQ(default_scene().collision.backend, CollisionBackend::bullet);
+  EXPECT_EQ(load_scene(kSource / "scenes" / "slope.yaml").collision.backend, CollisionBackend::bullet);
+  EXPECT_EQ(parse_scene("collision:\n", "x.yaml").collision.backend, CollisionBackend::bullet);
+  EXPECT_EQ(parse_scene("collision: { backend: bullet }\n", "x.yaml").collision.backend,
             CollisionBackend::bullet);
+
+  const Scene s = parse_scene("name: a\ncollision: { backend: fcl }\n", "x.yaml");
+  EXPECT_EQ(s.collision.backend, CollisionBackend::fcl);
+  const std::string yaml = to_yaml(s);
+  EXPECT_NE(yaml.find("\ncollision:\n  backend: fcl\n"), std::string::npos) << yaml;
+  EXPECT_EQ(parse_scene(yaml, "y.yaml").collision.backend, CollisionBackend::fcl);
+  EXPECT_NE(to_yaml(default_scene()).find("\ncollision:\n  backend: bullet\n"), std::string::npos);
+
+  EXPECT_EQ(default_scene({{"collision.backend", "fcl"}}).collision.backend,
+            CollisionBackend::fcl);
 }
 
 TEST(SceneCollision, UnknownBackendNamesLineAndAllowedValues) {
