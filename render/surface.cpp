@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <numbers>
 #include <unordered_map>
@@ -46,47 +47,13 @@ struct Grid {
   Vec3 node(int i, int j, int k) const { return origin + spacing * Vec3(i, j, k); }
 };
 
-}  // namespace
-
-WaterSurface water_surface(std::span<const Vec3> positions, const SurfaceSettings& settings) {
+// The level set phi = level of `grid` by marching tetrahedra, with a unit normal per vertex from
+// -grad phi, and |grad phi| (1/m) per vertex in `slope`.
+WaterSurface extract(const Grid& grid, double level, std::vector<double>& slope) {
   WaterSurface out;
   out.mesh.name = "water";
-  if (positions.empty()) return out;
-  const double dx = settings.particle_spacing;
-  const double h = settings.smoothing_factor * dx;
-  const double support = 2.0 * h;
-  const double volume = dx * dx * dx;
-  constexpr double kLevel = 0.5;
-
-  Vec3 lo = positions[0], hi = positions[0];
-  for (const Vec3& x : positions) {
-    lo = lo.cwiseMin(x);
-    hi = hi.cwiseMax(x);
-  }
-  Grid grid;
-  grid.spacing = settings.grid_factor * dx;
-  const double pad = support + 2.0 * grid.spacing;
-  grid.origin = lo - Vec3::Constant(pad);
-  const Vec3 size = hi - lo + Vec3::Constant(2.0 * pad);
-  grid.nx = static_cast<int>(std::ceil(size.x() / grid.spacing)) + 1;
-  grid.ny = static_cast<int>(std::ceil(size.y() / grid.spacing)) + 1;
-  grid.nz = static_cast<int>(std::ceil(size.z() / grid.spacing)) + 1;
-  grid.phi.assign(static_cast<std::size_t>(grid.nx) * grid.ny * grid.nz, 0.0f);
-
-  // Scatter each particle's kernel onto the nodes within its support.
-  const int reach = static_cast<int>(std::ceil(support / grid.spacing));
-  for (const Vec3& x : positions) {
-    const Vec3 g = (x - grid.origin) / grid.spacing;
-    const int ci = static_cast<int>(std::lround(g.x())), cj = static_cast<int>(std::lround(g.y())),
-              ck = static_cast<int>(std::lround(g.z()));
-    for (int k = std::max(ck - reach, 0); k <= std::min(ck + reach, grid.nz - 1); ++k)
-      for (int j = std::max(cj - reach, 0); j <= std::min(cj + reach, grid.ny - 1); ++j)
-        for (int i = std::max(ci - reach, 0); i <= std::min(ci + reach, grid.nx - 1); ++i) {
-          const double r = (grid.node(i, j, k) - x).norm();
-          if (r < support) grid.phi[grid.index(i, j, k)] += static_cast<float>(volume * cubic_spline(r, h));
-        }
-  }
-
+  out.iso_level = level;
+  slope.clear();
   // The gradient of phi at a node by central differences (every cut edge is at least two cells
   // from the grid's boundary, so both neighbours exist). Normals from it are smooth across the
   // surface; normals averaged from the triangles are not, as marching tetrahedra makes slivers.
@@ -106,12 +73,13 @@ WaterSurface water_surface(std::span<const Vec3> positions, const SurfaceSetting
     const std::uint64_t key = static_cast<std::uint64_t>(low_node) * 8 + step_bits;
     const auto [it, added] = edge_vertex.try_emplace(key, static_cast<int>(out.mesh.vertices.size()));
     if (added) {
-      const double t = std::clamp((kLevel - phi_a) / (phi_b - phi_a), 0.0, 1.0);
+      const double t = std::clamp((level - phi_a) / (phi_b - phi_a), 0.0, 1.0);
       const Vec3 xa = grid.node(a.x(), a.y(), a.z()), xb = grid.node(b.x(), b.y(), b.z());
       out.mesh.vertices.push_back(xa + t * (xb - xa));
       const Vec3 ga = gradient(a.x(), a.y(), a.z()), gb = gradient(b.x(), b.y(), b.z());
       const Vec3 n = -(ga + t * (gb - ga));  // phi falls outwards
       out.normals.push_back(n.squaredNorm() > 0 ? Vec3(n.normalized()) : Vec3(0, 0, 1));
+      slope.push_back(n.norm() / (2.0 * grid.spacing));
     }
     return it->second;
   };
@@ -126,7 +94,7 @@ WaterSurface water_surface(std::span<const Vec3> positions, const SurfaceSetting
         for (int c = 0; c < 8; ++c) {
           node[c] = grid.index(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1));
           phi[c] = grid.phi[node[c]];
-          inside[c] = phi[c] >= kLevel;
+          inside[c] = phi[c] >= level;
           inside_count += inside[c];
         }
         if (inside_count == 0 || inside_count == 8) continue;
@@ -176,6 +144,128 @@ WaterSurface water_surface(std::span<const Vec3> positions, const SurfaceSetting
       }
 
   return out;
+}
+
+}  // namespace
+
+WaterSurface water_surface(std::span<const Vec3> positions, const SurfaceSettings& settings) {
+  if (positions.empty()) {
+    WaterSurface none;
+    none.mesh.name = "water";
+    return none;
+  }
+  const double dx = settings.particle_spacing;
+  const double h = settings.smoothing_factor * dx;
+  const double support = 2.0 * h;
+  const double volume = dx * dx * dx;
+
+  Vec3 lo = positions[0], hi = positions[0];
+  for (const Vec3& x : positions) {
+    lo = lo.cwiseMin(x);
+    hi = hi.cwiseMax(x);
+  }
+  Grid grid;
+  grid.spacing = settings.grid_factor * dx;
+  const double pad = support + 2.0 * grid.spacing;
+  grid.origin = lo - Vec3::Constant(pad);
+  const Vec3 size = hi - lo + Vec3::Constant(2.0 * pad);
+  grid.nx = static_cast<int>(std::ceil(size.x() / grid.spacing)) + 1;
+  grid.ny = static_cast<int>(std::ceil(size.y() / grid.spacing)) + 1;
+  grid.nz = static_cast<int>(std::ceil(size.z() / grid.spacing)) + 1;
+  grid.phi.assign(static_cast<std::size_t>(grid.nx) * grid.ny * grid.nz, 0.0f);
+
+  // Scatter each particle's kernel onto the nodes within its support.
+  const int reach = static_cast<int>(std::ceil(support / grid.spacing));
+  for (const Vec3& x : positions) {
+    const Vec3 g = (x - grid.origin) / grid.spacing;
+    const int ci = static_cast<int>(std::lround(g.x())), cj = static_cast<int>(std::lround(g.y())),
+              ck = static_cast<int>(std::lround(g.z()));
+    for (int k = std::max(ck - reach, 0); k <= std::min(ck + reach, grid.nz - 1); ++k)
+      for (int j = std::max(cj - reach, 0); j <= std::min(cj + reach, grid.ny - 1); ++j)
+        for (int i = std::max(ci - reach, 0); i <= std::min(ci + reach, grid.nx - 1); ++i) {
+          const double r2 = (grid.node(i, j, k) - x).squaredNorm();
+          if (r2 < support * support)
+            grid.phi[grid.index(i, j, k)] += static_cast<float>(volume * cubic_spline(std::sqrt(r2), h));
+        }
+  }
+
+  // The level: given, or automatic. Automatic starts from the level above which N dx^3 /
+  // spacing^3 nodes lie (each node standing for a cell of spacing^3), then corrects it by Newton
+  // steps on the enclosed volume of the final (smoothed) mesh, dV/dlevel = -sum of area /
+  // |grad phi| over the surface, until within 0.2% of N dx^3 (one or two steps). The node count
+  // alone is biased where a flat face lies along a grid plane (a block: 4%).
+  const double target = static_cast<double>(positions.size()) * volume;
+  double level = settings.iso_level;
+  const bool automatic = level <= 0.0;
+  if (automatic) {
+    const double cells = target / (grid.spacing * grid.spacing * grid.spacing);
+    const std::size_t count = std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(cells)),
+                                                      1, grid.phi.size());
+    std::vector<float> sorted = grid.phi;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(count - 1),
+                     sorted.end(), std::greater<float>());
+    level = static_cast<double>(sorted[count - 1]);
+  }
+  constexpr double kLowest = 0.05, kHighest = 0.95;  // automatic levels are kept in between
+  level = std::clamp(level, kLowest, kHighest);
+  std::vector<double> slope;
+  WaterSurface out;
+  for (int attempt = 0;; ++attempt) {
+    out = extract(grid, level, slope);
+    taubin_smooth(out.mesh, settings.taubin_iterations, settings.taubin_lambda, settings.taubin_mu);
+    if (!automatic || attempt == 3 || out.mesh.triangles.empty()) break;
+    const double enclosed = enclosed_volume(out.mesh);
+    if (std::abs(enclosed - target) <= 0.002 * target) break;
+    double rate = 0.0;  // -dV/dlevel, m^3
+    for (const Eigen::Vector3i& t : out.mesh.triangles) {
+      const Vec3& p0 = out.mesh.vertices[t[0]];
+      const double area =
+          0.5 * (out.mesh.vertices[t[1]] - p0).cross(out.mesh.vertices[t[2]] - p0).norm();
+      double inverse_slope = 0.0;
+      for (int c = 0; c < 3; ++c) inverse_slope += slope[t[c]] > 0 ? 1.0 / (3.0 * slope[t[c]]) : 0.0;
+      rate += area * inverse_slope;
+    }
+    if (!(rate > 0.0)) break;
+    const double next = std::clamp(level + (enclosed - target) / rate, kLowest, kHighest);
+    if (next == level) break;
+    level = next;
+  }
+  return out;
+}
+
+void taubin_smooth(collision::TriangleMesh& mesh, int iterations, double lambda, double mu) {
+  if (iterations <= 0 || mesh.vertices.empty()) return;
+  // Each vertex's neighbours, once each (an edge appears in two triangles).
+  const std::size_t n = mesh.vertices.size();
+  std::vector<std::vector<int>> neighbours(n);
+  for (const Eigen::Vector3i& t : mesh.triangles)
+    for (int c = 0; c < 3; ++c) {
+      const int a = t[c], b = t[(c + 1) % 3];
+      neighbours[a].push_back(b);
+      neighbours[b].push_back(a);
+    }
+  for (auto& list : neighbours) {
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
+  }
+  std::vector<Vec3> moved(n);
+  auto step = [&](double factor) {
+    for (std::size_t v = 0; v < n; ++v) {
+      if (neighbours[v].empty()) {
+        moved[v] = mesh.vertices[v];
+        continue;
+      }
+      Vec3 mean = Vec3::Zero();
+      for (int w : neighbours[v]) mean += mesh.vertices[w];
+      mean /= static_cast<double>(neighbours[v].size());
+      moved[v] = mesh.vertices[v] + factor * (mean - mesh.vertices[v]);
+    }
+    mesh.vertices.swap(moved);
+  };
+  for (int i = 0; i < iterations; ++i) {
+    step(lambda);
+    step(mu);
+  }
 }
 
 double enclosed_volume(const collision::TriangleMesh& mesh) {

@@ -3,11 +3,17 @@
 // sessile cap and a block of particles), PLY and POV-Ray files, and plots.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <unistd.h>
 
+#include <chrono>
+#include <algorithm>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -213,12 +219,18 @@ TEST(RenderSurface, SessileCapEnclosesTheParticlesVolumeAndIsWatertight) {
 }
 
 TEST(RenderSurface, BlockFacesLieHalfASpacingOutsideTheParticles) {
-  // The level 1/2 puts a flat face halfway between the last layer and the next, so a uniform
-  // block encloses N dx^3 but for its rounded edges and corners (radius ~h): within 5% here.
+  // The raw field (h = dx, level 1/2, no mesh smoothing): the level 1/2 puts a flat face halfway
+  // between the last layer and the next, so a uniform block encloses N dx^3 but for its rounded
+  // edges and corners (radius ~h): within 5% here.
   const double half = 1.5e-3;
   const std::vector<Vec3> points =
       lattice(half, [&](const Vec3& x) { return x.cwiseAbs().maxCoeff() <= half; });
-  const WaterSurface s = surface_of(points);
+  SurfaceSettings raw;
+  raw.particle_spacing = kDx;
+  raw.smoothing_factor = 1.0;
+  raw.iso_level = 0.5;
+  raw.taubin_iterations = 0;
+  const WaterSurface s = water_surface(points, raw);
   EXPECT_TRUE(is_watertight(s.mesh));
   const double face = 4 * kDx + 0.5 * kDx;  // 9 layers: -4 dx .. 4 dx
   for (int axis = 0; axis < 3; ++axis) {
@@ -226,6 +238,97 @@ TEST(RenderSurface, BlockFacesLieHalfASpacingOutsideTheParticles) {
     EXPECT_NEAR(s.mesh.bounds_min()[axis], -face, 0.05 * kDx) << axis;
   }
   EXPECT_NEAR(enclosed_volume(s.mesh) / particle_volume(points), 1.0, 0.05);
+  // The defaults (h = 2 dx, automatic level, Taubin): the level is chosen so that the grid holds
+  // N dx^3 above it, which the extracted mesh matches but for the linear interpolation along the
+  // tetrahedra's edges and Taubin's residual drift, both well under 1% (measured 0.3%).
+  const WaterSurface smooth = surface_of(points);
+  EXPECT_TRUE(is_watertight(smooth.mesh));
+  EXPECT_LT(smooth.iso_level, 0.5) << "a lower level makes up for the rounded edges";
+  EXPECT_NEAR(enclosed_volume(smooth.mesh) / particle_volume(points), 1.0, 0.02);
+}
+
+// Roughness of a surface around `centre`: the RMS deviation of the vertices' distances from the
+// centre from their mean, and the RMS angle between the normals of triangles sharing an edge.
+struct Roughness {
+  double radius_rms = 0, dihedral_rms_deg = 0;
+};
+Roughness roughness(const TriangleMesh& mesh, const Vec3& centre) {
+  Roughness r;
+  double sum = 0, sum2 = 0;
+  for (const Vec3& v : mesh.vertices) {
+    const double d = (v - centre).norm();
+    sum += d;
+    sum2 += d * d;
+  }
+  const double n = static_cast<double>(mesh.vertices.size());
+  r.radius_rms = std::sqrt(std::max(sum2 / n - (sum / n) * (sum / n), 0.0));
+  std::map<std::pair<int, int>, std::vector<Vec3>> edge_normals;
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    const Vec3 normal = (mesh.vertices[t[1]] - mesh.vertices[t[0]])
+                            .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]])
+                            .normalized();
+    for (int c = 0; c < 3; ++c)
+      edge_normals[std::minmax(t[c], t[(c + 1) % 3])].push_back(normal);
+  }
+  double angle2 = 0;
+  int edges = 0;
+  for (const auto& [edge, normals] : edge_normals) {
+    if (normals.size() != 2) continue;
+    const double a = std::acos(std::clamp(normals[0].dot(normals[1]), -1.0, 1.0));
+    angle2 += a * a;
+    ++edges;
+  }
+  r.dihedral_rms_deg = std::sqrt(angle2 / edges) * 180.0 / std::numbers::pi;
+  return r;
+}
+
+TEST(RenderSurface, DisorderedSphereIsSmoothedWithoutLosingVolume) {
+  // The default drop (2 mm, 925 particles) with every particle displaced by up to 0.4 dx per
+  // axis, about the disorder of a running SPH drop. A round surface through it should not follow
+  // each particle: its radius varies less, and neighbouring triangles turn less.
+  //  - Radius: the surface's displacement at a point is a kernel-weighted mean of the normal
+  //    displacements of the ~(2h/dx)^2 surface particles under the kernel, so its noise falls
+  //    as dx/h: 2x from h = dx to h = 2 dx. Measured RMS 0.208 dx (h = dx, raw) -> 0.093 dx (the
+  //    defaults); the lattice's facets of a 6 dx sphere alone give 0.08 dx. Bound: 0.14 dx.
+  //  - Turning: a perfect sphere of radius R = 6 dx meshed with edges of ~dx/3 turns by
+  //    ~(dx/3)/R = 3 deg per edge; the raw mesh's slivers and particle bumps give 13 deg RMS,
+  //    the defaults 3.0 deg (Taubin alone takes 4.8 to 3.0). Bound: 5 deg.
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> jitter(-0.4 * kDx, 0.4 * kDx);
+  const double radius = 2e-3;
+  std::vector<Vec3> points = lattice(radius, [&](const Vec3& x) { return x.norm() <= radius; });
+  for (Vec3& x : points) x += Vec3(jitter(random), jitter(random), jitter(random));
+  Vec3 centre = Vec3::Zero();
+  for (const Vec3& x : points) centre += x / static_cast<double>(points.size());
+
+  SurfaceSettings raw;
+  raw.particle_spacing = kDx;
+  raw.smoothing_factor = 1.0;
+  raw.iso_level = 0.5;
+  raw.taubin_iterations = 0;
+  const Roughness before = roughness(water_surface(points, raw).mesh, centre);
+  const WaterSurface smooth = surface_of(points);
+  const Roughness after = roughness(smooth.mesh, centre);
+  EXPECT_GT(before.radius_rms, 0.14 * kDx) << "the bound would not tell the two apart";
+  EXPECT_GT(before.dihedral_rms_deg, 5.0) << "the bound would not tell the two apart";
+  EXPECT_LT(after.radius_rms, 0.14 * kDx);
+  EXPECT_LT(after.dihedral_rms_deg, 5.0);
+  EXPECT_TRUE(is_watertight(smooth.mesh));
+  EXPECT_NEAR(enclosed_volume(smooth.mesh) / particle_volume(points), 1.0, 0.02);
+}
+
+TEST(RenderSurface, TaubinSmoothingKeepsASphereAndItsVolume) {
+  // lambda/mu smoothing is a low-pass filter without shrinkage. On a sphere the umbrella vector
+  // is -k x (k ~ (edge / 2R)^2, 0.01 on this coarse icosphere), so a pair scales the radius by
+  // (1 - lambda k)(1 - mu k) ~ 1 + 0.03 k: 10 pairs (what the surface uses) change the volume by
+  // ~3 x 10 x 0.03 k = 1%; 10 plain Laplacian steps (mu = 0) by (1 - k/2)^30 ~ -15%.
+  const TriangleMesh sphere = droplet::collision::make_icosphere(1.0, 3, Vec3::Zero());
+  TriangleMesh taubin = sphere, laplace = sphere;
+  taubin_smooth(taubin, 10, 0.5, -0.53);
+  taubin_smooth(laplace, 10, 0.5, 0.0);
+  EXPECT_TRUE(is_watertight(taubin));
+  EXPECT_NEAR(enclosed_volume(taubin) / enclosed_volume(sphere), 1.0, 0.02);
+  EXPECT_LT(enclosed_volume(laplace) / enclosed_volume(sphere), 0.92);
 }
 
 TEST(RenderSurface, DisorderedParticlesAndTwoDropsStayWatertight) {
