@@ -136,6 +136,76 @@ render::Camera camera_for(const ImageOptions& options, const Vec3& lo, const Vec
   return camera;
 }
 
+// What the follow camera frames: the particles' bounding sphere (centred on their box, out to
+// the farthest sphere's edge, dx/2 beyond its centre).
+struct Subject {
+  Vec3 centre;
+  double radius = 0.0;  // m
+};
+
+std::optional<Subject> subject_of(std::span<const Vec3> positions, double spacing) {
+  Vec3 lo, hi;
+  if (!bounds_of(positions, lo, hi)) return std::nullopt;
+  Subject s{0.5 * (lo + hi), 0.0};
+  for (const Vec3& x : positions) s.radius = std::max(s.radius, (x - s.centre).norm());
+  s.radius += 0.5 * spacing;
+  return s;
+}
+
+// The follow camera frames a sphere this many times the drops' bounding sphere: the drop spans
+// about half the picture's height, with the surface around it seen.
+constexpr double kFollowMargin = 2.0;
+
+double follow_distance(const Subject& s, const ImageOptions& options, double spacing) {
+  // Never closer than for a drop of 4 dx radius: a nearly evaporated drop stays a drop.
+  return render::framing_distance(kFollowMargin * std::max(s.radius, 4.0 * spacing),
+                                  options.fov_deg,
+                                  static_cast<double>(options.width) / options.height);
+}
+
+render::Camera follow_camera(const ImageOptions& options, const Vec3& centre, double distance) {
+  render::Camera camera;
+  camera.fov_deg = options.fov_deg;
+  camera.look_at = options.look_at.value_or(centre);
+  camera.eye = camera.look_at + distance * render::default_view_direction();
+  camera.up = Vec3(0, 0, 1);
+  return camera;
+}
+
+// The follow cameras of a whole run. A frame with no particles takes its nearest frame's
+// subject. The distance is smoothed over frames by a maximum over +-k frames and then a mean
+// over +-k frames: each mean is over maxima whose windows all contain the frame itself, so it is
+// never less than the frame's own distance (the drops always fit), and it changes gradually, so
+// that a sliding, spreading drop is seen to move against the surface rather than the surface to
+// jump around it.
+std::vector<render::Camera> follow_cameras(const std::vector<std::optional<Subject>>& subjects,
+                                           const ImageOptions& options, double spacing, int k) {
+  const int n = static_cast<int>(subjects.size());
+  std::vector<Subject> filled(subjects.size());
+  std::optional<Subject> last;
+  for (int i = 0; i < n; ++i) {
+    if (subjects[i]) last = subjects[i];
+    if (last) filled[i] = *last;
+  }
+  for (int i = 0; i < n && !subjects[i]; ++i) {  // before the first frame with particles
+    const auto first = std::find_if(subjects.begin(), subjects.end(),
+                                    [](const auto& s) { return s.has_value(); });
+    if (first != subjects.end()) filled[i] = **first;
+  }
+  std::vector<double> own(subjects.size()), widest(subjects.size());
+  for (int i = 0; i < n; ++i) own[i] = follow_distance(filled[i], options, spacing);
+  for (int i = 0; i < n; ++i)
+    for (int j = std::max(i - k, 0); j <= std::min(i + k, n - 1); ++j) widest[i] = std::max(widest[i], own[j]);
+  std::vector<render::Camera> cameras;
+  for (int i = 0; i < n; ++i) {
+    double sum = 0.0;
+    int count = 0;
+    for (int j = std::max(i - k, 0); j <= std::min(i + k, n - 1); ++j, ++count) sum += widest[j];
+    cameras.push_back(follow_camera(options, filled[i].centre, sum / count));
+  }
+  return cameras;
+}
+
 std::vector<collision::TriangleMesh> scene_surfaces(const scenes::Scene& scene, std::ostream& out) {
   std::vector<collision::TriangleMesh> surfaces;
   for (std::size_t i = 0; i < scene.surfaces.size(); ++i) {
@@ -218,6 +288,21 @@ void parse_size(const std::string& text, int& width, int& height) {
   height = h;
 }
 
+void parse_camera(const std::string& text, CameraMode& mode, std::optional<Vec3>& eye) {
+  if (text == "follow") {
+    mode = CameraMode::follow;
+  } else if (text == "fixed") {
+    mode = CameraMode::fixed;
+  } else {
+    try {
+      eye = parse_point(text, "--camera");
+    } catch (const RenderError&) {
+      throw RenderError("--camera " + text +
+                        ": expected follow, fixed, or a position x,y,z in metres, e.g. 0.01,-0.02,0.01");
+    }
+  }
+}
+
 Vec3 parse_point(const std::string& text, const std::string& option) {
   Vec3 v;
   std::size_t begin = 0;
@@ -255,8 +340,10 @@ RenderReport render_output(const std::filesystem::path& dir, const RenderOptions
   RenderReport report;
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   Vec3 box_lo = Vec3::Constant(std::numeric_limits<double>::infinity()), box_hi = -box_lo;
+  std::vector<std::optional<Subject>> subjects;
   for (const SeriesFrame& f : series) {
     const Particles p = read_frame(dir / f.file);
+    subjects.push_back(subject_of(p.position, spacing));
     for (double v : point_field(p, options.image.color_by)) {
       if (std::isnan(v)) continue;
       lo = std::min(lo, v);
@@ -284,7 +371,14 @@ RenderReport render_output(const std::filesystem::path& dir, const RenderOptions
       box_hi = box_hi.cwiseMax(s.bounds_max());
     }
   }
-  report.camera = camera_for(options.image, box_lo, box_hi, spacing);
+  const render::Camera fixed = camera_for(options.image, box_lo, box_hi, spacing);
+  report.cameras.assign(series.size(), fixed);
+  if (!options.image.eye && options.image.camera_mode == CameraMode::follow &&
+      std::any_of(subjects.begin(), subjects.end(), [](const auto& s) { return s.has_value(); })) {
+    // Smoothed over about +-0.25 s of simulated time.
+    const int k = std::clamp(static_cast<int>(std::lround(0.25 / scene.time.output_interval)), 1, 20);
+    report.cameras = follow_cameras(subjects, options.image, spacing, k);
+  }
 
   if (images) {
     make_folder(dir / "images");
@@ -304,7 +398,6 @@ RenderReport render_output(const std::filesystem::path& dir, const RenderOptions
   render::PictureSettings picture;
   picture.width = options.image.width;
   picture.height = options.image.height;
-  picture.camera = report.camera;
   picture.value_min = lo;
   picture.value_max = hi;
   picture.value_title = title;
@@ -317,6 +410,7 @@ RenderReport render_output(const std::filesystem::path& dir, const RenderOptions
     const Particles p = read_frame(dir / series[i].file);
     if (images) {
       picture.time = series[i].time;
+      picture.camera = report.cameras[i];
       const std::vector<double> values = point_field(p, options.image.color_by);
       const std::filesystem::path path = dir / "images" / frame_name("frame_", frame, ".png");
       render::write_png(path, render::draw_particles(picture, p.position, values, solids));
@@ -332,7 +426,7 @@ RenderReport render_output(const std::filesystem::path& dir, const RenderOptions
       if (options.povray) {
         const std::filesystem::path pov = dir / "povray" / frame_name("frame_", frame, ".pov");
         render::PovrayFrame pov_frame;
-        pov_frame.camera = report.camera;
+        pov_frame.camera = report.cameras[i];
         pov_frame.width = options.image.width;
         pov_frame.height = options.image.height;
         pov_frame.time = series[i].time;
@@ -563,15 +657,17 @@ void FrameImager::write(const Simulation& sim, int frame) {
     hi = surfaces_[0].bounds_max();
   }
   render::Camera camera;
-  if (!offset_ || options_.eye) {
-    // The first frame's drop, doubled in size so that it can spread and slide.
-    const Vec3 centre = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
-    camera = camera_for(options_, centre - 2.0 * half, centre + 2.0 * half, particle_spacing_);
-    offset_ = camera.eye - camera.look_at;
-  } else {
+  const std::optional<Subject> subject = subject_of(p.position, particle_spacing_);
+  if (options_.eye || (!subject && !centre_)) {
     camera = camera_for(options_, lo, hi, particle_spacing_);
-    if (!options_.look_at) camera.look_at = 0.5 * (lo + hi);
-    camera.eye = camera.look_at + *offset_;
+  } else {
+    if (subject) {
+      // Rises at once when the drops need more room, eases back when they need less.
+      const double own = follow_distance(*subject, options_, particle_spacing_);
+      distance_ = distance_ ? std::max(own, *distance_ + 0.2 * (own - *distance_)) : own;
+      centre_ = subject->centre;
+    }
+    camera = follow_camera(options_, *centre_, *distance_);
   }
   render::PictureSettings picture;
   picture.width = options_.width;

@@ -44,11 +44,24 @@ void parse_size(const std::string& text, int& width, int& height);
 // "x,y,z" (metres) -> a vector; throws RenderError naming `option`.
 render::Vec3 parse_point(const std::string& text, const std::string& option);
 
+// How an automatic camera (no --camera x,y,z) is framed. Both look from
+// render::default_view_direction().
+enum class CameraMode {
+  follow,  // each frame on the drops' bounding sphere (padded so the surface shows around it),
+           // at a distance smoothed over frames
+  fixed,   // one camera for the whole run, on the box of every particle of every frame
+};
+
+// "follow" / "fixed" / "x,y,z"; throws RenderError naming the text.
+void parse_camera(const std::string& text, CameraMode& mode, std::optional<render::Vec3>& eye);
+
 struct ImageOptions {
   std::string color_by = "temperature";
   int width = 1280, height = 720;
   // Camera: when eye is set, look_at (default: the centre of the drops) and fov_deg are used
-  // with it; otherwise the camera is framed on the drops automatically.
+  // with it; otherwise the camera is framed on the drops automatically, as `camera_mode` says,
+  // and look_at, when set, replaces the target.
+  CameraMode camera_mode = CameraMode::follow;
   std::optional<render::Vec3> eye, look_at;
   double fov_deg = 30.0;  // deg, vertical
   std::optional<std::pair<double, double>> range;  // colour bar; default: the data's
@@ -62,7 +75,7 @@ struct RenderOptions {
 struct RenderReport {
   int frames = 0;
   double value_min = 0, value_max = 0;  // the colour bar's range
-  render::Camera camera;
+  std::vector<render::Camera> cameras;  // one per frame
   std::vector<std::filesystem::path> written;  // every file, in order
   bool povray_rendered = false, movie_written = false;
 };
@@ -82,9 +95,10 @@ std::vector<std::filesystem::path> plot_output(const std::filesystem::path& dir,
 
 // The images of `droplet run --images`, one per frame as the run writes it. The colour bar
 // range is the scene's for temperature (every drop, surface, air and evaporation temperature:
-// nothing can leave it) and the first frame's for other fields. The camera keeps the distance
-// framed on the first frame and follows the drops' centre, so a sliding drop stays in view at
-// one scale.
+// nothing can leave it) and the first frame's for other fields. The camera follows the drops
+// (CameraMode::follow; run has no --camera option): it cannot see later frames, so the distance
+// rises at once when the drops need more room and eases back by a fifth of the difference per
+// frame when they need less.
 class FrameImager {
  public:
   FrameImager(const scenes::Scene& scene, std::vector<collision::TriangleMesh> surfaces,
@@ -99,7 +113,8 @@ class FrameImager {
   ImageOptions options_;
   double particle_spacing_;
   std::optional<std::pair<double, double>> range_;
-  std::optional<render::Vec3> offset_;  // eye - look_at, fixed after the first frame
+  std::optional<double> distance_;       // m, the follow camera's distance at the last frame
+  std::optional<render::Vec3> centre_;   // m, the drops' centre at the last frame with any
   double seconds_ = 0.0;
   int images_ = 0;
 };

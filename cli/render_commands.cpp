@@ -45,7 +45,9 @@ RenderCommands::RenderCommands(CLI::App& app, CLI::App& run) {
   render_->add_flag("--movie", movie_, "Join the images into movie.mp4 (needs ffmpeg)");
   render_->add_option("--color-by", color_by_, "Point field to colour by (default temperature)");
   render_->add_option("--size", size_, "Image size WIDTHxHEIGHT in pixels (default 1280x720)");
-  render_->add_option("--camera", eye_, "Camera position x,y,z in m (default: framed on the drops)");
+  render_->add_option("--camera", eye_,
+                      "follow (default: each frame framed on the drops, distance smoothed over "
+                      "frames), fixed (one camera framing the whole run), or a position x,y,z in m");
   render_->add_option("--look-at", look_at_, "Point looked at x,y,z in m (default: the drops' centre)");
   render_->add_option("--fov", fov_deg_, "Vertical field of view, deg (default 30)")
       ->check(CLI::Range(1.0, 170.0));
@@ -83,7 +85,7 @@ std::optional<int> RenderCommands::dispatch() {
       options.image.color_by = color_by_;
       point_field_title(color_by_);
       parse_size(size_, options.image.width, options.image.height);
-      if (!eye_.empty()) options.image.eye = parse_point(eye_, "--camera");
+      if (!eye_.empty()) parse_camera(eye_, options.image.camera_mode, options.image.eye);
       if (!look_at_.empty()) options.image.look_at = parse_point(look_at_, "--look-at");
       options.image.fov_deg = fov_deg_;
       if (!range_.empty()) options.image.range = parse_range(range_);

@@ -25,6 +25,12 @@ Rgb scaled(Rgb c, double s, double add = 0.0) {
 
 }  // namespace
 
+double framing_distance(double radius, double fov_deg, double aspect) {
+  const double half_v = 0.5 * fov_deg * std::numbers::pi / 180.0;
+  const double half_h = std::atan(std::tan(half_v) * aspect);
+  return radius / std::sin(std::min(half_v, half_h));
+}
+
 Camera frame_box(const Vec3& lo, const Vec3& hi, const Vec3& direction, double fov_deg,
                  double aspect) {
   Camera camera;
@@ -32,9 +38,7 @@ Camera frame_box(const Vec3& lo, const Vec3& hi, const Vec3& direction, double f
   camera.look_at = 0.5 * (lo + hi);
   // The bounding sphere fits the narrower of the two fields of view, with 10% to spare.
   const double radius = std::max(0.5 * (hi - lo).norm(), 1e-6);
-  const double half_v = 0.5 * fov_deg * std::numbers::pi / 180.0;
-  const double half_h = std::atan(std::tan(half_v) * aspect);
-  const double distance = 1.1 * radius / std::sin(std::min(half_v, half_h));
+  const double distance = framing_distance(1.1 * radius, fov_deg, aspect);
   camera.eye = camera.look_at + distance * direction.normalized();
   camera.up = std::abs(direction.normalized().z()) > 0.99 ? Vec3(0, 1, 0) : Vec3(0, 0, 1);
   return camera;

@@ -27,6 +27,10 @@ struct Camera {
 // that the front and the back contact line are both seen.
 inline Vec3 default_view_direction() { return Vec3(0.35, -1.0, 0.65).normalized(); }
 
+// The distance from which a sphere of `radius` just fits the narrower of the two fields of view
+// of a camera with vertical field `fov_deg` and `aspect` = width / height.
+double framing_distance(double radius, double fov_deg, double aspect);
+
 // A camera from `direction` (target towards eye) that sees the whole box [lo, hi] in an image of
 // `aspect` = width / height, with a margin.
 Camera frame_box(const Vec3& lo, const Vec3& hi, const Vec3& direction, double fov_deg,

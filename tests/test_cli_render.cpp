@@ -7,10 +7,12 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -18,6 +20,7 @@
 #include "cli/frame_io.h"
 #include "cli/render.h"
 #include "render/image.h"
+#include "render/raster.h"
 #include "render/surface.h"
 
 namespace {
@@ -206,6 +209,52 @@ TEST_F(CliRender, BadInputIsNamedWithExitCodeOne) {
   EXPECT_NE(r.err.find("--color-by nope"), std::string::npos) << r.err;
   r = droplet({"render"});
   EXPECT_EQ(r.exit_code, 2) << "usage: OUTDIR missing";
+}
+
+TEST_F(CliRender, FollowCameraFramesEachFrameOnTheDropFixedOneForAll) {
+  const fs::path run = tiny_run();
+  droplet::RenderOptions options;
+  options.images = options.surfaces = false;  // the cameras only
+  options.image.width = 320;
+  options.image.height = 180;
+  std::ostringstream log;
+  const droplet::RenderReport follow = droplet::render_output(run, options, log);
+  options.image.camera_mode = droplet::CameraMode::fixed;
+  const droplet::RenderReport fixed = droplet::render_output(run, options, log);
+  ASSERT_EQ(follow.cameras.size(), 3u);
+  ASSERT_EQ(fixed.cameras.size(), 3u);
+  const std::vector<droplet::SeriesFrame> frames = droplet::read_series_pvd(run / "droplet.pvd");
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(fixed.cameras[i].eye, fixed.cameras[0].eye) << "one camera for the run";
+    const droplet::render::Camera& c = follow.cameras[i];
+    // The fixed view direction.
+    EXPECT_NEAR((c.eye - c.look_at).normalized().dot(droplet::render::default_view_direction()), 1.0, 1e-12);
+    // Every particle is in the picture, and the drop spans a good part of it, with room around:
+    // its bounding sphere is framed at twice its radius, so it spans about half the height.
+    const droplet::render::View view(c, options.image.width, options.image.height);
+    double top = INFINITY, bottom = -INFINITY;
+    for (const droplet::render::Vec3& x : droplet::read_frame(run / frames[i].file).position) {
+      const droplet::render::Vec3 p = view.to_camera(x);
+      ASSERT_GT(p.z(), 0.0);
+      EXPECT_GE(view.pixel_x(p), 0.0);
+      EXPECT_LE(view.pixel_x(p), options.image.width);
+      EXPECT_GE(view.pixel_y(p), 0.0);
+      EXPECT_LE(view.pixel_y(p), options.image.height);
+      top = std::min(top, view.pixel_y(p));
+      bottom = std::max(bottom, view.pixel_y(p));
+    }
+    EXPECT_GT(bottom - top, 0.25 * options.image.height) << "frame " << i;
+    EXPECT_LT(bottom - top, 0.75 * options.image.height) << "frame " << i;
+  }
+  // --camera takes follow, fixed or a point, and names anything else.
+  droplet::CameraMode mode = droplet::CameraMode::follow;
+  std::optional<droplet::render::Vec3> eye;
+  droplet::parse_camera("fixed", mode, eye);
+  EXPECT_EQ(mode, droplet::CameraMode::fixed);
+  droplet::parse_camera("0.01,0,0.02", mode, eye);
+  ASSERT_TRUE(eye.has_value());
+  EXPECT_DOUBLE_EQ(eye->z(), 0.02);
+  EXPECT_THROW(droplet::parse_camera("folow", mode, eye), droplet::RenderError);
 }
 
 TEST_F(CliRender, UnknownFieldListsTheChoices) {
