@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "cli/frame_io.h"
+#include "collision/triangle_mesh.h"
 #include "cli/render.h"
 #include "render/image.h"
 #include "render/raster.h"
@@ -209,6 +211,73 @@ TEST_F(CliRender, BadInputIsNamedWithExitCodeOne) {
   EXPECT_NE(r.err.find("--color-by nope"), std::string::npos) << r.err;
   r = droplet({"render"});
   EXPECT_EQ(r.exit_code, 2) << "usage: OUTDIR missing";
+}
+
+// Reads a binary little-endian PLY as write_ply writes it (float x y z nx ny nz, uchar-counted
+// int triangles): a reader of our own, so that the test checks the bytes on disk.
+droplet::collision::TriangleMesh read_ply(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  std::size_t vertices = 0, faces = 0;
+  std::getline(in, line);
+  EXPECT_EQ(line, "ply");
+  while (std::getline(in, line) && line != "end_header") {
+    std::istringstream words(line);
+    std::string word, element;
+    words >> word;
+    if (word == "format") {
+      words >> word;
+      EXPECT_EQ(word, "binary_little_endian");
+    }
+    if (word == "element") {
+      words >> element;
+      (element == "vertex" ? vertices : faces) = 0;
+      words >> (element == "vertex" ? vertices : faces);
+    }
+  }
+  droplet::collision::TriangleMesh mesh;
+  for (std::size_t i = 0; i < vertices; ++i) {
+    float v[6];
+    in.read(reinterpret_cast<char*>(v), sizeof v);
+    mesh.vertices.emplace_back(v[0], v[1], v[2]);
+  }
+  for (std::size_t i = 0; i < faces; ++i) {
+    unsigned char count = 0;
+    std::int32_t t[3];
+    in.read(reinterpret_cast<char*>(&count), 1);
+    EXPECT_EQ(count, 3);
+    in.read(reinterpret_cast<char*>(t), sizeof t);
+    mesh.triangles.emplace_back(t[0], t[1], t[2]);
+  }
+  EXPECT_TRUE(in.good()) << path << ": shorter than its header says";
+  EXPECT_EQ(in.peek(), EOF) << path << ": longer than its header says";
+  return mesh;
+}
+
+TEST_F(CliRender, SessileSurfacesAreClosedAndHoldTheParticlesVolume) {
+  // The check, end to end: scenes/sessile.yaml (the 2 mm drop settling on a level
+  // plate) for 0.1 s, frames every 0.05 s, on one thread; `droplet render --surfaces`; every
+  // PLY read back must be watertight and enclose particles x dx^3 within 10%. The automatic
+  // level aims at 0.2% (docs/rendering.md); float coordinates in the file change the volume by
+  // ~1e-7. (Cost: about 8 s of run on one core, 0.2 s of surfaces.)
+  const fs::path run = dir_ / "sessile";
+  Result r = droplet({"run", "-q", (fs::path(DROPLET_SOURCE_DIR) / "scenes" / "sessile.yaml").string(),
+                      "--set", "time.end=0.1", "--set", "threads=1", "-o", run.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  r = droplet({"render", run.string(), "--surfaces"});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const double dx = 3.3e-4;  // scenes/sessile.yaml
+  const std::vector<droplet::SeriesFrame> frames = droplet::read_series_pvd(run / "droplet.pvd");
+  ASSERT_EQ(frames.size(), 3u);
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "water_%05zu.ply", i);
+    const droplet::collision::TriangleMesh mesh = read_ply(run / "surfaces" / name);
+    const std::size_t particles = droplet::read_frame(run / frames[i].file).position.size();
+    ASSERT_GT(particles, 800u) << "the 2 mm drop";
+    EXPECT_TRUE(droplet::render::is_watertight(mesh)) << name;
+    EXPECT_NEAR(droplet::render::enclosed_volume(mesh) / (particles * dx * dx * dx), 1.0, 0.10) << name;
+  }
 }
 
 TEST_F(CliRender, FollowCameraFramesEachFrameOnTheDropFixedOneForAll) {
