@@ -36,14 +36,16 @@ using render::Vec3;
 struct FieldInfo {
   const char* name;
   const char* unit;
+  bool magnitude = false;  // a vector field, coloured by its length: titled |name|
 };
 
 constexpr FieldInfo kFields[] = {
     {"temperature", "degC"},  {"speed", "m/s"},          {"velocity_x", "m/s"},
-    {"velocity_y", "m/s"},    {"velocity_z", "m/s"},     {"density", "kg/m^3"},
-    {"pressure", "Pa"},       {"neighbour_count", "N_i"}, {"wall_neighbours", "lattice sites"},
-    {"wall_distance", "m"},   {"wall_surface", "index"}, {"in_contact", "0/1"},
-    {"tension", "N"},         {"drop_label", "label"},   {"id", "id"}};
+    {"velocity_y", "m/s"},    {"velocity_z", "m/s"},     {"velocity", "m/s", true},
+    {"density", "kg/m^3"},    {"pressure", "Pa"},        {"neighbour_count", "N_i"},
+    {"wall_neighbours", "lattice sites"}, {"wall_distance", "m"}, {"wall_surface", "index"},
+    {"in_contact", "0/1"},    {"tension", "N", true},    {"drop_label", "label"},
+    {"id", "id"}};
 
 double finite_or_nan(double v) { return std::isfinite(v) ? v : std::numeric_limits<double>::quiet_NaN(); }
 
@@ -238,7 +240,7 @@ const std::vector<std::string>& point_field_names() {
 
 std::string point_field_title(const std::string& name) {
   for (const FieldInfo& f : kFields) {
-    if (name == f.name) return name + " (" + f.unit + ")";
+    if (name == f.name) return (f.magnitude ? "|" + name + "|" : name) + " (" + f.unit + ")";
   }
   std::string choices;
   for (const FieldInfo& f : kFields) choices += std::string(choices.empty() ? "" : ", ") + f.name;
@@ -252,7 +254,7 @@ std::vector<double> point_field(const Particles& p, const std::string& name) {
   for (std::size_t i = 0; i < n; ++i) {
     double value = 0.0;
     if (name == "temperature") value = p.temperature[i];
-    else if (name == "speed") value = p.velocity[i].norm();
+    else if (name == "speed" || name == "velocity") value = p.velocity[i].norm();
     else if (name == "velocity_x") value = p.velocity[i].x();
     else if (name == "velocity_y") value = p.velocity[i].y();
     else if (name == "velocity_z") value = p.velocity[i].z();

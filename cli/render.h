@@ -31,10 +31,11 @@ struct RenderError : std::runtime_error {
 };
 
 // The point fields a picture can be coloured by, with their units: temperature, speed,
-// velocity_x/y/z, density, pressure, neighbour_count, wall_neighbours, wall_distance,
-// wall_surface, in_contact, tension (magnitude), drop_label, id.
+// velocity_x/y/z, velocity (its magnitude: the same as speed), density, pressure,
+// neighbour_count, wall_neighbours, wall_distance, wall_surface, in_contact, tension (its
+// magnitude), drop_label, id. Vector fields are coloured by their length, titled |name|.
 const std::vector<std::string>& point_field_names();
-// "temperature (degC)"; throws RenderError naming the field and the choices when unknown.
+// "temperature (degC)", "|velocity| (m/s)"; throws RenderError naming the field and the choices when unknown.
 std::string point_field_title(const std::string& name);
 // The field's value per particle; non-finite values (wall_distance with no wall near) are NaN.
 std::vector<double> point_field(const Particles& particles, const std::string& name);

@@ -43,7 +43,8 @@ RenderCommands::RenderCommands(CLI::App& app, CLI::App& run) {
   render_->add_flag("--povray", povray_,
                     "POV-Ray scene per frame, povray/frame_NNNNN.pov, rendered when povray is installed");
   render_->add_flag("--movie", movie_, "Join the images into movie.mp4 (needs ffmpeg)");
-  render_->add_option("--color-by", color_by_, "Point field to colour by (default temperature)");
+  render_->add_option("--color-by", color_by_, "Point field to colour by (default temperature; vector fields velocity, tension by "
+                      "their magnitude)");
   render_->add_option("--size", size_, "Image size WIDTHxHEIGHT in pixels (default 1280x720)");
   render_->add_option("--camera", eye_,
                       "follow (default: each frame framed on the drops, distance smoothed over "

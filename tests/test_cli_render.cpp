@@ -326,6 +326,39 @@ TEST_F(CliRender, FollowCameraFramesEachFrameOnTheDropFixedOneForAll) {
   EXPECT_THROW(droplet::parse_camera("folow", mode, eye), droplet::RenderError);
 }
 
+TEST_F(CliRender, VectorFieldsAreColouredByTheirMagnitude) {
+  droplet::Particles p;
+  p.resize(2);
+  p.velocity[0] = droplet::render::Vec3(3, 0, 4);
+  p.velocity[1] = droplet::render::Vec3(0, -1, 0);
+  p.tension[0] = droplet::render::Vec3(0, 0, -2e-6);
+  const std::vector<double> velocity = droplet::point_field(p, "velocity");
+  EXPECT_DOUBLE_EQ(velocity[0], 5.0);
+  EXPECT_DOUBLE_EQ(velocity[1], 1.0);
+  EXPECT_EQ(velocity, droplet::point_field(p, "speed"));
+  EXPECT_DOUBLE_EQ(droplet::point_field(p, "tension")[0], 2e-6);
+  EXPECT_DOUBLE_EQ(droplet::point_field(p, "velocity_y")[1], -1.0);
+  EXPECT_EQ(droplet::point_field_title("velocity"), "|velocity| (m/s)");
+  EXPECT_EQ(droplet::point_field_title("tension"), "|tension| (N)");
+  EXPECT_EQ(droplet::point_field_title("velocity_x"), "velocity_x (m/s)");
+}
+
+TEST_F(CliRender, MovieJoinsTheImagesWhenFfmpegIsInstalled) {
+  bool ffmpeg = false;
+  std::stringstream path(std::getenv("PATH") ? std::getenv("PATH") : "");
+  for (std::string folder; std::getline(path, folder, ':');)
+    ffmpeg = ffmpeg || (!folder.empty() && access((fs::path(folder) / "ffmpeg").c_str(), X_OK) == 0);
+  if (!ffmpeg) GTEST_SKIP() << "ffmpeg is not installed (sudo apt-get install ffmpeg)";
+  const fs::path run = tiny_run();
+  const Result r = droplet({"render", run.string(), "--movie", "--size", "96x64"});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  // An MP4 file: its first box is 'ftyp' (ISO/IEC 14496-12), at byte 4.
+  const std::string movie = read_text(run / "movie.mp4");
+  ASSERT_GT(movie.size(), 8u);
+  EXPECT_EQ(movie.substr(4, 4), "ftyp");
+  EXPECT_NE(r.out.find("movie.mp4"), std::string::npos) << r.out;
+}
+
 TEST_F(CliRender, UnknownFieldListsTheChoices) {
   try {
     droplet::point_field_title("colour");
