@@ -39,6 +39,7 @@ struct FieldInfo {
   bool magnitude = false;  // a vector field, coloured by its length: titled |name|
 };
 
+// clang-format off
 constexpr FieldInfo kFields[] = {
     {"temperature", "degC"},  {"speed", "m/s"},          {"velocity_x", "m/s"},
     {"velocity_y", "m/s"},    {"velocity_z", "m/s"},     {"velocity", "m/s", true},
@@ -46,6 +47,7 @@ constexpr FieldInfo kFields[] = {
     {"wall_neighbours", "lattice sites"}, {"wall_distance", "m"}, {"wall_surface", "index"},
     {"in_contact", "0/1"},    {"tension", "N", true},    {"drop_label", "label"},
     {"id", "id"}};
+// clang-format on
 
 double finite_or_nan(double v) { return std::isfinite(v) ? v : std::numeric_limits<double>::quiet_NaN(); }
 
@@ -190,14 +192,15 @@ std::vector<render::Camera> follow_cameras(const std::vector<std::optional<Subje
     if (last) filled[i] = *last;
   }
   for (int i = 0; i < n && !subjects[i]; ++i) {  // before the first frame with particles
-    const auto first = std::find_if(subjects.begin(), subjects.end(),
-                                    [](const auto& s) { return s.has_value(); });
+    const auto first =
+        std::find_if(subjects.begin(), subjects.end(), [](const auto& s) { return s.has_value(); });
     if (first != subjects.end()) filled[i] = **first;
   }
   std::vector<double> own(subjects.size()), widest(subjects.size());
   for (int i = 0; i < n; ++i) own[i] = follow_distance(filled[i], options, spacing);
   for (int i = 0; i < n; ++i)
-    for (int j = std::max(i - k, 0); j <= std::min(i + k, n - 1); ++j) widest[i] = std::max(widest[i], own[j]);
+    for (int j = std::max(i - k, 0); j <= std::min(i + k, n - 1); ++j)
+      widest[i] = std::max(widest[i], own[j]);
   std::vector<render::Camera> cameras;
   for (int i = 0; i < n; ++i) {
     double sum = 0.0;
@@ -299,8 +302,9 @@ void parse_camera(const std::string& text, CameraMode& mode, std::optional<Vec3>
     try {
       eye = parse_point(text, "--camera");
     } catch (const RenderError&) {
-      throw RenderError("--camera " + text +
-                        ": expected follow, fixed, or a position x,y,z in metres, e.g. 0.01,-0.02,0.01");
+      throw RenderError(
+          "--camera " + text +
+          ": expected follow, fixed, or a position x,y,z in metres, e.g. 0.01,-0.02,0.01");
     }
   }
 }
@@ -378,7 +382,8 @@ RenderReport render_output(const std::filesystem::path& dir, const RenderOptions
   if (!options.image.eye && options.image.camera_mode == CameraMode::follow &&
       std::any_of(subjects.begin(), subjects.end(), [](const auto& s) { return s.has_value(); })) {
     // Smoothed over about +-0.25 s of simulated time.
-    const int k = std::clamp(static_cast<int>(std::lround(0.25 / scene.time.output_interval)), 1, 20);
+    const int k =
+        std::clamp(static_cast<int>(std::lround(0.25 / scene.time.output_interval)), 1, 20);
     report.cameras = follow_cameras(subjects, options.image, spacing, k);
   }
 

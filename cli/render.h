@@ -35,7 +35,8 @@ struct RenderError : std::runtime_error {
 // neighbour_count, wall_neighbours, wall_distance, wall_surface, in_contact, tension (its
 // magnitude), drop_label, id. Vector fields are coloured by their length, titled |name|.
 const std::vector<std::string>& point_field_names();
-// "temperature (degC)", "|velocity| (m/s)"; throws RenderError naming the field and the choices when unknown.
+// "temperature (degC)", "|velocity| (m/s)"; throws RenderError naming the field and the choices
+// when unknown.
 std::string point_field_title(const std::string& name);
 // The field's value per particle; non-finite values (wall_distance with no wall near) are NaN.
 std::vector<double> point_field(const Particles& particles, const std::string& name);
@@ -114,8 +115,8 @@ class FrameImager {
   ImageOptions options_;
   double particle_spacing_;
   std::optional<std::pair<double, double>> range_;
-  std::optional<double> distance_;       // m, the follow camera's distance at the last frame
-  std::optional<render::Vec3> centre_;   // m, the drops' centre at the last frame with any
+  std::optional<double> distance_;      // m, the follow camera's distance at the last frame
+  std::optional<render::Vec3> centre_;  // m, the drops' centre at the last frame with any
   double seconds_ = 0.0;
   int images_ = 0;
 };

@@ -43,12 +43,15 @@ RenderCommands::RenderCommands(CLI::App& app, CLI::App& run) {
   render_->add_flag("--povray", povray_,
                     "POV-Ray scene per frame, povray/frame_NNNNN.pov, rendered when povray is installed");
   render_->add_flag("--movie", movie_, "Join the images into movie.mp4 (needs ffmpeg)");
-  render_->add_option("--color-by", color_by_, "Point field to colour by (default temperature; vector fields velocity, tension by "
-                      "their magnitude)");
+  render_->add_option(
+      "--color-by", color_by_,
+      "Point field to colour by (default temperature; vector fields velocity, tension by "
+      "their magnitude)");
   render_->add_option("--size", size_, "Image size WIDTHxHEIGHT in pixels (default 1280x720)");
-  render_->add_option("--camera", eye_,
-                      "follow (default: each frame framed on the drops, distance smoothed over "
-                      "frames), fixed (one camera framing the whole run), or a position x,y,z in m");
+  render_->add_option(
+      "--camera", eye_,
+      "follow (default: each frame framed on the drops, distance smoothed over "
+      "frames), fixed (one camera framing the whole run), or a position x,y,z in m");
   render_->add_option("--look-at", look_at_, "Point looked at x,y,z in m (default: the drops' centre)");
   render_->add_option("--fov", fov_deg_, "Vertical field of view, deg (default 30)")
       ->check(CLI::Range(1.0, 170.0));

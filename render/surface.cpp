@@ -185,7 +185,8 @@ WaterSurface water_surface(std::span<const Vec3> positions, const SurfaceSetting
         for (int i = std::max(ci - reach, 0); i <= std::min(ci + reach, grid.nx - 1); ++i) {
           const double r2 = (grid.node(i, j, k) - x).squaredNorm();
           if (r2 < support * support)
-            grid.phi[grid.index(i, j, k)] += static_cast<float>(volume * cubic_spline(std::sqrt(r2), h));
+            grid.phi[grid.index(i, j, k)] +=
+                static_cast<float>(volume * cubic_spline(std::sqrt(r2), h));
         }
   }
 
@@ -199,8 +200,8 @@ WaterSurface water_surface(std::span<const Vec3> positions, const SurfaceSetting
   const bool automatic = level <= 0.0;
   if (automatic) {
     const double cells = target / (grid.spacing * grid.spacing * grid.spacing);
-    const std::size_t count = std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(cells)),
-                                                      1, grid.phi.size());
+    const std::size_t count =
+        std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(cells)), 1, grid.phi.size());
     std::vector<float> sorted = grid.phi;
     std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(count - 1),
                      sorted.end(), std::greater<float>());
@@ -222,7 +223,8 @@ WaterSurface water_surface(std::span<const Vec3> positions, const SurfaceSetting
       const double area =
           0.5 * (out.mesh.vertices[t[1]] - p0).cross(out.mesh.vertices[t[2]] - p0).norm();
       double inverse_slope = 0.0;
-      for (int c = 0; c < 3; ++c) inverse_slope += slope[t[c]] > 0 ? 1.0 / (3.0 * slope[t[c]]) : 0.0;
+      for (int c = 0; c < 3; ++c)
+        inverse_slope += slope[t[c]] > 0 ? 1.0 / (3.0 * slope[t[c]]) : 0.0;
       rate += area * inverse_slope;
     }
     if (!(rate > 0.0)) break;

@@ -38,9 +38,9 @@ struct SurfaceSettings {
   // The level of phi that is the surface; <= 0: automatic, the level at which the surface
   // encloses N dx^3 (clamped to [0.05, 0.95]).
   double iso_level = 0.0;
-  int taubin_iterations = 10;        // lambda/mu pairs; 0: the raw marching-tetrahedra mesh
-  double taubin_lambda = 0.5;        // shrinking step, 0 < lambda < 1
-  double taubin_mu = -0.53;          // inflating step, mu < -lambda (pass band k = 0.1)
+  int taubin_iterations = 10;  // lambda/mu pairs; 0: the raw marching-tetrahedra mesh
+  double taubin_lambda = 0.5;  // shrinking step, 0 < lambda < 1
+  double taubin_mu = -0.53;    // inflating step, mu < -lambda (pass band k = 0.1)
 };
 
 // Vertex normals (unit, outward) alongside the mesh, for smooth shading in POV-Ray.

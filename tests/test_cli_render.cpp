@@ -2,7 +2,6 @@
 // `droplet plot` on it (the real executable, DROPLET_BINARY), and `droplet run --images`; plus
 // the bad-input messages and exit codes. In-process: render_output's colour bar range.
 #include <gtest/gtest.h>
-
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -19,8 +18,8 @@
 #include <vector>
 
 #include "cli/frame_io.h"
-#include "collision/triangle_mesh.h"
 #include "cli/render.h"
+#include "collision/triangle_mesh.h"
 #include "render/image.h"
 #include "render/raster.h"
 #include "render/surface.h"
@@ -261,8 +260,9 @@ TEST_F(CliRender, SessileSurfacesAreClosedAndHoldTheParticlesVolume) {
   // level aims at 0.2% (docs/rendering.md); float coordinates in the file change the volume by
   // ~1e-7. (Cost: about 8 s of run on one core, 0.2 s of surfaces.)
   const fs::path run = dir_ / "sessile";
-  Result r = droplet({"run", "-q", (fs::path(DROPLET_SOURCE_DIR) / "scenes" / "sessile.yaml").string(),
-                      "--set", "time.end=0.1", "--set", "threads=1", "-o", run.string()});
+  Result r =
+      droplet({"run", "-q", (fs::path(DROPLET_SOURCE_DIR) / "scenes" / "sessile.yaml").string(),
+               "--set", "time.end=0.1", "--set", "threads=1", "-o", run.string()});
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   r = droplet({"render", run.string(), "--surfaces"});
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
@@ -276,7 +276,8 @@ TEST_F(CliRender, SessileSurfacesAreClosedAndHoldTheParticlesVolume) {
     const std::size_t particles = droplet::read_frame(run / frames[i].file).position.size();
     ASSERT_GT(particles, 800u) << "the 2 mm drop";
     EXPECT_TRUE(droplet::render::is_watertight(mesh)) << name;
-    EXPECT_NEAR(droplet::render::enclosed_volume(mesh) / (particles * dx * dx * dx), 1.0, 0.10) << name;
+    EXPECT_NEAR(droplet::render::enclosed_volume(mesh) / (particles * dx * dx * dx), 1.0, 0.10)
+        << name;
   }
 }
 
@@ -297,7 +298,8 @@ TEST_F(CliRender, FollowCameraFramesEachFrameOnTheDropFixedOneForAll) {
     EXPECT_EQ(fixed.cameras[i].eye, fixed.cameras[0].eye) << "one camera for the run";
     const droplet::render::Camera& c = follow.cameras[i];
     // The fixed view direction.
-    EXPECT_NEAR((c.eye - c.look_at).normalized().dot(droplet::render::default_view_direction()), 1.0, 1e-12);
+    EXPECT_NEAR((c.eye - c.look_at).normalized().dot(droplet::render::default_view_direction()),
+                1.0, 1e-12);
     // Every particle is in the picture, and the drop spans a good part of it, with room around:
     // its bounding sphere is framed at twice its radius, so it spans about half the height.
     const droplet::render::View view(c, options.image.width, options.image.height);
@@ -347,7 +349,8 @@ TEST_F(CliRender, MovieJoinsTheImagesWhenFfmpegIsInstalled) {
   bool ffmpeg = false;
   std::stringstream path(std::getenv("PATH") ? std::getenv("PATH") : "");
   for (std::string folder; std::getline(path, folder, ':');)
-    ffmpeg = ffmpeg || (!folder.empty() && access((fs::path(folder) / "ffmpeg").c_str(), X_OK) == 0);
+    ffmpeg =
+        ffmpeg || (!folder.empty() && access((fs::path(folder) / "ffmpeg").c_str(), X_OK) == 0);
   if (!ffmpeg) GTEST_SKIP() << "ffmpeg is not installed (sudo apt-get install ffmpeg)";
   const fs::path run = tiny_run();
   const Result r = droplet({"render", run.string(), "--movie", "--size", "96x64"});

@@ -2,14 +2,11 @@
 // drawn, hot and cold ends), the water surface (volume and watertightness on a sphere, a
 // sessile cap and a block of particles), PLY and POV-Ray files, and plots.
 #include <gtest/gtest.h>
-
-#include <Eigen/Geometry>
-
 #include <unistd.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <chrono>
-#include <algorithm>
-#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -267,8 +264,7 @@ Roughness roughness(const TriangleMesh& mesh, const Vec3& centre) {
     const Vec3 normal = (mesh.vertices[t[1]] - mesh.vertices[t[0]])
                             .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]])
                             .normalized();
-    for (int c = 0; c < 3; ++c)
-      edge_normals[std::minmax(t[c], t[(c + 1) % 3])].push_back(normal);
+    for (int c = 0; c < 3; ++c) edge_normals[std::minmax(t[c], t[(c + 1) % 3])].push_back(normal);
   }
   double angle2 = 0;
   int edges = 0;
