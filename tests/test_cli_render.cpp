@@ -229,9 +229,9 @@ droplet::collision::TriangleMesh read_ply(const fs::path& path) {
       EXPECT_EQ(word, "binary_little_endian");
     }
     if (word == "element") {
-      words >> element;
-      (element == "vertex" ? vertices : faces) = 0;
-      words >> (element == "vertex" ? vertices : faces);
+      std::size_t count = 0;
+      words >> element >> count;
+      (element == "vertex" ? vertices : faces) = count;
     }
   }
   droplet::collision::TriangleMesh mesh;
