@@ -193,7 +193,7 @@ WaterSurface water_surface(std::span<const Vec3> positions, const SurfaceSetting
   // The level: given, or automatic. Automatic starts from the level above which N dx^3 /
   // spacing^3 nodes lie (each node standing for a cell of spacing^3), then corrects it by Newton
   // steps on the enclosed volume of the final (smoothed) mesh, dV/dlevel = -sum of area /
-  // |grad phi| over the surface, until within 0.2% of N dx^3 (one or two steps). The node count
+  // |grad phi| over the surface, until within 0.2% of N dx^3 (at most three steps). The node count
   // alone is biased where a flat face lies along a grid plane (a block: 4%).
   const double target = static_cast<double>(positions.size()) * volume;
   double level = settings.iso_level;
