@@ -17,8 +17,9 @@
 // particles so that phi = 0 (below any level) on the whole grid boundary and the surface is
 // closed. Each grid cube is cut into the six tetrahedra around its main diagonal (Kuhn /
 // Freudenthal), which tile space consistently, and each tetrahedron is cut by the level set
-// (marching tetrahedra): no ambiguous cases, so no table choices that could leave holes between cubes, and vertices on
-// shared grid edges are shared, so the mesh is watertight by construction.
+// (marching tetrahedra): no ambiguous cases, so no table choices that could leave holes between
+// cubes, and vertices on shared grid edges are shared, so the mesh is watertight by
+// construction.
 #pragma once
 
 #include <filesystem>
