@@ -2,22 +2,26 @@
 // `droplet plot` on it (the real executable, DROPLET_BINARY), and `droplet run --images`; plus
 // the bad-input messages and exit codes. In-process: render_output's colour bar range.
 #include <gtest/gtest.h>
-
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "cli/frame_io.h"
 #include "cli/render.h"
+#include "collision/triangle_mesh.h"
 #include "render/image.h"
+#include "render/raster.h"
 #include "render/surface.h"
 
 namespace {
@@ -206,6 +210,156 @@ TEST_F(CliRender, BadInputIsNamedWithExitCodeOne) {
   EXPECT_NE(r.err.find("--color-by nope"), std::string::npos) << r.err;
   r = droplet({"render"});
   EXPECT_EQ(r.exit_code, 2) << "usage: OUTDIR missing";
+}
+
+// Reads a binary little-endian PLY as write_ply writes it (float x y z nx ny nz, uchar-counted
+// int triangles): a reader of our own, so that the test checks the bytes on disk.
+droplet::collision::TriangleMesh read_ply(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  std::size_t vertices = 0, faces = 0;
+  std::getline(in, line);
+  EXPECT_EQ(line, "ply");
+  while (std::getline(in, line) && line != "end_header") {
+    std::istringstream words(line);
+    std::string word, element;
+    words >> word;
+    if (word == "format") {
+      words >> word;
+      EXPECT_EQ(word, "binary_little_endian");
+    }
+    if (word == "element") {
+      std::size_t count = 0;
+      words >> element >> count;
+      (element == "vertex" ? vertices : faces) = count;
+    }
+  }
+  droplet::collision::TriangleMesh mesh;
+  for (std::size_t i = 0; i < vertices; ++i) {
+    float v[6];
+    in.read(reinterpret_cast<char*>(v), sizeof v);
+    mesh.vertices.emplace_back(v[0], v[1], v[2]);
+  }
+  for (std::size_t i = 0; i < faces; ++i) {
+    unsigned char count = 0;
+    std::int32_t t[3];
+    in.read(reinterpret_cast<char*>(&count), 1);
+    EXPECT_EQ(count, 3);
+    in.read(reinterpret_cast<char*>(t), sizeof t);
+    mesh.triangles.emplace_back(t[0], t[1], t[2]);
+  }
+  EXPECT_TRUE(in.good()) << path << ": shorter than its header says";
+  EXPECT_EQ(in.peek(), EOF) << path << ": longer than its header says";
+  return mesh;
+}
+
+TEST_F(CliRender, SessileSurfacesAreClosedAndHoldTheParticlesVolume) {
+  // The check, end to end: scenes/sessile.yaml (the 2 mm drop settling on a level
+  // plate) for 0.1 s, frames every 0.05 s, on one thread; `droplet render --surfaces`; every
+  // PLY read back must be watertight and enclose particles x dx^3 within 10%. The automatic
+  // level aims at 0.2% (docs/rendering.md); float coordinates in the file change the volume by
+  // ~1e-7. (Cost: about 8 s of run on one core, 0.2 s of surfaces.)
+  const fs::path run = dir_ / "sessile";
+  Result r =
+      droplet({"run", "-q", (fs::path(DROPLET_SOURCE_DIR) / "scenes" / "sessile.yaml").string(),
+               "--set", "time.end=0.1", "--set", "threads=1", "-o", run.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  r = droplet({"render", run.string(), "--surfaces"});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const double dx = 3.3e-4;  // scenes/sessile.yaml
+  const std::vector<droplet::SeriesFrame> frames = droplet::read_series_pvd(run / "droplet.pvd");
+  ASSERT_EQ(frames.size(), 3u);
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "water_%05zu.ply", i);
+    const droplet::collision::TriangleMesh mesh = read_ply(run / "surfaces" / name);
+    const std::size_t particles = droplet::read_frame(run / frames[i].file).position.size();
+    ASSERT_GT(particles, 800u) << "the 2 mm drop";
+    EXPECT_TRUE(droplet::render::is_watertight(mesh)) << name;
+    EXPECT_NEAR(droplet::render::enclosed_volume(mesh) / (particles * dx * dx * dx), 1.0, 0.10)
+        << name;
+  }
+}
+
+TEST_F(CliRender, FollowCameraFramesEachFrameOnTheDropFixedOneForAll) {
+  const fs::path run = tiny_run();
+  droplet::RenderOptions options;
+  options.images = options.surfaces = false;  // the cameras only
+  options.image.width = 320;
+  options.image.height = 180;
+  std::ostringstream log;
+  const droplet::RenderReport follow = droplet::render_output(run, options, log);
+  options.image.camera_mode = droplet::CameraMode::fixed;
+  const droplet::RenderReport fixed = droplet::render_output(run, options, log);
+  ASSERT_EQ(follow.cameras.size(), 3u);
+  ASSERT_EQ(fixed.cameras.size(), 3u);
+  const std::vector<droplet::SeriesFrame> frames = droplet::read_series_pvd(run / "droplet.pvd");
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(fixed.cameras[i].eye, fixed.cameras[0].eye) << "one camera for the run";
+    const droplet::render::Camera& c = follow.cameras[i];
+    // The fixed view direction.
+    EXPECT_NEAR((c.eye - c.look_at).normalized().dot(droplet::render::default_view_direction()),
+                1.0, 1e-12);
+    // Every particle is in the picture, and the drop spans a good part of it, with room around:
+    // its bounding sphere is framed at twice its radius, so it spans about half the height.
+    const droplet::render::View view(c, options.image.width, options.image.height);
+    double top = INFINITY, bottom = -INFINITY;
+    for (const droplet::render::Vec3& x : droplet::read_frame(run / frames[i].file).position) {
+      const droplet::render::Vec3 p = view.to_camera(x);
+      ASSERT_GT(p.z(), 0.0);
+      EXPECT_GE(view.pixel_x(p), 0.0);
+      EXPECT_LE(view.pixel_x(p), options.image.width);
+      EXPECT_GE(view.pixel_y(p), 0.0);
+      EXPECT_LE(view.pixel_y(p), options.image.height);
+      top = std::min(top, view.pixel_y(p));
+      bottom = std::max(bottom, view.pixel_y(p));
+    }
+    EXPECT_GT(bottom - top, 0.25 * options.image.height) << "frame " << i;
+    EXPECT_LT(bottom - top, 0.75 * options.image.height) << "frame " << i;
+  }
+  // --camera takes follow, fixed or a point, and names anything else.
+  droplet::CameraMode mode = droplet::CameraMode::follow;
+  std::optional<droplet::render::Vec3> eye;
+  droplet::parse_camera("fixed", mode, eye);
+  EXPECT_EQ(mode, droplet::CameraMode::fixed);
+  droplet::parse_camera("0.01,0,0.02", mode, eye);
+  ASSERT_TRUE(eye.has_value());
+  EXPECT_DOUBLE_EQ(eye->z(), 0.02);
+  EXPECT_THROW(droplet::parse_camera("folow", mode, eye), droplet::RenderError);
+}
+
+TEST_F(CliRender, VectorFieldsAreColouredByTheirMagnitude) {
+  droplet::Particles p;
+  p.resize(2);
+  p.velocity[0] = droplet::render::Vec3(3, 0, 4);
+  p.velocity[1] = droplet::render::Vec3(0, -1, 0);
+  p.tension[0] = droplet::render::Vec3(0, 0, -2e-6);
+  const std::vector<double> velocity = droplet::point_field(p, "velocity");
+  EXPECT_DOUBLE_EQ(velocity[0], 5.0);
+  EXPECT_DOUBLE_EQ(velocity[1], 1.0);
+  EXPECT_EQ(velocity, droplet::point_field(p, "speed"));
+  EXPECT_DOUBLE_EQ(droplet::point_field(p, "tension")[0], 2e-6);
+  EXPECT_DOUBLE_EQ(droplet::point_field(p, "velocity_y")[1], -1.0);
+  EXPECT_EQ(droplet::point_field_title("velocity"), "|velocity| (m/s)");
+  EXPECT_EQ(droplet::point_field_title("tension"), "|tension| (N)");
+  EXPECT_EQ(droplet::point_field_title("velocity_x"), "velocity_x (m/s)");
+}
+
+TEST_F(CliRender, MovieJoinsTheImagesWhenFfmpegIsInstalled) {
+  bool ffmpeg = false;
+  std::stringstream path(std::getenv("PATH") ? std::getenv("PATH") : "");
+  for (std::string folder; std::getline(path, folder, ':');)
+    ffmpeg =
+        ffmpeg || (!folder.empty() && access((fs::path(folder) / "ffmpeg").c_str(), X_OK) == 0);
+  if (!ffmpeg) GTEST_SKIP() << "ffmpeg is not installed (sudo apt-get install ffmpeg)";
+  const fs::path run = tiny_run();
+  const Result r = droplet({"render", run.string(), "--movie", "--size", "96x64"});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  // An MP4 file: its first box is 'ftyp' (ISO/IEC 14496-12), at byte 4.
+  const std::string movie = read_text(run / "movie.mp4");
+  ASSERT_GT(movie.size(), 8u);
+  EXPECT_EQ(movie.substr(4, 4), "ftyp");
+  EXPECT_NE(r.out.find("movie.mp4"), std::string::npos) << r.out;
 }
 
 TEST_F(CliRender, UnknownFieldListsTheChoices) {
