@@ -284,7 +284,8 @@ std::string calibration_key(const Scene& settling, double target_deg) {
   key += "target_deg: " + fixed(round_target(target_deg), 1) + "\n";
   std::string line;
   while (std::getline(in, line)) {
-    if (line.starts_with("  tension_c:")) continue;
+    // c is what is calibrated (tension_c, and tension_c_per_length, 0 in a settling scene).
+    if (line.starts_with("  tension_c:") || line.starts_with("  tension_c_per_length:")) continue;
     key += line;
     key += '\n';
   }
