@@ -17,6 +17,7 @@ find_package(fcl 0.7 REQUIRED CONFIG)
 find_package(assimp 5.2 REQUIRED CONFIG)
 find_package(yaml-cpp REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
+find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 find_package(OpenMP REQUIRED)
 # Bullet in double precision, to match our doubles. Debian's BulletConfig.cmake (plain
 # find_package) describes the float build; the float64 build is only described by pkg-config,

@@ -3,5 +3,5 @@ add_library(droplet_app setup.cpp output.cpp run.cpp frame_io.cpp measure.cpp ca
 target_include_directories(droplet_app PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(droplet_app PUBLIC droplet_engine droplet_scenes droplet_collision droplet_render PRIVATE droplet_flags yaml-cpp)
 
-add_executable(droplet main.cpp render_commands.cpp)
-target_link_libraries(droplet PRIVATE droplet_app droplet_flags CLI11::CLI11)
+add_executable(droplet main.cpp render_commands.cpp bench.cpp)
+target_link_libraries(droplet PRIVATE droplet_app droplet_flags CLI11::CLI11 nlohmann_json::nlohmann_json)

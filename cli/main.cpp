@@ -4,6 +4,7 @@
 #include <iostream>
 #include <optional>
 
+#include "cli/bench.h"
 #include "cli/calibrate.h"
 #include "cli/measure.h"
 #include "cli/render_commands.h"
@@ -169,12 +170,14 @@ int main(int argc, char** argv) {
   calibrate_app->add_option("--set", calibrate_sets, "Override a scene field: key=value")->take_all();
   calibrate_app->add_flag("--recalibrate", recalibrate, "Run the calibration even if it is cached");
 
+  droplet::BenchCommand bench_command(app);  // `droplet bench` (cli/bench.cpp)
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // --help is a "parse error" with exit code 0; every real one is a usage error.
     return app.exit(e) == 0 ? 0 : kUsage;
   }
+  if (const auto code = bench_command.dispatch()) return *code;
   if (*print) {
     std::cout << droplet::scenes::default_scene_yaml();
     return 0;

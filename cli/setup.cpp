@@ -6,12 +6,12 @@
 
 namespace droplet {
 
-collision::TriangleMesh build_surface(const scenes::SurfaceSpec& spec) {
+collision::TriangleMesh build_surface(const scenes::SurfaceSpec& spec, int slope_cells) {
   using Kind = scenes::SurfaceSpec::Kind;
   if (spec.kind == Kind::slope) {
     // Fine enough that no triangle is much larger than a drop (FCL then gets tight boxes).
     collision::TriangleMesh plate = collision::make_slope_plate(
-        spec.slope_deg, spec.length, spec.width, Vec3::Zero(), 8);
+        spec.slope_deg, spec.length, spec.width, Vec3::Zero(), slope_cells);
     collision::transform_mesh(plate, 1.0, spec.rotation_deg, spec.position);
     return plate;
   }
@@ -20,9 +20,9 @@ collision::TriangleMesh build_surface(const scenes::SurfaceSpec& spec) {
   return mesh;
 }
 
-BuiltScene build_scene(const scenes::Scene& scene) {
+BuiltScene build_scene(const scenes::Scene& scene, int slope_cells) {
   BuiltScene built;
-  for (const scenes::SurfaceSpec& spec : scene.surfaces) built.surfaces.push_back(build_surface(spec));
+  for (const scenes::SurfaceSpec& spec : scene.surfaces) built.surfaces.push_back(build_surface(spec, slope_cells));
 
   std::unique_ptr<collision::ContactBackend> solids;
   if (!built.surfaces.empty()) {

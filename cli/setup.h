@@ -15,10 +15,15 @@ struct BuiltScene {
   std::unique_ptr<Simulation> simulation;
 };
 
+// Cells per side of a generated slope plate (2 triangles each): 8 x 8 = 128 triangles.
+inline constexpr int kSlopePlateCells = 8;
+
 // Throws scenes::SceneError (bad parameters) or collision::MeshError (bad mesh file).
-BuiltScene build_scene(const scenes::Scene& scene);
+// `slope_cells` only changes how finely slope plates are cut (`droplet bench --plate-cells`).
+BuiltScene build_scene(const scenes::Scene& scene, int slope_cells = kSlopePlateCells);
 
 // The triangle mesh of one surface of a scene, transformed into place.
-collision::TriangleMesh build_surface(const scenes::SurfaceSpec& spec);
+collision::TriangleMesh build_surface(const scenes::SurfaceSpec& spec,
+                                      int slope_cells = kSlopePlateCells);
 
 }  // namespace droplet

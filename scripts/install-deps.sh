@@ -6,6 +6,7 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libfcl-dev libbullet-dev libassimp-dev
   libyaml-cpp-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
+  nlohmann-json3-dev  # JSON: `droplet bench --json` and its test
   libpng-dev
   povray  # optional for the build: `droplet render --povray` renders with it (15 small packages)
 )
