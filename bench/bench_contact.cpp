@@ -35,12 +35,18 @@ struct MeshCase {
 };
 
 // A plate as the default scene makes it (8 x 8 cells, 128 triangles); spheres of 10 mm radius
-// with 20480 and 327680 triangles (edges about 0.38 mm and 0.09 mm).
+// with 20480 and 327680 triangles (edges about 0.38 mm and 0.09 mm); the same plate cut finer,
+// 968 to 500000 triangles (the contact cost against the triangle count, docs/performance.md).
 const MeshCase kMeshes[] = {
     {"plane128", [] { return make_slope_plate(30, 0.08, 0.03, Vec3::Zero(), 8); }},
     {"sphere20k", [] { return make_icosphere(0.01, 5, Vec3::Zero()); }},
     {"sphere320k", [] { return make_icosphere(0.01, 7, Vec3::Zero()); }},
+    {"plane1k", [] { return make_slope_plate(30, 0.08, 0.03, Vec3::Zero(), 22); }},
+    {"plane10k", [] { return make_slope_plate(30, 0.08, 0.03, Vec3::Zero(), 71); }},
+    {"plane100k", [] { return make_slope_plate(30, 0.08, 0.03, Vec3::Zero(), 224); }},
+    {"plane500k", [] { return make_slope_plate(30, 0.08, 0.03, Vec3::Zero(), 500); }},
 };
+constexpr int kPlane500k = 6;
 
 const TriangleMesh& mesh(int m) {
   static std::map<int, TriangleMesh> cache;
@@ -133,10 +139,11 @@ const int kRegistered = [] {
       benchmark::RegisterBenchmark(("candidates" + suffix).c_str(), BM_Candidates, make, m)
           ->Unit(benchmark::kMicrosecond);
     }
-  for (const auto& [name, make] : backends)
-    benchmark::RegisterBenchmark((std::string("build/") + name + "/" + kMeshes[2].name).c_str(), BM_Build, make, 2)
-        ->Unit(benchmark::kMillisecond)
-        ->Iterations(2);
+  for (const int m : {2, kPlane500k})
+    for (const auto& [name, make] : backends)
+      benchmark::RegisterBenchmark((std::string("build/") + name + "/" + kMeshes[m].name).c_str(), BM_Build, make, m)
+          ->Unit(benchmark::kMillisecond)
+          ->Iterations(2);
   return 0;
 }();
 
