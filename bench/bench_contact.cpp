@@ -36,7 +36,8 @@ struct MeshCase {
 
 // A plate as the default scene makes it (8 x 8 cells, 128 triangles); spheres of 10 mm radius
 // with 20480 and 327680 triangles (edges about 0.38 mm and 0.09 mm); the same plate cut finer,
-// 968 to 500000 triangles (the contact cost against the triangle count, docs/performance.md).
+// 968 to 500000 triangles, so more of them come within reach of a point; and plates of 2 mm
+// cells growing in area, 968 to 500000 triangles (docs/performance.md).
 const MeshCase kMeshes[] = {
     {"plane128", [] { return make_slope_plate(30, 0.08, 0.03, Vec3::Zero(), 8); }},
     {"sphere20k", [] { return make_icosphere(0.01, 5, Vec3::Zero()); }},
@@ -45,6 +46,12 @@ const MeshCase kMeshes[] = {
     {"plane10k", [] { return make_slope_plate(30, 0.08, 0.03, Vec3::Zero(), 71); }},
     {"plane100k", [] { return make_slope_plate(30, 0.08, 0.03, Vec3::Zero(), 224); }},
     {"plane500k", [] { return make_slope_plate(30, 0.08, 0.03, Vec3::Zero(), 500); }},
+    // Square plates of 2 mm cells, growing in area: the triangles near a point stay the same,
+    // only the tree gets deeper (the log of the triangle count).
+    {"tiles1k", [] { return make_slope_plate(30, 22 * 2e-3, 22 * 2e-3, Vec3::Zero(), 22); }},
+    {"tiles10k", [] { return make_slope_plate(30, 71 * 2e-3, 71 * 2e-3, Vec3::Zero(), 71); }},
+    {"tiles100k", [] { return make_slope_plate(30, 224 * 2e-3, 224 * 2e-3, Vec3::Zero(), 224); }},
+    {"tiles500k", [] { return make_slope_plate(30, 500 * 2e-3, 500 * 2e-3, Vec3::Zero(), 500); }},
 };
 constexpr int kPlane500k = 6;
 

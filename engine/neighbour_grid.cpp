@@ -48,9 +48,9 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
   sorted_.resize(n);
   sorted_position_.resize(n);
   {
-    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
     for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t slot = fill[cell_of_[i]]++;
+      const std::uint32_t slot = fill_[cell_of_[i]]++;
       sorted_[slot] = static_cast<std::uint32_t>(i);
       sorted_position_[slot] = positions[i];  // a cell's positions side by side for the scan
     }
@@ -58,20 +58,52 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
 
   const double r2 = radius * radius;
   // Visits the neighbours of i in a fixed order: cell by cell, ascending index within a cell.
-  auto visit = [&](std::size_t i, std::vector<std::uint32_t>& found) {
+  // Appends them to buf[used..], growing buf as needed (it is kept from build to build).
+  //
+  // Rows of cells and end cells of a row that lie wholly beyond the radius are skipped; that
+  // skips only slots the distance test would reject, so the lists are the same. The gap from
+  // x_i to a face of its cell, in cell widths, is taken kGapMargin smaller than computed:
+  // round-off in the cell coordinates is below 1e-9 cells (up to 2^30 cells), so a skipped
+  // slot is truly farther than the radius by far more than the round-off of its distance.
+  constexpr double kGapMargin = 1e-6;
+  auto visit = [&](std::size_t i, std::vector<std::uint32_t>& buf, std::size_t& used) {
     const Vec3& xi = positions[i];
-    const std::int64_t cx = cell_coord(xi, 0), cy = cell_coord(xi, 1), cz = cell_coord(xi, 2);
-    for (std::int64_t z = std::max<std::int64_t>(cz - 1, 0); z <= std::min(cz + 1, dims[2] - 1); ++z)
-      for (std::int64_t y = std::max<std::int64_t>(cy - 1, 0); y <= std::min(cy + 1, dims[1] - 1); ++y) {
+    const std::int64_t c[3] = {cell_coord(xi, 0), cell_coord(xi, 1), cell_coord(xi, 2)};
+    double below[3], above[3];  // squared gaps to the lower and upper faces of i's cell
+    for (int a = 0; a < 3; ++a) {
+      const double u = (xi[a] - lo[a]) * inv_cell;
+      const double gl = std::max(0.0, u - static_cast<double>(c[a]) - kGapMargin);
+      const double gh = std::max(0.0, static_cast<double>(c[a] + 1) - u - kGapMargin);
+      below[a] = gl * gl;
+      above[a] = gh * gh;
+    }
+    auto gap2 = [&](int a, std::int64_t cell) {
+      return cell < c[a] ? below[a] : cell > c[a] ? above[a] : 0.0;
+    };
+    const std::uint32_t self = static_cast<std::uint32_t>(i);
+    for (std::int64_t z = std::max<std::int64_t>(c[2] - 1, 0); z <= std::min(c[2] + 1, dims[2] - 1); ++z)
+      for (std::int64_t y = std::max<std::int64_t>(c[1] - 1, 0); y <= std::min(c[1] + 1, dims[1] - 1); ++y) {
+        const double row_gap2 = gap2(2, z) + gap2(1, y);
+        if (row_gap2 >= 1.0) continue;
         // The three cells along x are consecutive, so one run of slots covers them.
-        const std::int64_t x0 = std::max<std::int64_t>(cx - 1, 0), x1 = std::min(cx + 1, dims[0] - 1);
+        std::int64_t x0 = std::max<std::int64_t>(c[0] - 1, 0), x1 = std::min(c[0] + 1, dims[0] - 1);
+        if (x0 < c[0] && row_gap2 + below[0] >= 1.0) ++x0;
+        if (x1 > c[0] && row_gap2 + above[0] >= 1.0) --x1;
         const std::size_t row = static_cast<std::size_t>((z * dims[1] + y) * dims[0]);
         const std::uint32_t begin = cell_start_[row + static_cast<std::size_t>(x0)];
         const std::uint32_t stop = cell_start_[row + static_cast<std::size_t>(x1) + 1];
+        if (buf.size() < used + (stop - begin)) {
+          buf.resize(std::max(2 * buf.size(), used + (stop - begin) + 4096));
+        }
+        // Branch-free: every slot is written, the count only advances for a neighbour (about
+        // one slot in six is, too many for the branch predictor).
+        std::uint32_t* write = buf.data() + used;
         for (std::uint32_t s = begin; s < stop; ++s) {
           const std::uint32_t j = sorted_[s];
-          if (j != i && (sorted_position_[s] - xi).squaredNorm() < r2) found.push_back(j);
+          *write = j;
+          write += static_cast<int>(j != self) & static_cast<int>((sorted_position_[s] - xi).squaredNorm() < r2);
         }
+        used = static_cast<std::size_t>(write - buf.data());
       }
   };
 
@@ -81,23 +113,32 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
 #pragma omp parallel
   {
 #pragma omp single
-    thread_found_.resize(static_cast<std::size_t>(omp_get_num_threads()));
-    std::vector<std::uint32_t>& found = thread_found_[static_cast<std::size_t>(omp_get_thread_num())];
-    found.clear();
-#pragma omp for schedule(static)
-    for (std::int64_t i = 0; i < ni; ++i) {
-      const std::size_t before = found.size();
-      visit(static_cast<std::size_t>(i), found);
-      out.offset[static_cast<std::size_t>(i) + 1] = static_cast<std::uint32_t>(found.size() - before);
+    {
+      thread_found_.resize(static_cast<std::size_t>(omp_get_num_threads()));
+      thread_used_.assign(thread_found_.size(), 0);
     }
-  }
-  for (std::size_t i = 0; i < n; ++i) out.offset[i + 1] += out.offset[i];
-  out.index.resize(out.offset[n]);
-  // With a static schedule thread t holds a block of lower indices than thread t + 1.
-  std::size_t at = 0;
-  for (const std::vector<std::uint32_t>& found : thread_found_) {
-    std::copy(found.begin(), found.end(), out.index.begin() + static_cast<std::ptrdiff_t>(at));
-    at += found.size();
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    std::vector<std::uint32_t>& found = thread_found_[t];
+    std::size_t used = 0;
+#pragma omp for schedule(static) nowait
+    for (std::int64_t i = 0; i < ni; ++i) {
+      const std::size_t before = used;
+      visit(static_cast<std::size_t>(i), found, used);
+      out.offset[static_cast<std::size_t>(i) + 1] = static_cast<std::uint32_t>(used - before);
+    }
+    thread_used_[t] = used;
+#pragma omp barrier
+#pragma omp single
+    {
+      for (std::size_t i = 0; i < n; ++i) out.offset[i + 1] += out.offset[i];
+      out.index.resize(out.offset[n]);
+    }
+    // With a static schedule thread t holds a block of lower indices than thread t + 1, so its
+    // lists start after those of the threads before it. Each thread copies its own.
+    std::size_t at = 0;
+    for (std::size_t u = 0; u < t; ++u) at += thread_used_[u];
+    std::copy(found.begin(), found.begin() + static_cast<std::ptrdiff_t>(used),
+              out.index.begin() + static_cast<std::ptrdiff_t>(at));
   }
 }
 

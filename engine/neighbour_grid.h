@@ -1,5 +1,6 @@
 // Fixed-radius neighbour search on a uniform grid of cells as wide as the search radius.
-// Particles are counting-sorted by cell, then each particle scans the 27 cells around it;
+// Particles are counting-sorted by cell, then each particle scans the 27 cells around it
+// (skipping rows and end cells that lie wholly beyond the radius) without a branch per slot;
 // neighbour lists come out in a fixed order (cell by cell, ascending index within a cell), so the
 // sums taken over them do not depend on the thread count.
 #pragma once
@@ -34,7 +35,9 @@ class NeighbourGrid {
   std::vector<std::uint32_t> cell_start_;   // first sorted slot of each cell, size cells + 1
   std::vector<std::uint32_t> sorted_;       // particle indices sorted by cell
   std::vector<Vec3> sorted_position_;       // their positions, in the same order
+  std::vector<std::uint32_t> fill_;          // next free slot of each cell while sorting
   std::vector<std::vector<std::uint32_t>> thread_found_;  // per thread, its block's lists
+  std::vector<std::size_t> thread_used_;     // how much of each thread_found_ holds them
 };
 
 // The same answer by checking every pair: the reference the grid is tested against.

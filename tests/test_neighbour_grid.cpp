@@ -65,6 +65,55 @@ TEST(NeighbourGrid, HandlesPointsOnCellBordersAndCoincidentPoints) {
   EXPECT_EQ(fast.count(0), 1u);  // only the coincident one: distance r is not < r
 }
 
+// The documented order, straight from its definition: cells of side `radius` from the lowest
+// corner of the points, the 27 cells around i's in z, y, x order, ascending index within a
+// cell. The sums of the engine run over the lists in this order, so it must not change.
+NeighbourLists in_cell_order(const std::vector<Vec3>& x, double radius) {
+  Vec3 lo = x[0], hi = x[0];
+  for (const Vec3& v : x) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  std::int64_t dims[3];
+  for (int a = 0; a < 3; ++a) dims[a] = static_cast<std::int64_t>((hi[a] - lo[a]) * (1.0 / radius)) + 1;
+  auto cell = [&](const Vec3& v, int a) {
+    return std::min<std::int64_t>(static_cast<std::int64_t>((v[a] - lo[a]) * (1.0 / radius)), dims[a] - 1);
+  };
+  NeighbourLists nl;
+  nl.offset.assign(x.size() + 1, 0);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    for (std::int64_t z = cell(x[i], 2) - 1; z <= cell(x[i], 2) + 1; ++z)
+      for (std::int64_t y = cell(x[i], 1) - 1; y <= cell(x[i], 1) + 1; ++y)
+        for (std::int64_t c = cell(x[i], 0) - 1; c <= cell(x[i], 0) + 1; ++c)
+          for (std::size_t j = 0; j < x.size(); ++j) {
+            if (j == i || cell(x[j], 0) != c || cell(x[j], 1) != y || cell(x[j], 2) != z) continue;
+            if ((x[j] - x[i]).squaredNorm() < radius * radius) nl.index.push_back(static_cast<std::uint32_t>(j));
+          }
+    nl.offset[i + 1] = static_cast<std::uint32_t>(nl.index.size());
+  }
+  return nl;
+}
+
+TEST(NeighbourGrid, ListsComeInCellOrderExactly) {
+  // A jittered lattice as a drop is seeded, and random points; radius 2.6 spacings as in a run,
+  // plus one whose cells cut the lattice planes.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> jitter(-0.01, 0.01), u(0.0, 1.0);
+  std::vector<Vec3> lattice, random;
+  for (int z = 0; z < 9; ++z)
+    for (int y = 0; y < 9; ++y)
+      for (int x = 0; x < 9; ++x) lattice.emplace_back(x + jitter(rng), y + jitter(rng), z + jitter(rng));
+  for (int i = 0; i < 600; ++i) random.emplace_back(8 * u(rng), 8 * u(rng), 3 * u(rng));
+  for (const auto* points : {&lattice, &random}) {
+    for (double radius : {2.6, 1.0, 1.7}) {
+      NeighbourGrid grid;
+      NeighbourLists fast;
+      grid.build(*points, radius, fast);
+      const NeighbourLists want = in_cell_order(*points, radius);
+      EXPECT_EQ(fast.offset, want.offset) << "radius " << radius;
+      EXPECT_EQ(fast.index, want.index) << "radius " << radius;
+      EXPECT_GT(want.index.size(), points->size());
+    }
+  }
+}
+
 TEST(NeighbourGrid, EmptyAndSingle) {
   NeighbourGrid grid;
   NeighbourLists nl;
