@@ -12,8 +12,11 @@ namespace droplet {
 void NeighbourGrid::build(std::span<const Vec3> positions, double radius, NeighbourLists& out) {
   const std::size_t n = positions.size();
   out.offset.assign(n + 1, 0);
-  out.index.clear();
-  if (n == 0) return;
+  // out.index keeps its size from the last build: thread 0 reuses it as room to write into.
+  if (n == 0) {
+    out.index.clear();
+    return;
+  }
 
   Vec3 lo = positions[0], hi = positions[0];
   for (const Vec3& x : positions) {
@@ -93,7 +96,10 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
         const std::uint32_t begin = cell_start_[row + static_cast<std::size_t>(x0)];
         const std::uint32_t stop = cell_start_[row + static_cast<std::size_t>(x1) + 1];
         if (buf.size() < used + (stop - begin)) {
-          buf.resize(std::max(2 * buf.size(), used + (stop - begin) + 4096));
+          // Into the room the buffer already has (the lists of the last build were shorter),
+          // else twice as much.
+          const std::size_t want = used + (stop - begin);
+          buf.resize(want <= buf.capacity() ? buf.capacity() : std::max(2 * buf.size(), want + 4096));
         }
         // Branch-free: every slot is written, the count only advances for a neighbour (about
         // one slot in six is, too many for the branch predictor).
@@ -107,6 +113,32 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
       }
   };
 
+  // Room for the lists before the first build grows it step by step (each growth would hold
+  // the old and the new buffer at once, the peak of a run): the slots of the 27 cells around
+  // each particle, times 0.2: a sphere of radius 1 cell fills 0.155 of a cube of 3 cells, and a
+  // drop on the seeding lattice lists 0.18 of its slots (measured). Later builds start from the
+  // size of the last lists.
+  std::size_t expected = 0;
+  if (out.index.empty()) {
+    std::uint64_t slots = 0;
+    for (std::int64_t z = 0; z < dims[2]; ++z)
+      for (std::int64_t y = 0; y < dims[1]; ++y)
+        for (std::int64_t x = 0; x < dims[0]; ++x) {
+          const auto cell = static_cast<std::size_t>((z * dims[1] + y) * dims[0] + x);
+          const std::uint32_t here = cell_start_[cell + 1] - cell_start_[cell];
+          if (here == 0) continue;
+          std::uint64_t around = 0;
+          for (std::int64_t zz = std::max<std::int64_t>(z - 1, 0); zz <= std::min(z + 1, dims[2] - 1); ++zz)
+            for (std::int64_t yy = std::max<std::int64_t>(y - 1, 0); yy <= std::min(y + 1, dims[1] - 1); ++yy) {
+              const auto row = static_cast<std::size_t>((zz * dims[1] + yy) * dims[0]);
+              around += cell_start_[row + static_cast<std::size_t>(std::min(x + 1, dims[0] - 1)) + 1] -
+                        cell_start_[row + static_cast<std::size_t>(std::max<std::int64_t>(x - 1, 0))];
+            }
+          slots += std::uint64_t{here} * around;
+        }
+    expected = static_cast<std::size_t>(static_cast<double>(slots) * 0.2);
+  }
+
   // One pass: each thread lists the neighbours of its own contiguous block of particles, then
   // the blocks are joined in particle order, so the result does not depend on the thread count.
   const auto ni = static_cast<std::int64_t>(n);
@@ -118,7 +150,11 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
       thread_used_.assign(thread_found_.size(), 0);
     }
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    std::vector<std::uint32_t>& found = thread_found_[t];
+    // The first block comes first in the joined lists, so thread 0 writes straight into them:
+    // one thread needs no second copy of the lists, two threads half a copy.
+    std::vector<std::uint32_t>& found = t == 0 ? out.index : thread_found_[t];
+    const std::size_t room = t == 0 ? expected : expected / thread_found_.size();
+    if (found.size() < room) found.resize(room);
     std::size_t used = 0;
 #pragma omp for schedule(static) nowait
     for (std::int64_t i = 0; i < ni; ++i) {
@@ -131,14 +167,16 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
 #pragma omp single
     {
       for (std::size_t i = 0; i < n; ++i) out.offset[i + 1] += out.offset[i];
-      out.index.resize(out.offset[n]);
+      out.index.resize(out.offset[n]);  // keeps thread 0's lists, which come first
     }
     // With a static schedule thread t holds a block of lower indices than thread t + 1, so its
     // lists start after those of the threads before it. Each thread copies its own.
-    std::size_t at = 0;
-    for (std::size_t u = 0; u < t; ++u) at += thread_used_[u];
-    std::copy(found.begin(), found.begin() + static_cast<std::ptrdiff_t>(used),
-              out.index.begin() + static_cast<std::ptrdiff_t>(at));
+    if (t > 0) {
+      std::size_t at = 0;
+      for (std::size_t u = 0; u < t; ++u) at += thread_used_[u];
+      std::copy(found.begin(), found.begin() + static_cast<std::ptrdiff_t>(used),
+                out.index.begin() + static_cast<std::ptrdiff_t>(at));
+    }
   }
 }
 

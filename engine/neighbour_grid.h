@@ -36,7 +36,7 @@ class NeighbourGrid {
   std::vector<std::uint32_t> sorted_;       // particle indices sorted by cell
   std::vector<Vec3> sorted_position_;       // their positions, in the same order
   std::vector<std::uint32_t> fill_;          // next free slot of each cell while sorting
-  std::vector<std::vector<std::uint32_t>> thread_found_;  // per thread, its block's lists
+  std::vector<std::vector<std::uint32_t>> thread_found_;  // per thread > 0, its block's lists
   std::vector<std::size_t> thread_used_;     // how much of each thread_found_ holds them
 };
 
