@@ -41,11 +41,20 @@ int label_drops(const NeighbourLists& nl, Particles& p) {
   // Neighbour lists are symmetric (j lists i when i lists j), so each pair is joined once,
   // from its lower index; the labels do not depend on the order of the joins anyway (each
   // root is the lowest index of its drop, and labels go by ascending root).
+  // The root of i is found once and followed through its joins.
   for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t a = find(static_cast<std::uint32_t>(i));
     for (std::uint32_t j : nl.of(i)) {
       if (j < i) continue;
-      const std::uint32_t a = find(static_cast<std::uint32_t>(i)), b = find(j);
-      if (a != b) parent[std::max(a, b)] = std::min(a, b);  // the root is the lowest index
+      const std::uint32_t b = find(j);
+      if (a == b) continue;
+      // The root is the lowest index.
+      if (a < b) {
+        parent[b] = a;
+      } else {
+        parent[a] = b;
+        a = b;
+      }
     }
   }
   std::vector<int> label_of_root(n, -1);

@@ -1,6 +1,10 @@
 // Abe's interfacial tension (eq. 1) and the per-drop net-force correction.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <random>
+#include <vector>
+
 #include "engine/abe_tension.h"
 #include "engine/neighbour_grid.h"
 
@@ -77,6 +81,41 @@ TEST(AbeTension, NetForceOfEachDropIsRemoved) {
 
   params.remove_net_force = false;  // the paper's force as written
   for (const Vec3& v : net_tension_per_drop(params, drops, cloud.p)) EXPECT_EQ(v.norm(), 0.0);
+}
+
+// Labels by their definition: a breadth-first walk of the neighbour graph from the lowest
+// index not yet labelled, so drops are numbered in order of their lowest particle index.
+std::vector<int> labels_by_walking(const NeighbourLists& nl, std::size_t n) {
+  std::vector<int> label(n, -1);
+  int drops = 0;
+  for (std::size_t start = 0; start < n; ++start) {
+    if (label[start] >= 0) continue;
+    std::vector<std::size_t> queue{start};
+    label[start] = drops;
+    for (std::size_t q = 0; q < queue.size(); ++q)
+      for (std::uint32_t j : nl.of(queue[q]))
+        if (label[j] < 0) label[j] = drops, queue.push_back(j);
+    ++drops;
+  }
+  return label;
+}
+
+TEST(AbeTension, DropLabelsFollowTheLowestIndexOfEachDrop) {
+  // Random points at a density near the percolation threshold: many drops of every size,
+  // their particles interleaved in index order.
+  for (unsigned seed : {1u, 2u, 3u}) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    Cloud cloud;
+    for (int i = 0; i < 3000; ++i) cloud.p.add(Vec3(u(rng), u(rng), u(rng)), Vec3::Zero(), 20.0);
+    cloud.connect(0.06);
+    const int drops = label_drops(cloud.nl, cloud.p);
+    const std::vector<int> want = labels_by_walking(cloud.nl, cloud.p.size());
+    EXPECT_EQ(cloud.p.drop_label, want) << "seed " << seed;
+    EXPECT_EQ(drops, *std::max_element(want.begin(), want.end()) + 1);
+    EXPECT_GT(drops, 50);                                   // many drops
+    EXPECT_LT(drops, static_cast<int>(cloud.p.size()) / 2); // and some of them large
+  }
 }
 
 TEST(AbeTension, LoneParticleFeelsNothing) {
