@@ -3,7 +3,7 @@
 # `droplet bench` (scaling, threads, dam break, plate triangles) and the Google Benchmarks.
 # Everything goes to bench-out/ (JSON lines and text), each file headed by the machine and its
 # load. Usage: scripts/bench.sh [quick]   (quick: small sizes only, a minute or two)
-# Takes about 15 minutes on 2 cores otherwise. Timings are only as quiet as the machine:
+# Takes about 8 minutes on 2 cores otherwise (1M particles included). Timings are only as quiet as the machine:
 # check `uptime` first, and compare runs made at the same load.
 set -euo pipefail
 cd "$(dirname "$0")/.."
