@@ -39,8 +39,10 @@ struct MeshCase {
 
 // A plate as the default scene makes it (8 x 8 cells, 128 triangles); spheres of 10 mm radius
 // with 20480 and 327680 triangles (edges about 0.38 mm and 0.09 mm); the committed CAD part
-// (3376 triangles, in mm) and grooved plate (1020); a 500k-triangle plate (500 x 500 cells of
-// 0.16 x 0.06 mm, finer than the support).
+// (3376 triangles, in mm) and grooved plate (1020); the plate cut finer, 968 to 500000
+// triangles (500 x 500 cells of 0.16 x 0.06 mm is finer than the support), so more of them come
+// within reach of a point; and plates of 2 mm cells growing in area, 968 to 500000 triangles
+// (docs/performance.md).
 TriangleMesh committed(const char* file) {
   MeshImportOptions mm;
   mm.scale = 0.001;
@@ -53,8 +55,18 @@ const MeshCase kMeshes[] = {
     {"sphere320k", [] { return make_icosphere(0.01, 7, Vec3::Zero()); }},
     {"cad_part", [] { return committed("cad_part.stl"); }},
     {"grooved", [] { return committed("grooved_plate.obj"); }},
-    {"plate500k", [] { return make_slope_plate(30, 0.08, 0.03, Vec3::Zero(), 500); }},
+    {"plane1k", [] { return make_slope_plate(30, 0.08, 0.03, Vec3::Zero(), 22); }},
+    {"plane10k", [] { return make_slope_plate(30, 0.08, 0.03, Vec3::Zero(), 71); }},
+    {"plane100k", [] { return make_slope_plate(30, 0.08, 0.03, Vec3::Zero(), 224); }},
+    {"plane500k", [] { return make_slope_plate(30, 0.08, 0.03, Vec3::Zero(), 500); }},
+    // Square plates of 2 mm cells, growing in area: the triangles near a point stay the same,
+    // only the tree gets deeper (the log of the triangle count).
+    {"tiles1k", [] { return make_slope_plate(30, 22 * 2e-3, 22 * 2e-3, Vec3::Zero(), 22); }},
+    {"tiles10k", [] { return make_slope_plate(30, 71 * 2e-3, 71 * 2e-3, Vec3::Zero(), 71); }},
+    {"tiles100k", [] { return make_slope_plate(30, 224 * 2e-3, 224 * 2e-3, Vec3::Zero(), 224); }},
+    {"tiles500k", [] { return make_slope_plate(30, 500 * 2e-3, 500 * 2e-3, Vec3::Zero(), 500); }},
 };
+constexpr int kPlane500k = 8;
 
 const TriangleMesh& mesh(int m) {
   static std::map<int, TriangleMesh> cache;
@@ -168,7 +180,7 @@ const int kRegistered = [] {
           ->Unit(benchmark::kMicrosecond);
       benchmark::RegisterBenchmark(("sweep" + suffix).c_str(), BM_Sweep, make, m)->Unit(benchmark::kMicrosecond);
     }
-  for (const int m : {2, 5})
+  for (const int m : {2, kPlane500k})
     for (const auto& [name, make] : backends)
       benchmark::RegisterBenchmark((std::string("build/") + name + "/" + kMeshes[m].name).c_str(), BM_Build, make, m)
           ->Unit(benchmark::kMillisecond)

@@ -4,6 +4,7 @@
 #include <iostream>
 #include <optional>
 
+#include "cli/bench.h"
 #include "cli/calibrate.h"
 #include "cli/inspect.h"
 #include "cli/measure.h"
@@ -178,12 +179,14 @@ int main(int argc, char** argv) {
   inspect_app->add_option("--units", inspect_units, "The file's length unit: m | cm | mm | in (default m)");
   inspect_app->add_option("--up-axis", inspect_up_axis, "The file's up axis: y | z (default z)");
 
+  droplet::BenchCommand bench_command(app);  // `droplet bench` (cli/bench.cpp)
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // --help is a "parse error" with exit code 0; every real one is a usage error.
     return app.exit(e) == 0 ? 0 : kUsage;
   }
+  if (const auto code = bench_command.dispatch()) return *code;
   if (*print) {
     std::cout << droplet::scenes::default_scene_yaml();
     return 0;

@@ -9,12 +9,12 @@
 
 namespace droplet {
 
-collision::ImportedMesh import_surface(const scenes::SurfaceSpec& spec) {
+collision::ImportedMesh import_surface(const scenes::SurfaceSpec& spec, int slope_cells) {
   using Kind = scenes::SurfaceSpec::Kind;
   if (spec.kind == Kind::slope) {
     // Fine enough that no triangle is much larger than a drop (FCL then gets tight boxes).
     collision::TriangleMesh plate = collision::make_slope_plate(
-        spec.slope_deg, spec.length, spec.width, Vec3::Zero(), 8);
+        spec.slope_deg, spec.length, spec.width, Vec3::Zero(), slope_cells);
     collision::MeshReport report = collision::analyse_mesh(plate);
     collision::transform_mesh(plate, 1.0, spec.rotation_deg, spec.position);
     return {std::move(plate), std::move(report)};
@@ -31,8 +31,8 @@ collision::ImportedMesh import_surface(const scenes::SurfaceSpec& spec) {
   return imported;
 }
 
-collision::TriangleMesh build_surface(const scenes::SurfaceSpec& spec) {
-  return import_surface(spec).mesh;
+collision::TriangleMesh build_surface(const scenes::SurfaceSpec& spec, int slope_cells) {
+  return import_surface(spec, slope_cells).mesh;
 }
 
 namespace {
@@ -79,7 +79,7 @@ collision::MeshReport subset_report(const collision::TriangleMesh& subset, const
 
 }  // namespace
 
-BuiltScene build_scene(const scenes::Scene& scene) {
+BuiltScene build_scene(const scenes::Scene& scene, int slope_cells) {
   BuiltScene built;
   Model model = scene.model;  // model.surfaces: one per built surface (material overrides split)
   model.surfaces.clear();
@@ -96,7 +96,7 @@ BuiltScene build_scene(const scenes::Scene& scene) {
     const std::string where = (scene.source.empty() ? std::string("<default scene>") : scene.source.string()) +
                               ": surfaces[" + std::to_string(i) + "].";
     try {
-      collision::ImportedMesh imported = import_surface(spec);
+      collision::ImportedMesh imported = import_surface(spec, slope_cells);
       if (spec.material_overrides.empty()) {
         add(std::move(imported.mesh), std::move(imported.report), spec.material, i);
         continue;

@@ -34,3 +34,5 @@ add_dependencies(test_cli_render droplet)  # runs the real executable (DROPLET_B
 droplet_test(test_cli_inspect droplet_app)
 add_dependencies(test_cli_inspect droplet)  # runs the real executable (DROPLET_BINARY)
 droplet_test(test_contact_physics droplet_app)
+droplet_test(test_cli_bench nlohmann_json::nlohmann_json)
+add_dependencies(test_cli_bench droplet)  # runs the real executable (DROPLET_BINARY)
