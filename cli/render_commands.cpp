@@ -43,6 +43,7 @@ RenderCommands::RenderCommands(CLI::App& app, CLI::App& run) {
   render_->add_flag("--povray", povray_,
                     "POV-Ray scene per frame, povray/frame_NNNNN.pov, rendered when povray is installed");
   render_->add_flag("--movie", movie_, "Join the images into movie.mp4 (needs ffmpeg)");
+  render_->add_flag("--plots", plots_, "Also the plots of series.csv, as `droplet plot OUTDIR` makes them");
   render_->add_option(
       "--color-by", color_by_,
       "Point field to colour by (default temperature; vector fields velocity, tension by "
@@ -94,6 +95,11 @@ std::optional<int> RenderCommands::dispatch() {
       options.image.fov_deg = fov_deg_;
       if (!range_.empty()) options.image.range = parse_range(range_);
       render_output(dir_, options, std::cout);
+      if (plots_) {
+        int width = 0, height = 0;
+        parse_size(plot_size_, width, height);
+        plot_output(dir_, width, height, std::cout);
+      }
       return 0;
     } catch (const std::exception& e) {  // FrameError, SceneError, RenderError: names the input
       std::cerr << "error: " << e.what() << "\n";

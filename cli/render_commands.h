@@ -29,7 +29,7 @@ class RenderCommands {
   CLI::App* render_ = nullptr;
   CLI::App* plot_ = nullptr;
   std::string dir_;
-  bool images_ = false, surfaces_ = false, povray_ = false, movie_ = false;
+  bool images_ = false, surfaces_ = false, povray_ = false, movie_ = false, plots_ = false;
   std::string color_by_ = "temperature", size_ = "1280x720", eye_, look_at_, range_;
   double fov_deg_ = 30.0;
   std::string plot_dir_, plot_size_ = "1280x720";

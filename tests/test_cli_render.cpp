@@ -177,6 +177,20 @@ TEST_F(CliRender, PlotWritesFourPlotsOfTheRequestedSize) {
   }
 }
 
+// The README's one render command: images, surfaces, POV-Ray scenes and the plots together.
+TEST_F(CliRender, OneRenderCommandWritesEverythingWithPlots) {
+  const fs::path run = tiny_run();
+  const Result r = droplet({"render", run.string(), "--images", "--surfaces", "--povray", "--plots",
+                            "--size", "96x64"});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(droplet::render::read_png(run / "images" / "frame_00002.png").width, 96);
+  EXPECT_TRUE(fs::exists(run / "surfaces" / "water_00002.ply"));
+  EXPECT_TRUE(fs::exists(run / "povray" / "frame_00002.pov"));
+  for (const char* name : {"particles_volume.png", "temperature.png", "contact_angles.png", "speed.png"}) {
+    EXPECT_EQ(droplet::render::read_png(run / "plots" / name).width, 1280) << name;
+  }
+}
+
 TEST_F(CliRender, RunWithImagesWritesOnePerFrameAndSaysWhatItCost) {
   const fs::path run = tiny_run({"--images", "--size", "320x180"});
   for (const char* name : {"frame_00000.png", "frame_00001.png", "frame_00002.png"})
