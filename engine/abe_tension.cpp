@@ -6,7 +6,7 @@
 namespace droplet {
 
 void compute_abe_tension(const TensionParams& params, int neighbour_threshold,
-                         const NeighbourLists& nl, Particles& p) {
+                         const NeighbourLists& nl, Particles& p, std::span<const double> surface_c) {
   const auto n = static_cast<std::int64_t>(p.size());
 #pragma omp parallel for schedule(static)
   for (std::int64_t ii = 0; ii < n; ++ii) {
@@ -26,7 +26,11 @@ void compute_abe_tension(const TensionParams& params, int neighbour_threshold,
     const double fade = params.threshold_ramp > 0.0
                             ? std::min(1.0, (neighbour_threshold - count) / params.threshold_ramp)
                             : 1.0;
-    p.tension[i] = (fade * params.c / count) * (inward / length);
+    const int surface = p.wall_surface[i];
+    const double c = surface >= 0 && static_cast<std::size_t>(surface) < surface_c.size()
+                         ? surface_c[static_cast<std::size_t>(surface)]
+                         : params.c;
+    p.tension[i] = (fade * c / count) * (inward / length);
   }
 }
 

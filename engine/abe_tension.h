@@ -10,6 +10,7 @@
 // feel it (docs/model.md).
 #pragma once
 
+#include <span>
 #include <vector>
 
 #include "engine/model.h"
@@ -18,9 +19,13 @@
 
 namespace droplet {
 
-// Reads position, neighbour_count. Writes tension (the paper's F_i, before any correction).
+// Reads position, neighbour_count, wall_surface. Writes tension (the paper's F_i, before any
+// correction). `surface_c` (N, one per surface, may be empty): the c of a particle whose
+// nearest surface within reach is k is surface_c[k] (per-surface wettability, beyond the
+// paper); every other particle uses params.c.
 void compute_abe_tension(const TensionParams& params, int neighbour_threshold,
-                         const NeighbourLists& nl, Particles& p);
+                         const NeighbourLists& nl, Particles& p,
+                         std::span<const double> surface_c = {});
 
 // Labels the connected drops (components of the neighbour graph) 0, 1, ... in order of their
 // lowest particle index; writes drop_label and returns the number of drops.

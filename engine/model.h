@@ -78,6 +78,9 @@ struct SurfaceMaterial {
   double conductivity_l = 0.1;   // 1/s, the paper's l (0 < l < 1)
   double friction = 0.0;         // 1/s, rate at which touching particles lose tangential speed
   double restitution = 0.0;      // fraction of the normal velocity kept on impact
+  // N, beyond the paper: Abe's c for the particles within reach of this surface (wall_surface),
+  // so each surface has a wettability of its own; < 0 = the model's c (docs/model.md, 3).
+  double tension_c = -1.0;
 };
 
 struct Model {

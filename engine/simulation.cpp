@@ -46,6 +46,12 @@ Simulation::Simulation(Model model, std::unique_ptr<collision::ContactBackend> s
   if (solids_ && solids_->surface_count() != model_.surfaces.size()) {
     throw std::invalid_argument("Simulation: one SurfaceMaterial per collision surface expected");
   }
+  for (const SurfaceMaterial& m : model_.surfaces) {
+    if (m.tension_c >= 0.0) surface_tension_c_.assign(model_.surfaces.size(), model_.tension.c);
+  }
+  for (std::size_t k = 0; k < surface_tension_c_.size(); ++k) {
+    if (model_.surfaces[k].tension_c >= 0.0) surface_tension_c_[k] = model_.surfaces[k].tension_c;
+  }
   // Forces of the initial state, so the first half kick has an acceleration to use.
   previous_position_ = particles_.position;
   resolve_contacts(0.0);
@@ -210,7 +216,8 @@ void Simulation::compute_forces() {
   }
   {
     StageTimer timer(profile_.tension);
-    compute_abe_tension(model_.tension, constants_.neighbour_threshold, neighbours_, particles_);
+    compute_abe_tension(model_.tension, constants_.neighbour_threshold, neighbours_, particles_,
+                        surface_tension_c_);
     const int drops = label_drops(neighbours_, particles_);
     net_tension_ = net_tension_per_drop(model_.tension, drops, particles_);
     spread_contact_line_friction(model_.drag, constants_.kernel, model_.fluid.particle_spacing,

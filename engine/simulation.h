@@ -71,6 +71,8 @@ class Simulation {
   std::vector<Vec3> net_tension_;
   std::vector<double> heat_scratch_;
   std::vector<double> line_friction_scratch_;
+  // N, Abe's c near each surface (SurfaceMaterial::tension_c); empty when no surface sets one
+  std::vector<double> surface_tension_c_;
   std::vector<std::uint8_t> erase_flags_;
   std::vector<Vec3> previous_position_;  // m, before the last drift: the side of open surfaces
   double time_ = 0.0;

@@ -15,7 +15,9 @@ double automatic_sound_speed(const Model& model, double largest_drop_size) {
   const double dx = model.fluid.particle_spacing;
   const double rho0 = model.fluid.rest_density;
   const double gravity_speed = 10.0 * std::sqrt(2.0 * g * std::max(largest_drop_size, dx));
-  const double tension_pressure = std::abs(model.tension.c) / (40.0 * dx * dx);
+  double c = std::abs(model.tension.c);
+  for (const SurfaceMaterial& m : model.surfaces) c = std::max(c, m.tension_c);  // < 0: unset
+  const double tension_pressure = c / (40.0 * dx * dx);
   const double tension_speed = std::sqrt(100.0 * tension_pressure / rho0);
   return std::max({gravity_speed, tension_speed, 1e-3});
 }

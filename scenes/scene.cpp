@@ -378,6 +378,7 @@ void read_material(std::vector<Key>& keys, SurfaceMaterial& m) {
   keys.push_back(num("conductivity_l", m.conductivity_l, Range{0.0, 1.0, false, true}, "1/s"));
   keys.push_back(num("friction", m.friction, kNonNegative, "1/s"));
   keys.push_back(num("restitution", m.restitution, kUnit));
+  keys.push_back(num("tension_c", m.tension_c, kNonNegative, "N"));
 }
 
 // A list of names (of parts or materials in a mesh file): non-empty texts, none twice.
@@ -478,7 +479,7 @@ SurfaceSpec read_surface(const Field& f, const std::filesystem::path& base) {
            read_material(material_keys, o.material);
            const Field entry{k.ctx, kv.second, std::move(p), line};
            if (!kv.second.IsMap())
-             entry.fail("expected a map of temperature, conductivity_l, friction, restitution, got " +
+             entry.fail("expected a map of temperature, conductivity_l, friction, restitution, tension_c, got " +
                         describe(kv.second));
            read_map(entry, material_keys);
            s.material_overrides.push_back(std::move(o));
@@ -487,6 +488,9 @@ SurfaceSpec read_surface(const Field& f, const std::filesystem::path& base) {
   if (!f.node.IsMap())
     f.fail("expected a map (a slope, or a mesh: surface), got " + describe(f.node));
   read_map(f, keys);
+  if (s.contact_angle_deg && s.material.tension_c >= 0.0)
+    f.fail("contact_angle_deg and tension_c both set; expected one of them (the angle is "
+           "reached by calibrating c)");
   return s;
 }
 
@@ -961,13 +965,16 @@ std::string to_yaml(const Scene& s) {
     o << "    conductivity_l: " << fmt(su.material.conductivity_l) << "\n";
     o << "    friction: " << fmt(su.material.friction) << "\n";
     o << "    restitution: " << fmt(su.material.restitution) << "\n";
+    if (su.material.tension_c >= 0.0) o << "    tension_c: " << fmt(su.material.tension_c) << "\n";
     if (su.contact_angle_deg) o << "    contact_angle_deg: " << fmt(*su.contact_angle_deg) << "\n";
     if (!su.material_overrides.empty()) o << "    material_overrides:\n";
     for (const SurfaceSpec::MaterialOverride& mo : su.material_overrides) {
       o << "      " << quoted(mo.name) << ": { temperature: " << fmt(mo.material.temperature)
         << ", conductivity_l: " << fmt(mo.material.conductivity_l)
         << ", friction: " << fmt(mo.material.friction)
-        << ", restitution: " << fmt(mo.material.restitution) << " }\n";
+        << ", restitution: " << fmt(mo.material.restitution);
+      if (mo.material.tension_c >= 0.0) o << ", tension_c: " << fmt(mo.material.tension_c);
+      o << " }\n";
     }
   }
   o << "stop_when_evaporated: " << (s.stop_when_evaporated ? "true" : "false") << "\n";

@@ -4,11 +4,14 @@
 # gives the PTFE surface parameters of its own, so the file is split into two collision
 # surfaces at load: the steel half is warm (40 degC) and slows touching particles (friction
 # 30 1/s), the PTFE half is at air temperature and frictionless. (Two surfaces loading the
-# file with `materials: [steel]` and `materials: [ptfe]` would do the same.) (Tension c, i.e.
-# the wettability, is one for the whole scene for now.) Tilted 15 degrees about y, the drop
-# starts on the steel 8 mm before the border, creeps down warming up (reaching the border at
-# about 0.08 s), speeds up on the PTFE and runs off the lower edge at about 0.18 s (measured),
-# where the run ends (no particle left). All keys: docs/scene-format.md.
+# file with `materials: [steel]` and `materials: [ptfe]` would do the same.) The PTFE is also
+# less wettable: its tension_c (Abe's c for the particles within reach of it) is 3x the
+# model's. Tilted 15 degrees about y, the drop starts on the steel 8 mm before the border,
+# creeps down warming up at a cap angle of 31-64 deg (0.04-0.08 s), reaches the border at about
+# 0.08 s, beads up on the PTFE (58-150 deg, 10-45 contact particles instead of 55-90; with the
+# model's c there it stays at 31-38 deg) while it speeds up, and runs off the lower edge at
+# about 0.17 s (measured), where the run ends (no particle left). All keys:
+# docs/scene-format.md.
 name: two-materials
 threads: 0                       # worker threads; 0 = all hardware threads
 
@@ -69,5 +72,6 @@ surfaces:
       ptfe:                      # starts from the surface's values above
         temperature: 20.0        # degC: at air temperature
         friction: 0.0            # 1/s: slippery
+        tension_c: 2.4e-4        # N: Abe's c near the PTFE, 3x model.tension_c (beads up)
 
 stop_when_evaporated: true       # end early once every particle has evaporated

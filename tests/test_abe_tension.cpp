@@ -127,5 +127,34 @@ TEST(AbeTension, LoneParticleFeelsNothing) {
   EXPECT_EQ(label_drops(cloud.nl, cloud.p), 1);
 }
 
+// Per-surface wettability: a particle whose nearest surface within reach is k uses that
+// surface's c; the others keep the model's.
+TEST(AbeTension, ParticlesNearASurfaceUseItsC) {
+  Cloud cloud;
+  const double dx = 1e-3;
+  cloud.add_lattice_ball(Vec3::Zero(), 4, dx);
+  cloud.connect(2.6 * dx);
+  TensionParams params;
+  params.c = 1e-4;
+  compute_abe_tension(params, 60, cloud.nl, cloud.p);
+  const std::vector<Vec3> plain = cloud.p.tension;
+  for (std::size_t i = 0; i < cloud.p.size(); ++i) {
+    cloud.p.wall_surface[i] = cloud.p.position[i].z() < 0 ? 1 : -1;  // the lower half "near" surface 1
+  }
+  const std::vector<double> surface_c = {5e-5, 3e-4};
+  compute_abe_tension(params, 60, cloud.nl, cloud.p, surface_c);
+  int scaled = 0;
+  for (std::size_t i = 0; i < cloud.p.size(); ++i) {
+    if (plain[i].norm() == 0.0) continue;
+    if (cloud.p.wall_surface[i] == 1) {
+      EXPECT_NEAR((cloud.p.tension[i] - 3.0 * plain[i]).norm(), 0.0, 1e-18) << i;
+      ++scaled;
+    } else {
+      EXPECT_EQ(cloud.p.tension[i], plain[i]) << i;
+    }
+  }
+  EXPECT_GT(scaled, 20);
+}
+
 }  // namespace
 }  // namespace droplet

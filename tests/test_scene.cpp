@@ -89,6 +89,7 @@ void expect_same(const Scene& a, const Scene& b) {
     EXPECT_EQ(s.material.conductivity_l, t.material.conductivity_l);
     EXPECT_EQ(s.material.friction, t.material.friction);
     EXPECT_EQ(s.material.restitution, t.material.restitution);
+    EXPECT_EQ(s.material.tension_c, t.material.tension_c);
     EXPECT_EQ(s.contact_angle_deg, t.contact_angle_deg);
   }
 }
@@ -681,6 +682,23 @@ TEST(SceneMeshImport, ErrorsNameTheSurfaceTheFieldAndWhatIsExpected) {
             "--set surfaces.0.scale); expected one of them");
 }
 
+TEST(SceneSurfaces, TensionCPerSurfaceAndNotWithAContactAngle) {
+  const Scene s = parse_scene("surfaces:\n  - { slope_deg: 0, tension_c: 1.5e-4 }\n  - { slope_deg: 10 }\n",
+                              "/data/x.yaml");
+  EXPECT_EQ(s.surfaces.at(0).material.tension_c, 1.5e-4);
+  EXPECT_EQ(s.model.surfaces.at(0).tension_c, 1.5e-4);
+  EXPECT_LT(s.model.surfaces.at(1).tension_c, 0.0);
+  EXPECT_EQ(parse_scene(to_yaml(s), "/data/y.yaml").surfaces.at(0).material.tension_c, 1.5e-4);
+  try {
+    parse_scene("surfaces:\n  - { slope_deg: 0, tension_c: 1e-4, contact_angle_deg: 90 }\n", "scenes/x.yaml");
+    ADD_FAILURE() << "expected a SceneError";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("contact_angle_deg and tension_c both set"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("scenes/x.yaml:2: surfaces[0]"), std::string::npos) << e.what();
+  }
+}
+
 TEST(SceneMeshImport, MaterialOverridesStartFromTheSurfaceAndRoundTrip) {
   const Scene s = parse_scene(
       "surfaces:\n"
@@ -688,7 +706,7 @@ TEST(SceneMeshImport, MaterialOverridesStartFromTheSurfaceAndRoundTrip) {
       "    temperature: 40\n"
       "    friction: 30\n"
       "    material_overrides:\n"
-      "      ptfe: { friction: 0 }\n"
+      "      ptfe: { friction: 0, tension_c: 2.0e-4 }\n"
       "      \"glass 2\": { temperature: 25, conductivity_l: 0.2, restitution: 0.5 }\n",
       "/data/x.yaml");
   const SurfaceSpec& su = s.surfaces.at(0);
@@ -696,6 +714,8 @@ TEST(SceneMeshImport, MaterialOverridesStartFromTheSurfaceAndRoundTrip) {
   EXPECT_EQ(su.material_overrides[0].name, "ptfe");
   EXPECT_EQ(su.material_overrides[0].material.temperature, 40.0);  // from the surface
   EXPECT_EQ(su.material_overrides[0].material.friction, 0.0);
+  EXPECT_EQ(su.material_overrides[0].material.tension_c, 2.0e-4);
+  EXPECT_LT(su.material.tension_c, 0.0);  // not set: the model's c
   EXPECT_EQ(su.material_overrides[1].name, "glass 2");
   EXPECT_EQ(su.material_overrides[1].material.temperature, 25.0);
   EXPECT_EQ(su.material_overrides[1].material.conductivity_l, 0.2);
@@ -712,6 +732,7 @@ TEST(SceneMeshImport, MaterialOverridesStartFromTheSurfaceAndRoundTrip) {
     EXPECT_EQ(a.material.conductivity_l, b.material.conductivity_l);
     EXPECT_EQ(a.material.friction, b.material.friction);
     EXPECT_EQ(a.material.restitution, b.material.restitution);
+    EXPECT_EQ(a.material.tension_c, b.material.tension_c);
   }
 }
 
@@ -729,7 +750,7 @@ TEST(SceneMeshImport, MaterialOverrideErrorsNameTheMaterialAndField) {
        "scenes/x.yaml:4: surfaces[0].material_overrides.ptfe.conductivity_l: must be in [0, 1) 1/s, got 2"},
       {"surfaces:\n  - mesh: a.obj\n    material_overrides:\n      ptfe: 3\n",
        "scenes/x.yaml:4: surfaces[0].material_overrides.ptfe: expected a map of temperature, "
-       "conductivity_l, friction, restitution, got \"3\""},
+       "conductivity_l, friction, restitution, tension_c, got \"3\""},
   };
   for (const auto& [yaml, expected] : cases) EXPECT_EQ(error_of(yaml), expected) << yaml;
 }

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "cli/setup.h"
+#include "engine/measure.h"
 #include "scenes/scene.h"
 
 namespace droplet {
@@ -172,6 +173,34 @@ TEST(SimulationDeterminism, ContactLineFrictionIsTheSameOnOneAndTwoThreads) {
   const auto one = state_after(1, 200, scenes::CollisionBackend::fcl, 1.0);
   EXPECT_EQ(one, state_after(2, 200, scenes::CollisionBackend::fcl, 1.0));
   EXPECT_NE(one, state_after(1, 200));  // and it does act
+}
+
+// Per-surface wettability on the committed two-material plate: the drop beads up when it runs
+// from the steel onto the PTFE, whose tension_c is 3x the model's (scenes/two_materials.yaml).
+// Measured: cap angle 46-64 deg at 0.05-0.08 s on the steel, 58-150 deg (mean 99) at 0.09-0.16 s
+// on the PTFE, against 31-38 deg there with the model's c. Margin: the PTFE mean must be 20 deg
+// above the steel mean (half the measured gap).
+TEST(SimulationModel, DropBeadsUpOnTheLessWettableMaterial) {
+  omp_set_num_threads(1);
+  scenes::Scene scene = scenes::load_scene(std::string(DROPLET_SOURCE_DIR) + "/scenes/two_materials.yaml");
+  scene.model.heat.evaporation_temperature = 100.0;
+  BuiltScene built = build_scene(scene);
+  Simulation& sim = *built.simulation;
+  const MeasureSettings settings = measure_settings(sim.model(), sim.constants());
+  double steel = 0.0, ptfe = 0.0;
+  int n_steel = 0, n_ptfe = 0;
+  for (double t = 0.05; t <= 0.155; t += 0.01) {
+    while (sim.time() < t) sim.step();
+    const DropMeasures d = measure_drop(sim.particles(), settings);
+    if (!std::isfinite(d.contact_angle_deg)) continue;
+    const double x = centroid(sim.particles()).x();
+    if (x < -1.0e-3) steel += d.contact_angle_deg, ++n_steel;
+    if (x > 1.0e-3) ptfe += d.contact_angle_deg, ++n_ptfe;
+  }
+  ASSERT_GE(n_steel, 2);
+  ASSERT_GE(n_ptfe, 4);
+  EXPECT_GT(ptfe / n_ptfe, steel / n_steel + 20.0)
+      << "steel " << steel / n_steel << " deg, ptfe " << ptfe / n_ptfe << " deg";
 }
 
 TEST(SimulationModel, TensionPerLengthIsCTimesTheSpacing) {
