@@ -21,6 +21,10 @@ struct FluidParams {
   double cfl = 0.25;                   // Courant number of the adaptive time step
   double max_time_step = 1.0e-3;       // s, upper bound of the adaptive time step
   Vec3 gravity{0.0, 0.0, -9.81};       // m/s^2
+  // s, beyond the paper: gravity grows linearly from 0 to full over this time, so a drop seeded
+  // as a sphere sinks into its shape instead of slumping and splashing (docs/model.md, 1);
+  // 0 = full gravity from the start.
+  double gravity_ramp_time = 0.0;
 };
 
 // Abe et al. interfacial tension, eq. (1): F_i = (c / N_i) * unit direction into the drop.

@@ -225,7 +225,10 @@ void Simulation::compute_forces() {
                                  line_friction_scratch_);
   }
   StageTimer timer(profile_.forces);
-  compute_fluid_forces(model_, constants_, neighbours_, net_tension_, particles_);
+  // Gravity ramped up from the start (FluidParams::gravity_ramp_time), at the step's start time.
+  const double ramp = model_.fluid.gravity_ramp_time;
+  const double gravity_scale = ramp > 0.0 ? std::min(1.0, time_ / ramp) : 1.0;
+  compute_fluid_forces(model_, constants_, neighbours_, net_tension_, particles_, gravity_scale);
 }
 
 void Simulation::heat_and_evaporate(double dt) {

@@ -73,7 +73,7 @@ void compute_density(const Model& model, const SphConstants& k, const NeighbourL
 }
 
 void compute_fluid_forces(const Model& model, const SphConstants& k, const NeighbourLists& nl,
-                          std::span<const Vec3> net_tension, Particles& p) {
+                          std::span<const Vec3> net_tension, Particles& p, double gravity_scale) {
   const double m = k.particle_mass;
   const double h = k.kernel.h();
   const double eta2 = 0.01 * h * h;
@@ -89,7 +89,7 @@ void compute_fluid_forces(const Model& model, const SphConstants& k, const Neigh
     const Vec3& vi = p.velocity[i];
     const double rhoi = p.density[i];
     const double pi_term = p.pressure[i] / (rhoi * rhoi);
-    Vec3 a = model.fluid.gravity;
+    Vec3 a = gravity_scale * model.fluid.gravity;
     for (std::uint32_t j : nl.of(i)) {
       const Vec3 xij = xi - p.position[j];
       const double r = xij.norm();

@@ -35,8 +35,10 @@ void compute_density(const Model& model, const SphConstants& k, const NeighbourL
 
 // Reads position, velocity, density, pressure, wall_*, tension. Writes acceleration:
 // gravity + pressure + viscosity + wall pressure + (tension - net_tension[drop]) / m.
+// `gravity_scale` multiplies model.fluid.gravity (FluidParams::gravity_ramp_time).
 void compute_fluid_forces(const Model& model, const SphConstants& k, const NeighbourLists& nl,
-                          std::span<const Vec3> net_tension, Particles& p);
+                          std::span<const Vec3> net_tension, Particles& p,
+                          double gravity_scale = 1.0);
 
 // The largest stable step: CFL on sound + flow speed, force and viscous limits (docs/model.md).
 double stable_time_step(const Model& model, const SphConstants& k, const Particles& p);

@@ -615,6 +615,7 @@ Scene read_scene(const Field& root, const std::filesystem::path& base) {
                                     num("cfl", fl.cfl, Range{0.0, 1.0, true, false}),
                                     num("max_time_step", fl.max_time_step, kPositive, "s"),
                                     vec("gravity", fl.gravity, kAny, "m/s^2"),
+                                    num("gravity_ramp_time", fl.gravity_ramp_time, kNonNegative, "s"),
                                 });
                   }),
           section("air",
@@ -909,6 +910,7 @@ std::string to_yaml(const Scene& s) {
   o << "  cfl: " << fmt(f.cfl) << "\n";
   o << "  max_time_step: " << fmt(f.max_time_step) << "\n";
   o << "  gravity: ", emit_vec(o, f.gravity);
+  o << "  gravity_ramp_time: " << fmt(f.gravity_ramp_time) << "\n";
   o << "air:\n";
   o << "  temperature: " << fmt(m.heat.air_temperature) << "\n";
   o << "model:\n";

@@ -38,6 +38,7 @@ void expect_same(const Scene& a, const Scene& b) {
   EXPECT_EQ(m.fluid.cfl, n.fluid.cfl);
   EXPECT_EQ(m.fluid.max_time_step, n.fluid.max_time_step);
   EXPECT_EQ(m.fluid.gravity, n.fluid.gravity);
+  EXPECT_EQ(m.fluid.gravity_ramp_time, n.fluid.gravity_ramp_time);
   EXPECT_EQ(m.tension.c, n.tension.c);
   EXPECT_EQ(m.tension.neighbour_threshold, n.tension.neighbour_threshold);
   EXPECT_EQ(m.tension.remove_net_force, n.tension.remove_net_force);
@@ -120,6 +121,7 @@ fluid:
   cfl: 0.4
   max_time_step: 5.0e-4
   gravity: [0.1, -0.2, -9.7]
+  gravity_ramp_time: 0.15
 air: { temperature: 41.5 }
 model:
   tension_c: 7.2e-5
@@ -226,6 +228,7 @@ TEST(SceneKeys, EveryDocumentedKeyLandsInItsField) {
   EXPECT_EQ(m.fluid.cfl, 0.4);
   EXPECT_EQ(m.fluid.max_time_step, 5.0e-4);
   EXPECT_EQ(m.fluid.gravity, Vec3(0.1, -0.2, -9.7));
+  EXPECT_EQ(m.fluid.gravity_ramp_time, 0.15);
   EXPECT_EQ(m.heat.air_temperature, 41.5);
   EXPECT_EQ(m.tension.c, 7.2e-5);
   EXPECT_EQ(m.tension.neighbour_threshold, 17);
