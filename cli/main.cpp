@@ -82,6 +82,12 @@ int run_command(const std::string& scene_file, std::string output_dir,
               << output_dir << ")\n"
               << "  scene.yaml           the scene as run (rerun: droplet run " << output_dir
               << "/scene.yaml)\n";
+    if (options.images) {
+      std::cout << "  images/frame_*.png   pseudo-colour pictures, one per frame (--color-by: "
+                << options.images->color_by << ")\n";
+    }
+    std::cout << "pictures: droplet render " << output_dir
+              << " --images --surfaces --povray --plots   (water surfaces, POV-Ray, plots)\n";
     return 0;
   } catch (const scenes::SceneError& e) {
     std::cerr << "error: " << e.what() << "\n";
