@@ -4,8 +4,11 @@
 # to level and a 6 mm lip ending at x = 18.2 mm, z = 1.9 mm (scripts/make-meshes.py).
 # Drop 0 starts on the flat moving at 0.15 m/s towards the rounded edge; drop 1 sits on the
 # slope. Frictionless, no contact-angle drag: both slide down at about g sin 30 = 4.9 m/s^2,
-# over the lower fillet and the lip and fall off its end (out of the domain, where they are
-# removed) at about 0.13 s and 0.17 s (measured), where the run ends (no particle left). Nothing heats or evaporates. All keys: docs/scene-format.md.
+# towards the lower fillet and the lip. Warm air (40 degC) and a warm part (45 degC), with heat
+# running 200 times faster than in the paper, heat the 20 degC drops while they slide: the
+# first particle evaporates (30 degC) at about 0.06 s and the last at 0.134 s (measured), on the
+# part, before either drop reaches the lip (without heat they fall off its end at about 0.13 s
+# and 0.17 s). The run ends when no particle is left. All keys: docs/scene-format.md.
 name: cad-part
 threads: 0                       # worker threads; 0 = all hardware threads
 
@@ -32,7 +35,7 @@ fluid:                           # water, weakly compressible SPH (Monaghan 1992
   gravity: [0.0, 0.0, -9.81]     # m/s^2
 
 air:
-  temperature: 20.0              # degC, t_a: as the drops and the part, no heat flows
+  temperature: 40.0              # degC, t_a: warmer than the drops
 
 model:
   tension_c: 8.0e-5              # N, c of Abe et al. eq. (1)
@@ -41,8 +44,8 @@ model:
   drag_kr: 0.0                   # N, k_r of Sato et al. eq. (2); 0 = no contact-angle drag
   drag_velocity_epsilon: 1.0e-3  # m/s, regularises the velocity direction near v = 0
   conductivity_k: 0.601          # 1/s, k of Hirayama et al. (particle to particle)
-  evaporation_temperature: 100.0   # degC
-  heat_time_scale: 1.0            # multiplies dt in the heat equations (1 = the paper)
+  evaporation_temperature: 30.0    # degC
+  heat_time_scale: 200.0          # multiplies dt in the heat equations (1 = the paper): fast, to evaporate within the slide
   neighbour_heat_rule: paper     # paper (one-sided, as published) | symmetric
 
 # Drop 0: on the flat (z = 18 mm), radius + dx/2 = 1.365 mm above it, 3 mm before the edge
@@ -67,7 +70,7 @@ surfaces:
     up_axis: z                   # and z up, as exported
     position: [0.0, 0.0, 0.0]    # m
     rotation_deg: [0.0, 0.0, 0.0]  # deg
-    temperature: 20.0            # degC, t_s
+    temperature: 45.0            # degC, t_s: a warm part
     conductivity_l: 0.05         # 1/s, l of Hirayama et al. (surface to particle)
     friction: 0.0                # 1/s, frictionless: the drops slide freely
     restitution: 0.0             # fraction of normal velocity kept on impact

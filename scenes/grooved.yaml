@@ -5,7 +5,10 @@
 # the fluid cannot enter, the three wider ones are grooves a particle fits in. The plate is
 # tilted 15 degrees about y here (rotation_deg), so it descends towards +x and the drop,
 # starting 12 mm up-slope from the centre, slides across the grooves at up to g sin 15 =
-# 2.5 m/s^2 (about 22 mm in 0.14 s, measured). Frictionless, no drag, no heat. All keys: docs/scene-format.md.
+# 2.5 m/s^2 (about 22 mm in 0.14 s without heat, measured). Frictionless, no drag. Warm air
+# (40 degC) and plate (45 degC), heat 200 times faster than in the paper: the drop evaporates
+# (30 degC) while it crosses the grooves, from about 0.06 s to 0.131 s (measured), with no
+# particle left behind in a groove. All keys: docs/scene-format.md.
 name: grooved
 threads: 0                       # worker threads; 0 = all hardware threads
 
@@ -32,7 +35,7 @@ fluid:                           # water, weakly compressible SPH (Monaghan 1992
   gravity: [0.0, 0.0, -9.81]     # m/s^2
 
 air:
-  temperature: 20.0              # degC, t_a: as the drop and the plate, no heat flows
+  temperature: 40.0              # degC, t_a: warmer than the drop
 
 model:
   tension_c: 8.0e-5              # N, c of Abe et al. eq. (1)
@@ -41,8 +44,8 @@ model:
   drag_kr: 0.0                   # N, k_r of Sato et al. eq. (2); 0 = no contact-angle drag
   drag_velocity_epsilon: 1.0e-3  # m/s, regularises the velocity direction near v = 0
   conductivity_k: 0.601          # 1/s, k of Hirayama et al. (particle to particle)
-  evaporation_temperature: 100.0   # degC
-  heat_time_scale: 1.0            # multiplies dt in the heat equations (1 = the paper)
+  evaporation_temperature: 30.0    # degC
+  heat_time_scale: 200.0          # multiplies dt in the heat equations (1 = the paper): fast, to evaporate within the slide
   neighbour_heat_rule: paper     # paper (one-sided, as published) | symmetric
 
 # The centre sits radius + dx/2 = 1.665 mm above the plate along its normal (sin 15, 0, cos 15),
@@ -59,7 +62,7 @@ surfaces:
     units: mm                    # the file is in millimetres
     position: [0.0, 0.0, 0.0]    # m
     rotation_deg: [0.0, 15.0, 0.0]  # deg: tilted 15 degrees, descending towards +x
-    temperature: 20.0            # degC, t_s
+    temperature: 45.0            # degC, t_s: a warm plate
     conductivity_l: 0.05         # 1/s
     friction: 0.0                # 1/s
     restitution: 0.0             # fraction of normal velocity kept on impact

@@ -201,12 +201,12 @@ TEST(ContactBackends, CadPartRunIsBitIdenticalOnFclAndBullet) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Sharp edges, grooves and concave corners: the committed CAD part (a closed solid) and grooved
-// plate (an open sheet), through their own scenes, shortened.
+// Sharp edges, grooves and concave corners: the committed CAD part (a closed solid), grooved
+// plate and two-material plate (open sheets), through their own scenes, whole: the drops slide
+// and evaporate on the mesh, and every output frame is checked.
 
 struct HardScene {
   const char* file;
-  double end;  // s, shortened
 };
 
 class ContactHardGeometry : public testing::TestWithParam<HardScene> {};
@@ -230,7 +230,8 @@ TEST_P(ContactHardGeometry, NothingInsideTheSolidOrFasterThanItCouldFall) {
   // The side of the open surfaces each particle starts on (all front).
   double fastest = 0, closest = std::numeric_limits<double>::infinity();
   double next_frame = 0;
-  while (sim.time() < hs.end && p.size() > 0) {
+  const std::size_t initial = p.size();
+  while (sim.time() < scene.time.end && p.size() > 0) {
     sim.step();
     if (sim.time() < next_frame) continue;
     next_frame += scene.time.output_interval;
@@ -245,12 +246,17 @@ TEST_P(ContactHardGeometry, NothingInsideTheSolidOrFasterThanItCouldFall) {
       ASSERT_LT(p.velocity[i].norm(), speed_bound) << "particle " << p.id[i] << " at t = " << sim.time();
     }
   }
-  std::printf("%s: fastest %.3f m/s (bound %.3f), closest to the solid %.3g dx\n", hs.file, fastest, speed_bound,
-              closest / scene.model.fluid.particle_spacing);
+  std::printf("%s: fastest %.3f m/s (bound %.3f), closest to the solid %.3g dx, evaporated %zu of %zu by %.3f s\n",
+              hs.file, fastest, speed_bound, closest / scene.model.fluid.particle_spacing, sim.evaporated(), initial,
+              sim.time());
+  // They evaporated on the mesh: every particle, none having left the domain (fallen off).
+  EXPECT_EQ(sim.evaporated(), initial);
+  EXPECT_EQ(sim.left_domain(), 0u);
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, ContactHardGeometry,
-                         testing::Values(HardScene{"cad_part.yaml", 0.06}, HardScene{"grooved.yaml", 0.05}),
+                         testing::Values(HardScene{"cad_part.yaml"}, HardScene{"grooved.yaml"},
+                                         HardScene{"two_materials.yaml"}),
                          [](const testing::TestParamInfo<HardScene>& scene_info) {
                            std::string name = scene_info.param.file;
                            return name.substr(0, name.find('.'));
