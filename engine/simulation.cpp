@@ -148,7 +148,10 @@ void Simulation::resolve_contacts(double dt) {
       }
     }
     collision::TriangleCandidates& candidates = p.probe_candidates[i];
-    if (candidates.count < 0 || (p.position[i] - p.probe_anchor[i]).norm() > skin) {
+    // An overflowed list (count < 0: more triangles in reach than it holds) stays valid too
+    // until the particle has moved a skin: it only says "probe the whole tree", and looking the
+    // triangles up again every step found the same overflow (docs/collision.md).
+    if ((p.position[i] - p.probe_anchor[i]).norm() > skin) {
       solids_->find_candidates(p.position[i], reach, candidates);
       p.probe_anchor[i] = p.position[i];
     }
