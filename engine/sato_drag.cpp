@@ -1,6 +1,5 @@
 #include "engine/sato_drag.h"
 
-#include <algorithm>
 #include <cmath>
 
 namespace droplet {
@@ -18,7 +17,7 @@ void spread_contact_line_friction(const DragParams& params, const CubicSplineKer
                                   double particle_spacing, int neighbour_threshold,
                                   const NeighbourLists& nl, Particles& p,
                                   std::vector<double>& scratch) {
-  std::fill(p.line_friction.begin(), p.line_friction.end(), 0.0);
+  // Off, line_friction is never read (apply_sato_drag): nothing to do in the step.
   if (params.contact_line_friction <= 0.0) return;
   const auto n = static_cast<std::int64_t>(p.size());
   const double eps2 = params.velocity_epsilon * params.velocity_epsilon;

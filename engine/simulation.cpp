@@ -1,5 +1,6 @@
 #include "engine/simulation.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -46,11 +47,11 @@ Simulation::Simulation(Model model, std::unique_ptr<collision::ContactBackend> s
   if (solids_ && solids_->surface_count() != model_.surfaces.size()) {
     throw std::invalid_argument("Simulation: one SurfaceMaterial per collision surface expected");
   }
-  for (const SurfaceMaterial& m : model_.surfaces) {
-    if (m.tension_c >= 0.0) surface_tension_c_.assign(model_.surfaces.size(), model_.tension.c);
-  }
-  for (std::size_t k = 0; k < surface_tension_c_.size(); ++k) {
-    if (model_.surfaces[k].tension_c >= 0.0) surface_tension_c_[k] = model_.surfaces[k].tension_c;
+  // Abe's c near each surface, only when some surface sets its own (else the model's c for all).
+  const auto sets_c = [](const SurfaceMaterial& m) { return m.tension_c >= 0.0; };
+  if (std::any_of(model_.surfaces.begin(), model_.surfaces.end(), sets_c)) {
+    for (const SurfaceMaterial& m : model_.surfaces)
+      surface_tension_c_.push_back(sets_c(m) ? m.tension_c : model_.tension.c);
   }
   // Forces of the initial state, so the first half kick has an acceleration to use.
   previous_position_ = particles_.position;

@@ -4,6 +4,7 @@ include(GoogleTest)
 function(droplet_test name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE ${ARGN} droplet_flags GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     DROPLET_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     DROPLET_BINARY="$<TARGET_FILE:droplet>")

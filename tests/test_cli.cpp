@@ -26,106 +26,25 @@
 
 #include "cli/calibrate.h"
 #include "collision/triangle_mesh.h"
+#include "tests/cli_process.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using droplet::collision::Vec3;
 
-const fs::path kSource = DROPLET_SOURCE_DIR;
-const fs::path kBinary = DROPLET_BINARY;
+using namespace droplet::cli_test;
 
 // The short run of the built-in default scene used by several tests: 0.02 s, 3 frames.
 const std::vector<std::string> kShort = {"--set", "time.end=0.02", "--set", "time.output_interval=0.01"};
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void write_text(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  ASSERT_TRUE(out.good()) << path;
-}
-
-// Single-quoted for /bin/sh.
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) {
-    if (c == '\'') {
-      q.append("'\\''");
-    } else {
-      q.push_back(c);
-    }
-  }
-  q.push_back('\'');
-  return q;
-}
-
-struct Result {
-  int exit_code = -1;  // -1: did not exit normally (killed by a signal, e.g. a crash)
-  std::string out, err;
-  std::string command;
-};
-
-std::ostream& operator<<(std::ostream& os, const Result& r) {
-  return os << "command: " << r.command << "\nexit code: " << r.exit_code << "\n--- stdout ---\n"
-            << r.out << "--- stderr ---\n" << r.err;
-}
-
-// Each test works in a fresh folder of its own under the system temp folder; it is removed
-// again when the test passes and kept (for a look at the files) when it fails.
-class Cli : public ::testing::Test {
+class Cli : public CliTest {
  protected:
-  void SetUp() override {
-    // OpenMP threads that busy-wait at every barrier slow a run down many times over when the
-    // cores are shared (ctest -j2 runs two of these at once on two cores); sleeping waits cost
-    // nothing here. An explicit setting in the environment wins.
-    setenv("OMP_WAIT_POLICY", "passive", 0);
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("droplet-test-cli-" + std::string(info->test_suite_name()) +
-                                        "." + info->name() + "-" + std::to_string(getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    if (HasFailure()) {
-      std::cerr << "kept the files of this test in " << dir_ << "\n";
-    } else {
-      fs::remove_all(dir_);
-    }
-  }
-
-  // Runs `droplet args...` with stdout and stderr captured to files in dir_.
-  Result droplet(const std::vector<std::string>& args) {
-    Result r;
-    const int n = calls_++;
-    const fs::path out = dir_ / ("stdout-" + std::to_string(n) + ".txt");
-    const fs::path err = dir_ / ("stderr-" + std::to_string(n) + ".txt");
-    r.command = shell_quote(kBinary.string());
-    for (const std::string& a : args) {
-      r.command += ' ';
-      r.command += shell_quote(a);
-    }
-    const int status =
-        std::system((r.command + " >" + shell_quote(out.string()) + " 2>" + shell_quote(err.string())).c_str());
-    if (status != -1 && WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-    r.out = read_text(out);
-    r.err = read_text(err);
-    return r;
-  }
-
   Result run(const std::vector<std::string>& args) {
     std::vector<std::string> all = {"run"};
     all.insert(all.end(), args.begin(), args.end());
     return droplet(all);
   }
-
-  fs::path dir_;
-  int calls_ = 0;
 };
 
 // ----- series.csv -----

@@ -14,65 +14,21 @@
 #include <string>
 #include <vector>
 
+#include "tests/cli_process.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-const fs::path kBinary = DROPLET_BINARY;
+using namespace droplet::cli_test;
 
-struct Result {
-  int exit_code = -1;  // -1: did not exit normally
-  std::string out, err, command;
-};
-
-std::ostream& operator<<(std::ostream& os, const Result& r) {
-  return os << "command: " << r.command << "\nexit code: " << r.exit_code << "\n--- stdout ---\n"
-            << r.out << "--- stderr ---\n" << r.err;
-}
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// Single-quoted for /bin/sh (the arguments here hold no quote).
-std::string quote(const std::string& s) {
-  std::string q(1, '\'');
-  q.append(s);
-  q.push_back('\'');
-  return q;
-}
-
-class CliBench : public ::testing::Test {
+class CliBench : public CliTest {
  protected:
-  void SetUp() override {
-    setenv("OMP_WAIT_POLICY", "passive", 0);  // see tests/test_cli.cpp
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("droplet-test-cli-bench-" + std::string(info->name()) + "-" + std::to_string(getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   Result bench(const std::vector<std::string>& args) {
-    Result r;
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    r.command = quote(kBinary.string());
-    r.command += " bench";
-    for (const std::string& a : args) {
-      r.command += ' ';
-      r.command += quote(a);
-    }
-    const int status =
-        std::system((r.command + " >" + quote(out.string()) + " 2>" + quote(err.string())).c_str());
-    if (status != -1 && WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-    r.out = read_text(out);
-    r.err = read_text(err);
-    return r;
+    std::vector<std::string> all = {"bench"};
+    all.insert(all.end(), args.begin(), args.end());
+    return droplet(all);
   }
 
   // One parsed JSON object per line of stdout.
@@ -85,8 +41,6 @@ class CliBench : public ::testing::Test {
     }
     return runs;
   }
-
-  fs::path dir_;
 };
 
 const char* kStages[] = {"neighbours", "density", "tension", "forces", "contact",

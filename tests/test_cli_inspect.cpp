@@ -15,73 +15,20 @@
 
 #include "cli/setup.h"
 #include "scenes/scene.h"
+#include "tests/cli_process.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-const fs::path kSource = DROPLET_SOURCE_DIR;
-const fs::path kBinary = DROPLET_BINARY;
+using namespace droplet::cli_test;
 
-struct Result {
-  int exit_code = -1;  // -1: did not exit normally (a crash)
-  std::string out, err, command;
-};
-
-std::ostream& operator<<(std::ostream& os, const Result& r) {
-  return os << "command: " << r.command << "\nexit code: " << r.exit_code << "\n--- stdout ---\n"
-            << r.out << "--- stderr ---\n" << r.err;
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-class Inspect : public testing::Test {
+class Inspect : public CliTest {
  protected:
-  void SetUp() override {
-    setenv("OMP_WAIT_POLICY", "passive", 0);
-    const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("droplet-test-inspect-" + std::string(info->name()) + "-" +
-                                        std::to_string(getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
   fs::path write(const std::string& name, const std::string& text) const {
     std::ofstream(dir_ / name, std::ios::binary) << text;
     return dir_ / name;
   }
-  Result droplet(const std::vector<std::string>& args) {
-    Result r;
-    const int n = calls_++;
-    const fs::path out = dir_ / ("stdout-" + std::to_string(n));
-    const fs::path err = dir_ / ("stderr-" + std::to_string(n));
-    r.command = shell_quote(kBinary.string());
-    for (const std::string& a : args) {
-      r.command += ' ';
-      r.command += shell_quote(a);
-    }
-    const int status = std::system((r.command + " >" + shell_quote(out.string()) + " 2>" + shell_quote(err.string())).c_str());
-    if (status != -1 && WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-    r.out = read_text(out);
-    r.err = read_text(err);
-    return r;
-  }
   bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
-
-  fs::path dir_;
-  int calls_ = 0;
 };
 
 // A 40 x 20 (file units) plate at z = 0 of two quads: "left" in material "steel", "right" in

@@ -23,84 +23,30 @@
 #include "render/image.h"
 #include "render/raster.h"
 #include "render/surface.h"
+#include "tests/cli_process.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-const fs::path kBinary = DROPLET_BINARY;
+using namespace droplet::cli_test;
 
 // The default scene for 0.02 s with frames every 0.01 s: 3 frames in about a second.
 const std::vector<std::string> kTiny = {"run", "-q", "--set", "time.end=0.02", "--set",
                                         "time.output_interval=0.01", "--set", "threads=1"};
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) {
-    if (c == '\'') {
-      q.append("'\\''");
-    } else {
-      q.push_back(c);
-    }
-  }
-  q.push_back('\'');
-  return q;
-}
-
-struct Result {
-  int exit_code = -1;  // -1: did not exit normally (a crash)
-  std::string out, err;
-};
-
-class CliRender : public ::testing::Test {
+class CliRender : public CliTest {
  protected:
-  void SetUp() override {
-    setenv("OMP_WAIT_POLICY", "passive", 0);
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("droplet-test-cli-render-" + std::string(info->name()) + "-" + std::to_string(getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    if (HasFailure()) {
-      std::cerr << "kept the files of this test in " << dir_ << "\n";
-    } else {
-      fs::remove_all(dir_);
-    }
-  }
-  Result droplet(const std::vector<std::string>& args) {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    std::string command = shell_quote(kBinary.string());
-    for (const std::string& a : args) {
-      command += ' ';
-      command += shell_quote(a);
-    }
-    const int status = std::system(
-        (command + " >" + shell_quote(out.string()) + " 2>" + shell_quote(err.string())).c_str());
-    Result r;
-    if (status != -1 && WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-    r.out = read_text(out);
-    r.err = read_text(err);
-    return r;
-  }
   // A tiny run into dir_/run; returns its folder.
   fs::path tiny_run(std::vector<std::string> extra = {}) {
     std::vector<std::string> args = kTiny;
     args.push_back("-o");
     args.push_back((dir_ / "run").string());
     args.insert(args.end(), extra.begin(), extra.end());
-    const Result r = droplet(args);
-    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+    last_run_ = droplet(args);
+    EXPECT_EQ(last_run_.exit_code, 0) << last_run_;
     return dir_ / "run";
   }
-  fs::path dir_;
+  Result last_run_;  // what tiny_run printed
 };
 
 TEST_F(CliRender, RenderWritesImagesAndSurfacesForEveryFrame) {
@@ -195,7 +141,7 @@ TEST_F(CliRender, RunWithImagesWritesOnePerFrameAndSaysWhatItCost) {
   const fs::path run = tiny_run({"--images", "--size", "320x180"});
   for (const char* name : {"frame_00000.png", "frame_00001.png", "frame_00002.png"})
     EXPECT_EQ(droplet::render::read_png(run / "images" / name).height, 180) << name;
-  EXPECT_NE(read_text(dir_ / "stdout.txt").find("images: 3 in"), std::string::npos);
+  EXPECT_NE(last_run_.out.find("images: 3 in"), std::string::npos);
 }
 
 TEST_F(CliRender, BadInputIsNamedWithExitCodeOne) {

@@ -15,6 +15,7 @@
 
 #include "cli/frame_io.h"
 #include "cli/output.h"
+#include "tests/cli_process.h"
 
 namespace {
 
@@ -25,17 +26,8 @@ using droplet::Vec3;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void write_text(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
+using droplet::cli_test::read_text;
+using droplet::cli_test::write_text;
 
 // The same double, to the bit (-0 differs from 0, every NaN payload counts).
 ::testing::AssertionResult same_bits(double a, double b) {
