@@ -28,6 +28,10 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 # Flags for our own targets only (third-party headers are included as SYSTEM).
 add_library(droplet_flags INTERFACE)
 target_compile_options(droplet_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+# std::sqrt compiles to one instruction instead of an instruction plus a check that would set
+# errno for negative arguments (the engine never reads errno), and branch-free selects in the
+# pair loops may be vectorised (nothing here enables floating-point traps); results are the same.
+target_compile_options(droplet_flags INTERFACE -fno-math-errno -fno-trapping-math)
 if(DROPLET_WARNINGS_AS_ERRORS)
   target_compile_options(droplet_flags INTERFACE -Werror)
 endif()

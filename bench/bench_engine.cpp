@@ -129,8 +129,10 @@ void tension(benchmark::State& state) {
 
 void forces(benchmark::State& state) {
   Drop d(state.range(0));
+  std::vector<double> scratch;
   for (auto _ : state) {
-    droplet::compute_fluid_forces(d.model, d.constants, d.lists, d.net_tension, d.particles);
+    droplet::compute_fluid_forces(d.model, d.constants, d.lists, d.net_tension, d.particles, 1.0,
+                                  scratch);
     benchmark::DoNotOptimize(d.particles.acceleration.data());
   }
   d.count(state);

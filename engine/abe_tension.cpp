@@ -1,6 +1,7 @@
 #include "engine/abe_tension.h"
 
 #include <algorithm>
+#include <atomic>
 #include <numeric>
 
 namespace droplet {
@@ -38,35 +39,58 @@ int label_drops(const NeighbourLists& nl, Particles& p) {
   const std::size_t n = p.size();
   std::vector<std::uint32_t> parent(n);
   std::iota(parent.begin(), parent.end(), 0u);
+  // A union-find that threads share: a root is only ever linked under a lower root, so each
+  // drop ends with its lowest index as root whatever the order of the joins, and a parent only
+  // ever moves to an ancestor (the halving in find is safe while other threads link).
+  auto parent_ref = [&](std::uint32_t i) { return std::atomic_ref<std::uint32_t>(parent[i]); };
   auto find = [&](std::uint32_t i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
+    for (;;) {
+      const std::uint32_t up = parent_ref(i).load(std::memory_order_relaxed);
+      if (up == i) return i;
+      const std::uint32_t grand = parent_ref(up).load(std::memory_order_relaxed);
+      if (grand != up) parent_ref(i).store(grand, std::memory_order_relaxed);  // path halving
+      i = grand;
+    }
   };
+  const auto ni = static_cast<std::int64_t>(n);
   // Neighbour lists are symmetric (j lists i when i lists j), so each pair is joined once,
-  // from its lower index; the labels do not depend on the order of the joins anyway (each
-  // root is the lowest index of its drop, and labels go by ascending root).
-  // The root of i is found once and followed through its joins.
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t a = find(static_cast<std::uint32_t>(i));
+  // from its lower index.
+#pragma omp parallel for schedule(static)
+  for (std::int64_t ii = 0; ii < ni; ++ii) {
+    const auto i = static_cast<std::uint32_t>(ii);
+    // The root of i, found once and followed through its joins. It may go stale when another
+    // thread links it; the compare-exchange below only ever links a root that still is one,
+    // and under a lower index, so a stale value costs a retry, never a wrong tree.
+    std::uint32_t a = find(i);
     for (std::uint32_t j : nl.of(i)) {
       if (j < i) continue;
-      const std::uint32_t b = find(j);
-      if (a == b) continue;
-      // The root is the lowest index.
-      if (a < b) {
-        parent[b] = a;
-      } else {
-        parent[a] = b;
-        a = b;
+      std::uint32_t b = find(j);
+      while (a != b) {
+        if (a < b) {  // b goes under a
+          std::uint32_t expected = b;
+          if (parent_ref(b).compare_exchange_strong(expected, a, std::memory_order_relaxed)) break;
+          b = find(b);
+        } else {  // a goes under b, which becomes the root of i
+          std::uint32_t expected = a;
+          if (parent_ref(a).compare_exchange_strong(expected, b, std::memory_order_relaxed)) {
+            a = b;
+            break;
+          }
+          a = find(a);
+        }
       }
     }
   }
-  std::vector<int> label_of_root(n, -1);
+  // Labels by ascending root, that is by the lowest index of each drop.
+  std::vector<int> label_of_root(n);
   int drops = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t root = find(static_cast<std::uint32_t>(i));
-    if (label_of_root[root] < 0) label_of_root[root] = drops++;
-    p.drop_label[i] = label_of_root[root];
+    if (parent[i] == i) label_of_root[i] = drops++;
+  }
+#pragma omp parallel for schedule(static)
+  for (std::int64_t ii = 0; ii < ni; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    p.drop_label[i] = label_of_root[find(static_cast<std::uint32_t>(i))];
   }
   return drops;
 }

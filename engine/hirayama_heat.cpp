@@ -35,13 +35,14 @@ HeatFlow apply_hirayama_heat(const HeatParams& params, std::span<const SurfaceMa
     double q_neighbours = 0.0;
     if (count > 0) {
       double sum = 0.0;
-      for (std::uint32_t j : nl.of(i)) {
-        const double difference = p.temperature[j] - ti;
-        if (symmetric) {
-          sum += 2.0 * difference / (count + p.neighbour_count[j]);
-        } else if (difference > 0.0) {
-          sum += difference / count;
+      if (symmetric) {
+        for (std::uint32_t j : nl.of(i)) {
+          sum += 2.0 * (p.temperature[j] - ti) / (count + p.neighbour_count[j]);
         }
+      } else {
+        // Only from hotter neighbours (max, not a branch: it would be mispredicted half the time).
+        for (std::uint32_t j : nl.of(i)) sum += std::max(p.temperature[j] - ti, 0.0);
+        sum /= count;
       }
       q_neighbours = k * sum * sdt;
     }

@@ -9,6 +9,13 @@
 
 namespace droplet {
 
+namespace {
+
+// Slots per chunk of the row scan (a stack buffer of flags).
+constexpr std::uint32_t kChunk = 64;
+
+}  // namespace
+
 void NeighbourGrid::build(std::span<const Vec3> positions, double radius, NeighbourLists& out) {
   const std::size_t n = positions.size();
   out.offset.assign(n + 1, 0);
@@ -49,13 +56,18 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
   }
   for (std::size_t c = 0; c < static_cast<std::size_t>(cells); ++c) cell_start_[c + 1] += cell_start_[c];
   sorted_.resize(n);
-  sorted_position_.resize(n);
+  sorted_x_.resize(n);
+  sorted_y_.resize(n);
+  sorted_z_.resize(n);
   {
     fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
     for (std::size_t i = 0; i < n; ++i) {
       const std::uint32_t slot = fill_[cell_of_[i]]++;
       sorted_[slot] = static_cast<std::uint32_t>(i);
-      sorted_position_[slot] = positions[i];  // a cell's positions side by side for the scan
+      // A row's coordinates side by side for the scan, one array per axis.
+      sorted_x_[slot] = positions[i][0];
+      sorted_y_[slot] = positions[i][1];
+      sorted_z_[slot] = positions[i][2];
     }
   }
 
@@ -84,6 +96,7 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
       return cell < c[a] ? below[a] : cell > c[a] ? above[a] : 0.0;
     };
     const std::uint32_t self = static_cast<std::uint32_t>(i);
+    const double xi_x = xi[0], xi_y = xi[1], xi_z = xi[2], reach2 = r2;
     for (std::int64_t z = std::max<std::int64_t>(c[2] - 1, 0); z <= std::min(c[2] + 1, dims[2] - 1); ++z)
       for (std::int64_t y = std::max<std::int64_t>(c[1] - 1, 0); y <= std::min(c[1] + 1, dims[1] - 1); ++y) {
         const double row_gap2 = gap2(2, z) + gap2(1, y);
@@ -101,13 +114,26 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
           const std::size_t want = used + (stop - begin);
           buf.resize(want <= buf.capacity() ? buf.capacity() : std::max(2 * buf.size(), want + 4096));
         }
-        // Branch-free: every slot is written, the count only advances for a neighbour (about
-        // one slot in six is, too many for the branch predictor).
+        // In chunks: the distance test over a chunk's contiguous coordinates first, two slots
+        // per instruction, then the chunk is compacted branch-free: every slot is written, the
+        // count only advances for a neighbour (about one slot in six is, too many for the
+        // branch predictor).
         std::uint32_t* write = buf.data() + used;
-        for (std::uint32_t s = begin; s < stop; ++s) {
-          const std::uint32_t j = sorted_[s];
-          *write = j;
-          write += static_cast<int>(j != self) & static_cast<int>((sorted_position_[s] - xi).squaredNorm() < r2);
+        for (std::uint32_t chunk = begin; chunk < stop; chunk += kChunk) {
+          const std::uint32_t count = std::min<std::uint32_t>(kChunk, stop - chunk);
+          const double* sx = sorted_x_.data() + chunk;
+          const double* sy = sorted_y_.data() + chunk;
+          const double* sz = sorted_z_.data() + chunk;
+          double distance2[kChunk];
+          for (std::size_t s = 0; s < count; ++s) {
+            const double dx = sx[s] - xi_x, dy = sy[s] - xi_y, dz = sz[s] - xi_z;
+            distance2[s] = dx * dx + dy * dy + dz * dz;
+          }
+          const std::uint32_t* index = sorted_.data() + chunk;
+          for (std::uint32_t s = 0; s < count; ++s) {
+            *write = index[s];
+            write += static_cast<int>(distance2[s] < reach2) & static_cast<int>(index[s] != self);
+          }
         }
         used = static_cast<std::size_t>(write - buf.data());
       }

@@ -232,7 +232,8 @@ void Simulation::compute_forces() {
   // Gravity ramped up from the start (FluidParams::gravity_ramp_time), at the step's start time.
   const double ramp = model_.fluid.gravity_ramp_time;
   const double gravity_scale = ramp > 0.0 ? std::min(1.0, time_ / ramp) : 1.0;
-  compute_fluid_forces(model_, constants_, neighbours_, net_tension_, particles_, gravity_scale);
+  compute_fluid_forces(model_, constants_, neighbours_, net_tension_, particles_, gravity_scale,
+                       pass_scratch_);
 }
 
 void Simulation::heat_and_evaporate(double dt) {
@@ -240,7 +241,7 @@ void Simulation::heat_and_evaporate(double dt) {
     StageTimer timer(profile_.heat);
     const HeatFlow flow = apply_hirayama_heat(model_.heat, model_.surfaces,
                                               constants_.neighbour_threshold, neighbours_, dt,
-                                              particles_, heat_scratch_);
+                                              particles_, pass_scratch_);
     heat_total_.from_air += flow.from_air;
     heat_total_.from_solid += flow.from_solid;
     heat_total_.between_particles += flow.between_particles;

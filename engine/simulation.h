@@ -69,7 +69,8 @@ class Simulation {
   NeighbourGrid grid_;
   NeighbourLists neighbours_;
   std::vector<Vec3> net_tension_;
-  std::vector<double> heat_scratch_;
+  // Per-particle scratch of one pass at a time (forces, then heat): one buffer, not one each.
+  std::vector<double> pass_scratch_;
   std::vector<double> line_friction_scratch_;
   // N, Abe's c near each surface (SurfaceMaterial::tension_c); empty when no surface sets one
   std::vector<double> surface_tension_c_;

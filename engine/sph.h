@@ -3,6 +3,7 @@
 #pragma once
 
 #include <span>
+#include <vector>
 
 #include "engine/kernel.h"
 #include "engine/model.h"
@@ -36,9 +37,10 @@ void compute_density(const Model& model, const SphConstants& k, const NeighbourL
 // Reads position, velocity, density, pressure, wall_*, tension. Writes acceleration:
 // gravity + pressure + viscosity + wall pressure + (tension - net_tension[drop]) / m.
 // `gravity_scale` multiplies model.fluid.gravity (FluidParams::gravity_ramp_time).
+// `scratch` holds per-particle p / rho^2 and 1 / rho (kept by the caller from step to step).
 void compute_fluid_forces(const Model& model, const SphConstants& k, const NeighbourLists& nl,
-                          std::span<const Vec3> net_tension, Particles& p,
-                          double gravity_scale = 1.0);
+                          std::span<const Vec3> net_tension, Particles& p, double gravity_scale,
+                          std::vector<double>& scratch);
 
 // The largest stable step: CFL on sound + flow speed, force and viscous limits (docs/model.md).
 double stable_time_step(const Model& model, const SphConstants& k, const Particles& p);

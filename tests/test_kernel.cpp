@@ -70,6 +70,24 @@ TEST(Kernel, IntegratesToOneAndVanishesAtSupport) {
   }
 }
 
+// The branch-free form is Monaghan's piecewise M4 spline, to round-off, on both sides of q = 1.
+TEST(Kernel, BranchFreeFormIsThePiecewiseSpline) {
+  const double h = 1.3e-4;
+  const CubicSplineKernel kernel(h);
+  const double sigma = 1.0 / (std::numbers::pi * h * h * h);
+  for (int k = 0; k <= 400; ++k) {
+    const double q = 2.2 * k / 400.0;
+    const double value = q < 1.0   ? sigma * (1.0 - 1.5 * q * q + 0.75 * q * q * q)
+                         : q < 2.0 ? sigma * 0.25 * (2.0 - q) * (2.0 - q) * (2.0 - q)
+                                   : 0.0;
+    const double slope = q < 1.0   ? sigma / h * (-3.0 * q + 2.25 * q * q)
+                         : q < 2.0 ? -0.75 * sigma / h * (2.0 - q) * (2.0 - q)
+                                   : 0.0;
+    EXPECT_NEAR(kernel.value(q * h), value, 1e-13 * sigma) << "q = " << q;
+    EXPECT_NEAR(kernel.derivative(q * h), slope, 1e-13 * sigma / h) << "q = " << q;
+  }
+}
+
 TEST(WallBoundary, HalfSpaceIntegralsMatchTheLattice) {
   const double dx = 1e-3;
   const CubicSplineKernel kernel(1.3 * dx);
