@@ -76,7 +76,7 @@ struct Drop {
     state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(particles.size()));
     state.counters["particles"] = static_cast<double>(particles.size());
     state.counters["pairs_per_particle"] =
-        static_cast<double>(lists.index.size()) / static_cast<double>(particles.size());
+        static_cast<double>(lists.total()) / static_cast<double>(particles.size());
   }
 };
 
@@ -85,7 +85,7 @@ void neighbours(benchmark::State& state) {
   droplet::NeighbourGrid grid;
   for (auto _ : state) {
     grid.build(d.particles.position, d.constants.kernel.support(), d.lists);
-    benchmark::DoNotOptimize(d.lists.index.data());
+    benchmark::DoNotOptimize(d.lists.offset.data());
   }
   d.count(state);
 }

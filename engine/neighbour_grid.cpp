@@ -16,12 +16,27 @@ constexpr std::uint32_t kChunk = 64;
 
 }  // namespace
 
+std::vector<std::uint32_t> NeighbourLists::joined() const {
+  std::vector<std::uint32_t> all;
+  all.reserve(total());
+  for (const std::vector<std::uint32_t>& block : blocks) all.insert(all.end(), block.begin(), block.end());
+  return all;
+}
+
+void NeighbourLists::assign(std::vector<std::uint32_t> joined_offset,
+                            std::vector<std::uint32_t> joined_index) {
+  offset = std::move(joined_offset);
+  blocks.assign(1, std::move(joined_index));
+  first = {0, offset.empty() ? 0 : offset.size() - 1};
+}
+
 void NeighbourGrid::build(std::span<const Vec3> positions, double radius, NeighbourLists& out) {
   const std::size_t n = positions.size();
   out.offset.assign(n + 1, 0);
-  // out.index keeps its size from the last build: thread 0 reuses it as room to write into.
+  // The blocks keep their room from the last build: each thread writes into its own again.
   if (n == 0) {
-    out.index.clear();
+    out.blocks.clear();
+    out.first = {0, 0};
     return;
   }
 
@@ -30,10 +45,22 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
     lo = lo.cwiseMin(x);
     hi = hi.cwiseMax(x);
   }
-  const double inv_cell = 1.0 / radius;
+  // Cells half as wide as the radius: the scan around a particle then covers about 10 r^3
+  // instead of about 22 r^3 with cells as wide as the radius, for 4.2 r^3 of neighbours. Where
+  // the particles spread so far that the finer grid would have more than a few cells per
+  // particle, cells as wide as the radius keep the grid's memory in bounds.
+  auto cell_count = [&](double inv_width, std::array<std::int64_t, 3>& d) {
+    for (int a = 0; a < 3; ++a) d[a] = static_cast<std::int64_t>((hi[a] - lo[a]) * inv_width) + 1;
+    return d[0] * d[1] * d[2];
+  };
   std::array<std::int64_t, 3> dims{};
-  for (int a = 0; a < 3; ++a) dims[a] = static_cast<std::int64_t>((hi[a] - lo[a]) * inv_cell) + 1;
-  const std::int64_t cells = dims[0] * dims[1] * dims[2];
+  std::int64_t reach = 2;  // cells per radius
+  std::int64_t cells = cell_count(2.0 / radius, dims);
+  if (cells > 8 * static_cast<std::int64_t>(n) + 4096) {
+    reach = 1;
+    cells = cell_count(1.0 / radius, dims);
+  }
+  const double inv_cell = static_cast<double>(reach) / radius;
   // The domain box bounds the extent; this only guards against a caller that skipped it.
   if (cells > std::int64_t{1} << 30) {
     throw std::runtime_error("neighbour grid: particles spread over too many cells (" +
@@ -84,35 +111,42 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
   auto visit = [&](std::size_t i, std::vector<std::uint32_t>& buf, std::size_t& used) {
     const Vec3& xi = positions[i];
     const std::int64_t c[3] = {cell_coord(xi, 0), cell_coord(xi, 1), cell_coord(xi, 2)};
-    double below[3], above[3];  // squared gaps to the lower and upper faces of i's cell
+    // gap2[a][k]: squared gap, in cell widths, from x_i to the cells c[a] - reach + k along a
+    // (0 for its own cell; reach^2 or more: wholly beyond the radius).
+    double gap2[3][5];
     for (int a = 0; a < 3; ++a) {
       const double u = (xi[a] - lo[a]) * inv_cell;
-      const double gl = std::max(0.0, u - static_cast<double>(c[a]) - kGapMargin);
-      const double gh = std::max(0.0, static_cast<double>(c[a] + 1) - u - kGapMargin);
-      below[a] = gl * gl;
-      above[a] = gh * gh;
+      const double below = std::max(0.0, u - static_cast<double>(c[a]) - kGapMargin);
+      const double above = std::max(0.0, static_cast<double>(c[a] + 1) - u - kGapMargin);
+      for (std::int64_t k = 0; k <= 2 * reach; ++k) {
+        const std::int64_t offset = k - reach;
+        const double gap = offset < 0   ? below + static_cast<double>(-offset - 1)
+                           : offset > 0 ? above + static_cast<double>(offset - 1)
+                                        : 0.0;
+        gap2[a][k] = gap * gap;
+      }
     }
-    auto gap2 = [&](int a, std::int64_t cell) {
-      return cell < c[a] ? below[a] : cell > c[a] ? above[a] : 0.0;
-    };
+    const double reach_cells2 = static_cast<double>(reach * reach);
     const std::uint32_t self = static_cast<std::uint32_t>(i);
     const double xi_x = xi[0], xi_y = xi[1], xi_z = xi[2], reach2 = r2;
-    for (std::int64_t z = std::max<std::int64_t>(c[2] - 1, 0); z <= std::min(c[2] + 1, dims[2] - 1); ++z)
-      for (std::int64_t y = std::max<std::int64_t>(c[1] - 1, 0); y <= std::min(c[1] + 1, dims[1] - 1); ++y) {
-        const double row_gap2 = gap2(2, z) + gap2(1, y);
-        if (row_gap2 >= 1.0) continue;
-        // The three cells along x are consecutive, so one run of slots covers them.
-        std::int64_t x0 = std::max<std::int64_t>(c[0] - 1, 0), x1 = std::min(c[0] + 1, dims[0] - 1);
-        if (x0 < c[0] && row_gap2 + below[0] >= 1.0) ++x0;
-        if (x1 > c[0] && row_gap2 + above[0] >= 1.0) --x1;
+    for (std::int64_t z = std::max<std::int64_t>(c[2] - reach, 0); z <= std::min(c[2] + reach, dims[2] - 1); ++z)
+      for (std::int64_t y = std::max<std::int64_t>(c[1] - reach, 0); y <= std::min(c[1] + reach, dims[1] - 1); ++y) {
+        const double row_gap2 = gap2[2][z - c[2] + reach] + gap2[1][y - c[1] + reach];
+        if (row_gap2 >= reach_cells2) continue;
+        // The cells along x are consecutive, so one run of slots covers them; the end cells
+        // wholly beyond the radius are left out.
+        std::int64_t x0 = std::max<std::int64_t>(c[0] - reach, 0), x1 = std::min(c[0] + reach, dims[0] - 1);
+        while (x0 < c[0] && row_gap2 + gap2[0][x0 - c[0] + reach] >= reach_cells2) ++x0;
+        while (x1 > c[0] && row_gap2 + gap2[0][x1 - c[0] + reach] >= reach_cells2) --x1;
         const std::size_t row = static_cast<std::size_t>((z * dims[1] + y) * dims[0]);
         const std::uint32_t begin = cell_start_[row + static_cast<std::size_t>(x0)];
         const std::uint32_t stop = cell_start_[row + static_cast<std::size_t>(x1) + 1];
         if (buf.size() < used + (stop - begin)) {
           // Into the room the buffer already has (the lists of the last build were shorter),
-          // else twice as much.
+          // else a quarter more: while it grows the old and the new buffer are held at once,
+          // the memory peak of a run, and the lists rarely grow by more than that.
           const std::size_t want = used + (stop - begin);
-          buf.resize(want <= buf.capacity() ? buf.capacity() : std::max(2 * buf.size(), want + 4096));
+          buf.resize(want <= buf.capacity() ? buf.capacity() : std::max(buf.size() + buf.size() / 4, want + 4096));
         }
         // In chunks: the distance test over a chunk's contiguous coordinates first, two slots
         // per instruction, then the chunk is compacted branch-free: every slot is written, the
@@ -140,12 +174,13 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
   };
 
   // Room for the lists before the first build grows it step by step (each growth would hold
-  // the old and the new buffer at once, the peak of a run): the slots of the 27 cells around
-  // each particle, times 0.2: a sphere of radius 1 cell fills 0.155 of a cube of 3 cells, and a
-  // drop on the seeding lattice lists 0.18 of its slots (measured). Later builds start from the
-  // size of the last lists.
+  // the old and the new buffer at once, the peak of a run): the slots of the cells around each
+  // particle, times the share of them a drop lists. Later builds start from the size of the
+  // last lists.
   std::size_t expected = 0;
-  if (out.index.empty()) {
+  const bool first_build =
+      std::all_of(out.blocks.begin(), out.blocks.end(), [](const auto& b) { return b.capacity() == 0; });
+  if (first_build) {
     std::uint64_t slots = 0;
     for (std::int64_t z = 0; z < dims[2]; ++z)
       for (std::int64_t y = 0; y < dims[1]; ++y)
@@ -154,71 +189,62 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
           const std::uint32_t here = cell_start_[cell + 1] - cell_start_[cell];
           if (here == 0) continue;
           std::uint64_t around = 0;
-          for (std::int64_t zz = std::max<std::int64_t>(z - 1, 0); zz <= std::min(z + 1, dims[2] - 1); ++zz)
-            for (std::int64_t yy = std::max<std::int64_t>(y - 1, 0); yy <= std::min(y + 1, dims[1] - 1); ++yy) {
+          for (std::int64_t zz = std::max<std::int64_t>(z - reach, 0); zz <= std::min(z + reach, dims[2] - 1); ++zz)
+            for (std::int64_t yy = std::max<std::int64_t>(y - reach, 0); yy <= std::min(y + reach, dims[1] - 1); ++yy) {
               const auto row = static_cast<std::size_t>((zz * dims[1] + yy) * dims[0]);
-              around += cell_start_[row + static_cast<std::size_t>(std::min(x + 1, dims[0] - 1)) + 1] -
-                        cell_start_[row + static_cast<std::size_t>(std::max<std::int64_t>(x - 1, 0))];
+              around += cell_start_[row + static_cast<std::size_t>(std::min(x + reach, dims[0] - 1)) + 1] -
+                        cell_start_[row + static_cast<std::size_t>(std::max<std::int64_t>(x - reach, 0))];
             }
           slots += std::uint64_t{here} * around;
         }
-    expected = static_cast<std::size_t>(static_cast<double>(slots) * 0.2);
+    // A sphere of radius `reach` cells fills 0.155 (reach 1) or 0.268 (reach 2) of the cube of
+    // 2 reach + 1 cells around; a drop on the seeding lattice lists about 1.15 (reach 1) and 1.2
+  // (reach 2, measured 77 of 73 expected at 0.3) times that.
+    expected = static_cast<std::size_t>(static_cast<double>(slots) * (reach == 1 ? 0.18 : 0.33));
   }
 
-  // One pass: each thread lists the neighbours of its own contiguous block of particles, then
-  // the blocks are joined in particle order, so the result does not depend on the thread count.
-  const auto ni = static_cast<std::int64_t>(n);
+  // One pass: each thread lists the neighbours of its own block of consecutive particles into
+  // its own block of the lists; each list is the same whatever the thread count.
 #pragma omp parallel
   {
 #pragma omp single
     {
-      thread_found_.resize(static_cast<std::size_t>(omp_get_num_threads()));
-      thread_used_.assign(thread_found_.size(), 0);
+      const auto threads = static_cast<std::size_t>(omp_get_num_threads());
+      out.blocks.resize(threads);
+      out.first.resize(threads + 1);
+      for (std::size_t b = 0; b <= threads; ++b) out.first[b] = n * b / threads;
     }
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    // The first block comes first in the joined lists, so thread 0 writes straight into them:
-    // one thread needs no second copy of the lists, two threads half a copy.
-    std::vector<std::uint32_t>& found = t == 0 ? out.index : thread_found_[t];
-    const std::size_t room = t == 0 ? expected : expected / thread_found_.size();
+    std::vector<std::uint32_t>& found = out.blocks[t];
+    const std::size_t begin = out.first[t], end = out.first[t + 1];
+    const std::size_t room = static_cast<std::size_t>(static_cast<double>(expected) * static_cast<double>(end - begin) / static_cast<double>(n));
     if (found.size() < room) found.resize(room);
     std::size_t used = 0;
-#pragma omp for schedule(static) nowait
-    for (std::int64_t i = 0; i < ni; ++i) {
+    for (std::size_t i = begin; i < end; ++i) {
       const std::size_t before = used;
-      visit(static_cast<std::size_t>(i), found, used);
-      out.offset[static_cast<std::size_t>(i) + 1] = static_cast<std::uint32_t>(used - before);
+      visit(i, found, used);
+      out.offset[i + 1] = static_cast<std::uint32_t>(used - before);
     }
-    thread_used_[t] = used;
+    found.resize(used);  // keeps its capacity for the next build
 #pragma omp barrier
 #pragma omp single
-    {
-      for (std::size_t i = 0; i < n; ++i) out.offset[i + 1] += out.offset[i];
-      out.index.resize(out.offset[n]);  // keeps thread 0's lists, which come first
-    }
-    // With a static schedule thread t holds a block of lower indices than thread t + 1, so its
-    // lists start after those of the threads before it. Each thread copies its own.
-    if (t > 0) {
-      std::size_t at = 0;
-      for (std::size_t u = 0; u < t; ++u) at += thread_used_[u];
-      std::copy(found.begin(), found.begin() + static_cast<std::ptrdiff_t>(used),
-                out.index.begin() + static_cast<std::ptrdiff_t>(at));
-    }
+    for (std::size_t i = 0; i < n; ++i) out.offset[i + 1] += out.offset[i];
   }
 }
 
 void brute_force_neighbours(std::span<const Vec3> positions, double radius, NeighbourLists& out) {
   const std::size_t n = positions.size();
-  out.offset.assign(n + 1, 0);
-  out.index.clear();
+  std::vector<std::uint32_t> offset(n + 1, 0), index;
   const double r2 = radius * radius;
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = 0; j < n; ++j) {
       if (j != i && (positions[j] - positions[i]).squaredNorm() < r2) {
-        out.index.push_back(static_cast<std::uint32_t>(j));
+        index.push_back(static_cast<std::uint32_t>(j));
       }
     }
-    out.offset[i + 1] = static_cast<std::uint32_t>(out.index.size());
+    offset[i + 1] = static_cast<std::uint32_t>(index.size());
   }
+  out.assign(std::move(offset), std::move(index));
 }
 
 }  // namespace droplet

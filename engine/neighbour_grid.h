@@ -1,8 +1,9 @@
-// Fixed-radius neighbour search on a uniform grid of cells as wide as the search radius.
-// Particles are counting-sorted by cell, then each particle scans the 27 cells around it
-// (skipping rows and end cells that lie wholly beyond the radius) without a branch per slot;
-// neighbour lists come out in a fixed order (cell by cell, ascending index within a cell), so the
-// sums taken over them do not depend on the thread count.
+// Fixed-radius neighbour search on a uniform grid of cells half as wide as the search radius
+// (as wide as it when the particles spread over more than about 8 cells each). Particles are
+// counting-sorted by cell, then each particle scans the 5 x 5 x 5 (or 3 x 3 x 3) cells around it,
+// skipping rows and end cells that lie wholly beyond the radius, without a branch per slot;
+// neighbour lists come out in a fixed order (cell by cell in z, y, x order, ascending index
+// within a cell), so the sums taken over them do not depend on the thread count.
 #pragma once
 
 #include <cstdint>
@@ -13,16 +14,29 @@
 
 namespace droplet {
 
-// Neighbour lists in compressed rows: the neighbours of i are
-// index[offset[i]] .. index[offset[i + 1] - 1]; i itself is never listed.
+// Neighbour lists in compressed rows: offset[i] .. offset[i + 1] is where the list of i lies in
+// the lists of all particles taken in order; i itself is never listed. They are stored in blocks
+// of consecutive particles, one per thread of the build (block b holds the lists of particles
+// first[b] .. first[b + 1] - 1), so that no thread has to copy its lists into one array: that
+// copy held the lists twice over at the memory peak of a step.
 struct NeighbourLists {
-  std::vector<std::uint32_t> offset;  // size n + 1
-  std::vector<std::uint32_t> index;
+  std::vector<std::uint32_t> offset;              // size n + 1
+  std::vector<std::vector<std::uint32_t>> blocks;
+  std::vector<std::size_t> first;                 // size blocks + 1
 
   std::span<const std::uint32_t> of(std::size_t i) const {
-    return {index.data() + offset[i], index.data() + offset[i + 1]};
+    std::size_t b = 0;
+    while (i >= first[b + 1]) ++b;
+    const std::uint32_t* list = blocks[b].data() + (offset[i] - offset[first[b]]);
+    return {list, list + count(i)};
   }
   std::size_t count(std::size_t i) const { return offset[i + 1] - offset[i]; }
+  std::size_t total() const { return offset.empty() ? 0 : offset.back(); }
+
+  // All lists in one array, in particle order (for tests and tools).
+  std::vector<std::uint32_t> joined() const;
+  // Sets the lists from one joined array (one block).
+  void assign(std::vector<std::uint32_t> joined_offset, std::vector<std::uint32_t> joined_index);
 };
 
 class NeighbourGrid {
@@ -36,8 +50,6 @@ class NeighbourGrid {
   std::vector<std::uint32_t> sorted_;       // particle indices sorted by cell
   std::vector<double> sorted_x_, sorted_y_, sorted_z_;  // their positions, in the same order
   std::vector<std::uint32_t> fill_;          // next free slot of each cell while sorting
-  std::vector<std::vector<std::uint32_t>> thread_found_;  // per thread > 0, its block's lists
-  std::vector<std::size_t> thread_used_;     // how much of each thread_found_ holds them
 };
 
 // The same answer by checking every pair: the reference the grid is tested against.

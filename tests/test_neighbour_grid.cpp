@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <random>
 
+#include <omp.h>
+
 #include "engine/neighbour_grid.h"
 #include "engine/particles.h"
 
@@ -36,7 +38,7 @@ TEST(NeighbourGrid, EqualsBruteForceOnRandomPoints) {
     grid.build(p.position, radius, fast);
     brute_force_neighbours(p.position, radius, slow);
     EXPECT_EQ(as_sets(fast, p.size()), as_sets(slow, p.size()));
-    EXPECT_GT(slow.index.size(), p.size());  // the test must actually find neighbours
+    EXPECT_GT(slow.total(), p.size());  // the test must actually find neighbours
   }
 }
 
@@ -65,29 +67,39 @@ TEST(NeighbourGrid, HandlesPointsOnCellBordersAndCoincidentPoints) {
   EXPECT_EQ(fast.count(0), 1u);  // only the coincident one: distance r is not < r
 }
 
-// The documented order, straight from its definition: cells of side `radius` from the lowest
-// corner of the points, the 27 cells around i's in z, y, x order, ascending index within a
-// cell. The sums of the engine run over the lists in this order, so it must not change.
+// The documented order, straight from its definition: cells of side radius / 2 from the lowest
+// corner of the points (side `radius` when that would make more than 8 n + 4096 cells), the
+// 5 x 5 x 5 (3 x 3 x 3) cells around i's in z, y, x order, ascending index within a cell. The
+// sums of the engine run over the lists in this order, so it must not change.
 NeighbourLists in_cell_order(const std::vector<Vec3>& x, double radius) {
   Vec3 lo = x[0], hi = x[0];
   for (const Vec3& v : x) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  std::int64_t reach = 2;
   std::int64_t dims[3];
-  for (int a = 0; a < 3; ++a) dims[a] = static_cast<std::int64_t>((hi[a] - lo[a]) * (1.0 / radius)) + 1;
-  auto cell = [&](const Vec3& v, int a) {
-    return std::min<std::int64_t>(static_cast<std::int64_t>((v[a] - lo[a]) * (1.0 / radius)), dims[a] - 1);
+  auto count_cells = [&] {
+    for (int a = 0; a < 3; ++a) dims[a] = static_cast<std::int64_t>((hi[a] - lo[a]) * (reach / radius)) + 1;
+    return dims[0] * dims[1] * dims[2];
   };
-  NeighbourLists nl;
-  nl.offset.assign(x.size() + 1, 0);
+  if (count_cells() > 8 * static_cast<std::int64_t>(x.size()) + 4096) {
+    reach = 1;
+    count_cells();
+  }
+  auto cell = [&](const Vec3& v, int a) {
+    return std::min<std::int64_t>(static_cast<std::int64_t>((v[a] - lo[a]) * (reach / radius)), dims[a] - 1);
+  };
+  std::vector<std::uint32_t> offset(x.size() + 1, 0), index;
   for (std::size_t i = 0; i < x.size(); ++i) {
-    for (std::int64_t z = cell(x[i], 2) - 1; z <= cell(x[i], 2) + 1; ++z)
-      for (std::int64_t y = cell(x[i], 1) - 1; y <= cell(x[i], 1) + 1; ++y)
-        for (std::int64_t c = cell(x[i], 0) - 1; c <= cell(x[i], 0) + 1; ++c)
+    for (std::int64_t z = cell(x[i], 2) - reach; z <= cell(x[i], 2) + reach; ++z)
+      for (std::int64_t y = cell(x[i], 1) - reach; y <= cell(x[i], 1) + reach; ++y)
+        for (std::int64_t c = cell(x[i], 0) - reach; c <= cell(x[i], 0) + reach; ++c)
           for (std::size_t j = 0; j < x.size(); ++j) {
             if (j == i || cell(x[j], 0) != c || cell(x[j], 1) != y || cell(x[j], 2) != z) continue;
-            if ((x[j] - x[i]).squaredNorm() < radius * radius) nl.index.push_back(static_cast<std::uint32_t>(j));
+            if ((x[j] - x[i]).squaredNorm() < radius * radius) index.push_back(static_cast<std::uint32_t>(j));
           }
-    nl.offset[i + 1] = static_cast<std::uint32_t>(nl.index.size());
+    offset[i + 1] = static_cast<std::uint32_t>(index.size());
   }
+  NeighbourLists nl;
+  nl.assign(std::move(offset), std::move(index));
   return nl;
 }
 
@@ -101,15 +113,29 @@ TEST(NeighbourGrid, ListsComeInCellOrderExactly) {
     for (int y = 0; y < 9; ++y)
       for (int x = 0; x < 9; ++x) lattice.emplace_back(x + jitter(rng), y + jitter(rng), z + jitter(rng));
   for (int i = 0; i < 600; ++i) random.emplace_back(8 * u(rng), 8 * u(rng), 3 * u(rng));
-  for (const auto* points : {&lattice, &random}) {
+  // Two clumps far apart: the half-width grid would have too many cells, the full-width one
+  // is used.
+  std::vector<Vec3> spread;
+  for (int i = 0; i < 300; ++i) spread.emplace_back(3 * u(rng), 3 * u(rng), 3 * u(rng));
+  for (int i = 0; i < 300; ++i) spread.emplace_back(60 + 3 * u(rng), 40 + 3 * u(rng), 3 * u(rng));
+  for (const auto* points : {&lattice, &random, &spread}) {
     for (double radius : {2.6, 1.0, 1.7}) {
-      NeighbourGrid grid;
-      NeighbourLists fast;
-      grid.build(*points, radius, fast);
       const NeighbourLists want = in_cell_order(*points, radius);
-      EXPECT_EQ(fast.offset, want.offset) << "radius " << radius;
-      EXPECT_EQ(fast.index, want.index) << "radius " << radius;
-      EXPECT_GT(want.index.size(), points->size());
+      EXPECT_GT(want.total(), points->size());
+      // Whatever the thread count, and so however the lists are split into blocks.
+      for (int threads : {1, 2, 3}) {
+        omp_set_num_threads(threads);
+        NeighbourGrid grid;
+        NeighbourLists fast;
+        grid.build(*points, radius, fast);
+        EXPECT_EQ(fast.offset, want.offset) << "radius " << radius << ", threads " << threads;
+        EXPECT_EQ(fast.joined(), want.joined()) << "radius " << radius << ", threads " << threads;
+        for (std::size_t i = 0; i < points->size(); ++i) {
+          ASSERT_TRUE(std::equal(fast.of(i).begin(), fast.of(i).end(), want.of(i).begin(), want.of(i).end()))
+              << "particle " << i << ", threads " << threads;
+        }
+      }
+      omp_set_num_threads(omp_get_num_procs());
     }
   }
 }
