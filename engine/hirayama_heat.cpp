@@ -4,6 +4,12 @@
 
 namespace droplet {
 
+namespace {
+
+constexpr std::size_t kHeatBlock = 4096;  // particles per block of the heat totals
+
+}  // namespace
+
 HeatFlow apply_hirayama_heat(const HeatParams& params, std::span<const SurfaceMaterial> surfaces,
                              int neighbour_threshold, const NeighbourLists& nl, double dt,
                              Particles& p, std::vector<double>& scratch) {
@@ -11,7 +17,7 @@ HeatFlow apply_hirayama_heat(const HeatParams& params, std::span<const SurfaceMa
   const double sdt = params.heat_time_scale * dt;
   const double k = params.conductivity_k;
   const bool symmetric = params.neighbour_rule == NeighbourHeatRule::symmetric;
-  // Three increments per particle, summed serially afterwards for HeatFlow.
+  // Three increments per particle, summed afterwards for HeatFlow.
   scratch.resize(3 * n);
   const auto ni = static_cast<std::int64_t>(n);
 #pragma omp parallel for schedule(static)
@@ -50,12 +56,27 @@ HeatFlow apply_hirayama_heat(const HeatParams& params, std::span<const SurfaceMa
     scratch[3 * i + 1] = q_solid;
     scratch[3 * i + 2] = q_neighbours;
   }
+  // The totals in blocks of a fixed size, added in block order: the same bits whatever the
+  // thread count, without a serial pass over every particle.
+  const std::size_t blocks = (n + kHeatBlock - 1) / kHeatBlock;
+  std::vector<HeatFlow> block_flow(blocks);
+  const auto nb = static_cast<std::int64_t>(blocks);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t bb = 0; bb < nb; ++bb) {
+    const auto b = static_cast<std::size_t>(bb);
+    HeatFlow& f = block_flow[b];
+    for (std::size_t i = b * kHeatBlock; i < std::min(n, (b + 1) * kHeatBlock); ++i) {
+      p.temperature[i] += scratch[3 * i] + scratch[3 * i + 1] + scratch[3 * i + 2];
+      f.from_air += scratch[3 * i];
+      f.from_solid += scratch[3 * i + 1];
+      f.between_particles += scratch[3 * i + 2];
+    }
+  }
   HeatFlow flow;
-  for (std::size_t i = 0; i < n; ++i) {
-    p.temperature[i] += scratch[3 * i] + scratch[3 * i + 1] + scratch[3 * i + 2];
-    flow.from_air += scratch[3 * i];
-    flow.from_solid += scratch[3 * i + 1];
-    flow.between_particles += scratch[3 * i + 2];
+  for (const HeatFlow& f : block_flow) {
+    flow.from_air += f.from_air;
+    flow.from_solid += f.from_solid;
+    flow.between_particles += f.between_particles;
   }
   return flow;
 }
@@ -64,7 +85,10 @@ std::size_t mark_evaporated(const HeatParams& params, const Particles& p,
                             std::vector<std::uint8_t>& flags) {
   flags.assign(p.size(), 0);
   std::size_t count = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  const auto n = static_cast<std::int64_t>(p.size());
+#pragma omp parallel for schedule(static) reduction(+ : count)
+  for (std::int64_t ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
     if (p.temperature[i] >= params.evaporation_temperature) {
       flags[i] = 1;
       ++count;

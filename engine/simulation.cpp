@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <string>
 
 #include "engine/abe_tension.h"
 #include "engine/sato_drag.h"
@@ -196,7 +197,10 @@ void Simulation::remove_outside_domain() {
   const Particles& p = particles_;
   erase_flags_.assign(p.size(), 0);
   std::size_t outside = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  const auto n = static_cast<std::int64_t>(p.size());
+#pragma omp parallel for schedule(static) reduction(+ : outside)
+  for (std::int64_t ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
     const Vec3& x = p.position[i];
     const bool inside = (x.array() >= model_.domain_min.array()).all() &&
                         (x.array() <= model_.domain_max.array()).all();
@@ -256,30 +260,37 @@ void Simulation::check_state() const {
   const Particles& p = particles_;
   // Beyond a few times the sound speed the weakly compressible model no longer holds.
   const double speed_limit = 10.0 * constants_.sound_speed;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const char* field = nullptr;
-    double value = 0.0;
-    if (!p.position[i].allFinite()) {
-      field = "position", value = p.position[i].norm();
-    } else if (!p.velocity[i].allFinite() || p.velocity[i].norm() > speed_limit) {
-      field = "velocity", value = p.velocity[i].norm();
-    } else if (!std::isfinite(p.density[i]) || p.density[i] <= 0.0) {
-      field = "density", value = p.density[i];
-    } else if (!std::isfinite(p.temperature[i])) {
-      field = "temperature", value = p.temperature[i];
-    }
-    if (field != nullptr) {
-      std::ostringstream message;
-      message << "simulation blew up at t = " << time_ << " s (step " << steps_ << "): particle "
-              << p.id[i] << " has " << field << " = " << value;
-      if (std::string(field) == "velocity") {
-        message << " m/s (limit " << speed_limit
-                << " m/s = 10 x sound speed); the time step or the forces are too large"
-                   " (check model.tension_c, fluid.sound_speed, fluid.cfl)";
-      }
-      throw SimulationError(message.str());
-    }
+  auto bad_field = [&](std::size_t i) -> const char* {
+    if (!p.position[i].allFinite()) return "position";
+    if (!p.velocity[i].allFinite() || p.velocity[i].norm() > speed_limit) return "velocity";
+    if (!std::isfinite(p.density[i]) || p.density[i] <= 0.0) return "density";
+    if (!std::isfinite(p.temperature[i])) return "temperature";
+    return nullptr;
+  };
+  // The lowest bad index, so the message names the same particle whatever the thread count.
+  std::size_t first_bad = p.size();
+  const auto n = static_cast<std::int64_t>(p.size());
+#pragma omp parallel for schedule(static) reduction(min : first_bad)
+  for (std::int64_t ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    if (bad_field(i) != nullptr) first_bad = std::min(first_bad, i);
   }
+  if (first_bad == p.size()) return;
+  const std::size_t i = first_bad;
+  const std::string field = bad_field(i);
+  const double value = field == "position"   ? p.position[i].norm()
+                       : field == "velocity" ? p.velocity[i].norm()
+                       : field == "density"  ? p.density[i]
+                                             : p.temperature[i];
+  std::ostringstream message;
+  message << "simulation blew up at t = " << time_ << " s (step " << steps_ << "): particle "
+          << p.id[i] << " has " << field << " = " << value;
+  if (field == "velocity") {
+    message << " m/s (limit " << speed_limit
+            << " m/s = 10 x sound speed); the time step or the forces are too large"
+               " (check model.tension_c, fluid.sound_speed, fluid.cfl)";
+  }
+  throw SimulationError(message.str());
 }
 
 }  // namespace droplet
