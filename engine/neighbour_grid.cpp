@@ -9,13 +9,6 @@
 
 namespace droplet {
 
-namespace {
-
-// Slots per chunk of the row scan (a stack buffer of flags).
-constexpr std::uint32_t kChunk = 64;
-
-}  // namespace
-
 std::vector<std::uint32_t> NeighbourLists::joined() const {
   std::vector<std::uint32_t> all;
   all.reserve(total());
@@ -45,22 +38,14 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
     lo = lo.cwiseMin(x);
     hi = hi.cwiseMax(x);
   }
-  // Cells half as wide as the radius: the scan around a particle then covers about 10 r^3
-  // instead of about 22 r^3 with cells as wide as the radius, for 4.2 r^3 of neighbours. Where
-  // the particles spread so far that the finer grid would have more than a few cells per
-  // particle, cells as wide as the radius keep the grid's memory in bounds.
-  auto cell_count = [&](double inv_width, std::array<std::int64_t, 3>& d) {
-    for (int a = 0; a < 3; ++a) d[a] = static_cast<std::int64_t>((hi[a] - lo[a]) * inv_width) + 1;
-    return d[0] * d[1] * d[2];
-  };
+  // Cells as wide as the radius. (Cells half as wide scan fewer slots, about 10 r^3 instead of
+  // 22 r^3 for 4.2 r^3 of neighbours: 12 % faster on a 200k-particle drop, but 40 % slower on the
+  // 925-particle default drop, where most particles lie near the surface and the 25 rows around
+  // each cost more than the slots they save; docs/performance.md.)
+  const double inv_cell = 1.0 / radius;
   std::array<std::int64_t, 3> dims{};
-  std::int64_t reach = 2;  // cells per radius
-  std::int64_t cells = cell_count(2.0 / radius, dims);
-  if (cells > 8 * static_cast<std::int64_t>(n) + 4096) {
-    reach = 1;
-    cells = cell_count(1.0 / radius, dims);
-  }
-  const double inv_cell = static_cast<double>(reach) / radius;
+  for (int a = 0; a < 3; ++a) dims[a] = static_cast<std::int64_t>((hi[a] - lo[a]) * inv_cell) + 1;
+  const std::int64_t cells = dims[0] * dims[1] * dims[2];
   // The domain box bounds the extent; this only guards against a caller that skipped it.
   if (cells > std::int64_t{1} << 30) {
     throw std::runtime_error("neighbour grid: particles spread over too many cells (" +
@@ -111,33 +96,27 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
   auto visit = [&](std::size_t i, std::vector<std::uint32_t>& buf, std::size_t& used) {
     const Vec3& xi = positions[i];
     const std::int64_t c[3] = {cell_coord(xi, 0), cell_coord(xi, 1), cell_coord(xi, 2)};
-    // gap2[a][k]: squared gap, in cell widths, from x_i to the cells c[a] - reach + k along a
-    // (0 for its own cell; reach^2 or more: wholly beyond the radius).
-    double gap2[3][5];
+    double below[3], above[3];  // squared gaps to the lower and upper faces of i's cell
     for (int a = 0; a < 3; ++a) {
       const double u = (xi[a] - lo[a]) * inv_cell;
-      const double below = std::max(0.0, u - static_cast<double>(c[a]) - kGapMargin);
-      const double above = std::max(0.0, static_cast<double>(c[a] + 1) - u - kGapMargin);
-      for (std::int64_t k = 0; k <= 2 * reach; ++k) {
-        const std::int64_t offset = k - reach;
-        const double gap = offset < 0   ? below + static_cast<double>(-offset - 1)
-                           : offset > 0 ? above + static_cast<double>(offset - 1)
-                                        : 0.0;
-        gap2[a][k] = gap * gap;
-      }
+      const double gl = std::max(0.0, u - static_cast<double>(c[a]) - kGapMargin);
+      const double gh = std::max(0.0, static_cast<double>(c[a] + 1) - u - kGapMargin);
+      below[a] = gl * gl;
+      above[a] = gh * gh;
     }
-    const double reach_cells2 = static_cast<double>(reach * reach);
+    auto gap2 = [&](int a, std::int64_t cell) {
+      return cell < c[a] ? below[a] : cell > c[a] ? above[a] : 0.0;
+    };
     const std::uint32_t self = static_cast<std::uint32_t>(i);
-    const double xi_x = xi[0], xi_y = xi[1], xi_z = xi[2], reach2 = r2;
-    for (std::int64_t z = std::max<std::int64_t>(c[2] - reach, 0); z <= std::min(c[2] + reach, dims[2] - 1); ++z)
-      for (std::int64_t y = std::max<std::int64_t>(c[1] - reach, 0); y <= std::min(c[1] + reach, dims[1] - 1); ++y) {
-        const double row_gap2 = gap2[2][z - c[2] + reach] + gap2[1][y - c[1] + reach];
-        if (row_gap2 >= reach_cells2) continue;
-        // The cells along x are consecutive, so one run of slots covers them; the end cells
-        // wholly beyond the radius are left out.
-        std::int64_t x0 = std::max<std::int64_t>(c[0] - reach, 0), x1 = std::min(c[0] + reach, dims[0] - 1);
-        while (x0 < c[0] && row_gap2 + gap2[0][x0 - c[0] + reach] >= reach_cells2) ++x0;
-        while (x1 > c[0] && row_gap2 + gap2[0][x1 - c[0] + reach] >= reach_cells2) --x1;
+    const double xi_x = xi[0], xi_y = xi[1], xi_z = xi[2];
+    for (std::int64_t z = std::max<std::int64_t>(c[2] - 1, 0); z <= std::min(c[2] + 1, dims[2] - 1); ++z)
+      for (std::int64_t y = std::max<std::int64_t>(c[1] - 1, 0); y <= std::min(c[1] + 1, dims[1] - 1); ++y) {
+        const double row_gap2 = gap2(2, z) + gap2(1, y);
+        if (row_gap2 >= 1.0) continue;
+        // The three cells along x are consecutive, so one run of slots covers them.
+        std::int64_t x0 = std::max<std::int64_t>(c[0] - 1, 0), x1 = std::min(c[0] + 1, dims[0] - 1);
+        if (x0 < c[0] && row_gap2 + below[0] >= 1.0) ++x0;
+        if (x1 > c[0] && row_gap2 + above[0] >= 1.0) --x1;
         const std::size_t row = static_cast<std::size_t>((z * dims[1] + y) * dims[0]);
         const std::uint32_t begin = cell_start_[row + static_cast<std::size_t>(x0)];
         const std::uint32_t stop = cell_start_[row + static_cast<std::size_t>(x1) + 1];
@@ -148,26 +127,14 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
           const std::size_t want = used + (stop - begin);
           buf.resize(want <= buf.capacity() ? buf.capacity() : std::max(buf.size() + buf.size() / 4, want + 4096));
         }
-        // In chunks: the distance test over a chunk's contiguous coordinates first, two slots
-        // per instruction, then the chunk is compacted branch-free: every slot is written, the
-        // count only advances for a neighbour (about one slot in six is, too many for the
-        // branch predictor).
+        // Branch-free: every slot is written, the count only advances for a neighbour (about
+        // one slot in six is, too many for the branch predictor).
         std::uint32_t* write = buf.data() + used;
-        for (std::uint32_t chunk = begin; chunk < stop; chunk += kChunk) {
-          const std::uint32_t count = std::min<std::uint32_t>(kChunk, stop - chunk);
-          const double* sx = sorted_x_.data() + chunk;
-          const double* sy = sorted_y_.data() + chunk;
-          const double* sz = sorted_z_.data() + chunk;
-          double distance2[kChunk];
-          for (std::size_t s = 0; s < count; ++s) {
-            const double dx = sx[s] - xi_x, dy = sy[s] - xi_y, dz = sz[s] - xi_z;
-            distance2[s] = dx * dx + dy * dy + dz * dz;
-          }
-          const std::uint32_t* index = sorted_.data() + chunk;
-          for (std::uint32_t s = 0; s < count; ++s) {
-            *write = index[s];
-            write += static_cast<int>(distance2[s] < reach2) & static_cast<int>(index[s] != self);
-          }
+        for (std::uint32_t s = begin; s < stop; ++s) {
+          const double dx = sorted_x_[s] - xi_x, dy = sorted_y_[s] - xi_y, dz = sorted_z_[s] - xi_z;
+          const std::uint32_t j = sorted_[s];
+          *write = j;
+          write += static_cast<int>(j != self) & static_cast<int>(dx * dx + dy * dy + dz * dz < r2);
         }
         used = static_cast<std::size_t>(write - buf.data());
       }
@@ -189,18 +156,17 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
           const std::uint32_t here = cell_start_[cell + 1] - cell_start_[cell];
           if (here == 0) continue;
           std::uint64_t around = 0;
-          for (std::int64_t zz = std::max<std::int64_t>(z - reach, 0); zz <= std::min(z + reach, dims[2] - 1); ++zz)
-            for (std::int64_t yy = std::max<std::int64_t>(y - reach, 0); yy <= std::min(y + reach, dims[1] - 1); ++yy) {
+          for (std::int64_t zz = std::max<std::int64_t>(z - 1, 0); zz <= std::min(z + 1, dims[2] - 1); ++zz)
+            for (std::int64_t yy = std::max<std::int64_t>(y - 1, 0); yy <= std::min(y + 1, dims[1] - 1); ++yy) {
               const auto row = static_cast<std::size_t>((zz * dims[1] + yy) * dims[0]);
-              around += cell_start_[row + static_cast<std::size_t>(std::min(x + reach, dims[0] - 1)) + 1] -
-                        cell_start_[row + static_cast<std::size_t>(std::max<std::int64_t>(x - reach, 0))];
+              around += cell_start_[row + static_cast<std::size_t>(std::min(x + 1, dims[0] - 1)) + 1] -
+                        cell_start_[row + static_cast<std::size_t>(std::max<std::int64_t>(x - 1, 0))];
             }
           slots += std::uint64_t{here} * around;
         }
-    // A sphere of radius `reach` cells fills 0.155 (reach 1) or 0.268 (reach 2) of the cube of
-    // 2 reach + 1 cells around; a drop on the seeding lattice lists about 1.15 (reach 1) and 1.2
-  // (reach 2, measured 77 of 73 expected at 0.3) times that.
-    expected = static_cast<std::size_t>(static_cast<double>(slots) * (reach == 1 ? 0.18 : 0.33));
+    // A sphere of radius 1 cell fills 0.155 of a cube of 3 cells, and a drop on the seeding
+    // lattice lists 0.18 of its slots (measured).
+    expected = static_cast<std::size_t>(static_cast<double>(slots) * 0.2);
   }
 
   // One pass: each thread lists the neighbours of its own block of consecutive particles into

@@ -1,9 +1,8 @@
-// Fixed-radius neighbour search on a uniform grid of cells half as wide as the search radius
-// (as wide as it when the particles spread over more than about 8 cells each). Particles are
-// counting-sorted by cell, then each particle scans the 5 x 5 x 5 (or 3 x 3 x 3) cells around it,
-// skipping rows and end cells that lie wholly beyond the radius, without a branch per slot;
-// neighbour lists come out in a fixed order (cell by cell in z, y, x order, ascending index
-// within a cell), so the sums taken over them do not depend on the thread count.
+// Fixed-radius neighbour search on a uniform grid of cells as wide as the search radius.
+// Particles are counting-sorted by cell, then each particle scans the 27 cells around it
+// (skipping rows and end cells that lie wholly beyond the radius) without a branch per slot;
+// neighbour lists come out in a fixed order (cell by cell, ascending index within a cell), so the
+// sums taken over them do not depend on the thread count.
 #pragma once
 
 #include <cstdint>

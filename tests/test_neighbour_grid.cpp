@@ -67,31 +67,22 @@ TEST(NeighbourGrid, HandlesPointsOnCellBordersAndCoincidentPoints) {
   EXPECT_EQ(fast.count(0), 1u);  // only the coincident one: distance r is not < r
 }
 
-// The documented order, straight from its definition: cells of side radius / 2 from the lowest
-// corner of the points (side `radius` when that would make more than 8 n + 4096 cells), the
-// 5 x 5 x 5 (3 x 3 x 3) cells around i's in z, y, x order, ascending index within a cell. The
-// sums of the engine run over the lists in this order, so it must not change.
+// The documented order, straight from its definition: cells of side `radius` from the lowest
+// corner of the points, the 27 cells around i's in z, y, x order, ascending index within a
+// cell. The sums of the engine run over the lists in this order, so it must not change.
 NeighbourLists in_cell_order(const std::vector<Vec3>& x, double radius) {
   Vec3 lo = x[0], hi = x[0];
   for (const Vec3& v : x) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-  std::int64_t reach = 2;
   std::int64_t dims[3];
-  auto count_cells = [&] {
-    for (int a = 0; a < 3; ++a) dims[a] = static_cast<std::int64_t>((hi[a] - lo[a]) * (reach / radius)) + 1;
-    return dims[0] * dims[1] * dims[2];
-  };
-  if (count_cells() > 8 * static_cast<std::int64_t>(x.size()) + 4096) {
-    reach = 1;
-    count_cells();
-  }
+  for (int a = 0; a < 3; ++a) dims[a] = static_cast<std::int64_t>((hi[a] - lo[a]) * (1.0 / radius)) + 1;
   auto cell = [&](const Vec3& v, int a) {
-    return std::min<std::int64_t>(static_cast<std::int64_t>((v[a] - lo[a]) * (reach / radius)), dims[a] - 1);
+    return std::min<std::int64_t>(static_cast<std::int64_t>((v[a] - lo[a]) * (1.0 / radius)), dims[a] - 1);
   };
   std::vector<std::uint32_t> offset(x.size() + 1, 0), index;
   for (std::size_t i = 0; i < x.size(); ++i) {
-    for (std::int64_t z = cell(x[i], 2) - reach; z <= cell(x[i], 2) + reach; ++z)
-      for (std::int64_t y = cell(x[i], 1) - reach; y <= cell(x[i], 1) + reach; ++y)
-        for (std::int64_t c = cell(x[i], 0) - reach; c <= cell(x[i], 0) + reach; ++c)
+    for (std::int64_t z = cell(x[i], 2) - 1; z <= cell(x[i], 2) + 1; ++z)
+      for (std::int64_t y = cell(x[i], 1) - 1; y <= cell(x[i], 1) + 1; ++y)
+        for (std::int64_t c = cell(x[i], 0) - 1; c <= cell(x[i], 0) + 1; ++c)
           for (std::size_t j = 0; j < x.size(); ++j) {
             if (j == i || cell(x[j], 0) != c || cell(x[j], 1) != y || cell(x[j], 2) != z) continue;
             if ((x[j] - x[i]).squaredNorm() < radius * radius) index.push_back(static_cast<std::uint32_t>(j));
@@ -113,8 +104,7 @@ TEST(NeighbourGrid, ListsComeInCellOrderExactly) {
     for (int y = 0; y < 9; ++y)
       for (int x = 0; x < 9; ++x) lattice.emplace_back(x + jitter(rng), y + jitter(rng), z + jitter(rng));
   for (int i = 0; i < 600; ++i) random.emplace_back(8 * u(rng), 8 * u(rng), 3 * u(rng));
-  // Two clumps far apart: the half-width grid would have too many cells, the full-width one
-  // is used.
+  // Two clumps far apart, most cells between them empty.
   std::vector<Vec3> spread;
   for (int i = 0; i < 300; ++i) spread.emplace_back(3 * u(rng), 3 * u(rng), 3 * u(rng));
   for (int i = 0; i < 300; ++i) spread.emplace_back(60 + 3 * u(rng), 40 + 3 * u(rng), 3 * u(rng));
