@@ -7,6 +7,7 @@ namespace droplet {
 namespace {
 
 constexpr std::size_t kHeatBlock = 4096;  // particles per block of the heat totals
+constexpr std::size_t kPairBlock = 64;    // neighbours per block of the vectorised pair sum
 
 }  // namespace
 
@@ -46,8 +47,16 @@ HeatFlow apply_hirayama_heat(const HeatParams& params, std::span<const SurfaceMa
           sum += 2.0 * (p.temperature[j] - ti) / (count + p.neighbour_count[j]);
         }
       } else {
-        // Only from hotter neighbours (max, not a branch: it would be mispredicted half the time).
-        for (std::uint32_t j : nl.of(i)) sum += std::max(p.temperature[j] - ti, 0.0);
+        // Only from hotter neighbours (max, not a branch: it would be mispredicted half the
+        // time); gathered in blocks, then two neighbours per instruction.
+        const std::span<const std::uint32_t> list = nl.of(i);
+        for (std::size_t begin = 0; begin < list.size(); begin += kPairBlock) {
+          const std::size_t n_block = std::min(kPairBlock, list.size() - begin);
+          double tj[kPairBlock];
+          for (std::size_t s = 0; s < n_block; ++s) tj[s] = p.temperature[list[begin + s]];
+#pragma omp simd reduction(+ : sum)
+          for (std::size_t s = 0; s < n_block; ++s) sum += std::max(tj[s] - ti, 0.0);
+        }
         sum /= count;
       }
       q_neighbours = k * sum * sdt;
