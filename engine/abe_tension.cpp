@@ -2,9 +2,16 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <numeric>
 
 namespace droplet {
+
+namespace {
+
+constexpr std::size_t kPairBlock = 64;  // neighbours per block of the vectorised pair sum
+
+}  // namespace
 
 void compute_abe_tension(const TensionParams& params, int neighbour_threshold,
                          const NeighbourLists& nl, Particles& p, std::span<const double> surface_c) {
@@ -15,12 +22,26 @@ void compute_abe_tension(const TensionParams& params, int neighbour_threshold,
     const int count = p.neighbour_count[i];
     p.tension[i].setZero();
     if (count == 0 || count >= neighbour_threshold) continue;
-    Vec3 inward = Vec3::Zero();
-    for (std::uint32_t j : nl.of(i)) {
-      const Vec3 xij = p.position[j] - p.position[i];
-      const double r = xij.norm();
-      if (r > 0.0) inward += xij / r;
+    // The sum of unit vectors towards the neighbours, gathered in blocks, then two neighbours
+    // per instruction (a coincident neighbour, r = 0, adds nothing).
+    double ux = 0.0, uy = 0.0, uz = 0.0;
+    const Vec3 xi = p.position[i];
+    const std::span<const std::uint32_t> list = nl.of(i);
+    for (std::size_t begin = 0; begin < list.size(); begin += kPairBlock) {
+      const std::size_t n_block = std::min(kPairBlock, list.size() - begin);
+      double dx[kPairBlock], dy[kPairBlock], dz[kPairBlock];
+      for (std::size_t s = 0; s < n_block; ++s) {
+        const Vec3& xj = p.position[list[begin + s]];
+        dx[s] = xj[0] - xi[0], dy[s] = xj[1] - xi[1], dz[s] = xj[2] - xi[2];
+      }
+#pragma omp simd reduction(+ : ux, uy, uz)
+      for (std::size_t s = 0; s < n_block; ++s) {
+        const double r2 = dx[s] * dx[s] + dy[s] * dy[s] + dz[s] * dz[s];
+        const double inv_r = r2 > 0.0 ? 1.0 / std::sqrt(r2) : 0.0;
+        ux += dx[s] * inv_r, uy += dy[s] * inv_r, uz += dz[s] * inv_r;
+      }
     }
+    const Vec3 inward(ux, uy, uz);
     const double length = inward.norm();
     // A particle surrounded evenly has no inward direction and so no tension.
     if (length <= 1e-9 * count) continue;
