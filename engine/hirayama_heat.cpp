@@ -18,6 +18,11 @@ HeatFlow apply_hirayama_heat(const HeatParams& params, std::span<const SurfaceMa
   const double sdt = params.heat_time_scale * dt;
   const double k = params.conductivity_k;
   const bool symmetric = params.neighbour_rule == NeighbourHeatRule::symmetric;
+  // No conduction anywhere (k = 0 and every surface's l = 0, as in the plain dam break):
+  // no temperature changes, nothing to sum.
+  const auto conducts = [](const SurfaceMaterial& s) { return s.conductivity_l != 0.0; };
+  const bool any_conduction = k != 0.0 || std::any_of(surfaces.begin(), surfaces.end(), conducts);
+  if (!any_conduction) return HeatFlow{};
   // Three increments per particle, summed afterwards for HeatFlow.
   scratch.resize(3 * n);
   const auto ni = static_cast<std::int64_t>(n);
