@@ -68,18 +68,13 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
   }
   for (std::size_t c = 0; c < static_cast<std::size_t>(cells); ++c) cell_start_[c + 1] += cell_start_[c];
   sorted_.resize(n);
-  sorted_x_.resize(n);
-  sorted_y_.resize(n);
-  sorted_z_.resize(n);
+  sorted_position_.resize(n);
   {
     fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
     for (std::size_t i = 0; i < n; ++i) {
       const std::uint32_t slot = fill_[cell_of_[i]]++;
       sorted_[slot] = static_cast<std::uint32_t>(i);
-      // A row's coordinates side by side for the scan, one array per axis.
-      sorted_x_[slot] = positions[i][0];
-      sorted_y_[slot] = positions[i][1];
-      sorted_z_[slot] = positions[i][2];
+      sorted_position_[slot] = positions[i];  // a cell's positions side by side for the scan
     }
   }
 
@@ -108,7 +103,6 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
       return cell < c[a] ? below[a] : cell > c[a] ? above[a] : 0.0;
     };
     const std::uint32_t self = static_cast<std::uint32_t>(i);
-    const double xi_x = xi[0], xi_y = xi[1], xi_z = xi[2];
     for (std::int64_t z = std::max<std::int64_t>(c[2] - 1, 0); z <= std::min(c[2] + 1, dims[2] - 1); ++z)
       for (std::int64_t y = std::max<std::int64_t>(c[1] - 1, 0); y <= std::min(c[1] + 1, dims[1] - 1); ++y) {
         const double row_gap2 = gap2(2, z) + gap2(1, y);
@@ -131,10 +125,9 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
         // one slot in six is, too many for the branch predictor).
         std::uint32_t* write = buf.data() + used;
         for (std::uint32_t s = begin; s < stop; ++s) {
-          const double dx = sorted_x_[s] - xi_x, dy = sorted_y_[s] - xi_y, dz = sorted_z_[s] - xi_z;
           const std::uint32_t j = sorted_[s];
           *write = j;
-          write += static_cast<int>(j != self) & static_cast<int>(dx * dx + dy * dy + dz * dz < r2);
+          write += static_cast<int>(j != self) & static_cast<int>((sorted_position_[s] - xi).squaredNorm() < r2);
         }
         used = static_cast<std::size_t>(write - buf.data());
       }

@@ -47,7 +47,7 @@ class NeighbourGrid {
   std::vector<std::uint32_t> cell_of_;      // cell index of each particle
   std::vector<std::uint32_t> cell_start_;   // first sorted slot of each cell, size cells + 1
   std::vector<std::uint32_t> sorted_;       // particle indices sorted by cell
-  std::vector<double> sorted_x_, sorted_y_, sorted_z_;  // their positions, in the same order
+  std::vector<Vec3> sorted_position_;       // their positions, in the same order
   std::vector<std::uint32_t> fill_;          // next free slot of each cell while sorting
 };
 

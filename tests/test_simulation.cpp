@@ -27,7 +27,12 @@ std::string plate_scene(double slope_deg, double end_time) {
          "time: { end: " + std::to_string(end_time) + ", output_interval: 0.1 }\n"
          "domain: { min: [-0.06, -0.03, -0.04], max: [0.06, 0.03, 0.04] }\n"
          "fluid: { particle_spacing: " + std::to_string(kSpacing) + " }\n"
-         "model: { tension_c: 1.0e-5, remove_net_tension: true, evaporation_temperature: 100 }\n"
+         // The threshold ramp: with the paper's hard switch this drop (about 30 deg) spreads
+         // into a film and tears within 1 s for some last-bit changes of the run (measured: at
+         // cfl 0.2501 instead of 0.25, 93 of 515 particles left the plate by 0.8 s), so a test
+         // with it would pass or fail by chance (docs/validation.md, "Contact angle against c").
+         "model: { tension_c: 1.0e-5, tension_threshold_ramp: 15, remove_net_tension: true,\n"
+         "         evaporation_temperature: 100 }\n"
          "drops:\n"
          "  - { radius: " + std::to_string(kRadius) + ", position: [" +
          std::to_string(lift * std::sin(a)) + ", 0, " + std::to_string(lift * std::cos(a)) +
