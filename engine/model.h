@@ -58,6 +58,14 @@ struct DragParams {
   // in its speed, so a drop slides at a speed that falls as 1/friction instead of being held
   // by a Coulomb-like threshold (docs/model.md, section 4).
   double contact_line_friction = 0.0;
+  // Beyond the paper: contact-line pinning, N/m, a static (Coulomb-like) threshold force per
+  // unit length of contact line. It acts on the contact-line band: particles within 2 dx of a
+  // solid that feel tension and are exposed (N_i + wall share < N). Each stands for dx^2 / (2 dx)
+  // of line and resists the motion of the line across the solid, normal to itself (along the
+  // in-plane part of its tension), with at most pinning * dx / 2: the speed across loses at most
+  // pinning * dx dt / (2 m) per update and stops there, never reverses. So a line does not move
+  // until the liquid pulls it harder than that, advancing or receding (docs/model.md, section 4).
+  double pinning = 0.0;
   double velocity_epsilon = 1.0e-3;    // m/s, regularises the unit velocity near v = 0
 };
 

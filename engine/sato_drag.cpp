@@ -1,5 +1,6 @@
 #include "engine/sato_drag.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace droplet {
@@ -12,6 +13,25 @@ bool on_contact_line(int neighbour_threshold, const Particles& p, std::size_t i)
 }
 
 }  // namespace
+
+bool in_pinning_band(double particle_spacing, int neighbour_threshold, const Particles& p,
+                     std::size_t i) {
+  return p.wall_distance[i] < kPinningBandHeight * particle_spacing &&
+         p.tension[i].squaredNorm() > 0.0 &&
+         p.neighbour_count[i] + p.wall_neighbours[i] < neighbour_threshold;
+}
+
+double pin_line_velocity(const Vec3& wall_normal, const Vec3& tension, double max_change,
+                         Vec3& v) {
+  const Vec3 across = tension - tension.dot(wall_normal) * wall_normal;  // towards the drop
+  const double length = across.norm();
+  if (max_change <= 0.0 || length <= 1e-3 * tension.norm()) return 0.0;
+  const Vec3 inward = across / length;
+  const double u = v.dot(inward);  // < 0: the line moves outwards (advances), > 0: recedes
+  const double cut = std::min(std::abs(u), max_change);
+  v -= std::copysign(cut, u) * inward;
+  return cut;
+}
 
 void spread_contact_line_friction(const DragParams& params, const CubicSplineKernel& kernel,
                                   double particle_spacing, int neighbour_threshold,
@@ -53,7 +73,13 @@ void spread_contact_line_friction(const DragParams& params, const CubicSplineKer
 void apply_sato_drag(const DragParams& params, double particle_mass, double particle_spacing,
                      int neighbour_threshold, double dt, Particles& p) {
   const bool friction = params.contact_line_friction > 0.0;
-  if (params.k_r <= 0.0 && params.contact_line_k <= 0.0 && !friction) return;
+  const bool pinning = params.pinning > 0.0;
+  if (params.k_r <= 0.0 && params.contact_line_k <= 0.0 && !friction && !pinning) return;
+  // Pinning: each band particle stands for dx^2 / h of line (h = the band's height), so it is
+  // held with at most pinning * dx^2 / h, and its speed across the line changes by at most
+  // that force times dt / m in this update.
+  const double pin_dv = params.pinning * particle_spacing * particle_spacing /
+                        (kPinningBandHeight * particle_spacing) * dt / particle_mass;
   const double line_k = params.contact_line_k * particle_spacing;  // N per line particle
   const double eps2 = params.velocity_epsilon * params.velocity_epsilon;
   const auto n = static_cast<std::int64_t>(p.size());
@@ -70,6 +96,8 @@ void apply_sato_drag(const DragParams& params, double particle_mass, double part
       gamma += k * cos_angle / (particle_mass * speed_reg);
     }
     if (gamma > 0.0) v /= 1.0 + dt * gamma;
+    if (pinning && in_pinning_band(particle_spacing, neighbour_threshold, p, i))
+      pin_line_velocity(p.wall_normal[i], p.tension[i], pin_dv, v);
   }
 }
 

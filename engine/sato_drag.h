@@ -25,7 +25,15 @@
 //    feels -friction * L_j * v_j with L_j the line length spread onto it. The total is
 //    friction x line length x speed; spread, no single particle gets a rate so large that it is
 //    held in place and torn from its drop (measured unspread: docs/validation.md).
-// All terms share the implicit update above.
+//  - pinning (N/m): a static, Coulomb-like threshold force per unit length of line, on the
+//    contact-line band (within kPinningBandHeight dx of a solid, feeling tension, exposed). Each
+//    band particle stands for dx^2 / h of line (h = kPinningBandHeight dx, so the band's rows
+//    together stand for dx). Its velocity across the line (along the in-plane part of its
+//    tension, which points into the drop) loses at most pinning * (dx^2 / h) * dt / m per update
+//    and stops there: the line stays until the liquid pulls it harder than that, advancing at the
+//    front or receding at the rear, and then moves against that constant force. It never
+//    reverses a velocity, so it is stable at any value.
+// The first three terms share the implicit update above.
 #pragma once
 
 #include <vector>
@@ -36,6 +44,20 @@
 #include "engine/particles.h"
 
 namespace droplet {
+
+// Height of the pinning band in particle spacings.
+inline constexpr double kPinningBandHeight = 2.0;
+
+// Whether particle i is in the pinning band (reads wall_distance, tension, neighbour_count,
+// wall_neighbours).
+bool in_pinning_band(double particle_spacing, int neighbour_threshold, const Particles& p,
+                     std::size_t i);
+
+// The pinning update of one band particle: the component of v along the in-plane part of
+// `tension` (in the plane normal to `wall_normal`) moves towards 0 by at most max_change (m/s)
+// and never past it. Returns the change made (m/s).
+double pin_line_velocity(const Vec3& wall_normal, const Vec3& tension, double max_change,
+                         Vec3& v);
 
 // Writes line_friction (kg/s) from the contact line; reads position, velocity, tension,
 // in_contact, neighbour_count, wall_neighbours. `scratch` is reused storage. Called after the

@@ -639,6 +639,7 @@ Scene read_scene(const Field& root, const std::filesystem::path& base) {
                                 "N/m"),
                             num("drag_contact_line_friction", m.drag.contact_line_friction,
                                 kNonNegative, "Pa s"),
+                            num("drag_pinning", m.drag.pinning, kNonNegative, "N/m"),
                             num("drag_velocity_epsilon", m.drag.velocity_epsilon, kPositive, "m/s"),
                             num("conductivity_k", m.heat.conductivity_k, kNonNegative, "1/s"),
                             {"evaporation_temperature",
@@ -922,6 +923,7 @@ std::string to_yaml(const Scene& s) {
   o << "  drag_kr: " << fmt(m.drag.k_r) << "\n";
   o << "  drag_contact_line_kr: " << fmt(m.drag.contact_line_k) << "\n";
   o << "  drag_contact_line_friction: " << fmt(m.drag.contact_line_friction) << "\n";
+  o << "  drag_pinning: " << fmt(m.drag.pinning) << "\n";
   o << "  drag_velocity_epsilon: " << fmt(m.drag.velocity_epsilon) << "\n";
   o << "  conductivity_k: " << fmt(m.heat.conductivity_k) << "\n";
   o << "  evaporation_temperature: " << fmt(m.heat.evaporation_temperature) << "\n";

@@ -1,6 +1,7 @@
 // Sato's drag (eq. 2), applied implicitly.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/neighbour_grid.h"
@@ -208,6 +209,89 @@ TEST(SatoDrag, ContactLineFrictionIsImplicitAndStableAtAnyStrength) {
       EXPECT_NEAR(s.p.velocity[i].x(), 0.02 / (1.0 + dt * s.p.line_friction[i] / m), 1e-15);
     }
   }
+}
+
+// Contact-line pinning (model.drag_pinning): a band of particles within 2 dx of a plate z = 0,
+// `rows` rows deep, along a line of length `length` in y at x = 0, all moving with velocity v;
+// tension points back into the drop (-x) and up, and every particle is exposed.
+Particles pinning_band(double length, double dx, int rows, const Vec3& v) {
+  Particles p;
+  const int count = static_cast<int>(std::lround(length / dx));
+  for (int z = 0; z < rows; ++z)
+    for (int y = 0; y < count; ++y) {
+      p.add(Vec3(0, (y + 0.5) * dx, (z + 0.5) * dx), v, 20.0);
+      const std::size_t i = p.size() - 1;
+      p.tension[i] = Vec3(-1, 0, 1).normalized() * 1e-6;
+      p.wall_distance[i] = (z + 0.5) * dx;
+      p.wall_normal[i] = Vec3(0, 0, 1);
+      p.in_contact[i] = z == 0;
+      p.neighbour_count[i] = 30;
+      p.wall_neighbours[i] = 20.0;  // 50 < N: exposed
+    }
+  return p;
+}
+
+// Static friction: the speed across the line falls by at most pinning * dx/2 * dt / m and stops
+// at zero, never past it, at any strength; the motion along the line and off the solid is free.
+TEST(SatoDrag, PinningStopsOrSlowsTheLineButNeverReversesIt) {
+  const double dx = 1e-4, m = 1000.0 * dx * dx * dx, dt = 1e-5;
+  const Vec3 v(0.0, 0.03, 0.01);  // along the line (y) and off the solid (z)
+  for (double pinning : {1e-4, 1e-3, 1e-2, 1.0, 1e4}) {
+    DragParams params;
+    params.pinning = pinning;
+    for (double vx : {-0.02, 0.02}) {  // receding (into the drop) and advancing (out of it)
+      Particles p = pinning_band(1e-4, dx, 1, Vec3(vx, v.y(), v.z()));
+      apply_sato_drag(params, m, dx, kThreshold, dt, p);
+      const double cap = pinning * dx / 2.0 * dt / m;  // m/s
+      const Vec3& out = p.velocity[0];
+      // Tension (-1, 0, 1): across the line is x; y (along the line) and z (off the solid) stay.
+      EXPECT_EQ(out.y(), v.y());
+      EXPECT_EQ(out.z(), v.z());
+      EXPECT_GE(out.x() * vx, 0.0) << "reversed at pinning " << pinning;
+      EXPECT_NEAR(std::abs(out.x()), std::max(0.0, std::abs(vx) - cap), 1e-15)
+          << "pinning " << pinning << ", vx " << vx;
+    }
+  }
+}
+
+// The holding force is per unit length of line whatever the spacing: the band is 2 dx high, so
+// it holds 2 rows of particles and each stands for dx/2 of line; moving faster than the cap,
+// each loses exactly pinning * dx/2 of force, and the band's total is pinning * length.
+TEST(SatoDrag, PinningIsTheSameForcePerLengthOfLineAtAnySpacing) {
+  DragParams params;
+  params.pinning = 5e-3;  // N/m
+  const double length = 2e-3, rho = 1000.0, speed = 0.01;
+  for (double dx : {1e-4, 5e-5, 2.5e-5}) {
+    Particles p = pinning_band(length, dx, 3, Vec3(speed, 0, 0));  // a third row above the band
+    const double m = rho * dx * dx * dx, dt = 1e-9;               // cap << speed: sliding
+    apply_sato_drag(params, m, dx, kThreshold, dt, p);
+    double force = 0.0, above = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double f = m * (speed - p.velocity[i].x()) / dt;
+      if (p.wall_distance[i] < 2.0 * dx) force += f; else above += f;
+    }
+    EXPECT_NEAR(force, params.pinning * length, 1e-6 * params.pinning * length) << "dx " << dx;
+    EXPECT_EQ(above, 0.0) << "dx " << dx << ": the third row is above the band";
+  }
+}
+
+// Only the band: a particle under the drop (N_i + wall share >= N) or one without tension is
+// not pinned, and nothing is when the pinning is off.
+TEST(SatoDrag, PinningSparesInteriorAndTensionFreeParticles) {
+  const double dx = 1e-4;
+  DragParams params;
+  params.pinning = 1.0;
+  Particles p = pinning_band(3e-4, dx, 1, Vec3(0.01, 0, 0));
+  p.wall_neighbours[1] = 40.0;  // 30 + 40 >= N: interior
+  p.tension[2].setZero();
+  apply_sato_drag(params, 1e-9, dx, kThreshold, 1e-4, p);
+  EXPECT_EQ(p.velocity[0].x(), 0.0);  // held
+  EXPECT_EQ(p.velocity[1].x(), 0.01);
+  EXPECT_EQ(p.velocity[2].x(), 0.01);
+  params.pinning = 0.0;
+  Particles off = pinning_band(3e-4, dx, 1, Vec3(0.01, 0, 0));
+  apply_sato_drag(params, 1e-9, dx, kThreshold, 1e-4, off);
+  for (const Vec3& v : off.velocity) EXPECT_EQ(v.x(), 0.01);
 }
 
 }  // namespace
