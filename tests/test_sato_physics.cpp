@@ -11,6 +11,7 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -35,23 +36,29 @@ std::string num(double x) {
 // dx = 0.25 mm (R/4, 257 particles) starting at rest as a sphere touching a 30 degree plate,
 // 4 cm up-slope from its centre; c = 3e-5 N with threshold ramp 15 (a static cap of about 90
 // degrees on a level plate), net tension removed, nothing heats or evaporates.
-std::string slope_scene(double drag_kr, double drag_contact_line_kr) {
+std::string slope_scene(double drag_kr, double drag_contact_line_kr, double pinning = -1.0) {
   const double a = kSlopeDeg * kPi / 180.0, radius = 1.0e-3, dx = 2.5e-4;
-  const double up = 0.04, lift = radius + dx / 2;
+  // The pinning runs (pinning >= 0): a settled start (gravity ramped up over 0.2 s) on a plate
+  // 30 cm long, the drop 14 cm up-slope, so that even a free drop stays on it for 0.4 s.
+  const bool pin = pinning >= 0.0;
+  const double up = pin ? 0.14 : 0.04, lift = radius + dx / 2;
   const double x = -up * std::cos(a) + lift * std::sin(a), z = up * std::sin(a) + lift * std::cos(a);
   return "name: sato\n"
          "threads: 1\n"
          "time: { end: 10.0, output_interval: 1.0 }\n"
-         "domain: { min: [-0.06, -0.02, -0.06], max: [0.06, 0.02, 0.06] }\n"
-         "fluid: { particle_spacing: " + num(dx) + " }\n"
+         "domain: " + std::string(pin ? "{ min: [-0.16, -0.02, -0.16], max: [0.16, 0.02, 0.16] }"
+                           : "{ min: [-0.06, -0.02, -0.06], max: [0.06, 0.02, 0.06] }") + "\n"
+         "fluid: { particle_spacing: " + num(dx) + (pin ? ", gravity_ramp_time: 0.2" : "") + " }\n"
          "air: { temperature: 20 }\n"
          "model: { tension_c: 3.0e-5, tension_threshold_ramp: 15, remove_net_tension: true,\n"
          "         drag_kr: " + num(drag_kr) + ", drag_contact_line_kr: " +
-         num(drag_contact_line_kr) + ", evaporation_temperature: 100 }\n"
+         num(drag_contact_line_kr) + ", drag_pinning: " + num(pin ? pinning : 0.0) +
+         ", evaporation_temperature: 100 }\n"
          "collision: { backend: bullet }\n"
          "drops: [ { radius: " + num(radius) + ", position: [" + num(x) + ", 0, " + num(z) +
          "], temperature: 20 } ]\n"
-         "surfaces: [ { slope_deg: " + num(kSlopeDeg) + ", length: 0.10, width: 0.03, "
+         "surfaces: [ { slope_deg: " + num(kSlopeDeg) + ", length: " + (pin ? "0.30" : "0.10") +
+         ", width: 0.03, "
          "temperature: 20 } ]\n";
 }
 
@@ -63,13 +70,15 @@ struct SlopeRun {
   double hysteresis_se = 0.0;  // deg, block standard error (8 blocks)
   int samples = 0;           // samples with both angles defined
   std::size_t particles = 0; // at the end
+  std::size_t largest_drop = 0;  // particles of the largest drop at the end
 };
 
 // Runs to t_end, sampling every 5 ms in the second half.
-SlopeRun run_slope(double drag_kr, double drag_contact_line_kr, double t_end) {
+SlopeRun run_slope(double drag_kr, double drag_contact_line_kr, double t_end,
+                   double pinning = -1.0, double t_start = -1.0) {
   omp_set_num_threads(1);
-  BuiltScene built =
-      build_scene(scenes::parse_scene(slope_scene(drag_kr, drag_contact_line_kr), "sato.yaml"));
+  BuiltScene built = build_scene(
+      scenes::parse_scene(slope_scene(drag_kr, drag_contact_line_kr, pinning), "sato.yaml"));
   Simulation& sim = *built.simulation;
   const MeasureSettings settings = measure_settings(sim.model(), sim.constants());
   const double a = kSlopeDeg * kPi / 180.0;
@@ -78,7 +87,7 @@ SlopeRun run_slope(double drag_kr, double drag_contact_line_kr, double t_end) {
   std::vector<double> hyst;
   double speed_sum = 0.0;
   int speed_samples = 0;
-  double next_sample = t_end / 2;
+  double next_sample = t_start >= 0.0 ? t_start : t_end / 2;
   while (sim.time() < t_end) {
     sim.step();
     if (sim.time() < next_sample) continue;
@@ -96,6 +105,7 @@ SlopeRun run_slope(double drag_kr, double drag_contact_line_kr, double t_end) {
     hyst.push_back(m.advancing_deg - m.receding_deg);
   }
   r.particles = sim.particles().size();
+  if (r.particles > 0) r.largest_drop = measure_drop(sim.particles(), settings).particles;
   r.samples = static_cast<int>(hyst.size());
   if (speed_samples > 0) r.speed = speed_sum / speed_samples;
   if (r.samples > 0) {
@@ -119,10 +129,10 @@ SlopeRun run_slope(double drag_kr, double drag_contact_line_kr, double t_end) {
     r.hysteresis_se = std::sqrt(std::max(0.0, ss / kBlocks - mean * mean) / (kBlocks - 1));
   }
   std::cout << "drag_kr " << drag_kr << " N, drag_contact_line_kr " << drag_contact_line_kr
-            << " N/m: speed " << 1e3 * r.speed << " mm/s, advancing " << r.advancing
+            << " N/m, drag_pinning " << pinning << " N/m: speed " << 1e3 * r.speed << " mm/s, advancing " << r.advancing
             << ", receding " << r.receding << ", hysteresis " << r.hysteresis << " +- "
             << r.hysteresis_se << " deg over " << r.samples << " samples, " << r.particles
-            << " particles left\n";
+            << " particles left, " << r.largest_drop << " in the largest drop\n";
   return r;
 }
 
@@ -130,6 +140,15 @@ SlopeRun run_slope(double drag_kr, double drag_contact_line_kr, double t_end) {
 const SlopeRun& free_run() {
   static const SlopeRun r = run_slope(0.0, 0.0, 0.15);
   return r;
+}
+
+// The pinning runs: from 0.26 s (gravity at full strength since 0.2 s) to 0.42 s, before a free
+// drop reaches the end of the 30 cm plate (0.44 s); run once each, shared.
+const SlopeRun& pinned_run(double pinning) {
+  static std::map<double, SlopeRun> runs;
+  auto it = runs.find(pinning);
+  if (it == runs.end()) it = runs.emplace(pinning, run_slope(0.0, 0.0, 0.42, pinning, 0.26)).first;
+  return it->second;
 }
 
 }  // namespace
@@ -174,6 +193,37 @@ TEST(SatoPhysics, ContactLineDragPinsTheDropWithHysteresis) {
   ASSERT_GE(held.samples, 30);
   EXPECT_GT(held.advancing, held.receding);
   EXPECT_GT(held.hysteresis, 4.0);
+}
+
+// Contact-line pinning (model.drag_pinning, N/m): a static threshold per unit length of line on
+// the contact-line band. On the 30 degree slope from a settled start the hysteresis grows and
+// the speed falls as it grows (docs/validation.md, table g, at dx = 0.2 mm: 0, 2e-3, 4e-3, 6e-3
+// N/m give -1.4, 14.6, 35.5, 46.5 deg). Here at dx = 0.25 mm (257 particles), from 0.26 to
+// 0.42 s, pinning 0, 1e-3 and 2e-3 N/m, all three still sliding. Measured by this test:
+//   0:     1177 mm/s, advancing  99.1, receding 91.1, hysteresis  7.9 +- 2.0 deg
+//   1e-3:   847 mm/s, advancing 102.3, receding 90.0, hysteresis 12.3 +- 3.5 deg
+//   2e-3:   604 mm/s, advancing 100.4, receding 79.7, hysteresis 20.7 +- 2.1 deg
+// (the CLI, scripts/validate-sato.sh g with SPACING=2.5e-4: 5.3 +- 1.4, 14.8 +- 2.0,
+// 32.0 +- 5.6). Margins: the hysteresis at 2e-3 exceeds the free drop's by more than 3 s.e. of
+// the difference (measured 4.6); the 0 -> 1e-3 step (4.4 deg, 1.1 s.e.) is not resolved by one
+// short run at this spacing and is not asserted. The speeds fall by 28% per step (1e-3 N/m on
+// the 4-5 mm of line round the base is 4-5e-6 N, a fifth of the drop's down-slope weight,
+// 2.0e-5 N); asserted: each at least 10% below the last, and still > 0.1 m/s.
+// Every run stays one drop (the largest holds >= 95% of the particles).
+TEST(SatoPhysics, PinningGrowsTheHysteresisAndSlowsTheDrop) {
+  const SlopeRun& free = pinned_run(0.0);
+  const SlopeRun& weak = pinned_run(1e-3);
+  const SlopeRun& strong = pinned_run(2e-3);
+  for (const SlopeRun* r : {&free, &weak, &strong}) {
+    ASSERT_GE(r->samples, 24);
+    EXPECT_GE(r->largest_drop, r->particles * 95 / 100);
+  }
+  const double se = std::hypot(free.hysteresis_se, strong.hysteresis_se);
+  EXPECT_GT(strong.hysteresis, free.hysteresis + 3.0 * se);
+  EXPECT_GT(strong.advancing, strong.receding);
+  EXPECT_LT(weak.speed, 0.9 * free.speed);
+  EXPECT_LT(strong.speed, 0.9 * weak.speed);
+  EXPECT_GT(strong.speed, 0.1);
 }
 
 }  // namespace droplet

@@ -45,6 +45,7 @@ void expect_same(const Scene& a, const Scene& b) {
   EXPECT_EQ(m.tension.threshold_ramp, n.tension.threshold_ramp);
   EXPECT_EQ(m.tension.c_per_length, n.tension.c_per_length);
   EXPECT_EQ(m.drag.contact_line_friction, n.drag.contact_line_friction);
+  EXPECT_EQ(m.drag.pinning, n.drag.pinning);
   EXPECT_EQ(m.drag.k_r, n.drag.k_r);
   EXPECT_EQ(m.drag.contact_line_k, n.drag.contact_line_k);
   EXPECT_EQ(m.drag.velocity_epsilon, n.drag.velocity_epsilon);
@@ -132,6 +133,7 @@ model:
   drag_kr: 1.5e-6
   drag_contact_line_kr: 0.04
   drag_contact_line_friction: 0.75
+  drag_pinning: 3.5e-3
   drag_velocity_epsilon: 2.0e-3
   conductivity_k: 0.55
   evaporation_temperature: 33.3
@@ -237,6 +239,7 @@ TEST(SceneKeys, EveryDocumentedKeyLandsInItsField) {
   EXPECT_EQ(m.drag.contact_line_k, 0.04);
   EXPECT_EQ(m.tension.c_per_length, 0.25);
   EXPECT_EQ(m.drag.contact_line_friction, 0.75);
+  EXPECT_EQ(m.drag.pinning, 3.5e-3);
   EXPECT_EQ(m.drag.k_r, 1.5e-6);
   EXPECT_EQ(m.drag.velocity_epsilon, 2.0e-3);
   EXPECT_EQ(m.heat.conductivity_k, 0.55);
