@@ -10,7 +10,12 @@
 #      k in K_THRESH (default 0.3 and 1 N/m);
 #   c  resolution: at dx and at dx / 1.5 (FINE), the contact-line k that just pins at 30 degrees
 #      (K_PIN_LINE, 1 N/m) and the paper's k_r (K_PIN_PAPER, 1e-7 N: slides off at dx).
-# Usage: scripts/validate-sato.sh [a] [b] [c]   (default: all three)
+#   f  the contact-line friction (model.drag_contact_line_friction, Pa s), FRICTIONS.
+#   g  contact-line pinning (model.drag_pinning, N/m), PINNINGS, from a settled start: gravity
+#      ramped up over 0.2 s, a 30 cm plate, the drop 14 cm up-slope, G_END s (default 1.5);
+#      then PIN_FINE (default 4e-3 6e-3) at dx / 1.5 with c per length (tension_c_per_length =
+#      C / dx) so that the tension per unit length is the same at both spacings.
+# Usage: scripts/validate-sato.sh [a] [b] [c] [f] [g]   (default: a b c)
 # env: OUT (run folder), T_END (s), C (tension_c, N), RAMP (tension_threshold_ramp), SPACING,
 #      KRS, KLINES (sweeps of a), ANGLES and K_THRESH (b), K_PIN_LINE, K_PIN_PAPER, FINE (c).
 # A run whose folder holds a finished run (NAME.done) is not run again: delete OUT to rerun.
@@ -34,6 +39,9 @@ angles=${ANGLES:-"0 10 20 30 45 60"}
 k_threshs=${K_THRESH:-"3e-1 1"}
 k_pin_line=${K_PIN_LINE:-1}
 k_pin_papers=${K_PIN_PAPER:-1e-7}
+pinnings=${PINNINGS:-"0 2e-3 4e-3 6e-3 8e-3 1.2e-2"}
+pin_fine=${PIN_FINE-"4e-3 6e-3"}
+g_end=${G_END:-1.5}
 parts=("$@"); [ ${#parts[@]} -eq 0 ] && parts=(a b c)
 mkdir -p "$out"
 
@@ -61,13 +69,37 @@ stop_when_evaporated: true
 YAML
 }
 
+# scene_g FILE SLOPE DX: the settled-start case of part g. Gravity grows from 0 over 0.2 s, the
+# plate is 30 cm long and the drop starts 14 cm up-slope from its centre (a free drop stays on
+# it until about 0.44 s); the domain holds the plate plus 1 cm.
+scene_g() {
+  local pos
+  pos=$(awk -v a="$2" -v r="$radius" -v d="$3" -v l=0.3 'BEGIN {
+    t = a * atan2(0, -1) / 180; up = l / 2 - 0.01; lift = r + d / 2
+    printf "[%.7g, 0, %.7g]", -up * cos(t) + lift * sin(t), up * sin(t) + lift * cos(t) }')
+  cat > "$1" <<YAML
+name: sato-slope
+threads: 1
+time: { end: $g_end, output_interval: $interval }
+domain: { min: [-0.16, -0.02, -0.16], max: [0.16, 0.02, 0.16] }
+fluid: { particle_spacing: $3, gravity_ramp_time: 0.2 }
+air: { temperature: 20 }
+model: { tension_c: $c, tension_threshold_ramp: $ramp, remove_net_tension: true,
+         drag_kr: 0, drag_contact_line_kr: 0, evaporation_temperature: 100 }
+collision: { backend: bullet }
+drops: [ { radius: $radius, position: $pos, temperature: 20 } ]
+surfaces: [ { slope_deg: $2, length: 0.3, width: 0.03, temperature: 20 } ]
+stop_when_evaporated: true
+YAML
+}
+
 # run NAME SLOPE DX OVERRIDE...: runs once into $out/NAME (a second call reuses the run).
 run() {
   local name=$1 slope=$2 dx=$3; shift 3
   local dir="$out/$name" sets=()
   for s in "$@"; do sets+=(--set "$s"); done
   if [ ! -s "$dir/series.csv" ] || [ ! -f "$dir.done" ]; then
-    scene "$out/$name.yaml" "$slope" "$dx"
+    ${SCENE:-scene} "$out/$name.yaml" "$slope" "$dx"
     OMP_WAIT_POLICY=PASSIVE "$droplet" run "$out/$name.yaml" -q -o "$dir" "${sets[@]}" \
       > "$dir.log" 2>&1 || { echo "run $name failed: $(tail -1 "$dir.log")" >&2; return 1; }
     touch "$dir.done"
@@ -148,6 +180,64 @@ stats() {
     }' "$out/$1/series.csv"
 }
 
+# stats_g NAME SLOPE LABEL DX: one row of table g. On the plate as in stats; the averages are over
+# the second half of the time on the plate after gravity reached full strength (0.2 s), i.e.
+# from 0.2 + (t_on - 0.2) / 2 to t_on; block s.e. as in stats. Speeds: the centroid's
+# displacement along the slope over that window, and over 0.3-0.4 s (the same time for every
+# run, while all are on the plate). Drops: in the window's last frame, the drop labels holding
+# at least 5% of the particles (frames/*.vtp), and the largest drop's particles (volume / dx^3).
+stats_g() {
+  local dir="$out/$1" frame
+  frame=$(awk -F, -v n0=0 'NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
+    { k++; if (k == 1) n0 = $col["particles"]
+      if (!gone && ($col["time"] < 0.1 || ($col["contact_particles"] > 0 && 2 * $col["particles"] > n0))) last = k - 1
+      else gone = 1 }
+    END { printf "%05d", last }' "$dir/series.csv")
+  local drops
+  drops=$(awk '/Name="drop_label"/ { getline; n = split($0, v, " "); for (i = 1; i <= n; i++) c[v[i]]++
+    for (l in c) if (c[l] >= 0.05 * n) d++; print d + 0; exit }' "$dir/frames/frame_$frame.vtp")
+  awk -F, -v a="$2" -v label="$3" -v dx="$4" -v drops="$drops" -v nb=${NB:-8} '
+    NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
+    {
+      n++; t[n] = $col["time"]; cp[n] = $col["contact_particles"]; np[n] = $col["particles"]
+      th = a * atan2(0, -1) / 180
+      s[n] = $col["centroid_x"] * cos(th) - $col["centroid_z"] * sin(th)
+      ad[n] = $col["advancing_deg"]; re[n] = $col["receding_deg"]; vol[n] = $col["volume"]
+      if (n == 1) n0 = np[1]
+      if (!gone && (t[n] < 0.1 || (cp[n] > 0 && 2 * np[n] > n0))) last = n; else gone = 1
+    }
+    function blockse(x, m,   b, k, size, bm, bs, bss, cnt, nblk, mean) {
+      if (m < 2 * nb) nblk = int(m / 2); else nblk = nb
+      if (nblk < 2) return "nan"
+      size = m / nblk; bs = 0; bss = 0
+      for (b = 0; b < nblk; b++) {
+        bm = 0; cnt = 0
+        for (k = int(b * size) + 1; k <= int((b + 1) * size); k++) { bm += x[k]; cnt++ }
+        bm /= cnt; bs += bm; bss += bm * bm
+      }
+      mean = bs / nblk
+      return sqrt((bss / nblk - mean * mean) * nblk / (nblk - 1) / nblk)
+    }
+    function avg(x, m,   k, sm) { sm = 0; for (k = 1; k <= m; k++) sm += x[k]; return m ? sm / m : "nan" }
+    function f1(x) { return x == "nan" ? "–" : sprintf("%.1f", x) }
+    function near(T,   k, b) { b = 1; for (k = 1; k <= last; k++) if ((t[k] - T)^2 < (t[b] - T)^2) b = k; return b }
+    END {
+      t_on = t[last]; w = 0.2 + (t_on - 0.2) / 2; m = 0; first = 0
+      for (k = 1; k <= last; k++) {
+        if (t[k] < w) continue
+        if (!first) first = k
+        if (ad[k] != "nan" && re[k] != "nan") { m++; A[m] = ad[k]; R[m] = re[k]; H[m] = ad[k] - re[k] }
+      }
+      ubar = (s[last] - s[first]) / (t[last] - t[first])
+      if (t_on >= 0.4) { p = near(0.3); q = near(0.4); u34 = sprintf("%.0f", 1e3 * (s[q] - s[p]) / (t[q] - t[p])) } else u34 = "–"
+      state = (t_on < t[n] || t_on < 0.999 * '"$g_end"') ? sprintf("slides off at %.2f s", t_on) : (ubar > 0.02 ? "slides" : (ubar > 0.001 ? "creeps" : "pinned"))
+      printf "| %s | %s ± %s | %s ± %s | %s ± %s | %s | %.1f | %s | %s (%d of %d) | %.2f–%.2f s, %d frames | %s |\n", label,
+        f1(avg(A, m)), f1(blockse(A, m)), f1(avg(R, m)), f1(blockse(R, m)),
+        f1(avg(H, m)), f1(blockse(H, m)), m, 1e3 * ubar, u34, drops, vol[last] / (dx * dx * dx) + 0.5, np[last],
+        w, t_on, m, state
+    }' "$dir/series.csv"
+}
+
 header_a() {
   echo "| $1 | advancing (deg) | receding (deg) | hysteresis (deg) | naive s.e. of hysteresis | speed, 2nd half (mm/s) | 3rd quarter (mm/s) | 4th quarter (mm/s) | distance, 2nd half (mm) | state |"
   echo "|---|---|---|---|---|---|---|---|---|---|"
@@ -160,11 +250,27 @@ header_b() {
 echo "Scene: \`$out/<run>.yaml\` as written by this script; c = $c N, tension_threshold_ramp = $ramp,"
 echo "remove_net_tension, dx = $spacing m, T_END = $t_end s, frames every $interval s; angles and"
 echo "speeds averaged over the second half of the time the drop is on the plate; ± is the block s.e."
-echo "(${NB:-8} blocks); speeds from the centroid's displacement along the slope."
+echo "(${NB:-8} blocks); speeds from the centroid's displacement along the slope. Part g runs for G_END = $g_end s and"
+echo "averages over its own window (docs/validation.md, part g)."
 echo
 
 for part in "${parts[@]}"; do
   case $part in
+  g)
+    echo "### g. 30 degree slope, contact-line pinning (model.drag_pinning, N/m), settled start"
+    echo
+    echo "| pinning (N/m) | advancing (deg) | receding (deg) | hysteresis (deg) | frames | speed, window (mm/s) | speed, 0.3–0.4 s (mm/s) | drops (largest of particles) | window | state |"
+    echo "|---|---|---|---|---|---|---|---|---|---|"
+    for k in $pinnings; do
+      SCENE=scene_g run "pin_$k" 30 "$spacing" "model.drag_pinning=$k" && stats_g "pin_$k" 30 "$k, dx $spacing" "$spacing"
+    done
+    cpl=$(awk -v c="$c" -v d="$spacing" 'BEGIN { printf "%.6g", c / d }')
+    for k in $pin_fine; do
+      SCENE=scene_g run "fine_pin_$k" 30 "$fine" "model.drag_pinning=$k" "model.tension_c_per_length=$cpl" &&
+        stats_g "fine_pin_$k" 30 "$k, dx $fine, c = $cpl N/m × dx" "$fine"
+    done
+    echo
+    ;;
   f)
     echo "### f. 30 degree slope, contact-line friction (model.drag_contact_line_friction, Pa s)"
     echo
