@@ -39,7 +39,7 @@ angles=${ANGLES:-"0 10 20 30 45 60"}
 k_threshs=${K_THRESH:-"3e-1 1"}
 k_pin_line=${K_PIN_LINE:-1}
 k_pin_papers=${K_PIN_PAPER:-1e-7}
-pinnings=${PINNINGS:-"0 2e-3 4e-3 6e-3 8e-3 1.2e-2"}
+pinnings=${PINNINGS:-"0 1e-3 2e-3 3e-3 4e-3 5e-3 6e-3 8e-3 1.2e-2"}
 pin_fine=${PIN_FINE-"4e-3 6e-3"}
 g_end=${G_END:-1.5}
 parts=("$@"); [ ${#parts[@]} -eq 0 ] && parts=(a b c)
