@@ -203,8 +203,10 @@ TEST(SatoPhysics, ContactLineDragPinsTheDropWithHysteresis) {
 //   0:     1177 mm/s, advancing  99.1, receding 91.1, hysteresis  7.9 +- 2.0 deg
 //   1e-3:   847 mm/s, advancing 102.3, receding 90.0, hysteresis 12.3 +- 3.5 deg
 //   2e-3:   604 mm/s, advancing 100.4, receding 79.7, hysteresis 20.7 +- 2.1 deg
-// (the CLI, scripts/validate-sato.sh g with SPACING=2.5e-4: 5.3 +- 1.4, 14.8 +- 2.0,
-// 32.0 +- 5.6). Margins: the hysteresis at 2e-3 exceeds the free drop's by more than 3 s.e. of
+// (the CLI, the scene of scripts/validate-sato.sh g at dx = 2.5e-4, 0.5 s: 5.3 +- 1.4,
+// 14.8 +- 2.0, 32.0 +- 5.6; this test on the branch merged with the engine's later speed work,
+// whose floating-point bits differ: -2.9 +- 1.3, 9.2 +- 3.0, 31.1 +- 1.7. So runs whose bits
+// differ spread by several block s.e.) Margins: the hysteresis at 2e-3 exceeds the free drop's by more than 3 s.e. of
 // the difference (measured 4.6); the 0 -> 1e-3 step (4.4 deg, 1.1 s.e.) is not resolved by one
 // short run at this spacing and is not asserted. The speeds fall by 28% per step (1e-3 N/m on
 // the 4-5 mm of line round the base is 4-5e-6 N, a fifth of the drop's down-slope weight,
