@@ -15,7 +15,9 @@
 #      ramped up over 0.2 s, a 30 cm plate, the drop 14 cm up-slope, G_END s (default 1.5);
 #      then PIN_FINE (default 4e-3 6e-3) at dx / 1.5 with c per length (tension_c_per_length =
 #      C / dx) so that the tension per unit length is the same at both spacings.
-# Usage: scripts/validate-sato.sh [a] [b] [c] [f] [g]   (default: a b c)
+#   h  the sliding threshold with pinning: the case of g at slopes PIN_ANGLES (default 10 20 30
+#      45), pinning PIN_THRESH (default 6e-3 N/m).
+# Usage: scripts/validate-sato.sh [a] [b] [c] [f] [g] [h]   (default: a b c)
 # env: OUT (run folder), T_END (s), C (tension_c, N), RAMP (tension_threshold_ramp), SPACING,
 #      KRS, KLINES (sweeps of a), ANGLES and K_THRESH (b), K_PIN_LINE, K_PIN_PAPER, FINE (c).
 # A run whose folder holds a finished run (NAME.done) is not run again: delete OUT to rerun.
@@ -42,6 +44,8 @@ k_pin_papers=${K_PIN_PAPER:-1e-7}
 pinnings=${PINNINGS:-"0 1e-3 2e-3 3e-3 4e-3 5e-3 6e-3 8e-3 1.2e-2"}
 pin_fine=${PIN_FINE-"4e-3 6e-3"}
 g_end=${G_END:-1.5}
+pin_angles=${PIN_ANGLES:-"10 20 30 45"}
+pin_thresh=${PIN_THRESH:-6e-3}
 parts=("$@"); [ ${#parts[@]} -eq 0 ] && parts=(a b c)
 mkdir -p "$out"
 
@@ -268,6 +272,17 @@ for part in "${parts[@]}"; do
     for k in $pin_fine; do
       SCENE=scene_g run "fine_pin_$k" 30 "$fine" "model.drag_pinning=$k" "model.tension_c_per_length=$cpl" &&
         stats_g "fine_pin_$k" 30 "$k, dx $fine, c = $cpl N/m × dx" "$fine"
+    done
+    echo
+    ;;
+  h)
+    echo "### h. Slope angle sweep, contact-line pinning $pin_thresh N/m, settled start"
+    echo
+    echo "| slope (deg) | advancing (deg) | receding (deg) | hysteresis (deg) | frames | speed, window (mm/s) | speed, 0.3–0.4 s (mm/s) | drops (largest of particles) | window | state |"
+    echo "|---|---|---|---|---|---|---|---|---|---|"
+    for a in $pin_angles; do
+      if [ "$a" = 30 ]; then name="pin_$pin_thresh"; else name="slope${a}_pin_$pin_thresh"; fi
+      SCENE=scene_g run "$name" "$a" "$spacing" "model.drag_pinning=$pin_thresh" && stats_g "$name" "$a" "$a" "$spacing"
     done
     echo
     ;;
