@@ -1,4 +1,5 @@
 #include "engine/abe_tension.h"
+#include "engine/parallel.h"
 
 #include <algorithm>
 #include <atomic>
@@ -115,7 +116,7 @@ int label_drops(const NeighbourLists& nl, Particles& p) {
   for (std::size_t i = 0; i < n; ++i) {
     if (parent[i] == i) label_of_root[i] = drops++;
   }
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (ni >= kLightLoopParallelMin)
   for (std::int64_t ii = 0; ii < ni; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     p.drop_label[i] = label_of_root[find(static_cast<std::uint32_t>(i))];

@@ -1,4 +1,5 @@
 #include "engine/hirayama_heat.h"
+#include "engine/parallel.h"
 
 #include <algorithm>
 
@@ -75,7 +76,7 @@ HeatFlow apply_hirayama_heat(const HeatParams& params, std::span<const SurfaceMa
   const std::size_t blocks = (n + kHeatBlock - 1) / kHeatBlock;
   std::vector<HeatFlow> block_flow(blocks);
   const auto nb = static_cast<std::int64_t>(blocks);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kLightLoopParallelMin)
   for (std::int64_t bb = 0; bb < nb; ++bb) {
     const auto b = static_cast<std::size_t>(bb);
     HeatFlow& f = block_flow[b];
@@ -100,7 +101,7 @@ std::size_t mark_evaporated(const HeatParams& params, const Particles& p,
   flags.assign(p.size(), 0);
   std::size_t count = 0;
   const auto n = static_cast<std::int64_t>(p.size());
-#pragma omp parallel for schedule(static) reduction(+ : count)
+#pragma omp parallel for schedule(static) reduction(+ : count) if (n >= kLightLoopParallelMin)
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     if (p.temperature[i] >= params.evaporation_temperature) {

@@ -1,4 +1,5 @@
 #include "engine/sato_drag.h"
+#include "engine/parallel.h"
 
 #include <algorithm>
 #include <cmath>
@@ -83,7 +84,7 @@ void apply_sato_drag(const DragParams& params, double particle_mass, double part
   const double line_k = params.contact_line_k * particle_spacing;  // N per line particle
   const double eps2 = params.velocity_epsilon * params.velocity_epsilon;
   const auto n = static_cast<std::int64_t>(p.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kLightLoopParallelMin)
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     Vec3& v = p.velocity[i];

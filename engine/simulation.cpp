@@ -1,4 +1,5 @@
 #include "engine/simulation.h"
+#include "engine/parallel.h"
 
 #include <algorithm>
 #include <chrono>
@@ -83,7 +84,7 @@ void Simulation::step() {
 void Simulation::kick(double dt) {
   StageTimer timer(profile_.integrate);
   const auto n = static_cast<std::int64_t>(particles_.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kLightLoopParallelMin)
   for (std::int64_t i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
     particles_.velocity[k] += dt * particles_.acceleration[k];
@@ -96,7 +97,7 @@ void Simulation::drift(double dt) {
   StageTimer timer(profile_.integrate);
   const auto n = static_cast<std::int64_t>(particles_.size());
   previous_position_.resize(particles_.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kLightLoopParallelMin)
   for (std::int64_t i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
     previous_position_[k] = particles_.position[k];
@@ -198,7 +199,7 @@ void Simulation::remove_outside_domain() {
   erase_flags_.assign(p.size(), 0);
   std::size_t outside = 0;
   const auto n = static_cast<std::int64_t>(p.size());
-#pragma omp parallel for schedule(static) reduction(+ : outside)
+#pragma omp parallel for schedule(static) reduction(+ : outside) if (n >= kLightLoopParallelMin)
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     const Vec3& x = p.position[i];
@@ -270,7 +271,7 @@ void Simulation::check_state() const {
   // The lowest bad index, so the message names the same particle whatever the thread count.
   std::size_t first_bad = p.size();
   const auto n = static_cast<std::int64_t>(p.size());
-#pragma omp parallel for schedule(static) reduction(min : first_bad)
+#pragma omp parallel for schedule(static) reduction(min : first_bad) if (n >= kLightLoopParallelMin)
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     if (bad_field(i) != nullptr) first_bad = std::min(first_bad, i);

@@ -1,4 +1,5 @@
 #include "engine/sph.h"
+#include "engine/parallel.h"
 
 #include <algorithm>
 #include <cmath>
@@ -122,7 +123,7 @@ void compute_fluid_forces(const Model& model, const SphConstants& k, const Neigh
   scratch.resize(2 * p.size());
   double* const pressure_term = scratch.data();
   double* const inv_density = scratch.data() + p.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kLightLoopParallelMin)
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     inv_density[i] = 1.0 / p.density[i];
@@ -197,7 +198,7 @@ void compute_fluid_forces(const Model& model, const SphConstants& k, const Neigh
 double stable_time_step(const Model& model, const SphConstants& k, const Particles& p) {
   double v_max = 0.0, a_max = 0.0;
   const auto n = static_cast<std::int64_t>(p.size());
-#pragma omp parallel for reduction(max : v_max, a_max) schedule(static)
+#pragma omp parallel for reduction(max : v_max, a_max) schedule(static) if (n >= kLightLoopParallelMin)
   for (std::int64_t i = 0; i < n; ++i) {
     v_max = std::max(v_max, p.velocity[static_cast<std::size_t>(i)].norm());
     a_max = std::max(a_max, p.acceleration[static_cast<std::size_t>(i)].norm());
