@@ -42,7 +42,13 @@ endif()
 # run to run and for any thread count on that build).
 set(DROPLET_MARCH "" CACHE STRING "Target CPU for -march (empty: baseline x86-64)")
 if(DROPLET_MARCH)
-  target_compile_options(droplet_flags INTERFACE -march=${DROPLET_MARCH})
+  # GCC 12 warns about its own AVX-512 intrinsics headers (maybe-uninitialized, a false
+  # positive seen with -march=native here); a warning, not an error, for that build only.
+  # No fused multiply-adds: the exact segment/triangle tests of the contact sweep need every
+  # product rounded (with contraction a particle fired at a thin sheet went through it,
+  # ContactThinShell.*), and the same bits as without FMA where the vector width allows.
+  target_compile_options(droplet_flags INTERFACE -march=${DROPLET_MARCH} -ffp-contract=off
+                                                 -Wno-error=maybe-uninitialized)
 endif()
 
 add_subdirectory(engine)
