@@ -110,25 +110,9 @@ run() {
   fi
 }
 
-# stats NAME SLOPE LABEL [MODE]: one table row from $out/NAME/series.csv. The drop is "on the
-# plate" from the start until the first frame in which it has no contact particles or less than
-# half of its particles are left (a drop that slides off may leave particles stuck behind); the averages are over the frames in the second half of that
-# time. Speeds: the centroid's displacement along the down-slope direction (cos a, 0, -sin a)
-# over the time. Angles: frames where
-# both are defined. Standard errors by block averaging: the frames are cut into NB consecutive
-# blocks and s.e. = sd(block means) / sqrt(NB), which holds when blocks are longer than the
-# correlation time; "naive" is sd(frames) / sqrt(frames), which takes them as independent.
-stats() {
-  awk -F, -v a="$2" -v label="$3" -v end="$t_end" -v nb=${NB:-8} -v mode="${4:-a}" '
-    NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
-    {
-      n++; t[n] = $col["time"]; cp[n] = $col["contact_particles"]; np[n] = $col["particles"]
-      th = a * atan2(0, -1) / 180
-      s[n] = $col["centroid_x"] * cos(th) - $col["centroid_z"] * sin(th)
-      ad[n] = $col["advancing_deg"]; re[n] = $col["receding_deg"]; st[n] = $col["contact_angle_deg"]
-      if (n == 1) n0 = np[1]
-      if (cp[n] > 0 && 2 * np[n] > n0 && !gone) last = n; else if (n > 1) gone = 1
-    }
+# awk functions both tables use: the block standard error of x[1..m] in nb blocks, the mean,
+# and one decimal ("–" for nan).
+awk_stats_lib='
     function blockse(x, m,   b, k, size, bm, bs, bss, cnt, nblk, mean) {
       if (m < 2 * nb) nblk = int(m / 2); else nblk = nb
       if (nblk < 2) return "nan"
@@ -141,13 +125,34 @@ stats() {
       mean = bs / nblk
       return sqrt((bss / nblk - mean * mean) * nblk / (nblk - 1) / nblk)
     }
+    function avg(x, m,   k, sm) { sm = 0; for (k = 1; k <= m; k++) sm += x[k]; return m ? sm / m : "nan" }
+    function f1(x) { return x == "nan" ? "–" : sprintf("%.1f", x) }
+'
+
+# stats NAME SLOPE LABEL [MODE]: one table row from $out/NAME/series.csv. The drop is "on the
+# plate" from the start until the first frame in which it has no contact particles or less than
+# half of its particles are left (a drop that slides off may leave particles stuck behind); the averages are over the frames in the second half of that
+# time. Speeds: the centroid's displacement along the down-slope direction (cos a, 0, -sin a)
+# over the time. Angles: frames where
+# both are defined. Standard errors by block averaging: the frames are cut into NB consecutive
+# blocks and s.e. = sd(block means) / sqrt(NB), which holds when blocks are longer than the
+# correlation time; "naive" is sd(frames) / sqrt(frames), which takes them as independent.
+stats() {
+  awk -F, -v a="$2" -v label="$3" -v end="$t_end" -v nb=${NB:-8} -v mode="${4:-a}" "$awk_stats_lib"'
+    NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
+    {
+      n++; t[n] = $col["time"]; cp[n] = $col["contact_particles"]; np[n] = $col["particles"]
+      th = a * atan2(0, -1) / 180
+      s[n] = $col["centroid_x"] * cos(th) - $col["centroid_z"] * sin(th)
+      ad[n] = $col["advancing_deg"]; re[n] = $col["receding_deg"]; st[n] = $col["contact_angle_deg"]
+      if (n == 1) n0 = np[1]
+      if (cp[n] > 0 && 2 * np[n] > n0 && !gone) last = n; else if (n > 1) gone = 1
+    }
     function naivese(x, m,   k, sm, ss) {
       sm = 0; ss = 0; for (k = 1; k <= m; k++) { sm += x[k]; ss += x[k] * x[k] }
       if (m < 2) return "nan"
       sm /= m; return sqrt((ss / m - sm * sm) * m / (m - 1) / m)
     }
-    function avg(x, m,   k, sm) { sm = 0; for (k = 1; k <= m; k++) sm += x[k]; return m ? sm / m : "nan" }
-    function f1(x) { return x == "nan" ? "–" : sprintf("%.1f", x) }
     END {
       t_on = t[last]; off = (t_on < end - 1.5 * (t[2] - t[1]))
       m = 0; ns = 0
@@ -200,7 +205,7 @@ stats_g() {
   local drops
   drops=$(awk '/Name="drop_label"/ { getline; n = split($0, v, " "); for (i = 1; i <= n; i++) c[v[i]]++
     for (l in c) if (c[l] >= 0.05 * n) d++; print d + 0; exit }' "$dir/frames/frame_$frame.vtp")
-  awk -F, -v a="$2" -v label="$3" -v dx="$4" -v drops="$drops" -v nb=${NB:-8} '
+  awk -F, -v a="$2" -v label="$3" -v dx="$4" -v drops="$drops" -v nb=${NB:-8} "$awk_stats_lib"'
     NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
     {
       n++; t[n] = $col["time"]; cp[n] = $col["contact_particles"]; np[n] = $col["particles"]
@@ -210,20 +215,6 @@ stats_g() {
       if (n == 1) n0 = np[1]
       if (!gone && (t[n] < 0.1 || (cp[n] > 0 && 2 * np[n] > n0))) last = n; else gone = 1
     }
-    function blockse(x, m,   b, k, size, bm, bs, bss, cnt, nblk, mean) {
-      if (m < 2 * nb) nblk = int(m / 2); else nblk = nb
-      if (nblk < 2) return "nan"
-      size = m / nblk; bs = 0; bss = 0
-      for (b = 0; b < nblk; b++) {
-        bm = 0; cnt = 0
-        for (k = int(b * size) + 1; k <= int((b + 1) * size); k++) { bm += x[k]; cnt++ }
-        bm /= cnt; bs += bm; bss += bm * bm
-      }
-      mean = bs / nblk
-      return sqrt((bss / nblk - mean * mean) * nblk / (nblk - 1) / nblk)
-    }
-    function avg(x, m,   k, sm) { sm = 0; for (k = 1; k <= m; k++) sm += x[k]; return m ? sm / m : "nan" }
-    function f1(x) { return x == "nan" ? "–" : sprintf("%.1f", x) }
     function near(T,   k, b) { b = 1; for (k = 1; k <= last; k++) if ((t[k] - T)^2 < (t[b] - T)^2) b = k; return b }
     END {
       t_on = t[last]; w = 0.2 + (t_on - 0.2) / 2; m = 0; first = 0
