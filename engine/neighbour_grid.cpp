@@ -12,7 +12,9 @@ namespace droplet {
 std::vector<std::uint32_t> NeighbourLists::joined() const {
   std::vector<std::uint32_t> all;
   all.reserve(total());
-  for (const std::vector<std::uint32_t>& block : blocks) all.insert(all.end(), block.begin(), block.end());
+  for (const std::vector<std::uint32_t>& block : blocks) {
+    all.insert(all.end(), block.begin(), block.end());
+  }
   return all;
 }
 
@@ -119,7 +121,8 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
           // else a quarter more: while it grows the old and the new buffer are held at once,
           // the memory peak of a run, and the lists rarely grow by more than that.
           const std::size_t want = used + (stop - begin);
-          buf.resize(want <= buf.capacity() ? buf.capacity() : std::max(buf.size() + buf.size() / 4, want + 4096));
+          const std::size_t grown = std::max(buf.size() + buf.size() / 4, want + 4096);
+          buf.resize(want <= buf.capacity() ? buf.capacity() : grown);
         }
         // Branch-free: every slot is written, the count only advances for a neighbour (about
         // one slot in six is, too many for the branch predictor).
@@ -138,8 +141,8 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
   // particle, times the share of them a drop lists. Later builds start from the size of the
   // last lists.
   std::size_t expected = 0;
-  const bool first_build =
-      std::all_of(out.blocks.begin(), out.blocks.end(), [](const auto& b) { return b.capacity() == 0; });
+  const auto never_used = [](const std::vector<std::uint32_t>& b) { return b.capacity() == 0; };
+  const bool first_build = std::all_of(out.blocks.begin(), out.blocks.end(), never_used);
   if (first_build) {
     std::uint64_t slots = 0;
     for (std::int64_t z = 0; z < dims[2]; ++z)
@@ -176,7 +179,8 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
     std::vector<std::uint32_t>& found = out.blocks[t];
     const std::size_t begin = out.first[t], end = out.first[t + 1];
-    const std::size_t room = static_cast<std::size_t>(static_cast<double>(expected) * static_cast<double>(end - begin) / static_cast<double>(n));
+    const double share = static_cast<double>(end - begin) / static_cast<double>(n);
+    const auto room = static_cast<std::size_t>(static_cast<double>(expected) * share);
     if (found.size() < room) found.resize(room);
     std::size_t used = 0;
     for (std::size_t i = begin; i < end; ++i) {

@@ -177,10 +177,12 @@ void compute_fluid_forces(const Model& model, const SphConstants& k, const Neigh
         const double vx = dvx[s] * dx[s] + dvy[s] * dy[s] + dvz[s] * dz[s];
         const double approach = vx < 0.0 ? vx : 0.0;
         const double scalar =
-            (pi_term + pressure_term_j[s] + viscosity_scale * approach * inv_r2eta_rho) * gradient_over_r;
+            (pi_term + pressure_term_j[s] + viscosity_scale * approach * inv_r2eta_rho) *
+            gradient_over_r;
         px += scalar * dx[s], py += scalar * dy[s], pz += scalar * dz[s];
         // Morris et al. (1997) with mu = rho nu: nu (rho_i + rho_j) / (rho_i rho_j).
-        const double laminar = (inv_rhoi + inv_density_j[s]) * gradient_over_r * r2 * (inv_r2eta_rho * rho_sum);
+        const double laminar =
+            (inv_rhoi + inv_density_j[s]) * gradient_over_r * r2 * (inv_r2eta_rho * rho_sum);
         lx += laminar * dvx[s], ly += laminar * dvy[s], lz += laminar * dvz[s];
       }
     }
@@ -198,7 +200,8 @@ void compute_fluid_forces(const Model& model, const SphConstants& k, const Neigh
 double stable_time_step(const Model& model, const SphConstants& k, const Particles& p) {
   double v_max = 0.0, a_max = 0.0;
   const auto n = static_cast<std::int64_t>(p.size());
-#pragma omp parallel for reduction(max : v_max, a_max) schedule(static) if (n >= kLightLoopParallelMin)
+#pragma omp parallel for reduction(max : v_max, a_max) schedule(static) \
+    if (n >= kLightLoopParallelMin)
   for (std::int64_t i = 0; i < n; ++i) {
     v_max = std::max(v_max, p.velocity[static_cast<std::size_t>(i)].norm());
     a_max = std::max(a_max, p.acceleration[static_cast<std::size_t>(i)].norm());
