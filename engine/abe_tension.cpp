@@ -1,18 +1,13 @@
 #include "engine/abe_tension.h"
-#include "engine/parallel.h"
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <numeric>
 
+#include "engine/parallel.h"
+
 namespace droplet {
-
-namespace {
-
-constexpr std::size_t kPairBlock = 64;  // neighbours per block of the vectorised pair sum
-
-}  // namespace
 
 void compute_abe_tension(const TensionParams& params, int neighbour_threshold,
                          const NeighbourLists& nl, Particles& p, std::span<const double> surface_c) {

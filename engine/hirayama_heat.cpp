@@ -1,14 +1,14 @@
 #include "engine/hirayama_heat.h"
-#include "engine/parallel.h"
 
 #include <algorithm>
+
+#include "engine/parallel.h"
 
 namespace droplet {
 
 namespace {
 
 constexpr std::size_t kHeatBlock = 4096;  // particles per block of the heat totals
-constexpr std::size_t kPairBlock = 64;    // neighbours per block of the vectorised pair sum
 
 }  // namespace
 

@@ -1,6 +1,8 @@
-// When a loop over the particles is worth splitting among the threads.
+// How the loops over particles and pairs are split: among the threads, and into blocks of
+// neighbours for the vectorised pair sums.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 namespace droplet {
@@ -11,5 +13,9 @@ namespace droplet {
 // (docs/performance.md). The pair loops always run in parallel. Either way the result is the
 // same bits.
 inline constexpr std::int64_t kLightLoopParallelMin = 16384;
+
+// Neighbours per block of a vectorised pair sum: a particle's neighbours' fields are gathered
+// into stack arrays this long, then summed two or more pairs per instruction.
+inline constexpr std::size_t kPairBlock = 64;
 
 }  // namespace droplet

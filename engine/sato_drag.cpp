@@ -1,8 +1,9 @@
 #include "engine/sato_drag.h"
-#include "engine/parallel.h"
 
 #include <algorithm>
 #include <cmath>
+
+#include "engine/parallel.h"
 
 namespace droplet {
 

@@ -1,5 +1,4 @@
 #include "engine/simulation.h"
-#include "engine/parallel.h"
 
 #include <algorithm>
 #include <chrono>
@@ -9,6 +8,7 @@
 #include <string>
 
 #include "engine/abe_tension.h"
+#include "engine/parallel.h"
 #include "engine/sato_drag.h"
 
 namespace droplet {

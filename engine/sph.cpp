@@ -1,8 +1,9 @@
 #include "engine/sph.h"
-#include "engine/parallel.h"
 
 #include <algorithm>
 #include <cmath>
+
+#include "engine/parallel.h"
 
 namespace droplet {
 
@@ -52,9 +53,6 @@ SphConstants::SphConstants(const Model& model, double largest_drop_size)
 
 namespace {
 
-// Pairs per block of the vectorised pair loops (a stack buffer each).
-constexpr std::size_t kBlock = 64;
-
 // (rho / rho0)^gamma; the default gamma = 7 by three multiplications instead of std::pow.
 double tait_ratio(double ratio, double gamma) {
   if (gamma == 7.0) {
@@ -82,9 +80,9 @@ void compute_density(const Model& model, const SphConstants& k, const NeighbourL
     double w_sum = 0.0;
     // Gathered in blocks, then the kernel (a square root each) two pairs per instruction:
     // the reduction order is fixed by the build, not by the thread count.
-    for (std::size_t begin = 0; begin < list.size(); begin += kBlock) {
-      const std::size_t count = std::min(kBlock, list.size() - begin);
-      double r2[kBlock];
+    for (std::size_t begin = 0; begin < list.size(); begin += kPairBlock) {
+      const std::size_t count = std::min(kPairBlock, list.size() - begin);
+      double r2[kPairBlock];
       for (std::size_t s = 0; s < count; ++s) {
         const double* xj = position + 3 * std::size_t{list[begin + s]};
         const double dx = xi[0] - xj[0], dy = xi[1] - xj[1], dz = xi[2] - xj[2];
@@ -147,10 +145,10 @@ void compute_fluid_forces(const Model& model, const SphConstants& k, const Neigh
     const std::span<const std::uint32_t> list = nl.of(i);
     // Gathered in blocks, then evaluated two pairs per instruction (the reduction order is
     // fixed by the build, not by the thread count).
-    for (std::size_t begin = 0; begin < list.size(); begin += kBlock) {
-      const std::size_t count = std::min(kBlock, list.size() - begin);
-      double dx[kBlock], dy[kBlock], dz[kBlock], dvx[kBlock], dvy[kBlock], dvz[kBlock];
-      double rho_j[kBlock], pressure_term_j[kBlock], inv_density_j[kBlock];
+    for (std::size_t begin = 0; begin < list.size(); begin += kPairBlock) {
+      const std::size_t count = std::min(kPairBlock, list.size() - begin);
+      double dx[kPairBlock], dy[kPairBlock], dz[kPairBlock], dvx[kPairBlock], dvy[kPairBlock], dvz[kPairBlock];
+      double rho_j[kPairBlock], pressure_term_j[kPairBlock], inv_density_j[kPairBlock];
       for (std::size_t s = 0; s < count; ++s) {
         const std::size_t j = list[begin + s];
         const double* xj = position + 3 * j;
