@@ -4,6 +4,7 @@ add_library(droplet_engine
   wall_boundary.cpp
   sph.cpp
   abe_tension.cpp
+  cohesion.cpp
   sato_drag.cpp
   hirayama_heat.cpp
   seeding.cpp

@@ -27,8 +27,15 @@ struct FluidParams {
   double gravity_ramp_time = 0.0;
 };
 
+// How the tension is formed (docs/model.md, section 3).
+enum class TensionForm {
+  paper,         // eq. (1) as written: (c / N_i) into the drop, no reaction partner (default)
+  conservative,  // beyond the paper: pairwise cohesion, equal and opposite (engine/cohesion.h)
+};
+
 // Abe et al. interfacial tension, eq. (1): F_i = (c / N_i) * unit direction into the drop.
 struct TensionParams {
+  TensionForm form = TensionForm::paper;
   double c = 8.0e-5;                   // N, the paper's c
   int neighbour_threshold = 0;         // the paper's N; 0 = 0.75 * full lattice neighbour count
   // false = the paper's force as written; true subtracts each drop's mean tension, without
@@ -41,6 +48,11 @@ struct TensionParams {
   // c = c_per_length * dx, so the drop's shape does not change with the spacing
   // (docs/model.md, section 3); tension_c is then ignored.
   double c_per_length = 0.0;
+  // Conservative form only, dimensionless, beyond the paper: how strongly the solid pulls the
+  // liquid, against the liquid's pull on itself, so a small drop meets it at Young's angle
+  // acos(2 wall_adhesion - 1): 0 (the default; the solid is not counted, as in the paper's
+  // N_i) does not wet, 0.5 gives 90 deg, 1 spreads (docs/model.md, section 3).
+  double wall_adhesion = 0.0;
   double c_at(double particle_spacing) const {
     return c_per_length > 0.0 ? c_per_length * particle_spacing : c;
   }

@@ -43,6 +43,8 @@ Simulation::Simulation(Model model, std::unique_ptr<collision::ContactBackend> s
                        Particles initial, double largest_drop_size)
     : model_(with_tension_in_newtons(std::move(model))),
       constants_(model_, largest_drop_size),
+      cohesion_(constants_.kernel.support(), model_.fluid.particle_spacing,
+                constants_.neighbour_threshold),
       solids_(std::move(solids)),
       particles_(std::move(initial)),
       initial_count_(particles_.size()) {
@@ -225,8 +227,13 @@ void Simulation::compute_forces() {
   }
   {
     StageTimer timer(profile_.tension);
-    compute_abe_tension(model_.tension, constants_.neighbour_threshold, neighbours_, particles_,
-                        surface_tension_c_);
+    if (model_.tension.form == TensionForm::conservative) {
+      cohesion_.compute(model_.tension, neighbours_, particles_, surface_tension_c_,
+                        pass_scratch_);
+    } else {
+      compute_abe_tension(model_.tension, constants_.neighbour_threshold, neighbours_,
+                          particles_, surface_tension_c_);
+    }
     const int drops = label_drops(neighbours_, particles_);
     net_tension_ = net_tension_per_drop(model_.tension, drops, particles_);
     spread_contact_line_friction(model_.drag, constants_.kernel, model_.fluid.particle_spacing,

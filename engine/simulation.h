@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "collision/contact.h"
+#include "engine/cohesion.h"
 #include "engine/hirayama_heat.h"
 #include "engine/model.h"
 #include "engine/neighbour_grid.h"
@@ -64,6 +65,7 @@ class Simulation {
 
   Model model_;
   SphConstants constants_;
+  PairCohesion cohesion_;  // TensionParams::form = conservative
   std::unique_ptr<collision::ContactBackend> solids_;
   Particles particles_;
   NeighbourGrid grid_;

@@ -56,6 +56,8 @@ air:
 
 model:
   tension_c: 8.0e-5              # N, c of Abe et al. eq. (1)
+  tension_form: paper            # paper (eq. 1 as written) | conservative (pairwise cohesion:
+                                 # a drop at rest stays at rest, docs/model.md 3)
   neighbour_threshold: 0         # N of Abe et al.; 0 = 0.75 * full lattice neighbour count
   remove_net_tension: true       # subtract each drop's mean tension force
   tension_threshold_ramp: 15     # neighbours; fade Abe's force out below N instead of a hard
@@ -628,10 +630,17 @@ Scene read_scene(const Field& root, const std::filesystem::path& base) {
                         k,
                         {
                             num("tension_c", m.tension.c, kNonNegative, "N"),
+                            {"tension_form",
+                             [&](const Field& e) {
+                               m.tension.form = e.choice({"paper", "conservative"}) == 0
+                                                    ? TensionForm::paper
+                                                    : TensionForm::conservative;
+                             }},
                             whole("neighbour_threshold", m.tension.neighbour_threshold, 0),
                             flag("remove_net_tension", m.tension.remove_net_force),
                             num("tension_threshold_ramp", m.tension.threshold_ramp, kNonNegative,
                                 "neighbours"),
+                            num("tension_wall_adhesion", m.tension.wall_adhesion, kNonNegative),
                             num("tension_c_per_length", m.tension.c_per_length, kNonNegative,
                                 "N/m"),
                             num("drag_kr", m.drag.k_r, kNonNegative, "N"),
@@ -916,9 +925,12 @@ std::string to_yaml(const Scene& s) {
   o << "  temperature: " << fmt(m.heat.air_temperature) << "\n";
   o << "model:\n";
   o << "  tension_c: " << fmt(m.tension.c) << "\n";
+  o << "  tension_form: "
+    << (m.tension.form == TensionForm::conservative ? "conservative" : "paper") << "\n";
   o << "  neighbour_threshold: " << m.tension.neighbour_threshold << "\n";
   o << "  remove_net_tension: " << (m.tension.remove_net_force ? "true" : "false") << "\n";
   o << "  tension_threshold_ramp: " << fmt(m.tension.threshold_ramp) << "\n";
+  o << "  tension_wall_adhesion: " << fmt(m.tension.wall_adhesion) << "\n";
   o << "  tension_c_per_length: " << fmt(m.tension.c_per_length) << "\n";
   o << "  drag_kr: " << fmt(m.drag.k_r) << "\n";
   o << "  drag_contact_line_kr: " << fmt(m.drag.contact_line_k) << "\n";

@@ -31,6 +31,8 @@ air:
 
 model:
   tension_c: 8.0e-5              # N, c of Abe et al. eq. (1)
+  tension_form: paper            # paper (eq. 1 as written) | conservative (pairwise cohesion:
+                                 # a drop at rest stays at rest, docs/model.md 3)
   neighbour_threshold: 0         # N of Abe et al.; 0 = 0.75 * full lattice neighbour count
   remove_net_tension: true       # subtract each drop's mean tension force
   tension_threshold_ramp: 15     # neighbours; fade Abe's force out below N instead of a hard

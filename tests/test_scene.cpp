@@ -44,6 +44,8 @@ void expect_same(const Scene& a, const Scene& b) {
   EXPECT_EQ(m.tension.remove_net_force, n.tension.remove_net_force);
   EXPECT_EQ(m.tension.threshold_ramp, n.tension.threshold_ramp);
   EXPECT_EQ(m.tension.c_per_length, n.tension.c_per_length);
+  EXPECT_EQ(m.tension.form, n.tension.form);
+  EXPECT_EQ(m.tension.wall_adhesion, n.tension.wall_adhesion);
   EXPECT_EQ(m.drag.contact_line_friction, n.drag.contact_line_friction);
   EXPECT_EQ(m.drag.pinning, n.drag.pinning);
   EXPECT_EQ(m.drag.k_r, n.drag.k_r);
@@ -129,6 +131,8 @@ model:
   neighbour_threshold: 17
   remove_net_tension: true
   tension_threshold_ramp: 12.5
+  tension_form: conservative
+  tension_wall_adhesion: 0.35
   tension_c_per_length: 0.25
   drag_kr: 1.5e-6
   drag_contact_line_kr: 0.04
@@ -238,6 +242,8 @@ TEST(SceneKeys, EveryDocumentedKeyLandsInItsField) {
   EXPECT_EQ(m.tension.threshold_ramp, 12.5);
   EXPECT_EQ(m.drag.contact_line_k, 0.04);
   EXPECT_EQ(m.tension.c_per_length, 0.25);
+  EXPECT_EQ(m.tension.form, TensionForm::conservative);
+  EXPECT_EQ(m.tension.wall_adhesion, 0.35);
   EXPECT_EQ(m.drag.contact_line_friction, 0.75);
   EXPECT_EQ(m.drag.pinning, 3.5e-3);
   EXPECT_EQ(m.drag.k_r, 1.5e-6);
@@ -456,6 +462,8 @@ TEST(SceneErrors, BadValuesNameFileLineAndField) {
       {"model: { neighbour_heat_rule: sym }\n",
        "scenes/x.yaml:1: model.neighbour_heat_rule: expected one of paper | symmetric, got "
        "\"sym\""},
+      {"model: { tension_form: abe }\n",
+       "scenes/x.yaml:1: model.tension_form: expected one of paper | conservative, got \"abe\""},
       {"model: { remove_net_tension: maybe }\n",
        "scenes/x.yaml:1: model.remove_net_tension: expected true or false, got \"maybe\""},
       {"threads: -2\n", "scenes/x.yaml:1: threads: must be >= 0, got -2"},

@@ -1,0 +1,129 @@
+// The pairwise cohesion (TensionParams::form = conservative): equal and opposite pairs, the
+// normalisation to Abe's magnitude, the solid's pull against the lattice it stands in for.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "engine/cohesion.h"
+#include "engine/neighbour_grid.h"
+
+namespace droplet {
+namespace {
+
+constexpr double kDx = 1e-3;
+constexpr double kSupport = 2.6 * kDx;  // 2h at h = 1.3 dx
+constexpr int kThreshold = 60;
+
+struct Cloud {
+  Particles p;
+  NeighbourLists nl;
+  void connect() {
+    NeighbourGrid grid;
+    grid.build(p.position, kSupport, nl);
+    for (std::size_t i = 0; i < p.size(); ++i) p.neighbour_count[i] = static_cast<int>(nl.count(i));
+  }
+};
+
+TensionParams conservative(double c) {
+  TensionParams params;
+  params.form = TensionForm::conservative;
+  params.c = c;
+  return params;
+}
+
+TEST(PairCohesion, PairsAreEqualAndOppositeSoADropFeelsNoNetForce) {
+  // A jittered ball with two values of c (per-surface c on half of it): the pair strength
+  // kappa_i + kappa_j is symmetric, so the forces cancel to rounding.
+  Cloud cloud;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> jitter(-0.2 * kDx, 0.2 * kDx);
+  for (int z = -4; z <= 4; ++z)
+    for (int y = -4; y <= 4; ++y)
+      for (int x = -4; x <= 4; ++x)
+        if (x * x + y * y + z * z <= 16)
+          cloud.p.add(kDx * Vec3(x, y, z) + Vec3(jitter(rng), jitter(rng), jitter(rng)),
+                      Vec3::Zero(), 20.0);
+  for (std::size_t i = 0; i < cloud.p.size(); i += 2) cloud.p.wall_surface[i] = 0;
+  cloud.connect();
+  const PairCohesion cohesion(kSupport, kDx, kThreshold);
+  const double c = 2e-4;
+  const std::vector<double> surface_c{3.0 * c};
+  std::vector<double> scratch;
+  cohesion.compute(conservative(c), cloud.nl, cloud.p, surface_c, scratch);
+  Vec3 total = Vec3::Zero();
+  double largest = 0.0;
+  for (const Vec3& f : cloud.p.tension) total += f, largest = std::max(largest, f.norm());
+  EXPECT_GT(largest, c / kThreshold);  // the surface is pulled (3c on half of it)
+  EXPECT_LT(total.norm(), 1e-12 * largest * static_cast<double>(cloud.p.size()));
+}
+
+TEST(PairCohesion, TopOfAFlatLatticeIsPulledInWithCOverNAndTheInteriorNotAtAll) {
+  // A slab 9 layers deep and wide enough that the middle column sees an infinite plane.
+  Cloud cloud;
+  for (int z = -8; z <= 0; ++z)
+    for (int y = -6; y <= 6; ++y)
+      for (int x = -6; x <= 6; ++x) cloud.p.add(kDx * Vec3(x, y, z), Vec3::Zero(), 20.0);
+  cloud.connect();
+  const PairCohesion cohesion(kSupport, kDx, kThreshold);
+  const double c = 2e-4;
+  std::vector<double> scratch;
+  cohesion.compute(conservative(c), cloud.nl, cloud.p, {}, scratch);
+  for (std::size_t i = 0; i < cloud.p.size(); ++i) {
+    const Vec3& x = cloud.p.position[i];
+    if (x.x() != 0.0 || x.y() != 0.0) continue;
+    const Vec3& f = cloud.p.tension[i];
+    if (x.z() == 0.0) {
+      EXPECT_NEAR(f.z(), -c / kThreshold, 1e-12 * c);
+      EXPECT_NEAR(f.head<2>().norm(), 0.0, 1e-12 * c);
+    } else if (x.z() == -4 * kDx) {
+      EXPECT_NEAR(f.norm(), 0.0, 1e-12 * c);  // beyond the support of both faces
+    }
+  }
+}
+
+TEST(PairCohesion, SolidPullsLikeTheLatticeItStandsInFor) {
+  // A particle a distance d above a plane that bounds a half-lattice of fluid (its top layer
+  // dx/2 below the plane, as particles rest on a wall) feels that lattice's pull. The solid's
+  // continuum must give the same at adhesion 1 where particles rest on it (dx/2 to dx): a
+  // midpoint-rule sum against its integral, so they agree to a few per cent, not exactly.
+  // (Farther out, where the support reaches only the top layer's nearest sites, the lattice
+  // sum is a handful of terms and they part: 0.012 against 0.019 at 1.5 dx.)
+  const PairCohesion cohesion(kSupport, kDx, kThreshold);
+  for (const double d : {0.5 * kDx, 0.75 * kDx, 1.0 * kDx}) {
+    double lattice = 0.0;
+    for (int z = -4; z <= 0; ++z)
+      for (int y = -4; y <= 4; ++y)
+        for (int x = -4; x <= 4; ++x) {
+          const Vec3 site(x * kDx, y * kDx, z * kDx - 0.5 * kDx);
+          const Vec3 to_site = site - Vec3(0, 0, d);
+          const double r = to_site.norm();
+          if (r < kSupport) lattice += cohesion.profile(r) * (-to_site.z()) / r;
+        }
+    EXPECT_NEAR(cohesion.wall_pull(d), lattice, 0.06 * cohesion.wall_pull(0.5 * kDx))
+        << "d = " << d / kDx << " dx";
+  }
+  EXPECT_EQ(cohesion.wall_pull(kSupport), 0.0);
+}
+
+TEST(PairCohesion, SolidPullIsTowardTheWallAndScalesWithTheAdhesion) {
+  Cloud cloud;
+  cloud.p.add(Vec3::Zero(), Vec3::Zero(), 20.0);
+  cloud.p.wall_surface[0] = 0;
+  cloud.p.wall_distance[0] = kDx;
+  cloud.p.wall_normal[0] = Vec3(0, 0, 1);
+  cloud.connect();
+  const PairCohesion cohesion(kSupport, kDx, kThreshold);
+  std::vector<double> scratch;
+  TensionParams params = conservative(2e-4);
+  for (const double adhesion : {0.0, 0.25, 0.5}) {
+    params.wall_adhesion = adhesion;
+    cohesion.compute(params, cloud.nl, cloud.p, {}, scratch);
+    const double expected =
+        2.0 * adhesion * params.c * cohesion.kappa_per_c() * cohesion.wall_pull(kDx);
+    EXPECT_DOUBLE_EQ(-cloud.p.tension[0].z(), expected) << "adhesion " << adhesion;
+  }
+}
+
+}  // namespace
+}  // namespace droplet
