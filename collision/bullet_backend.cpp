@@ -45,6 +45,8 @@ struct BulletSurface {
   std::unique_ptr<btTriangleIndexVertexArray> arrays;  // destroyed after the shape
   std::unique_ptr<btBvhTriangleMeshShape> shape;
   const btOptimizedBvh* bvh = nullptr;  // the shape's tree, queried directly for leaf indices
+  const btQuantizedBvhNode* root = nullptr;  // its nodes, walked directly by the nearest search
+  btVector3 quantized_origin, quantum;  // a quantized box corner q is at origin + q * quantum
   std::vector<int> part_offset;  // first triangle of each part
   double scale = 1;              // mesh coordinates -> shape coordinates
   btVector3 box_min, box_max;    // the shape's bounds, in shape coordinates
@@ -78,6 +80,12 @@ struct BulletSurface {
     // the leaves in the same order.
     shape->getOptimizedBvh()->setTraversalMode(btQuantizedBvh::TRAVERSAL_RECURSIVE);
     bvh = shape->getOptimizedBvh();
+    root = &shape->getOptimizedBvh()->getQuantizedNodeArray()[0];
+    // Read back through unQuantize (Bullet keeps them protected); exact up to round-off, which
+    // the margin of the nearest search covers.
+    const unsigned short zero[3] = {0, 0, 0}, top[3] = {0xfffe, 0xfffe, 0xfffe};
+    quantized_origin = bvh->unQuantize(zero);
+    quantum = (bvh->unQuantize(top) - quantized_origin) / btScalar(0xfffe);
     box_min = shape->getLocalAabbMin();
     box_max = shape->getLocalAabbMax();
   }
@@ -111,18 +119,38 @@ class BulletBackend final : public ContactBackend {
 
   SurfaceProbe probe(const Vec3& point, double range) const override {
     NearestTriangle nearest(surfaces_, point, range);
-    // The box test is conservative; `offer` keeps only what lies within the range.
-    for_each_box_near(point, range, [&](int surface, int triangle) { nearest.offer(surface, triangle); });
+    if (!(range > 0)) return nearest.result();  // as FCL: nothing lies within such a range
+    // Beyond the range or the nearest triangle so far, no triangle is one `offer` would keep.
+    const double margin = kMargin * range;
+    for_each_within(point, [&] { return std::min(range, nearest.distance()) + margin; },
+                    [&](int surface, int triangle) { nearest.offer(surface, triangle); });
     return nearest.result();
+  }
+
+  NearestTwo probe_two(const Vec3& point, double range, double beyond) const override {
+    // Nearest within `beyond`; its answer is the probe's when it lies within the range too.
+    NearestTriangle nearest(surfaces_, point, beyond);
+    if (range > 0) {
+      // Out to the runner-up: beyond it, no triangle changes what is returned.
+      const double margin = kMargin * range;
+      for_each_within(point, [&] { return std::min(beyond, nearest.second()) + margin; },
+                      [&](int surface, int triangle) { nearest.offer(surface, triangle); });
+    }
+    return nearest_two(nearest, range, beyond);
   }
 
   void find_candidates(const Vec3& point, double radius, TriangleCandidates& out) const override {
     out.count = 0;
-    for_each_box_near(point, radius, [&](int surface, int triangle) {
-      if (out.count < 0) return;
-      // Only the triangles the sphere itself touches, as FCL reports them.
+    // Every triangle the walk leaves out is farther than the radius.
+    out.nearest = radius > 0 ? radius : 0;
+    if (!(radius > 0)) return;  // as FCL: nothing lies within a radius that is not positive
+    for_each_within(point, [&] { return radius * (1 + kMargin); }, [&](int surface, int triangle) {
       const Vec3 closest = surfaces_[surface].closest_point(triangle, point).point;
-      if ((point - closest).norm() <= radius) detail::add_candidate(out, surface, triangle);
+      const double distance = (point - closest).norm();
+      // After an overflow only for `nearest`, which lets probe_near skip the tree.
+      out.nearest = std::min(out.nearest, distance);
+      // Only the triangles the sphere itself touches, as FCL reports them.
+      if (distance <= radius) detail::add_candidate(out, surface, triangle);
     });
   }
 
@@ -150,12 +178,61 @@ class BulletBackend final : public ContactBackend {
   }
 
  private:
-  // Calls f(surface, triangle) for every triangle whose BVH box overlaps the box of the
-  // sphere of `radius` about `point` (a superset of the triangles the sphere touches).
-  template <typename F>
-  void for_each_box_near(const Vec3& point, double radius, F&& f) const {
-    if (!(radius > 0)) return;  // as FCL: nothing lies within a radius that is not positive
-    for_each_box(point.array() - radius, point.array() + radius, f);
+  // Far above the round-off of the distances (~1e-16 of the coordinates), far below a range.
+  static constexpr double kMargin = 1e-6;
+
+  // Calls f(surface, triangle) for every triangle whose BVH box lies within limit() (m) of
+  // `point`, the nearer boxes first. limit() may shrink as triangles are reported (a nearest
+  // search). Every triangle lies in its leaf's box, and Bullet rounds the boxes outwards, so a
+  // triangle left out is farther than the limit less round-off: a limit with a margin above
+  // the distances wanted leaves out none of them, not even exact ties.
+  template <typename Limit, typename F>
+  void for_each_within(const Vec3& point, Limit&& limit, F&& f) const {
+    for (std::size_t si = 0; si < bullet_.size(); ++si) {
+      const BulletSurface& b = *bullet_[si];
+      const btVector3 p = (btVector3(point.x(), point.y(), point.z()) * b.scale - b.quantized_origin) / b.quantum;
+      auto limit2 = [&] {
+        const double l = limit() * b.scale;
+        return l * l;
+      };
+      auto leaf = [&](int part, int triangle) { f(int(si), b.part_offset[part] + triangle); };
+      if (box_distance2(b, *b.root, p) <= limit2()) walk_nearest(b, b.root, p, limit2, leaf);
+    }
+  }
+
+  // Calls leaf(part, triangle) for the leaves under `node` whose boxes lie within
+  // sqrt(limit2()) of `point` (in quanta, see box_distance2), nearer child first so that a
+  // shrinking limit shrinks early. The caller has checked the node's own box.
+  template <typename Limit, typename Leaf>
+  static void walk_nearest(const BulletSurface& b, const btQuantizedBvhNode* node, const btVector3& point,
+                           Limit& limit2, Leaf& leaf) {
+    if (node->isLeafNode()) {
+      leaf(node->getPartId(), node->getTriangleIndex());
+      return;
+    }
+    // Bullet's layout: the left child follows its parent, the right one follows the left subtree.
+    const btQuantizedBvhNode* near = node + 1;
+    const btQuantizedBvhNode* far = near->isLeafNode() ? near + 1 : near + near->getEscapeIndex();
+    double near_distance = box_distance2(b, *near, point), far_distance = box_distance2(b, *far, point);
+    if (far_distance < near_distance) {
+      std::swap(near, far);
+      std::swap(near_distance, far_distance);
+    }
+    if (near_distance > limit2()) return;
+    walk_nearest(b, near, point, limit2, leaf);
+    if (far_distance <= limit2()) walk_nearest(b, far, point, limit2, leaf);
+  }
+
+  // The squared distance from a point to the box of `node`, in shape coordinates; `point` is
+  // in quanta (BulletSurface::quantized_origin, quantum), as the box is.
+  static double box_distance2(const BulletSurface& b, const btQuantizedBvhNode& node, const btVector3& point) {
+    double sum = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double lo = node.m_quantizedAabbMin[k], hi = node.m_quantizedAabbMax[k];
+      const double d = std::max({lo - point[k], 0.0, point[k] - hi}) * b.quantum[k];
+      sum += d * d;
+    }
+    return sum;
   }
 
   // Calls f(surface, triangle) for every triangle whose BVH box overlaps the box [lo, hi].

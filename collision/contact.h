@@ -59,6 +59,21 @@ struct TriangleCandidates {
   std::array<std::int32_t, kCapacity> surface{};
   std::array<std::int32_t, kCapacity> triangle{};
   std::int32_t count = 0;  // -1: more than kCapacity triangles; probe the BVH instead
+  // For an overflowed list, what lets ContactBackend::probe_near answer without the BVH while
+  // the point provably stays beyond the range, or nearest to the same triangle:
+  double nearest = 0;  // m, no surface is closer than this to where the list was found (0: unknown)
+  Vec3 probed_at = Vec3::Zero();    // where the BVH was last probed (by probe_near)
+  std::int32_t probed_surface = -1;  // the triangle it found nearest there (-1: none within
+  std::int32_t probed_triangle = -1;  // the range, or not probed yet)
+  double others = 0;  // m, every other triangle (or every one) was at least this far from there
+};
+
+// A probe that also says how far the runner-up is.
+struct NearestTwo {
+  SurfaceProbe probe;
+  int triangle = -1;  // the nearest triangle of probe.surface (-1: none within range)
+  double others = 0;  // m, every other triangle (every one, if none is within range) is at
+                      // least this far
 };
 
 // Answers probes against a fixed set of surfaces (one TriangleMesh each). `probe` is const and
@@ -73,6 +88,17 @@ class ContactBackend {
   // As probe, but only among `candidates` (which must not have overflowed).
   virtual SurfaceProbe probe_candidates(const Vec3& point, double range,
                                         const TriangleCandidates& candidates) const = 0;
+  // As probe, with the nearest triangle and a bound on the distance of all the others, looked
+  // for out to `beyond` (>= range).
+  virtual NearestTwo probe_two(const Vec3& point, double range, double beyond) const = 0;
+  // Exactly probe(point, range), for a point `moved` (m) from where `candidates` were found
+  // with a radius of at least range + moved: from the list when it did not overflow; for an
+  // overflowed one, "none" without a BVH query when `nearest` shows that no surface can have
+  // come within range, the answer of the triangle found at the last BVH probe when that is
+  // still provably nearer than all the others, else a BVH probe (which it records). Not
+  // thread-safe for one `candidates`.
+  SurfaceProbe probe_near(const Vec3& point, double range, double moved,
+                          TriangleCandidates& candidates) const;
   virtual std::size_t surface_count() const = 0;
   // Whether any surface is open (SurfaceProbe::open); only those are swept.
   virtual bool has_open_surfaces() const = 0;

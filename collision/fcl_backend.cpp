@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <fcl/fcl.h>
 #include <memory>
 #include <utility>
@@ -47,8 +48,19 @@ class FclBackend final : public ContactBackend {
     return nearest.result();
   }
 
+  NearestTwo probe_two(const Vec3& point, double range, double beyond) const override {
+    // Nearest within `beyond`; its answer is the probe's when it lies within the range too.
+    NearestTriangle nearest(surfaces_, point, beyond);
+    // Every triangle FCL leaves out is farther than `beyond`.
+    if (range > 0)
+      for_each_triangle_near(point, beyond, kMaxContacts,
+                             [&](int surface, int triangle) { nearest.offer(surface, triangle); });
+    return nearest_two(nearest, range, beyond);
+  }
+
   void find_candidates(const Vec3& point, double radius, TriangleCandidates& out) const override {
     out.count = 0;
+    out.nearest = 0;  // unknown: FCL stops one past the capacity
     // One more than fits is enough to know the list overflowed; FCL stops there. It reports in
     // traversal order, so the first kCapacity are the ones a longer search would list first.
     for (std::size_t si = 0; si < bvhs_.size() && out.count >= 0; ++si)

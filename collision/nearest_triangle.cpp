@@ -114,11 +114,14 @@ void NearestTriangle::offer(int surface, int triangle) {
                       (distance == distance_ &&
                        std::pair(surface, triangle) < std::pair(surface_, triangle_));
   if (distance <= range_ && closer) {
+    second_ = std::min(second_, distance_);
     distance_ = distance;
     surface_ = surface;
     triangle_ = triangle;
     feature_ = cp.feature;
     closest_ = cp.point;
+  } else {
+    second_ = std::min(second_, distance);
   }
 }
 

@@ -4,6 +4,7 @@
 // from here, so two backends that find the same candidates give bit-identical answers.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <limits>
 #include <vector>
@@ -54,17 +55,39 @@ class NearestTriangle {
 
   void offer(int surface, int triangle);
   SurfaceProbe result() const;
+  // The distance of the nearest triangle offered so far within the range (infinity: none).
+  double distance() const { return distance_; }
+  // Which triangle that is (-1: none), and the least distance of the other triangles offered
+  // (infinity: none): a point exactly as far from two triangles has both equal.
+  int triangle() const { return triangle_; }
+  double second() const { return second_; }
 
  private:
   const std::vector<SurfaceGeometry>& surfaces_;
   Vec3 point_;
   double range_;
   double distance_ = std::numeric_limits<double>::infinity();
+  double second_ = std::numeric_limits<double>::infinity();
   int surface_ = -1;
   int triangle_ = -1;
   Feature feature_ = Feature::face;
   Vec3 closest_ = Vec3::Zero();
 };
+
+// The answer of probe_two from a search within `beyond` (>= range) that offered every
+// triangle which might be nearer than min(beyond, nearest.second()).
+inline NearestTwo nearest_two(const NearestTriangle& nearest, double range, double beyond) {
+  NearestTwo out;
+  if (!(range > 0)) return out;
+  if (nearest.distance() <= range) {
+    out.probe = nearest.result();
+    out.triangle = nearest.triangle();
+    out.others = std::min(beyond, nearest.second());
+  } else {  // none within range: every triangle is at least as far as the nearest one found
+    out.others = std::min(beyond, nearest.distance());
+  }
+  return out;
+}
 
 // The nearest point among a list of candidates (which must not have overflowed): the
 // probe_candidates of every backend.

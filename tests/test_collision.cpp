@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 #include <numbers>
+#include <limits>
 #include <random>
 #include <string>
 #include <thread>
@@ -853,6 +854,45 @@ TEST_P(CollisionEachBackend, ConcurrentQueriesMatchSerial) {
     hits += serial[i].probe.surface >= 0;
   }
   EXPECT_GT(hits, 1000);
+}
+
+// probe_near as the engine calls it (candidates looked up within range + skin, again after a
+// skin of travel) on points taking small random steps: every answer has the bits of the whole
+// tree's probe, also when it came from a shortcut (an overflowed list that skipped the tree).
+TEST_P(CollisionEachBackend, ProbeNearHasTheBitsOfTheProbe) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g(0, 1);
+  int overflowed = 0, shortcuts = 0, hits = 0;
+  for (const ComparisonCase& c : comparison_cases()) {
+    SCOPED_TRACE(c.name);
+    const auto backend = GetParam().make(c.surfaces);
+    const double range = 3 * c.radius, skin = range;
+    for (Vec3 p : points_near(c.surfaces, c.radius, 150, 31)) {
+      TriangleCandidates candidates;
+      Vec3 anchor = Vec3::Constant(std::numeric_limits<double>::max());
+      for (int step = 0; step < 40; ++step) {
+        p += 0.05 * c.radius * Vec3(g(rng), g(rng), g(rng));
+        double moved = (p - anchor).norm();
+        if (moved > skin) {
+          backend->find_candidates(p, range + skin, candidates);
+          anchor = p;
+          moved = 0;
+        }
+        const SurfaceProbe full = backend->probe(p, range);
+        const SurfaceProbe near = backend->probe_near(p, range, moved, candidates);
+        ASSERT_EQ(near.surface, full.surface) << "step " << step;
+        ASSERT_EQ(near.signed_distance, full.signed_distance) << "step " << step;
+        ASSERT_EQ(near.normal, full.normal) << "step " << step;
+        ASSERT_EQ(near.open, full.open) << "step " << step;
+        overflowed += candidates.count < 0;
+        shortcuts += candidates.count < 0 && candidates.probed_at != p;
+        hits += full.surface >= 0;
+      }
+    }
+  }
+  EXPECT_GT(overflowed, 2000);
+  EXPECT_GT(shortcuts, 500);
+  EXPECT_GT(hits, 10000);
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, CollisionEachBackend, testing::ValuesIn(kBackends),
