@@ -3,7 +3,6 @@ add_library(droplet_collision
   mesh_io.cpp
   child_process.cpp
   nearest_triangle.cpp
-  contact.cpp
   fcl_backend.cpp
   bullet_backend.cpp
 )

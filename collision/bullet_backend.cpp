@@ -127,30 +127,19 @@ class BulletBackend final : public ContactBackend {
     return nearest.result();
   }
 
-  NearestTwo probe_two(const Vec3& point, double range, double beyond) const override {
-    // Nearest within `beyond`; its answer is the probe's when it lies within the range too.
-    NearestTriangle nearest(surfaces_, point, beyond);
-    if (range > 0) {
-      // Out to the runner-up: beyond it, no triangle changes what is returned.
-      const double margin = kMargin * range;
-      for_each_within(point, [&] { return std::min(beyond, nearest.second()) + margin; },
-                      [&](int surface, int triangle) { nearest.offer(surface, triangle); });
-    }
-    return nearest_two(nearest, range, beyond);
+  SurfaceProbe probe_near(const Vec3& point, double range, TriangleCandidates& candidates) const override {
+    return detail::probe_near(surfaces_, point, range, candidates,
+                              [&](double beyond) { return probe_keeping(point, range, beyond, candidates); });
   }
 
   void find_candidates(const Vec3& point, double radius, TriangleCandidates& out) const override {
     out.count = 0;
-    // Every triangle the walk leaves out is farther than the radius.
-    out.nearest = radius > 0 ? radius : 0;
     if (!(radius > 0)) return;  // as FCL: nothing lies within a radius that is not positive
     for_each_within(point, [&] { return radius * (1 + kMargin); }, [&](int surface, int triangle) {
-      const Vec3 closest = surfaces_[surface].closest_point(triangle, point).point;
-      const double distance = (point - closest).norm();
-      // After an overflow only for `nearest`, which lets probe_near skip the tree.
-      out.nearest = std::min(out.nearest, distance);
+      if (out.count < 0) return;
       // Only the triangles the sphere itself touches, as FCL reports them.
-      if (distance <= radius) detail::add_candidate(out, surface, triangle);
+      const Vec3 closest = surfaces_[surface].closest_point(triangle, point).point;
+      if ((point - closest).norm() <= radius) detail::add_candidate(out, surface, triangle);
     });
   }
 
@@ -178,6 +167,22 @@ class BulletBackend final : public ContactBackend {
   }
 
  private:
+  // As probe, and keeps in the overflowed list `out` the triangles nearest to `point`, looked
+  // for out to `beyond` (>= range).
+  SurfaceProbe probe_keeping(const Vec3& point, double range, double beyond,
+                             TriangleCandidates& out) const {
+    NearestTriangle nearest(surfaces_, point, range);
+    detail::NearestFew few;
+    if (range > 0) {
+      // As probe, but out to the triangle after the ones kept, which holds the nearest too.
+      const double margin = kMargin * range;
+      for_each_within(point, [&] { return std::min(beyond, few.next()) + margin; },
+                      [&](int surface, int triangle) { few.add(nearest.offer(surface, triangle), surface, triangle); });
+    }
+    few.store(point, range > 0 ? beyond : 0, out);
+    return nearest.result();
+  }
+
   // Far above the round-off of the distances (~1e-16 of the coordinates), far below a range.
   static constexpr double kMargin = 1e-6;
 

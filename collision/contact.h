@@ -59,21 +59,14 @@ struct TriangleCandidates {
   std::array<std::int32_t, kCapacity> surface{};
   std::array<std::int32_t, kCapacity> triangle{};
   std::int32_t count = 0;  // -1: more than kCapacity triangles; probe the BVH instead
-  // For an overflowed list, what lets ContactBackend::probe_near answer without the BVH while
-  // the point provably stays beyond the range, or nearest to the same triangle:
-  double nearest = 0;  // m, no surface is closer than this to where the list was found (0: unknown)
-  Vec3 probed_at = Vec3::Zero();    // where the BVH was last probed (by probe_near)
-  std::int32_t probed_surface = -1;  // the triangle it found nearest there (-1: none within
-  std::int32_t probed_triangle = -1;  // the range, or not probed yet)
-  double others = 0;  // m, every other triangle (or every one) was at least this far from there
-};
-
-// A probe that also says how far the runner-up is.
-struct NearestTwo {
-  SurfaceProbe probe;
-  int triangle = -1;  // the nearest triangle of probe.surface (-1: none within range)
-  double others = 0;  // m, every other triangle (every one, if none is within range) is at
-                      // least this far
+  // Once the list overflowed (count -1), probe_near keeps in its slots instead the up to
+  // kCapacity triangles nearest to where it last probed the BVH, probed_at, nearest first;
+  // every other triangle was at least `others` from there.
+  std::int32_t nearest_count = -1;  // -1: the BVH not probed since the overflow
+  std::array<float, kCapacity> kept_distance{};  // m, of each kept triangle from probed_at,
+                                                 // rounded down
+  Vec3 probed_at = Vec3::Zero();
+  double others = 0;  // m
 };
 
 // Answers probes against a fixed set of surfaces (one TriangleMesh each). `probe` is const and
@@ -88,17 +81,12 @@ class ContactBackend {
   // As probe, but only among `candidates` (which must not have overflowed).
   virtual SurfaceProbe probe_candidates(const Vec3& point, double range,
                                         const TriangleCandidates& candidates) const = 0;
-  // As probe, with the nearest triangle and a bound on the distance of all the others, looked
-  // for out to `beyond` (>= range).
-  virtual NearestTwo probe_two(const Vec3& point, double range, double beyond) const = 0;
-  // Exactly probe(point, range), for a point `moved` (m) from where `candidates` were found
-  // with a radius of at least range + moved: from the list when it did not overflow; for an
-  // overflowed one, "none" without a BVH query when `nearest` shows that no surface can have
-  // come within range, the answer of the triangle found at the last BVH probe when that is
-  // still provably nearer than all the others, else a BVH probe (which it records). Not
-  // thread-safe for one `candidates`.
-  SurfaceProbe probe_near(const Vec3& point, double range, double moved,
-                          TriangleCandidates& candidates) const;
+  // Exactly probe(point, range), for a point that lies within (radius - range) of where
+  // `candidates` were found: from the list when it did not overflow; for an overflowed one,
+  // from the triangles it keeps while they provably hold the nearest point (or show that none
+  // is within range), else by probing the BVH and keeping the triangles nearest to `point`.
+  // Not thread-safe for one `candidates`.
+  virtual SurfaceProbe probe_near(const Vec3& point, double range, TriangleCandidates& candidates) const = 0;
   virtual std::size_t surface_count() const = 0;
   // Whether any surface is open (SurfaceProbe::open); only those are swept.
   virtual bool has_open_surfaces() const = 0;

@@ -48,19 +48,13 @@ class FclBackend final : public ContactBackend {
     return nearest.result();
   }
 
-  NearestTwo probe_two(const Vec3& point, double range, double beyond) const override {
-    // Nearest within `beyond`; its answer is the probe's when it lies within the range too.
-    NearestTriangle nearest(surfaces_, point, beyond);
-    // Every triangle FCL leaves out is farther than `beyond`.
-    if (range > 0)
-      for_each_triangle_near(point, beyond, kMaxContacts,
-                             [&](int surface, int triangle) { nearest.offer(surface, triangle); });
-    return nearest_two(nearest, range, beyond);
+  SurfaceProbe probe_near(const Vec3& point, double range, TriangleCandidates& candidates) const override {
+    return detail::probe_near(surfaces_, point, range, candidates,
+                              [&](double beyond) { return probe_keeping(point, range, beyond, candidates); });
   }
 
   void find_candidates(const Vec3& point, double radius, TriangleCandidates& out) const override {
     out.count = 0;
-    out.nearest = 0;  // unknown: FCL stops one past the capacity
     // One more than fits is enough to know the list overflowed; FCL stops there. It reports in
     // traversal order, so the first kCapacity are the ones a longer search would list first.
     for (std::size_t si = 0; si < bvhs_.size() && out.count >= 0; ++si)
@@ -94,6 +88,21 @@ class FclBackend final : public ContactBackend {
   }
 
  private:
+  // As probe, and keeps in the overflowed list `out` the triangles nearest to `point`, looked
+  // for out to `beyond` (>= range).
+  SurfaceProbe probe_keeping(const Vec3& point, double range, double beyond,
+                             TriangleCandidates& out) const {
+    NearestTriangle nearest(surfaces_, point, range);
+    detail::NearestFew few;
+    // Every triangle FCL leaves out is farther than `beyond`.
+    if (range > 0)
+      for_each_triangle_near(point, beyond, kMaxContacts, [&](int surface, int triangle) {
+        few.add(nearest.offer(surface, triangle), surface, triangle);
+      });
+    few.store(point, range > 0 ? beyond : 0, out);
+    return nearest.result();
+  }
+
   // Calls f(surface, triangle) for every triangle FCL finds touching a sphere of `radius`
   // (at most `max_triangles` per surface).
   template <typename F>

@@ -102,7 +102,7 @@ SurfaceGeometry make_surface_geometry(TriangleMesh mesh) {
   return s;
 }
 
-void NearestTriangle::offer(int surface, int triangle) {
+double NearestTriangle::offer(int surface, int triangle) {
   const ClosestPoint cp = surfaces_[surface].closest_point(triangle, point_);
   const double distance = (point_ - cp.point).norm();
   // Broad phases are conservative (or, like FCL's sphere test, have a small tolerance); keep
@@ -114,15 +114,13 @@ void NearestTriangle::offer(int surface, int triangle) {
                       (distance == distance_ &&
                        std::pair(surface, triangle) < std::pair(surface_, triangle_));
   if (distance <= range_ && closer) {
-    second_ = std::min(second_, distance_);
     distance_ = distance;
     surface_ = surface;
     triangle_ = triangle;
     feature_ = cp.feature;
     closest_ = cp.point;
-  } else {
-    second_ = std::min(second_, distance);
   }
+  return distance;
 }
 
 bool segment_crosses_triangle(const Vec3& from, const Vec3& to, const Vec3& a, const Vec3& b,

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <limits>
 #include <vector>
 
@@ -53,41 +54,63 @@ class NearestTriangle {
   NearestTriangle(const std::vector<SurfaceGeometry>& surfaces, const Vec3& point, double range)
       : surfaces_(surfaces), point_(point), range_(range) {}
 
-  void offer(int surface, int triangle);
+  // Returns the triangle's distance, within the range or not.
+  double offer(int surface, int triangle);
   SurfaceProbe result() const;
   // The distance of the nearest triangle offered so far within the range (infinity: none).
   double distance() const { return distance_; }
-  // Which triangle that is (-1: none), and the least distance of the other triangles offered
-  // (infinity: none): a point exactly as far from two triangles has both equal.
-  int triangle() const { return triangle_; }
-  double second() const { return second_; }
 
  private:
   const std::vector<SurfaceGeometry>& surfaces_;
   Vec3 point_;
   double range_;
   double distance_ = std::numeric_limits<double>::infinity();
-  double second_ = std::numeric_limits<double>::infinity();
   int surface_ = -1;
   int triangle_ = -1;
   Feature feature_ = Feature::face;
   Vec3 closest_ = Vec3::Zero();
 };
 
-// The answer of probe_two from a search within `beyond` (>= range) that offered every
-// triangle which might be nearer than min(beyond, nearest.second()).
-inline NearestTwo nearest_two(const NearestTriangle& nearest, double range, double beyond) {
-  NearestTwo out;
-  if (!(range > 0)) return out;
-  if (nearest.distance() <= range) {
-    out.probe = nearest.result();
-    out.triangle = nearest.triangle();
-    out.others = std::min(beyond, nearest.second());
-  } else {  // none within range: every triangle is at least as far as the nearest one found
-    out.others = std::min(beyond, nearest.distance());
+// The kCapacity triangles nearest to a point among those offered, and the distance of the
+// next one: what probe_near keeps in an overflowed list (TriangleCandidates).
+class NearestFew {
+ public:
+  void add(double distance, int surface, int triangle) {
+    if (count_ == kKept && !(distance < entries_[kKept - 1].distance)) return;
+    int k = count_ < kKept ? count_++ : kKept - 1;
+    for (; k > 0 && distance < entries_[k - 1].distance; --k) entries_[k] = entries_[k - 1];
+    entries_[k] = {distance, surface, triangle};
   }
-  return out;
-}
+  // The distance of the (kCapacity + 1)-th nearest so far: no triangle farther than this can
+  // join the list (infinity until that many were offered).
+  double next() const {
+    return count_ == kKept ? entries_[kKept - 1].distance : std::numeric_limits<double>::infinity();
+  }
+  // Into an overflowed list, for a search that offered every triangle within
+  // min(beyond, next()) of `point`.
+  void store(const Vec3& point, double beyond, TriangleCandidates& out) const {
+    out.nearest_count = std::min(count_, TriangleCandidates::kCapacity);
+    for (int k = 0; k < out.nearest_count; ++k) {
+      out.surface[k] = entries_[k].surface;
+      out.triangle[k] = entries_[k].triangle;
+      // A lower bound is all probe_near needs, and a float halves the space.
+      float d = static_cast<float>(entries_[k].distance);
+      if (double(d) > entries_[k].distance) d = std::nextafter(d, 0.0f);
+      out.kept_distance[k] = d;
+    }
+    out.probed_at = point;
+    out.others = std::min(beyond, next());
+  }
+
+ private:
+  static constexpr int kKept = TriangleCandidates::kCapacity + 1;
+  struct Entry {
+    double distance;
+    int surface, triangle;
+  };
+  std::array<Entry, kKept> entries_{};
+  int count_ = 0;
+};
 
 // The nearest point among a list of candidates (which must not have overflowed): the
 // probe_candidates of every backend.
@@ -96,6 +119,32 @@ inline SurfaceProbe nearest_among(const std::vector<SurfaceGeometry>& surfaces, 
   NearestTriangle nearest(surfaces, point, range);
   for (int k = 0; k < candidates.count; ++k) nearest.offer(candidates.surface[k], candidates.triangle[k]);
   return nearest.result();
+}
+
+// ContactBackend::probe_near for a backend whose probe_keeping(beyond) probes the tree out
+// to `beyond` and keeps the nearest triangles in `candidates` (NearestFew::store).
+template <typename ProbeKeeping>
+SurfaceProbe probe_near(const std::vector<SurfaceGeometry>& surfaces, const Vec3& point, double range,
+                        TriangleCandidates& candidates, ProbeKeeping&& probe_keeping) {
+  if (candidates.count >= 0) return nearest_among(surfaces, point, range, candidates);
+  if (candidates.nearest_count >= 0) {
+    // A triangle kept at distance d from probed_at is at least d - since from here, and every
+    // other one at least others - since. The margin is far above the round-off of the
+    // distances (~1e-16 of the coordinates) and far below the range.
+    const double since = (point - candidates.probed_at).norm();
+    const double margin = 1e-6 * range;
+    NearestTriangle nearest(surfaces, point, range);
+    for (int k = 0; k < candidates.nearest_count; ++k) {
+      // Nearest first: this one and the rest are beyond the range or the nearest so far.
+      if (candidates.kept_distance[k] - since > std::min(range, nearest.distance()) + margin) break;
+      nearest.offer(candidates.surface[k], candidates.triangle[k]);
+    }
+    // If no other triangle can be as near as the nearest kept one (or as the range, when none
+    // is within it), the probe's answer is this one: the same code on the same triangle.
+    if (std::min(range, nearest.distance()) + margin < candidates.others - since) return nearest.result();
+  }
+  // Out to twice the range, so that a probe that finds nothing within it tells how far to go.
+  return probe_keeping(2 * range);
 }
 
 // Whether the segment from -> to goes through triangle abc: `from` strictly on one side of its
@@ -134,6 +183,7 @@ inline void add_candidate(TriangleCandidates& out, int surface, int triangle) {
   if (out.count < 0) return;
   if (out.count == TriangleCandidates::kCapacity) {
     out.count = -1;
+    out.nearest_count = -1;  // the slots hold no nearest triangles yet
     return;
   }
   out.surface[out.count] = surface;

@@ -152,17 +152,16 @@ void Simulation::resolve_contacts(double dt) {
     }
     collision::TriangleCandidates& candidates = p.probe_candidates[i];
     // An overflowed list (count < 0: more triangles in reach than it holds) stays valid too
-    // until the particle has moved a skin: it only says "probe the whole tree", and looking the
-    // triangles up again every step found the same overflow (docs/collision.md).
-    double moved = (p.position[i] - p.probe_anchor[i]).norm();
-    if (moved > skin) {
+    // until the particle has moved a skin: looking the triangles up again every step found the
+    // same overflow (docs/collision.md), and would drop the nearest triangles that probe_near
+    // keeps in it to answer without the tree.
+    if ((p.position[i] - p.probe_anchor[i]).norm() > skin) {
       solids_->find_candidates(p.position[i], reach, candidates);
       p.probe_anchor[i] = p.position[i];
-      moved = 0;
     }
     if (candidates.count == 0) continue;
-    // The same answer as a probe of the whole tree within the support, found with less of it.
-    const collision::SurfaceProbe raw = solids_->probe_near(p.position[i], support, moved, candidates);
+    // The answer of a probe of the whole tree within the support, found with less of it.
+    const collision::SurfaceProbe raw = solids_->probe_near(p.position[i], support, candidates);
     // Two-sided for open surfaces. After the sweep no step has gone through one, so the side a
     // particle came from is the side it is on now (without open surfaces this changes nothing).
     const collision::SurfaceProbe probe = collision::seen_from(raw, p.position[i], p.position[i]);

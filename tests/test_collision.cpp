@@ -872,14 +872,12 @@ TEST_P(CollisionEachBackend, ProbeNearHasTheBitsOfTheProbe) {
       Vec3 anchor = Vec3::Constant(std::numeric_limits<double>::max());
       for (int step = 0; step < 40; ++step) {
         p += 0.05 * c.radius * Vec3(g(rng), g(rng), g(rng));
-        double moved = (p - anchor).norm();
-        if (moved > skin) {
+        if ((p - anchor).norm() > skin) {
           backend->find_candidates(p, range + skin, candidates);
           anchor = p;
-          moved = 0;
         }
         const SurfaceProbe full = backend->probe(p, range);
-        const SurfaceProbe near = backend->probe_near(p, range, moved, candidates);
+        const SurfaceProbe near = backend->probe_near(p, range, candidates);
         ASSERT_EQ(near.surface, full.surface) << "step " << step;
         ASSERT_EQ(near.signed_distance, full.signed_distance) << "step " << step;
         ASSERT_EQ(near.normal, full.normal) << "step " << step;
