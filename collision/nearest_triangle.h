@@ -143,8 +143,10 @@ SurfaceProbe probe_near(const std::vector<SurfaceGeometry>& surfaces, const Vec3
     // is within it), the probe's answer is this one: the same code on the same triangle.
     if (std::min(range, nearest.distance()) + margin < candidates.others - since) return nearest.result();
   }
-  // Out to twice the range, so that a probe that finds nothing within it tells how far to go.
-  return probe_keeping(2 * range);
+  // A little beyond the range, so that a probe which finds nothing there tells how far the
+  // surface is and the next steps skip the tree; not much farther, since that lengthens every
+  // walk. On scenes/cad_part.yaml 1.1 ranges did best of 1, 1.05, 1.1, 1.25, 1.5 and 2.
+  return probe_keeping(1.1 * range);
 }
 
 // Whether the segment from -> to goes through triangle abc: `from` strictly on one side of its
