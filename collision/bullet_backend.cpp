@@ -127,9 +127,11 @@ class BulletBackend final : public ContactBackend {
     return nearest.result();
   }
 
-  SurfaceProbe probe_near(const Vec3& point, double range, TriangleCandidates& candidates) const override {
-    return detail::probe_near(surfaces_, point, range, candidates,
-                              [&](double beyond) { return probe_keeping(point, range, beyond, candidates); });
+  SurfaceProbe probe_near(const Vec3& point, double range, TriangleCandidates& candidates,
+                          Vec3& anchor) const override {
+    return detail::probe_near(surfaces_, point, range, candidates, anchor, [&](double beyond) {
+      return probe_keeping(point, range, beyond, candidates, anchor);
+    });
   }
 
   void find_candidates(const Vec3& point, double radius, TriangleCandidates& out) const override {
@@ -168,9 +170,9 @@ class BulletBackend final : public ContactBackend {
 
  private:
   // As probe, and keeps in the overflowed list `out` the triangles nearest to `point`, looked
-  // for out to `beyond` (>= range).
-  SurfaceProbe probe_keeping(const Vec3& point, double range, double beyond,
-                             TriangleCandidates& out) const {
+  // for out to `beyond` (>= range), with `anchor` moved to `point`.
+  SurfaceProbe probe_keeping(const Vec3& point, double range, double beyond, TriangleCandidates& out,
+                             Vec3& anchor) const {
     NearestTriangle nearest(surfaces_, point, range);
     detail::NearestFew few;
     if (range > 0) {
@@ -179,7 +181,7 @@ class BulletBackend final : public ContactBackend {
       for_each_within(point, [&] { return std::min(beyond, few.next()) + margin; },
                       [&](int surface, int triangle) { few.add(nearest.offer(surface, triangle), surface, triangle); });
     }
-    few.store(point, range > 0 ? beyond : 0, out);
+    few.store(point, range > 0 ? beyond : 0, out, anchor);
     return nearest.result();
   }
 

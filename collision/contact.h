@@ -58,15 +58,10 @@ struct TriangleCandidates {
   static constexpr int kCapacity = 8;
   std::array<std::int32_t, kCapacity> surface{};
   std::array<std::int32_t, kCapacity> triangle{};
-  std::int32_t count = 0;  // -1: more than kCapacity triangles; probe the BVH instead
-  // Once the list overflowed (count -1), probe_near keeps in its slots instead the up to
-  // kCapacity triangles nearest to where it last probed the BVH, probed_at, nearest first;
-  // every other triangle was at least `others` from there.
-  std::int32_t nearest_count = -1;  // -1: the BVH not probed since the overflow
-  std::array<float, kCapacity> kept_distance{};  // m, of each kept triangle from probed_at,
-                                                 // rounded down
-  Vec3 probed_at = Vec3::Zero();
-  double others = 0;  // m
+  // -1: more than kCapacity triangles; probe the BVH instead. Below -1: overflowed too, and
+  // the slots hold what ContactBackend::probe_near keeps to answer without the BVH
+  // (detail::KeptTriangles in collision/nearest_triangle.h).
+  std::int32_t count = 0;
 };
 
 // Answers probes against a fixed set of surfaces (one TriangleMesh each). `probe` is const and
@@ -81,12 +76,14 @@ class ContactBackend {
   // As probe, but only among `candidates` (which must not have overflowed).
   virtual SurfaceProbe probe_candidates(const Vec3& point, double range,
                                         const TriangleCandidates& candidates) const = 0;
-  // Exactly probe(point, range), for a point that lies within (radius - range) of where
-  // `candidates` were found: from the list when it did not overflow; for an overflowed one,
-  // from the triangles it keeps while they provably hold the nearest point (or show that none
-  // is within range), else by probing the BVH and keeping the triangles nearest to `point`.
-  // Not thread-safe for one `candidates`.
-  virtual SurfaceProbe probe_near(const Vec3& point, double range, TriangleCandidates& candidates) const = 0;
+  // Exactly probe(point, range), for a point that lies within (radius - range) of `anchor`,
+  // where `candidates` were found: from the list when it did not overflow; for an overflowed
+  // one, from the triangles it keeps while they provably hold the nearest point (or show that
+  // none is within range), else by probing the BVH and keeping the triangles nearest to
+  // `point`, which moves `anchor` there (what it keeps is measured from there). Not
+  // thread-safe for one `candidates`.
+  virtual SurfaceProbe probe_near(const Vec3& point, double range, TriangleCandidates& candidates,
+                                  Vec3& anchor) const = 0;
   virtual std::size_t surface_count() const = 0;
   // Whether any surface is open (SurfaceProbe::open); only those are swept.
   virtual bool has_open_surfaces() const = 0;

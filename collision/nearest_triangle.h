@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -71,8 +73,41 @@ class NearestTriangle {
   Vec3 closest_ = Vec3::Zero();
 };
 
-// The kCapacity triangles nearest to a point among those offered, and the distance of the
-// next one: what probe_near keeps in an overflowed list (TriangleCandidates).
+// The largest float not above d: a lower bound in half the space of a double.
+inline float round_down(double d) {
+  float f = static_cast<float>(d);
+  if (double(f) > d) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+  return f;
+}
+
+// What probe_near keeps in an overflowed list, in the slots the candidates no longer use: the
+// up to kMax triangles nearest to the anchor (where it last probed the BVH) in the first
+// slots, nearest first, and in the slots after them, as floats, a lower bound on the distance
+// of each from the anchor and one on that of every other triangle (`others`). This keeps
+// TriangleCandidates, which every step streams through, at its size.
+struct KeptTriangles {
+  static constexpr int kMax = 5;
+  static constexpr int kSpare = TriangleCandidates::kCapacity - kMax;  // slots per array
+  static_assert(2 * kSpare >= kMax + 1, "room for kMax bounds and `others`");
+
+  // How many are kept; -1: none, the BVH not probed since the list overflowed (count -1).
+  static int count(const TriangleCandidates& c) { return c.count < -1 ? -2 - c.count : -1; }
+  static void set_count(TriangleCandidates& c, int n) { c.count = -2 - n; }
+  // Bound k < kMax is that of kept triangle k; bound kMax is `others`.
+  static float bound(const TriangleCandidates& c, int k) { return std::bit_cast<float>(word(c, k)); }
+  static void set_bound(TriangleCandidates& c, int k, float d) { word(c, k) = std::bit_cast<std::int32_t>(d); }
+
+ private:
+  static std::int32_t& word(TriangleCandidates& c, int k) {
+    return k < kSpare ? c.surface[kMax + k] : c.triangle[kMax + k - kSpare];
+  }
+  static std::int32_t word(const TriangleCandidates& c, int k) {
+    return k < kSpare ? c.surface[kMax + k] : c.triangle[kMax + k - kSpare];
+  }
+};
+
+// The KeptTriangles::kMax triangles nearest to a point among those offered, and the distance
+// of the next one.
 class NearestFew {
  public:
   void add(double distance, int surface, int triangle) {
@@ -81,29 +116,27 @@ class NearestFew {
     for (; k > 0 && distance < entries_[k - 1].distance; --k) entries_[k] = entries_[k - 1];
     entries_[k] = {distance, surface, triangle};
   }
-  // The distance of the (kCapacity + 1)-th nearest so far: no triangle farther than this can
-  // join the list (infinity until that many were offered).
+  // The distance of the (kMax + 1)-th nearest so far: no triangle farther than this can join
+  // the list (infinity until that many were offered).
   double next() const {
     return count_ == kKept ? entries_[kKept - 1].distance : std::numeric_limits<double>::infinity();
   }
-  // Into an overflowed list, for a search that offered every triangle within
-  // min(beyond, next()) of `point`.
-  void store(const Vec3& point, double beyond, TriangleCandidates& out) const {
-    out.nearest_count = std::min(count_, TriangleCandidates::kCapacity);
-    for (int k = 0; k < out.nearest_count; ++k) {
+  // Into an overflowed list, for a search about `point` that offered every triangle within
+  // min(beyond, next()) of it; `anchor` moves to `point`.
+  void store(const Vec3& point, double beyond, TriangleCandidates& out, Vec3& anchor) const {
+    const int n = std::min(count_, KeptTriangles::kMax);
+    KeptTriangles::set_count(out, n);
+    for (int k = 0; k < n; ++k) {
       out.surface[k] = entries_[k].surface;
       out.triangle[k] = entries_[k].triangle;
-      // A lower bound is all probe_near needs, and a float halves the space.
-      float d = static_cast<float>(entries_[k].distance);
-      if (double(d) > entries_[k].distance) d = std::nextafter(d, 0.0f);
-      out.kept_distance[k] = d;
+      KeptTriangles::set_bound(out, k, round_down(entries_[k].distance));
     }
-    out.probed_at = point;
-    out.others = std::min(beyond, next());
+    KeptTriangles::set_bound(out, KeptTriangles::kMax, round_down(std::min(beyond, next())));
+    anchor = point;
   }
 
  private:
-  static constexpr int kKept = TriangleCandidates::kCapacity + 1;
+  static constexpr int kKept = KeptTriangles::kMax + 1;
   struct Entry {
     double distance;
     int surface, triangle;
@@ -125,23 +158,25 @@ inline SurfaceProbe nearest_among(const std::vector<SurfaceGeometry>& surfaces, 
 // to `beyond` and keeps the nearest triangles in `candidates` (NearestFew::store).
 template <typename ProbeKeeping>
 SurfaceProbe probe_near(const std::vector<SurfaceGeometry>& surfaces, const Vec3& point, double range,
-                        TriangleCandidates& candidates, ProbeKeeping&& probe_keeping) {
+                        TriangleCandidates& candidates, const Vec3& anchor, ProbeKeeping&& probe_keeping) {
   if (candidates.count >= 0) return nearest_among(surfaces, point, range, candidates);
-  if (candidates.nearest_count >= 0) {
-    // A triangle kept at distance d from probed_at is at least d - since from here, and every
-    // other one at least others - since. The margin is far above the round-off of the
-    // distances (~1e-16 of the coordinates) and far below the range.
-    const double since = (point - candidates.probed_at).norm();
+  const int kept = KeptTriangles::count(candidates);
+  if (kept >= 0) {
+    // A kept triangle at least d from the anchor is at least d - since from here, and so is
+    // every other one with d = others. The margin is far above the round-off of the distances
+    // (~1e-16 of the coordinates) and far below the range.
+    const double since = (point - anchor).norm();
     const double margin = 1e-6 * range;
     NearestTriangle nearest(surfaces, point, range);
-    for (int k = 0; k < candidates.nearest_count; ++k) {
+    for (int k = 0; k < kept; ++k) {
       // Nearest first: this one and the rest are beyond the range or the nearest so far.
-      if (candidates.kept_distance[k] - since > std::min(range, nearest.distance()) + margin) break;
+      if (KeptTriangles::bound(candidates, k) - since > std::min(range, nearest.distance()) + margin) break;
       nearest.offer(candidates.surface[k], candidates.triangle[k]);
     }
     // If no other triangle can be as near as the nearest kept one (or as the range, when none
     // is within it), the probe's answer is this one: the same code on the same triangle.
-    if (std::min(range, nearest.distance()) + margin < candidates.others - since) return nearest.result();
+    const double others = KeptTriangles::bound(candidates, KeptTriangles::kMax);
+    if (std::min(range, nearest.distance()) + margin < others - since) return nearest.result();
   }
   // A little beyond the range, so that a probe which finds nothing there tells how far the
   // surface is and the next steps skip the tree; not much farther, since that lengthens every
@@ -185,7 +220,6 @@ inline void add_candidate(TriangleCandidates& out, int surface, int triangle) {
   if (out.count < 0) return;
   if (out.count == TriangleCandidates::kCapacity) {
     out.count = -1;
-    out.nearest_count = -1;  // the slots hold no nearest triangles yet
     return;
   }
   out.surface[out.count] = surface;

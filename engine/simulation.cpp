@@ -154,14 +154,15 @@ void Simulation::resolve_contacts(double dt) {
     // An overflowed list (count < 0: more triangles in reach than it holds) stays valid too
     // until the particle has moved a skin: looking the triangles up again every step found the
     // same overflow (docs/collision.md), and would drop the nearest triangles that probe_near
-    // keeps in it to answer without the tree.
+    // keeps in it to answer without the tree (its probes of the tree move the anchor).
     if ((p.position[i] - p.probe_anchor[i]).norm() > skin) {
       solids_->find_candidates(p.position[i], reach, candidates);
       p.probe_anchor[i] = p.position[i];
     }
     if (candidates.count == 0) continue;
     // The answer of a probe of the whole tree within the support, found with less of it.
-    const collision::SurfaceProbe raw = solids_->probe_near(p.position[i], support, candidates);
+    const collision::SurfaceProbe raw =
+        solids_->probe_near(p.position[i], support, candidates, p.probe_anchor[i]);
     // Two-sided for open surfaces. After the sweep no step has gone through one, so the side a
     // particle came from is the side it is on now (without open surfaces this changes nothing).
     const collision::SurfaceProbe probe = collision::seen_from(raw, p.position[i], p.position[i]);

@@ -877,13 +877,13 @@ TEST_P(CollisionEachBackend, ProbeNearHasTheBitsOfTheProbe) {
           anchor = p;
         }
         const SurfaceProbe full = backend->probe(p, range);
-        const SurfaceProbe near = backend->probe_near(p, range, candidates);
+        const SurfaceProbe near = backend->probe_near(p, range, candidates, anchor);
         ASSERT_EQ(near.surface, full.surface) << "step " << step;
         ASSERT_EQ(near.signed_distance, full.signed_distance) << "step " << step;
         ASSERT_EQ(near.normal, full.normal) << "step " << step;
         ASSERT_EQ(near.open, full.open) << "step " << step;
         overflowed += candidates.count < 0;
-        shortcuts += candidates.count < 0 && candidates.probed_at != p;
+        shortcuts += candidates.count < 0 && anchor != p;
         hits += full.surface >= 0;
       }
     }
