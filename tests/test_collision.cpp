@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "collision/contact.h"
+#include "collision/nearest_triangle.h"
 #include "collision/triangle_mesh.h"
 
 namespace droplet::collision {
@@ -858,7 +859,8 @@ TEST_P(CollisionEachBackend, ConcurrentQueriesMatchSerial) {
 
 // probe_near as the engine calls it (candidates looked up within range + skin, again after a
 // skin of travel) on points taking small random steps: every answer has the bits of the whole
-// tree's probe, also when it came from a shortcut (an overflowed list that skipped the tree).
+// tree's probe, also when it came from a shortcut (an overflowed list that skipped the tree);
+// and every fourth probe has the bits of the definition, the nearest of all triangles.
 TEST_P(CollisionEachBackend, ProbeNearHasTheBitsOfTheProbe) {
   std::mt19937 rng(11);
   std::normal_distribution<double> g(0, 1);
@@ -866,6 +868,14 @@ TEST_P(CollisionEachBackend, ProbeNearHasTheBitsOfTheProbe) {
   for (const ComparisonCase& c : comparison_cases()) {
     SCOPED_TRACE(c.name);
     const auto backend = GetParam().make(c.surfaces);
+    std::vector<detail::SurfaceGeometry> geometry;
+    for (const TriangleMesh& m : c.surfaces) geometry.push_back(detail::make_surface_geometry(m));
+    const auto nearest_of_all = [&](const Vec3& p, double range) {
+      detail::NearestTriangle nearest(geometry, p, range);
+      for (std::size_t s = 0; s < geometry.size(); ++s)
+        for (std::size_t t = 0; t < geometry[s].mesh.triangles.size(); ++t) nearest.offer(int(s), int(t));
+      return nearest.result();
+    };
     const double range = 3 * c.radius, skin = range;
     for (Vec3 p : points_near(c.surfaces, c.radius, 150, 31)) {
       TriangleCandidates candidates;
@@ -882,6 +892,12 @@ TEST_P(CollisionEachBackend, ProbeNearHasTheBitsOfTheProbe) {
         ASSERT_EQ(near.signed_distance, full.signed_distance) << "step " << step;
         ASSERT_EQ(near.normal, full.normal) << "step " << step;
         ASSERT_EQ(near.open, full.open) << "step " << step;
+        if (step % 4 == 0) {
+          const SurfaceProbe all = nearest_of_all(p, range);
+          ASSERT_EQ(full.surface, all.surface) << "step " << step;
+          ASSERT_EQ(full.signed_distance, all.signed_distance) << "step " << step;
+          ASSERT_EQ(full.normal, all.normal) << "step " << step;
+        }
         overflowed += candidates.count < 0;
         shortcuts += candidates.count < 0 && anchor != p;
         hits += full.surface >= 0;
