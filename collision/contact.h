@@ -58,7 +58,10 @@ struct TriangleCandidates {
   static constexpr int kCapacity = 8;
   std::array<std::int32_t, kCapacity> surface{};
   std::array<std::int32_t, kCapacity> triangle{};
-  std::int32_t count = 0;  // -1: more than kCapacity triangles; probe the BVH instead
+  // -1: more than kCapacity triangles; probe the BVH instead. Below -1: overflowed too, and
+  // the slots hold what ContactBackend::probe_near keeps to answer without the BVH
+  // (detail::KeptTriangles in collision/nearest_triangle.h).
+  std::int32_t count = 0;
 };
 
 // Answers probes against a fixed set of surfaces (one TriangleMesh each). `probe` is const and
@@ -73,6 +76,14 @@ class ContactBackend {
   // As probe, but only among `candidates` (which must not have overflowed).
   virtual SurfaceProbe probe_candidates(const Vec3& point, double range,
                                         const TriangleCandidates& candidates) const = 0;
+  // Exactly probe(point, range), for a point that lies within (radius - range) of `anchor`,
+  // where `candidates` were found: from the list when it did not overflow; for an overflowed
+  // one, from the triangles it keeps while they provably hold the nearest point (or show that
+  // none is within range), else by probing the BVH and keeping the triangles nearest to
+  // `point`, which moves `anchor` there (what it keeps is measured from there). Not
+  // thread-safe for one `candidates`.
+  virtual SurfaceProbe probe_near(const Vec3& point, double range, TriangleCandidates& candidates,
+                                  Vec3& anchor) const = 0;
   virtual std::size_t surface_count() const = 0;
   // Whether any surface is open (SurfaceProbe::open); only those are swept.
   virtual bool has_open_surfaces() const = 0;

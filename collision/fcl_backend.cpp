@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <fcl/fcl.h>
 #include <memory>
 #include <utility>
@@ -47,6 +48,13 @@ class FclBackend final : public ContactBackend {
     return nearest.result();
   }
 
+  SurfaceProbe probe_near(const Vec3& point, double range, TriangleCandidates& candidates,
+                          Vec3& anchor) const override {
+    return detail::probe_near(surfaces_, point, range, candidates, anchor, [&](double beyond) {
+      return probe_keeping(point, range, beyond, candidates, anchor);
+    });
+  }
+
   void find_candidates(const Vec3& point, double radius, TriangleCandidates& out) const override {
     out.count = 0;
     // One more than fits is enough to know the list overflowed; FCL stops there. It reports in
@@ -82,6 +90,21 @@ class FclBackend final : public ContactBackend {
   }
 
  private:
+  // As probe, and keeps in the overflowed list `out` the triangles nearest to `point`, looked
+  // for out to `beyond` (>= range), with `anchor` moved to `point`.
+  SurfaceProbe probe_keeping(const Vec3& point, double range, double beyond, TriangleCandidates& out,
+                             Vec3& anchor) const {
+    NearestTriangle nearest(surfaces_, point, range);
+    detail::NearestFew few;
+    // Every triangle FCL leaves out is farther than `beyond`.
+    if (range > 0)
+      for_each_triangle_near(point, beyond, kMaxContacts, [&](int surface, int triangle) {
+        few.add(nearest.offer(surface, triangle), surface, triangle);
+      });
+    few.store(point, range > 0 ? beyond : 0, out, anchor);
+    return nearest.result();
+  }
+
   // Calls f(surface, triangle) for every triangle FCL finds touching a sphere of `radius`
   // (at most `max_triangles` per surface).
   template <typename F>
