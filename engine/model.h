@@ -9,6 +9,12 @@ namespace droplet {
 
 using Vec3 = Eigen::Vector3d;
 
+// How hard the solid's continuum pushes a particle away (docs/model.md, section 2).
+enum class WallPressure {
+  mirror,      // 2 (p_i / rho_i^2) rho0 G(d) n: the pair term with mirror particles (default)
+  consistent,  // (p_i / rho_i^2) rho0 G(d) n: the gradient of the wall's share in the density
+};
+
 // Smoothed-particle hydrodynamics after Monaghan (1992), weakly compressible.
 struct FluidParams {
   double rest_density = 1000.0;        // kg/m^3, rho_0
@@ -25,6 +31,9 @@ struct FluidParams {
   // as a sphere sinks into its shape instead of slumping and splashing (docs/model.md, 1);
   // 0 = full gravity from the start.
   double gravity_ramp_time = 0.0;
+  // Beyond the paper (which has no wall term): `consistent` does no net work on a particle
+  // over a closed path, so the wall feeds no jitter into the layer on it (docs/model.md, 2).
+  WallPressure wall_pressure = WallPressure::mirror;
 };
 
 // How the tension is formed (docs/model.md, section 3).

@@ -115,6 +115,8 @@ void compute_fluid_forces(const Model& model, const SphConstants& k, const Neigh
   const double viscosity_scale = -2.0 * model.fluid.viscosity_alpha * k.sound_speed * h;
   const double nu = model.fluid.kinematic_viscosity;
   const double rho0 = model.fluid.rest_density;
+  const double wall_pressure_factor =
+      model.fluid.wall_pressure == WallPressure::consistent ? 1.0 : 2.0;
   const auto n = static_cast<std::int64_t>(p.size());
   // Per particle once, rather than per pair: p / rho^2 and 1 / rho (the pair loop is bound by
   // divisions; docs/performance.md).
@@ -188,7 +190,7 @@ void compute_fluid_forces(const Model& model, const SphConstants& k, const Neigh
     Vec3 a = gravity - m * pressure_sum + (m * nu) * laminar_sum;
     const double d = p.wall_distance[i];
     if (p.wall_surface[i] >= 0 && d < k.kernel.support()) {
-      a += 2.0 * pi_term * rho0 * k.wall.density_gradient(d) * p.wall_normal[i];
+      a += wall_pressure_factor * pi_term * rho0 * k.wall.density_gradient(d) * p.wall_normal[i];
     }
     if (p.tension[i].squaredNorm() > 0.0) a += (p.tension[i] - net_tension[p.drop_label[i]]) / m;
     p.acceleration[i] = a;

@@ -618,6 +618,13 @@ Scene read_scene(const Field& root, const std::filesystem::path& base) {
                                     num("max_time_step", fl.max_time_step, kPositive, "s"),
                                     vec("gravity", fl.gravity, kAny, "m/s^2"),
                                     num("gravity_ramp_time", fl.gravity_ramp_time, kNonNegative, "s"),
+                                    {"wall_pressure",
+                                     [&](const Field& e) {
+                                       fl.wall_pressure =
+                                           e.choice({"mirror", "consistent"}) == 0
+                                               ? WallPressure::mirror
+                                               : WallPressure::consistent;
+                                     }},
                                 });
                   }),
           section("air",
@@ -921,6 +928,8 @@ std::string to_yaml(const Scene& s) {
   o << "  max_time_step: " << fmt(f.max_time_step) << "\n";
   o << "  gravity: ", emit_vec(o, f.gravity);
   o << "  gravity_ramp_time: " << fmt(f.gravity_ramp_time) << "\n";
+  o << "  wall_pressure: "
+    << (f.wall_pressure == WallPressure::consistent ? "consistent" : "mirror") << "\n";
   o << "air:\n";
   o << "  temperature: " << fmt(m.heat.air_temperature) << "\n";
   o << "model:\n";

@@ -3,7 +3,7 @@
 # for T_END s, angle averaged over the second half with its standard error. Prints a Markdown
 # table. Usage: scripts/validate-contact-angle.sh [RAMP ...]   (default: 0 15)
 # FORM=conservative runs the pairwise cohesion of docs/model.md §3 instead of the paper's force,
-# with ADHESION its model.tension_wall_adhesion.
+# with ADHESION its model.tension_wall_adhesion; WALL=consistent sets fluid.wall_pressure.
 # Each run is one thread; OMP_WAIT_POLICY=PASSIVE so that runs beside other work do not spin.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,6 +15,7 @@ spacing=${SPACING:-2.0e-4}
 radius=${RADIUS:-1.0e-3}
 form=${FORM:-paper}
 adhesion=${ADHESION:-0}
+wall=${WALL:-mirror}
 ramps=("$@"); [ ${#ramps[@]} -eq 0 ] && ramps=(0 15)
 mkdir -p "$out"
 scene="$out/level.yaml"
@@ -33,10 +34,11 @@ echo "| ramp | c (N) | angle (deg) | s.e. | base radius (mm) | height (mm) | con
 echo "|---|---|---|---|---|---|---|---|---|---|"
 for ramp in "${ramps[@]}"; do
   for c in $cs; do
-    dir="$out/${form}_a${adhesion}_ramp${ramp}_c${c}"
+    dir="$out/${form}_a${adhesion}_${wall}_ramp${ramp}_c${c}"
     OMP_WAIT_POLICY=PASSIVE "$droplet" run "$scene" -q -o "$dir" --set threads=1 \
       --set model.tension_c="$c" --set model.tension_threshold_ramp="$ramp" \
       --set model.tension_form="$form" --set model.tension_wall_adhesion="$adhesion" \
+      --set fluid.wall_pressure="$wall" \
       > "$dir.log" 2>&1 ||
       { echo "| $ramp | $c | run failed: $(tail -1 "$dir.log") |"; continue; }
     awk -F, -v t_end="$t_end" -v ramp="$ramp" -v c="$c" '
