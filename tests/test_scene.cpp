@@ -39,6 +39,7 @@ void expect_same(const Scene& a, const Scene& b) {
   EXPECT_EQ(m.fluid.max_time_step, n.fluid.max_time_step);
   EXPECT_EQ(m.fluid.gravity, n.fluid.gravity);
   EXPECT_EQ(m.fluid.gravity_ramp_time, n.fluid.gravity_ramp_time);
+  EXPECT_EQ(m.fluid.wall_pressure, n.fluid.wall_pressure);
   EXPECT_EQ(m.tension.c, n.tension.c);
   EXPECT_EQ(m.tension.neighbour_threshold, n.tension.neighbour_threshold);
   EXPECT_EQ(m.tension.remove_net_force, n.tension.remove_net_force);
@@ -125,6 +126,7 @@ fluid:
   max_time_step: 5.0e-4
   gravity: [0.1, -0.2, -9.7]
   gravity_ramp_time: 0.15
+  wall_pressure: consistent
 air: { temperature: 41.5 }
 model:
   tension_c: 7.2e-5
@@ -235,6 +237,7 @@ TEST(SceneKeys, EveryDocumentedKeyLandsInItsField) {
   EXPECT_EQ(m.fluid.max_time_step, 5.0e-4);
   EXPECT_EQ(m.fluid.gravity, Vec3(0.1, -0.2, -9.7));
   EXPECT_EQ(m.fluid.gravity_ramp_time, 0.15);
+  EXPECT_EQ(m.fluid.wall_pressure, WallPressure::consistent);
   EXPECT_EQ(m.heat.air_temperature, 41.5);
   EXPECT_EQ(m.tension.c, 7.2e-5);
   EXPECT_EQ(m.tension.neighbour_threshold, 17);
@@ -462,6 +465,8 @@ TEST(SceneErrors, BadValuesNameFileLineAndField) {
       {"model: { neighbour_heat_rule: sym }\n",
        "scenes/x.yaml:1: model.neighbour_heat_rule: expected one of paper | symmetric, got "
        "\"sym\""},
+      {"fluid: { wall_pressure: soft }\n",
+       "scenes/x.yaml:1: fluid.wall_pressure: expected one of mirror | consistent, got \"soft\""},
       {"model: { tension_form: abe }\n",
        "scenes/x.yaml:1: model.tension_form: expected one of paper | conservative, got \"abe\""},
       {"model: { remove_net_tension: maybe }\n",

@@ -79,17 +79,19 @@ TEST(SimulationPhysics, DropOnLevelPlateStaysOnItAndDoesNotWander) {
 }
 
 TEST(SimulationPhysics, ConservativeCohesionHoldsADropStillAtAHydrophobicAngle) {
-  // The pairwise cohesion (model.tension_form: conservative) at an angle above 95 deg, where
-  // the paper's force lifts a drop off or makes it jitter (docs/validation.md). At rest means:
-  // the drop keeps touching the plate, keeps its shape and place, and the kinetic energy of its
-  // particles' jitter stays small against the drop's weight times its radius, m g R. The
-  // bound, 5 %, lies between the measured 2 % of this form and the 15-19 % (peaks) of the
-  // paper's force with the threshold ramp at 124-138 deg (docs/validation.md).
+  // The pairwise cohesion (model.tension_form: conservative) with the energy-consistent wall
+  // push (fluid.wall_pressure: consistent), at an angle above 95 deg, where the paper's force
+  // lifts a drop off or makes it jitter (docs/validation.md). At rest means: the drop keeps
+  // touching the plate, keeps its shape and place, and the kinetic energy of its particles
+  // stays small against the drop's weight times its radius, m g R. The bound, 0.5 %, lies
+  // below the 2 % the same cohesion reaches with the mirror wall push and far below the
+  // 15-19 % (peaks) of the paper's force with the threshold ramp at 124-138 deg; measured here,
+  // the jitter is about 1e-6 of m g R (mean particle speed 0.1 mm/s, docs/validation.md).
   const std::string yaml =
       "time: { end: 0.2, output_interval: 0.02 }\n"
       "domain: { min: [-0.02, -0.02, -0.01], max: [0.02, 0.02, 0.02] }\n"
-      "fluid: { particle_spacing: 2.0e-4 }\n"
-      "model: { tension_form: conservative, tension_c: 4.0e-4, tension_wall_adhesion: 0.4,\n"
+      "fluid: { particle_spacing: 2.0e-4, wall_pressure: consistent }\n"
+      "model: { tension_form: conservative, tension_c: 7.0e-4, tension_wall_adhesion: 0.3,\n"
       "         evaporation_temperature: 100 }\n"
       "air: { temperature: 20 }\n"
       "drops: [ { radius: 1.0e-3, position: [0, 0, 1.1e-3], temperature: 20 } ]\n"
@@ -100,7 +102,7 @@ TEST(SimulationPhysics, ConservativeCohesionHoldsADropStillAtAHydrophobicAngle) 
   const std::size_t initial = sim.particles().size();
   const double mass = sim.constants().particle_mass;
   const double weight_times_radius = mass * initial * 9.81 * kRadius;
-  run_until(sim, 0.1);  // settled by 0.08 s in the validation run
+  run_until(sim, 0.1);  // settled by 0.08 s in the validation runs
   const Vec3 settled = centroid(sim.particles());
   std::vector<double> angles;
   for (double t = 0.12; t <= 0.2001; t += 0.02) {
@@ -109,7 +111,7 @@ TEST(SimulationPhysics, ConservativeCohesionHoldsADropStillAtAHydrophobicAngle) 
     ASSERT_EQ(p.size(), initial);
     double kinetic = 0.0;
     for (const Vec3& v : p.velocity) kinetic += 0.5 * mass * v.squaredNorm();
-    EXPECT_LT(kinetic, 0.05 * weight_times_radius) << "t = " << t;
+    EXPECT_LT(kinetic, 0.005 * weight_times_radius) << "t = " << t;
     const DropMeasures d = measure_drop(p, settings);
     EXPECT_EQ(d.drops, 1);
     EXPECT_GT(d.contact_particles, 10u) << "t = " << t;  // sits on the plate, not above it
@@ -117,9 +119,9 @@ TEST(SimulationPhysics, ConservativeCohesionHoldsADropStillAtAHydrophobicAngle) 
   }
   const double mean = std::accumulate(angles.begin(), angles.end(), 0.0) / angles.size();
   EXPECT_GT(mean, 95.0);
-  // The shape holds: every frame within 3 deg of the mean (the paper's force at these angles
+  // The shape holds: every frame within 1 deg of the mean (the paper's force at these angles
   // scatters by 0.7-2.5 deg in standard error alone).
-  for (double a : angles) EXPECT_NEAR(a, mean, 3.0);
+  for (double a : angles) EXPECT_NEAR(a, mean, 1.0);
   const Vec3 drift = centroid(sim.particles()) - settled;
   EXPECT_LT(std::hypot(drift.x(), drift.y()), 0.1 * kSpacing) << "drift " << drift.transpose();
 }
