@@ -51,10 +51,7 @@ void compute_abe_tension(const TensionParams& params, int neighbour_threshold,
     const double fade = params.threshold_ramp > 0.0
                             ? std::min(1.0, (neighbour_threshold - count) / params.threshold_ramp)
                             : 1.0;
-    const int surface = p.wall_surface[i];
-    const double c = surface >= 0 && static_cast<std::size_t>(surface) < surface_c.size()
-                         ? surface_c[static_cast<std::size_t>(surface)]
-                         : params.c;
+    const double c = params.c_near(p.wall_surface[i], surface_c);
     p.tension[i] = (fade * c / count) * (inward / length);
   }
 }

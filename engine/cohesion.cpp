@@ -65,10 +65,7 @@ void PairCohesion::compute(const TensionParams& params, const NeighbourLists& nl
 #pragma omp parallel for schedule(static) if (n >= kLightLoopParallelMin)
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
-    const int surface = p.wall_surface[i];
-    const double c = surface >= 0 && static_cast<std::size_t>(surface) < surface_c.size()
-                         ? surface_c[static_cast<std::size_t>(surface)]
-                         : params.c;
+    const double c = params.c_near(p.wall_surface[i], surface_c);
     kappa[i] = c * kappa_per_c_;
   }
   const double* const position = p.position.data()->data();

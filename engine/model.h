@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <span>
 #include <vector>
 
 namespace droplet {
@@ -64,6 +65,13 @@ struct TensionParams {
   double wall_adhesion = 0.0;
   double c_at(double particle_spacing) const {
     return c_per_length > 0.0 ? c_per_length * particle_spacing : c;
+  }
+  // c of a particle whose nearest surface within reach is `surface` (-1: none): that surface's
+  // own c when `surface_c` (one per surface, SurfaceMaterial::tension_c) has it, else c.
+  double c_near(int surface, std::span<const double> surface_c) const {
+    return surface >= 0 && static_cast<std::size_t>(surface) < surface_c.size()
+               ? surface_c[static_cast<std::size_t>(surface)]
+               : c;
   }
 };
 
