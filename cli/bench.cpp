@@ -160,7 +160,8 @@ void print_text(const BenchResult& r, std::ostream& out) {
       << " threads, " << r.steps << " steps after " << r.warmup << " warm-up\n"
       << "  wall " << r.wall_seconds << " s, " << r.wall_seconds / r.steps * 1e3
       << " ms/step, " << r.particle_steps_per_second / 1e6 << " M particle-steps/s"
-      << " (set-up " << r.setup_seconds << " s, simulated " << r.simulated_seconds << " s)\n"
+      << " (set-up " << r.setup_seconds << " s, simulated " << r.simulated_seconds << " s, "
+      << r.neighbour_builds << " neighbour builds)\n"
       << "  stage seconds: neighbours " << s.neighbours << ", density " << s.density
       << ", tension " << s.tension << ", forces " << s.forces << ", contact " << s.contact
       << ", heat " << s.heat << ", evaporation " << s.evaporation << ", integrate "
@@ -190,6 +191,7 @@ void print_json(const BenchResult& r, std::ostream& out) {
   j["particle_steps_per_second"] = r.particle_steps_per_second;
   j["simulated_seconds"] = r.simulated_seconds;
   j["setup_seconds"] = r.setup_seconds;
+  j["neighbour_builds"] = r.neighbour_builds;
   j["baseline_bytes"] = r.baseline_bytes;
   j["peak_bytes"] = r.peak_bytes;
   j["peak_bytes_per_particle"] = r.peak_bytes_per_particle;
@@ -226,7 +228,8 @@ BenchResult run_bench(BenchScene scene, long particles, int threads, const Bench
 
   const auto setup_start = std::chrono::steady_clock::now();
   const scenes::Scene s = scenes::parse_scene(bench_scene_yaml(scene, particles),
-                                              std::string("<bench ") + r.scene + ">");
+                                              std::string("<bench ") + r.scene + ">",
+                                              scenes::parse_overrides(options.sets));
   BuiltScene built = build_scene(s, options.plate_cells);
   Simulation& sim = *built.simulation;
   for (const auto& mesh : built.surfaces) r.triangles += static_cast<long>(mesh.triangles.size());
@@ -236,6 +239,7 @@ BenchResult run_bench(BenchScene scene, long particles, int threads, const Bench
 
   const StageProfile p0 = sim.profile();
   const double t0 = sim.time();
+  const long builds_before = sim.neighbour_builds();
   const auto start = std::chrono::steady_clock::now();
   long particle_steps = 0;
   for (int i = 0; i < options.steps; ++i) {
@@ -243,6 +247,7 @@ BenchResult run_bench(BenchScene scene, long particles, int threads, const Bench
     sim.step();
   }
   r.wall_seconds = seconds_since(start);
+  r.neighbour_builds = sim.neighbour_builds() - builds_before;
   const StageProfile& p1 = sim.profile();
   r.simulated_seconds = sim.time() - t0;
   r.particles_end = static_cast<long>(sim.particles().size());
@@ -291,6 +296,9 @@ BenchCommand::BenchCommand(CLI::App& app) {
   bench_->add_option("--plate-cells", options_.plate_cells,
                      "Cells per side of each plate, 2 c^2 triangles (default 8: 128)")
       ->check(CLI::Range(1, 2000));
+  bench_->add_option("--set", options_.sets,
+                     "Override a field of the bench scene: key=value, e.g. fluid.neighbour_skin=0.1")
+      ->take_all();
   bench_->add_flag("--json", options_.json, "One JSON object per run (one line each)");
   bench_->add_flag("--print-scene", options_.print_scene,
                    "Print the scene as YAML (for droplet run) instead of running it");

@@ -31,6 +31,7 @@ struct BenchOptions {
   int plate_cells = 8;                 // cells per side of each plate: 2 c^2 triangles
   bool json = false;                   // one JSON object per run instead of text
   bool print_scene = false;            // print the scene YAML of each particle count, run nothing
+  std::vector<std::string> sets;       // `--set key=value` overrides of the scene's fields
 };
 
 // The scene of a benchmark run with about `particles` particles, as YAML that parse_scene
@@ -57,6 +58,7 @@ struct BenchResult {
   double simulated_seconds = 0;
   double particle_steps_per_second = 0;
   double setup_seconds = 0;    // building the scene (seeding, BVH, first force pass)
+  long neighbour_builds = 0;   // neighbour list builds in the timed steps (fluid.neighbour_skin)
   BenchStageSeconds stages;
   long baseline_bytes = 0;     // resident set before the scene was built
   long peak_bytes = 0;         // peak resident set during build and run, minus the baseline

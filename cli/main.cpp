@@ -23,24 +23,12 @@ constexpr int kUsage = 2;
 constexpr int kBlewUp = 3;
 constexpr int kUnreachable = 4;
 
-std::vector<droplet::scenes::Override> parse_overrides(const std::vector<std::string>& sets) {
-  std::vector<droplet::scenes::Override> overrides;
-  for (const std::string& s : sets) {
-    const auto eq = s.find('=');
-    if (eq == std::string::npos || eq == 0) {
-      throw droplet::scenes::SceneError("--set " + s + ": expected key=value, e.g. surfaces.0.slope_deg=45");
-    }
-    overrides.emplace_back(s.substr(0, eq), s.substr(eq + 1));
-  }
-  return overrides;
-}
-
 int run_command(const std::string& scene_file, std::string output_dir,
                 const std::vector<std::string>& sets, bool quiet,
                 const droplet::RenderCommands& render_commands) {
   using namespace droplet;
   try {
-    const auto overrides = parse_overrides(sets);
+    const auto overrides = droplet::scenes::parse_overrides(sets);
     scenes::Scene scene =
         scene_file.empty() ? scenes::default_scene(overrides) : scenes::load_scene(scene_file, overrides);
     if (output_dir.empty()) output_dir = "droplet-out/" + scene.name;
@@ -71,7 +59,8 @@ int run_command(const std::string& scene_file, std::string output_dir,
     std::cout << "stage seconds: contact " << r.profile.contact << ", neighbours "
               << r.profile.neighbours << ", density " << r.profile.density << ", tension "
               << r.profile.tension << ", forces " << r.profile.forces << ", heat " << r.profile.heat
-              << ", integrate " << r.profile.integrate << "\n"
+              << ", integrate " << r.profile.integrate << " (neighbour lists built "
+              << r.neighbour_builds << " times)\n"
               << "output: " << output_dir << "/\n"
               << "  droplet.pvd          open in ParaView (particles over time + surfaces)\n"
               << "  frames/frame_*.vtp   particles: temperature, velocity, density, pressure,\n"
@@ -121,7 +110,7 @@ int calibrate(const std::string& scene_file, const std::vector<std::string>& set
               std::optional<double> angle, bool recalibrate) {
   using namespace droplet;
   try {
-    const auto overrides = parse_overrides(sets);
+    const auto overrides = droplet::scenes::parse_overrides(sets);
     const scenes::Scene scene =
         scene_file.empty() ? scenes::default_scene(overrides) : scenes::load_scene(scene_file, overrides);
     std::cout << "scene: " << (scene_file.empty() ? "built-in default (" + scene.name + ")" : scene_file)

@@ -102,6 +102,7 @@ RunResult run_scene(const scenes::Scene& scene, const RunOptions& options, std::
   RunResult result;
   result.final_frame = summarize(sim);
   result.steps = sim.steps();
+  result.neighbour_builds = sim.neighbour_builds();
   result.frames = output.frames();
   result.wall_seconds = wall();
   result.profile = sim.profile();

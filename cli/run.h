@@ -20,6 +20,7 @@ struct RunOptions {
 struct RunResult {
   FrameSummary final_frame;
   long steps = 0;
+  long neighbour_builds = 0;   // times the neighbour lists were built (fluid.neighbour_skin)
   int frames = 0;
   double wall_seconds = 0;
   StageProfile profile;

@@ -35,6 +35,12 @@ struct FluidParams {
   // Beyond the paper (which has no wall term): `consistent` does no net work on a particle
   // over a closed path, so the wall feeds no jitter into the layer on it (docs/model.md, 2).
   WallPressure wall_pressure = WallPressure::mirror;
+  // Numerics, not physics: the neighbour lists reach this fraction of the kernel support
+  // farther, and are rebuilt only once some particle has moved half of that since the last
+  // build (Verlet lists). Every pass still counts only the neighbours within the support, so
+  // the physics is the same; only the order of the sums, and so their last bits, differs.
+  // 0 = lists of the support itself, rebuilt every step (docs/performance.md).
+  double neighbour_skin = 0.1;
 };
 
 // How the tension is formed (docs/model.md, section 3).

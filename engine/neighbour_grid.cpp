@@ -195,6 +195,46 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
   }
 }
 
+void filter_neighbours(const NeighbourLists& wide, std::span<const Vec3> positions, double radius,
+                       NeighbourLists& out) {
+  const std::size_t n = positions.size();
+  out.offset.assign(n + 1, 0);
+  const double r2 = radius * radius;
+  // As in the build: each thread writes the lists of its own block of particles into its own
+  // block, which keeps its room from the last call.
+#pragma omp parallel
+  {
+#pragma omp single
+    {
+      const auto threads = static_cast<std::size_t>(omp_get_num_threads());
+      out.blocks.resize(threads);
+      out.first.resize(threads + 1);
+      for (std::size_t b = 0; b <= threads; ++b) out.first[b] = n * b / threads;
+    }
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    std::vector<std::uint32_t>& kept = out.blocks[t];
+    const std::size_t begin = out.first[t], end = out.first[t + 1];
+    // Never more than the wide lists of the block hold.
+    const std::size_t most = end > begin ? wide.offset[end] - wide.offset[begin] : 0;
+    if (kept.size() < most) kept.resize(most);
+    std::uint32_t* write = kept.data();
+    for (std::size_t i = begin; i < end; ++i) {
+      const Vec3 xi = positions[i];
+      const std::uint32_t* const before = write;
+      // Branch-free, as in the build: most pairs are kept, but which ones is not predictable.
+      for (const std::uint32_t j : wide.of(i)) {
+        *write = j;
+        write += static_cast<int>((positions[j] - xi).squaredNorm() < r2);
+      }
+      out.offset[i + 1] = static_cast<std::uint32_t>(write - before);
+    }
+    kept.resize(static_cast<std::size_t>(write - kept.data()));  // keeps its capacity
+#pragma omp barrier
+#pragma omp single
+    for (std::size_t i = 0; i < n; ++i) out.offset[i + 1] += out.offset[i];
+  }
+}
+
 void brute_force_neighbours(std::span<const Vec3> positions, double radius, NeighbourLists& out) {
   const std::size_t n = positions.size();
   std::vector<std::uint32_t> offset(n + 1, 0), index;

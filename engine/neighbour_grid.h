@@ -51,6 +51,12 @@ class NeighbourGrid {
   std::vector<std::uint32_t> fill_;          // next free slot of each cell while sorting
 };
 
+// The pairs of `wide` closer than `radius` (m, strictly less), each list in the order of
+// `wide`'s: Verlet lists, built with a larger radius, cut down to the one a step needs
+// (FluidParams::neighbour_skin). `positions` are the current ones.
+void filter_neighbours(const NeighbourLists& wide, std::span<const Vec3> positions, double radius,
+                       NeighbourLists& out);
+
 // The same answer by checking every pair: the reference the grid is tested against.
 void brute_force_neighbours(std::span<const Vec3> positions, double radius, NeighbourLists& out);
 

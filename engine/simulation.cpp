@@ -213,12 +213,44 @@ void Simulation::remove_outside_domain() {
       ++outside;
     }
   }
-  if (outside > 0) left_domain_ += particles_.erase_if(erase_flags_);
+  if (outside > 0) {
+    left_domain_ += particles_.erase_if(erase_flags_);
+    lists_valid_ = false;
+  }
 }
 
 void Simulation::find_neighbours() {
   StageTimer timer(profile_.neighbours);
-  grid_.build(particles_.position, constants_.kernel.support(), neighbours_);
+  const double support = constants_.kernel.support();
+  const std::vector<Vec3>& x = particles_.position;
+  const double skin = model_.fluid.neighbour_skin * support;
+  if (skin <= 0.0) {
+    grid_.build(x, support, neighbours_);
+    ++neighbour_builds_;
+    return;
+  }
+  // Verlet lists: the grid lists pairs within support + skin, and they still hold every pair
+  // within the support while no particle has moved half the skin since (two particles closing
+  // in on each other). Each step takes the pairs within the support out of them, a tenth of
+  // the distance tests of a grid build (docs/performance.md).
+  bool rebuild = !lists_valid_ || listed_position_.size() != x.size();
+  if (!rebuild) {
+    double moved2 = 0.0;  // a max: the same whatever the thread count
+    const auto n = static_cast<std::int64_t>(x.size());
+#pragma omp parallel for schedule(static) reduction(max : moved2) if (n >= kLightLoopParallelMin)
+    for (std::int64_t i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      moved2 = std::max(moved2, (x[k] - listed_position_[k]).squaredNorm());
+    }
+    rebuild = 4.0 * moved2 >= skin * skin;
+  }
+  if (rebuild) {
+    grid_.build(x, support + skin, wide_neighbours_);
+    ++neighbour_builds_;
+    listed_position_ = x;
+    lists_valid_ = true;
+  }
+  filter_neighbours(wide_neighbours_, x, support, neighbours_);
 }
 
 void Simulation::compute_forces() {
@@ -262,6 +294,7 @@ void Simulation::heat_and_evaporate(double dt) {
   StageTimer timer(profile_.evaporation);
   if (mark_evaporated(model_.heat, particles_, erase_flags_) > 0) {
     evaporated_ += particles_.erase_if(erase_flags_);
+    lists_valid_ = false;
   }
 }
 

@@ -43,6 +43,8 @@ class Simulation {
   const Particles& particles() const { return particles_; }
   Particles& particles_for_testing() { return particles_; }
   const NeighbourLists& neighbours() const { return neighbours_; }
+  // How many times the neighbour lists were built (once per step without a skin).
+  long neighbour_builds() const { return neighbour_builds_; }
   const collision::ContactBackend* solids() const { return solids_.get(); }
   double time() const { return time_; }                  // s
   double last_time_step() const { return last_dt_; }     // s
@@ -70,6 +72,12 @@ class Simulation {
   Particles particles_;
   NeighbourGrid grid_;
   NeighbourLists neighbours_;
+  // Verlet lists (FluidParams::neighbour_skin): the pairs within support + skin, the positions
+  // at their build, and whether they still stand for these particles (erasing renumbers them).
+  NeighbourLists wide_neighbours_;
+  std::vector<Vec3> listed_position_;
+  bool lists_valid_ = false;
+  long neighbour_builds_ = 0;
   std::vector<Vec3> net_tension_;
   // Per-particle scratch of one pass at a time (forces, then heat): one buffer, not one each.
   std::vector<double> pass_scratch_;

@@ -618,6 +618,7 @@ Scene read_scene(const Field& root, const std::filesystem::path& base) {
                                     num("max_time_step", fl.max_time_step, kPositive, "s"),
                                     vec("gravity", fl.gravity, kAny, "m/s^2"),
                                     num("gravity_ramp_time", fl.gravity_ramp_time, kNonNegative, "s"),
+                                    num("neighbour_skin", fl.neighbour_skin, Range{0.0, 1.0}),
                                     {"wall_pressure",
                                      [&](const Field& e) {
                                        fl.wall_pressure =
@@ -845,6 +846,18 @@ std::string quoted(const std::string& s) {
 
 }  // namespace
 
+std::vector<Override> parse_overrides(const std::vector<std::string>& sets) {
+  std::vector<Override> overrides;
+  for (const std::string& s : sets) {
+    const auto eq = s.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw SceneError("--set " + s + ": expected key=value, e.g. surfaces.0.slope_deg=45");
+    }
+    overrides.emplace_back(s.substr(0, eq), s.substr(eq + 1));
+  }
+  return overrides;
+}
+
 Scene parse_scene(const std::string& yaml_text, const std::filesystem::path& source_name,
                   const std::vector<Override>& overrides) {
   Context ctx;
@@ -928,6 +941,7 @@ std::string to_yaml(const Scene& s) {
   o << "  max_time_step: " << fmt(f.max_time_step) << "\n";
   o << "  gravity: ", emit_vec(o, f.gravity);
   o << "  gravity_ramp_time: " << fmt(f.gravity_ramp_time) << "\n";
+  o << "  neighbour_skin: " << fmt(f.neighbour_skin) << "\n";
   o << "  wall_pressure: "
     << (f.wall_pressure == WallPressure::consistent ? "consistent" : "mirror") << "\n";
   o << "air:\n";

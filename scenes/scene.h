@@ -89,6 +89,9 @@ struct SceneError : std::runtime_error {
 // One `--set key=value` override: key is a dotted path (`surfaces.0.slope_deg`), value is YAML.
 using Override = std::pair<std::string, std::string>;
 
+// The `--set key=value` arguments as overrides; one without `=` throws SceneError naming it.
+std::vector<Override> parse_overrides(const std::vector<std::string>& sets);
+
 // Parses YAML text. `source_name` is used in error messages and to resolve relative mesh
 // paths (its parent folder). Unknown keys, wrong types and out-of-range values throw SceneError.
 Scene parse_scene(const std::string& yaml_text, const std::filesystem::path& source_name,

@@ -130,6 +130,40 @@ TEST(NeighbourGrid, ListsComeInCellOrderExactly) {
   }
 }
 
+// Verlet lists: the lists of a larger radius, cut down to the pairs now within the radius after
+// the points moved less than half the difference, are the grid's lists at the radius (as sets),
+// in the order of the wider lists, whatever the thread count.
+TEST(NeighbourGrid, FilteredWideListsAreTheListsOfTheRadius) {
+  const double radius = 1.0e-3, skin = 0.2e-3;
+  Particles p = random_cloud(3000, 4e-3, 5);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  NeighbourLists wide;
+  NeighbourGrid().build(p.position, radius + skin, wide);
+  std::vector<Vec3> moved = p.position;
+  for (Vec3& x : moved) {
+    const Vec3 step(u(rng), u(rng), u(rng));
+    x += (0.499 * skin / std::sqrt(3.0)) * step;  // under half the skin
+  }
+  NeighbourLists exact;
+  NeighbourGrid().build(moved, radius, exact);
+  for (int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    NeighbourLists filtered;
+    filter_neighbours(wide, moved, radius, filtered);
+    EXPECT_EQ(as_sets(filtered, p.size()), as_sets(exact, p.size())) << "threads " << threads;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      // In wide's order: what is kept is a subsequence of wide's list.
+      const auto w = wide.of(i), f = filtered.of(i);
+      std::size_t k = 0;
+      for (std::size_t s = 0; s < w.size() && k < f.size(); ++s) k += w[s] == f[k];
+      ASSERT_EQ(k, f.size()) << "particle " << i << ", threads " << threads;
+    }
+  }
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_GT(exact.total(), 20 * p.size());  // the test must find neighbours
+}
+
 TEST(NeighbourGrid, EmptyAndSingle) {
   NeighbourGrid grid;
   NeighbourLists nl;

@@ -40,6 +40,7 @@ void expect_same(const Scene& a, const Scene& b) {
   EXPECT_EQ(m.fluid.gravity, n.fluid.gravity);
   EXPECT_EQ(m.fluid.gravity_ramp_time, n.fluid.gravity_ramp_time);
   EXPECT_EQ(m.fluid.wall_pressure, n.fluid.wall_pressure);
+  EXPECT_EQ(m.fluid.neighbour_skin, n.fluid.neighbour_skin);
   EXPECT_EQ(m.tension.c, n.tension.c);
   EXPECT_EQ(m.tension.neighbour_threshold, n.tension.neighbour_threshold);
   EXPECT_EQ(m.tension.remove_net_force, n.tension.remove_net_force);
@@ -127,6 +128,7 @@ fluid:
   gravity: [0.1, -0.2, -9.7]
   gravity_ramp_time: 0.15
   wall_pressure: consistent
+  neighbour_skin: 0.08
 air: { temperature: 41.5 }
 model:
   tension_c: 7.2e-5
@@ -238,6 +240,7 @@ TEST(SceneKeys, EveryDocumentedKeyLandsInItsField) {
   EXPECT_EQ(m.fluid.gravity, Vec3(0.1, -0.2, -9.7));
   EXPECT_EQ(m.fluid.gravity_ramp_time, 0.15);
   EXPECT_EQ(m.fluid.wall_pressure, WallPressure::consistent);
+  EXPECT_EQ(m.fluid.neighbour_skin, 0.08);
   EXPECT_EQ(m.heat.air_temperature, 41.5);
   EXPECT_EQ(m.tension.c, 7.2e-5);
   EXPECT_EQ(m.tension.neighbour_threshold, 17);

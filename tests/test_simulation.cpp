@@ -4,12 +4,14 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <map>
 #include <numeric>
 #include <set>
 
 #include "cli/setup.h"
 #include "engine/measure.h"
+#include "engine/neighbour_grid.h"
 #include "scenes/scene.h"
 
 namespace droplet {
@@ -202,6 +204,46 @@ std::vector<double> state_after(int threads, int steps,
   }
   state.push_back(built.simulation->time());
   return state;
+}
+
+// Verlet lists (fluid.neighbour_skin): after every step the lists hold exactly the pairs within
+// the kernel support, as a fresh grid build finds them, while the drop slides, is pushed out of
+// the plate, and loses particles to evaporation (which renumbers the rest).
+TEST(SimulationNeighbours, VerletListsHoldExactlyThePairsWithinTheSupportAtEveryStep) {
+  const scenes::Scene scene = scenes::parse_scene(
+      plate_scene(30.0, 1.0), "slope.yaml",
+      {{"fluid.neighbour_skin", "0.1"}, {"air.temperature", "90"},
+       {"model.evaporation_temperature", "20.3"}, {"model.heat_time_scale", "30"}});
+  BuiltScene built = build_scene(scene);
+  Simulation& sim = *built.simulation;
+  const double support = sim.constants().kernel.support();
+  auto as_sets = [](const NeighbourLists& nl, std::size_t n) {
+    std::vector<std::vector<std::uint32_t>> sets(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      sets[i].assign(nl.of(i).begin(), nl.of(i).end());
+      std::sort(sets[i].begin(), sets[i].end());
+    }
+    return sets;
+  };
+  constexpr int kSteps = 400;
+  int compared = 0;
+  for (int step = 0; step < kSteps; ++step) {
+    const std::size_t evaporated = sim.evaporated();
+    sim.step();
+    // Evaporation comes last in a step and renumbers the particles: the lists of that step
+    // (any skin) then belong to the numbering before it, until the next step lists again.
+    if (sim.evaporated() != evaporated) continue;
+    ++compared;
+    const std::vector<Vec3>& x = sim.particles().position;
+    NeighbourLists fresh;
+    NeighbourGrid().build(x, support, fresh);
+    ASSERT_EQ(as_sets(sim.neighbours(), x.size()), as_sets(fresh, x.size())) << "step " << step;
+  }
+  // The lists were reused, and rebuilt: after erasures, and as the particles moved.
+  EXPECT_GT(compared, kSteps / 2);
+  EXPECT_GT(sim.evaporated(), 0u);
+  EXPECT_LT(sim.neighbour_builds(), kSteps / 2);
+  EXPECT_GT(sim.neighbour_builds(), 2);
 }
 
 TEST(SimulationDeterminism, SameThreadCountGivesIdenticalState) {
