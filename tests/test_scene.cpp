@@ -454,6 +454,8 @@ TEST(SceneErrors, BadValuesNameFileLineAndField) {
        "scenes/x.yaml:1: fluid.smoothing_ratio: must be in [1, 3], got 0.9"},
       {"fluid: { cfl: 0 }\n", "scenes/x.yaml:1: fluid.cfl: must be in (0, 1], got 0"},
       {"fluid: { cfl: 1.01 }\n", "scenes/x.yaml:1: fluid.cfl: must be in (0, 1], got 1.01"},
+      {"fluid: { neighbour_skin: -0.1 }\n",
+       "scenes/x.yaml:1: fluid.neighbour_skin: must be in [0, 1], got -0.1"},
       {"time: { end: 0 }\n", "scenes/x.yaml:1: time.end: must be > 0 s, got 0"},
       {"time: { output_interval: -1 }\n",
        "scenes/x.yaml:1: time.output_interval: must be > 0 s, got -1"},
