@@ -9,6 +9,35 @@
 
 namespace droplet {
 
+namespace {
+
+// Writes the lists of n particles in one parallel region: each thread calls
+// fill(its block of the lists, first, end) for its own run of consecutive particles, which
+// writes their lists into the block (kept, with its room, from the last call) and their counts
+// into out.offset[i + 1]; the counts are then summed into offsets. No thread copies its lists
+// into one array: that copy held the lists twice over at the memory peak of a step.
+template <class Fill>
+void fill_in_blocks(std::size_t n, NeighbourLists& out, Fill&& fill) {
+  out.offset.assign(n + 1, 0);
+#pragma omp parallel
+  {
+#pragma omp single
+    {
+      const auto threads = static_cast<std::size_t>(omp_get_num_threads());
+      out.blocks.resize(threads);
+      out.first.resize(threads + 1);
+      for (std::size_t b = 0; b <= threads; ++b) out.first[b] = n * b / threads;
+    }
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    fill(out.blocks[t], out.first[t], out.first[t + 1]);
+#pragma omp barrier
+#pragma omp single
+    for (std::size_t i = 0; i < n; ++i) out.offset[i + 1] += out.offset[i];
+  }
+}
+
+}  // namespace
+
 std::vector<std::uint32_t> NeighbourLists::joined() const {
   std::vector<std::uint32_t> all;
   all.reserve(total());
@@ -167,18 +196,7 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
 
   // One pass: each thread lists the neighbours of its own block of consecutive particles into
   // its own block of the lists; each list is the same whatever the thread count.
-#pragma omp parallel
-  {
-#pragma omp single
-    {
-      const auto threads = static_cast<std::size_t>(omp_get_num_threads());
-      out.blocks.resize(threads);
-      out.first.resize(threads + 1);
-      for (std::size_t b = 0; b <= threads; ++b) out.first[b] = n * b / threads;
-    }
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    std::vector<std::uint32_t>& found = out.blocks[t];
-    const std::size_t begin = out.first[t], end = out.first[t + 1];
+  fill_in_blocks(n, out, [&](std::vector<std::uint32_t>& found, std::size_t begin, std::size_t end) {
     const double share = static_cast<double>(end - begin) / static_cast<double>(n);
     const auto room = static_cast<std::size_t>(static_cast<double>(expected) * share);
     if (found.size() < room) found.resize(room);
@@ -189,31 +207,14 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
       out.offset[i + 1] = static_cast<std::uint32_t>(used - before);
     }
     found.resize(used);  // keeps its capacity for the next build
-#pragma omp barrier
-#pragma omp single
-    for (std::size_t i = 0; i < n; ++i) out.offset[i + 1] += out.offset[i];
-  }
+  });
 }
 
 void filter_neighbours(const NeighbourLists& wide, std::span<const Vec3> positions, double radius,
                        NeighbourLists& out) {
-  const std::size_t n = positions.size();
-  out.offset.assign(n + 1, 0);
   const double r2 = radius * radius;
-  // As in the build: each thread writes the lists of its own block of particles into its own
-  // block, which keeps its room from the last call.
-#pragma omp parallel
-  {
-#pragma omp single
-    {
-      const auto threads = static_cast<std::size_t>(omp_get_num_threads());
-      out.blocks.resize(threads);
-      out.first.resize(threads + 1);
-      for (std::size_t b = 0; b <= threads; ++b) out.first[b] = n * b / threads;
-    }
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    std::vector<std::uint32_t>& kept = out.blocks[t];
-    const std::size_t begin = out.first[t], end = out.first[t + 1];
+  fill_in_blocks(positions.size(), out, [&](std::vector<std::uint32_t>& kept, std::size_t begin,
+                                            std::size_t end) {
     // Never more than the wide lists of the block hold.
     const std::size_t most = end > begin ? wide.offset[end] - wide.offset[begin] : 0;
     if (kept.size() < most) kept.resize(most);
@@ -229,10 +230,7 @@ void filter_neighbours(const NeighbourLists& wide, std::span<const Vec3> positio
       out.offset[i + 1] = static_cast<std::uint32_t>(write - before);
     }
     kept.resize(static_cast<std::size_t>(write - kept.data()));  // keeps its capacity
-#pragma omp barrier
-#pragma omp single
-    for (std::size_t i = 0; i < n; ++i) out.offset[i + 1] += out.offset[i];
-  }
+  });
 }
 
 void brute_force_neighbours(std::span<const Vec3> positions, double radius, NeighbourLists& out) {
