@@ -85,6 +85,8 @@ int label_drops(const NeighbourLists& nl, Particles& p) {
     std::uint32_t a = find(i);
     for (std::uint32_t j : nl.of(i)) {
       if (j < i) continue;
+      // Most neighbours already hang right under i's root: no walk, no join.
+      if (parent_ref(j).load(std::memory_order_relaxed) == a) continue;
       std::uint32_t b = find(j);
       while (a != b) {
         if (a < b) {  // b goes under a
