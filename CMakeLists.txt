@@ -35,11 +35,12 @@ target_compile_options(droplet_flags INTERFACE -fno-math-errno -fno-trapping-mat
 if(DROPLET_WARNINGS_AS_ERRORS)
   target_compile_options(droplet_flags INTERFACE -Werror)
 endif()
-# Off by default: the build runs on any x86-64 and gives the same bits on every machine. With
-# e.g. -DDROPLET_MARCH=native the pair loops use the machine's wider vectors (AVX2: about 15 %
-# faster on the bench scene, docs/performance.md); the vectorised sums then group their terms
-# differently, so results differ in the last bits from the default build (still the same from
-# run to run and for any thread count on that build).
+# Off by default: the build runs on any x86-64 and gives the same bits on every machine (the
+# density and force passes carry an AVX2 version of their own, chosen at run time, with the
+# same bits: engine/sph.cpp). With e.g. -DDROPLET_MARCH=native the other pair loops use the
+# machine's wider vectors too; their vectorised sums then group their terms differently, so
+# results differ in the last bits from the default build (still the same from run to run and
+# for any thread count on that build).
 set(DROPLET_MARCH "" CACHE STRING "Target CPU for -march (empty: baseline x86-64)")
 if(DROPLET_MARCH)
   # GCC 12 warns about its own AVX-512 intrinsics headers (maybe-uninitialized, a false

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <string>
 
 #include "engine/parallel.h"
 
@@ -64,77 +66,87 @@ double tait_ratio(double ratio, double gamma) {
 
 }  // namespace
 
-void compute_density(const Model& model, const SphConstants& k, const NeighbourLists& nl,
-                     Particles& p) {
-  const double rho0 = model.fluid.rest_density;
-  const double inv_rho0 = 1.0 / rho0;
-  const double gamma = model.fluid.tait_gamma;
-  const double w0 = k.kernel.value(0.0);
-  const double* const position = p.position.data()->data();  // x, y, z of each particle in turn
-  const auto n = static_cast<std::int64_t>(p.size());
-#pragma omp parallel for schedule(static)
-  for (std::int64_t ii = 0; ii < n; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
+namespace {
+
+// The density and force passes are compiled twice: for baseline x86-64 (two doubles per
+// instruction) and for AVX2 (four), chosen at run time (pair_code()). Both give the same bits:
+// every pair sum is split into kLanes partial sums, entry e of a list into partial e % kLanes,
+// each added in list order, then the partials are added in a fixed order. That is the same
+// arithmetic however many lanes an instruction holds, so the vector width only sets the speed.
+// (FMA is not enabled in either: a fused multiply-add rounds once where the other rounds twice.)
+constexpr std::size_t kLanes = 4;
+static_assert(kPairBlock % kLanes == 0);
+
+double sum_lanes(const double (&lane)[kLanes]) { return (lane[0] + lane[1]) + (lane[2] + lane[3]); }
+
+struct DensityPass {
+  const Model& model;
+  const SphConstants& k;
+  const NeighbourLists& nl;
+  Particles& p;
+  double rho0 = model.fluid.rest_density;
+  double inv_rho0 = 1.0 / rho0;
+  double gamma = model.fluid.tait_gamma;
+  double w0 = k.kernel.value(0.0);
+  const double* position = p.position.data()->data();  // x, y, z of each particle in turn
+
+  [[gnu::always_inline]] inline void particle(std::size_t i) const {
     const Vec3 xi = p.position[i];
     const std::span<const std::uint32_t> list = nl.of(i);
-    double w_sum = 0.0;
-    // Gathered in blocks, then the kernel (a square root each) two pairs per instruction:
-    // the reduction order is fixed by the build, not by the thread count.
+    double w_lane[kLanes] = {};
+    // Gathered in blocks, then the kernel (a square root each) several pairs per instruction.
+    // The block is padded to whole lanes with pairs at r = 2h, where the kernel is 0.
+    const double pad_r2 = k.kernel.support() * k.kernel.support();
     for (std::size_t begin = 0; begin < list.size(); begin += kPairBlock) {
       const std::size_t count = std::min(kPairBlock, list.size() - begin);
+      const std::size_t padded = (count + kLanes - 1) / kLanes * kLanes;
       double r2[kPairBlock];
       for (std::size_t s = 0; s < count; ++s) {
         const double* xj = position + 3 * std::size_t{list[begin + s]};
         const double dx = xi[0] - xj[0], dy = xi[1] - xj[1], dz = xi[2] - xj[2];
         r2[s] = dx * dx + dy * dy + dz * dz;
       }
-#pragma omp simd reduction(+ : w_sum)
-      for (std::size_t s = 0; s < count; ++s) w_sum += k.kernel.value(std::sqrt(r2[s]));
+      for (std::size_t s = count; s < padded; ++s) r2[s] = pad_r2;
+      for (std::size_t s = 0; s < padded; s += kLanes) {
+#pragma omp simd
+        for (std::size_t l = 0; l < kLanes; ++l) w_lane[l] += k.kernel.value(std::sqrt(r2[s + l]));
+      }
     }
-    double rho = k.particle_mass * (w0 + w_sum);
+    double rho = k.particle_mass * (w0 + sum_lanes(w_lane));
     const double d = p.wall_distance[i];
     const bool near_wall = p.wall_surface[i] >= 0 && d < k.kernel.support();
     if (near_wall) rho += rho0 * k.wall.density_fraction(d);
     p.density[i] = rho;
-    p.neighbour_count[i] = static_cast<int>(nl.count(i));
+    p.neighbour_count[i] = static_cast<int>(list.size());
     p.wall_neighbours[i] = near_wall ? k.wall.neighbour_share(d) : 0.0;
     // Clamped at zero: cohesion comes from Abe's force, and negative pressure in WCSPH
     // clumps particles (tensile instability).
     p.pressure[i] = std::max(0.0, k.tait_stiffness * (tait_ratio(rho * inv_rho0, gamma) - 1.0));
   }
-}
+};
 
-void compute_fluid_forces(const Model& model, const SphConstants& k, const NeighbourLists& nl,
-                          std::span<const Vec3> net_tension, Particles& p, double gravity_scale,
-                          std::vector<double>& scratch) {
-  const double m = k.particle_mass;
-  const double h = k.kernel.h();
-  const double eta2 = 0.01 * h * h;
+struct ForcePass {
+  const Model& model;
+  const SphConstants& k;
+  const NeighbourLists& nl;
+  std::span<const Vec3> net_tension;
+  Particles& p;
+  const double* pressure_term;  // p / rho^2 of each particle
+  const double* inv_density;    // 1 / rho
+  Vec3 gravity;
+  double m = k.particle_mass;
+  double h = k.kernel.h();
+  double eta2 = 0.01 * h * h;
   // Monaghan's term -alpha c0 mu / rho_mean with mu = h v.x / (r^2 + eta^2), rho_mean the
   // pair's mean density: -2 alpha c0 h min(v.x, 0) / ((r^2 + eta^2) (rho_i + rho_j)).
-  const double viscosity_scale = -2.0 * model.fluid.viscosity_alpha * k.sound_speed * h;
-  const double nu = model.fluid.kinematic_viscosity;
-  const double rho0 = model.fluid.rest_density;
-  const double wall_pressure_factor =
-      model.fluid.wall_pressure == WallPressure::consistent ? 1.0 : 2.0;
-  const auto n = static_cast<std::int64_t>(p.size());
-  // Per particle once, rather than per pair: p / rho^2 and 1 / rho (the pair loop is bound by
-  // divisions; docs/performance.md).
-  scratch.resize(2 * p.size());
-  double* const pressure_term = scratch.data();
-  double* const inv_density = scratch.data() + p.size();
-#pragma omp parallel for schedule(static) if (n >= kLightLoopParallelMin)
-  for (std::int64_t ii = 0; ii < n; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
-    inv_density[i] = 1.0 / p.density[i];
-    pressure_term[i] = p.pressure[i] * inv_density[i] * inv_density[i];
-  }
-  const Vec3 gravity = gravity_scale * model.fluid.gravity;
-  const double* const position = p.position.data()->data();  // x, y, z of each particle in turn
-  const double* const velocity = p.velocity.data()->data();
-#pragma omp parallel for schedule(static)
-  for (std::int64_t ii = 0; ii < n; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
+  double viscosity_scale = -2.0 * model.fluid.viscosity_alpha * k.sound_speed * h;
+  double nu = model.fluid.kinematic_viscosity;
+  double rho0 = model.fluid.rest_density;
+  double wall_pressure_factor = model.fluid.wall_pressure == WallPressure::consistent ? 1.0 : 2.0;
+  const double* position = p.position.data()->data();  // x, y, z of each particle in turn
+  const double* velocity = p.velocity.data()->data();
+
+  [[gnu::always_inline]] inline void particle(std::size_t i) const {
     const Vec3 xi = p.position[i];
     const Vec3 vi = p.velocity[i];
     const double rhoi = p.density[i];
@@ -143,12 +155,15 @@ void compute_fluid_forces(const Model& model, const SphConstants& k, const Neigh
     // Summed per particle, mass and m nu factored out of the pair sums:
     //   pressure_sum = sum (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) grad_i W_ij
     //   laminar_sum  = sum (1/rho_i + 1/rho_j) x_ij.grad_i W_ij / (r^2 + eta^2) v_ij
-    double px = 0.0, py = 0.0, pz = 0.0, lx = 0.0, ly = 0.0, lz = 0.0;
+    double px[kLanes] = {}, py[kLanes] = {}, pz[kLanes] = {};
+    double lx[kLanes] = {}, ly[kLanes] = {}, lz[kLanes] = {};
     const std::span<const std::uint32_t> list = nl.of(i);
-    // Gathered in blocks, then evaluated two pairs per instruction (the reduction order is
-    // fixed by the build, not by the thread count).
+    // Gathered in blocks, then evaluated several pairs per instruction. The block is padded
+    // to whole lanes with pairs at r = 0 and v_ij = 0, which add exactly zero (every term
+    // carries a factor x_ij or v_ij).
     for (std::size_t begin = 0; begin < list.size(); begin += kPairBlock) {
       const std::size_t count = std::min(kPairBlock, list.size() - begin);
+      const std::size_t padded = (count + kLanes - 1) / kLanes * kLanes;
       double dx[kPairBlock], dy[kPairBlock], dz[kPairBlock], dvx[kPairBlock], dvy[kPairBlock], dvz[kPairBlock];
       double rho_j[kPairBlock], pressure_term_j[kPairBlock], inv_density_j[kPairBlock];
       for (std::size_t s = 0; s < count; ++s) {
@@ -161,32 +176,40 @@ void compute_fluid_forces(const Model& model, const SphConstants& k, const Neigh
         pressure_term_j[s] = pressure_term[j];
         inv_density_j[s] = inv_density[j];
       }
-#pragma omp simd reduction(+ : px, py, pz, lx, ly, lz)
-      for (std::size_t s = 0; s < count; ++s) {
-        const double r2 = dx[s] * dx[s] + dy[s] * dy[s] + dz[s] * dz[s];
-        // Two particles at the same point (r = 0) exert nothing on each other: every term
-        // below carries a factor x_ij or r^2, and r is taken positive to keep them finite.
-        const double r = std::sqrt(r2 > 0.0 ? r2 : eta2);
-        const double rho_sum = rhoi + rho_j[s];
-        // One division for the three quotients of a pair: 1/r, 1/(r^2 + eta^2), 1/(rho_i + rho_j).
-        const double r2eta = r2 + eta2;
-        const double inv_all = 1.0 / (r * r2eta * rho_sum);
-        const double inv_r2eta_rho = inv_all * r;
-        const double gradient_over_r = k.kernel.derivative(r) * (inv_all * r2eta * rho_sum);
-        // Monaghan's artificial viscosity on approaching pairs only (v.x < 0), without a branch.
-        const double vx = dvx[s] * dx[s] + dvy[s] * dy[s] + dvz[s] * dz[s];
-        const double approach = vx < 0.0 ? vx : 0.0;
-        const double scalar =
-            (pi_term + pressure_term_j[s] + viscosity_scale * approach * inv_r2eta_rho) *
-            gradient_over_r;
-        px += scalar * dx[s], py += scalar * dy[s], pz += scalar * dz[s];
-        // Morris et al. (1997) with mu = rho nu: nu (rho_i + rho_j) / (rho_i rho_j).
-        const double laminar =
-            (inv_rhoi + inv_density_j[s]) * gradient_over_r * r2 * (inv_r2eta_rho * rho_sum);
-        lx += laminar * dvx[s], ly += laminar * dvy[s], lz += laminar * dvz[s];
+      for (std::size_t s = count; s < padded; ++s) {
+        dx[s] = dy[s] = dz[s] = dvx[s] = dvy[s] = dvz[s] = 0.0;
+        rho_j[s] = rhoi, pressure_term_j[s] = 0.0, inv_density_j[s] = 0.0;
+      }
+      for (std::size_t s0 = 0; s0 < padded; s0 += kLanes) {
+#pragma omp simd
+        for (std::size_t l = 0; l < kLanes; ++l) {
+          const std::size_t s = s0 + l;
+          const double r2 = dx[s] * dx[s] + dy[s] * dy[s] + dz[s] * dz[s];
+          // Two particles at the same point (r = 0) exert nothing on each other: every term
+          // below carries a factor x_ij or r^2, and r is taken positive to keep them finite.
+          const double r = std::sqrt(r2 > 0.0 ? r2 : eta2);
+          const double rho_sum = rhoi + rho_j[s];
+          // One division for the three quotients of a pair: 1/r, 1/(r^2 + eta^2), 1/(rho_i + rho_j).
+          const double r2eta = r2 + eta2;
+          const double inv_all = 1.0 / (r * r2eta * rho_sum);
+          const double inv_r2eta_rho = inv_all * r;
+          const double gradient_over_r = k.kernel.derivative(r) * (inv_all * r2eta * rho_sum);
+          // Monaghan's artificial viscosity on approaching pairs only (v.x < 0), without a branch.
+          const double vx = dvx[s] * dx[s] + dvy[s] * dy[s] + dvz[s] * dz[s];
+          const double approach = vx < 0.0 ? vx : 0.0;
+          const double scalar =
+              (pi_term + pressure_term_j[s] + viscosity_scale * approach * inv_r2eta_rho) *
+              gradient_over_r;
+          px[l] += scalar * dx[s], py[l] += scalar * dy[s], pz[l] += scalar * dz[s];
+          // Morris et al. (1997) with mu = rho nu: nu (rho_i + rho_j) / (rho_i rho_j).
+          const double laminar =
+              (inv_rhoi + inv_density_j[s]) * gradient_over_r * r2 * (inv_r2eta_rho * rho_sum);
+          lx[l] += laminar * dvx[s], ly[l] += laminar * dvy[s], lz[l] += laminar * dvz[s];
+        }
       }
     }
-    const Vec3 pressure_sum(px, py, pz), laminar_sum(lx, ly, lz);
+    const Vec3 pressure_sum(sum_lanes(px), sum_lanes(py), sum_lanes(pz));
+    const Vec3 laminar_sum(sum_lanes(lx), sum_lanes(ly), sum_lanes(lz));
     Vec3 a = gravity - m * pressure_sum + (m * nu) * laminar_sum;
     const double d = p.wall_distance[i];
     if (p.wall_surface[i] >= 0 && d < k.kernel.support()) {
@@ -195,6 +218,54 @@ void compute_fluid_forces(const Model& model, const SphConstants& k, const Neigh
     if (p.tension[i].squaredNorm() > 0.0) a += (p.tension[i] - net_tension[p.drop_label[i]]) / m;
     p.acceleration[i] = a;
   }
+};
+
+// One particle of each pass, in each instruction set.
+void density_baseline(const DensityPass& pass, std::size_t i) { pass.particle(i); }
+void forces_baseline(const ForcePass& pass, std::size_t i) { pass.particle(i); }
+[[gnu::target("avx2")]] void density_avx2(const DensityPass& pass, std::size_t i) { pass.particle(i); }
+[[gnu::target("avx2")]] void forces_avx2(const ForcePass& pass, std::size_t i) { pass.particle(i); }
+
+}  // namespace
+
+PairCode pair_code() {
+  static const PairCode code = [] {
+    const char* baseline = std::getenv("DROPLET_BASELINE_X86");
+    if (baseline != nullptr && *baseline != '\0' && std::string(baseline) != "0") return PairCode::baseline;
+    return __builtin_cpu_supports("avx2") ? PairCode::avx2 : PairCode::baseline;
+  }();
+  return code;
+}
+
+void compute_density(const Model& model, const SphConstants& k, const NeighbourLists& nl,
+                     Particles& p, PairCode code) {
+  const DensityPass pass{model, k, nl, p};
+  const auto one = code == PairCode::avx2 ? density_avx2 : density_baseline;
+  const auto n = static_cast<std::int64_t>(p.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t ii = 0; ii < n; ++ii) one(pass, static_cast<std::size_t>(ii));
+}
+
+void compute_fluid_forces(const Model& model, const SphConstants& k, const NeighbourLists& nl,
+                          std::span<const Vec3> net_tension, Particles& p, double gravity_scale,
+                          std::vector<double>& scratch, PairCode code) {
+  const auto n = static_cast<std::int64_t>(p.size());
+  // Per particle once, rather than per pair: p / rho^2 and 1 / rho (the pair loop is bound by
+  // divisions; docs/performance.md).
+  scratch.resize(2 * p.size());
+  double* const pressure_term = scratch.data();
+  double* const inv_density = scratch.data() + p.size();
+#pragma omp parallel for schedule(static) if (n >= kLightLoopParallelMin)
+  for (std::int64_t ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    inv_density[i] = 1.0 / p.density[i];
+    pressure_term[i] = p.pressure[i] * inv_density[i] * inv_density[i];
+  }
+  const ForcePass pass{model, k, nl, net_tension, p, pressure_term, inv_density,
+                       gravity_scale * model.fluid.gravity};
+  const auto one = code == PairCode::avx2 ? forces_avx2 : forces_baseline;
+#pragma omp parallel for schedule(static)
+  for (std::int64_t ii = 0; ii < n; ++ii) one(pass, static_cast<std::size_t>(ii));
 }
 
 double stable_time_step(const Model& model, const SphConstants& k, const Particles& p) {

@@ -30,9 +30,15 @@ struct SphConstants {
 // Neighbours of a full, unperturbed lattice within the kernel support (self excluded).
 int lattice_neighbour_count(double smoothing_ratio);
 
+// Which instructions the density and force passes run on: AVX2 where the CPU has it, else
+// baseline x86-64; DROPLET_BASELINE_X86=1 in the environment forces the baseline. Both give
+// the same bits (engine/sph.cpp), which `SphPasses.Avx2AndBaselineGiveTheSameBits` checks.
+enum class PairCode { baseline, avx2 };
+PairCode pair_code();
+
 // Reads position, wall_distance. Writes density, pressure, neighbour_count, wall_neighbours.
 void compute_density(const Model& model, const SphConstants& k, const NeighbourLists& nl,
-                     Particles& p);
+                     Particles& p, PairCode code = pair_code());
 
 // Reads position, velocity, density, pressure, wall_*, tension. Writes acceleration:
 // gravity + pressure + viscosity + wall pressure + (tension - net_tension[drop]) / m.
@@ -40,7 +46,7 @@ void compute_density(const Model& model, const SphConstants& k, const NeighbourL
 // `scratch` holds per-particle p / rho^2 and 1 / rho (kept by the caller from step to step).
 void compute_fluid_forces(const Model& model, const SphConstants& k, const NeighbourLists& nl,
                           std::span<const Vec3> net_tension, Particles& p, double gravity_scale,
-                          std::vector<double>& scratch);
+                          std::vector<double>& scratch, PairCode code = pair_code());
 
 // The largest stable step: CFL on sound + flow speed, force and viscous limits (docs/model.md).
 double stable_time_step(const Model& model, const SphConstants& k, const Particles& p);
