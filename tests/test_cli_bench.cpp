@@ -114,6 +114,29 @@ TEST_F(CliBench, TextOutputNamesEveryStage) {
   }
 }
 
+// --set changes the bench scene: without a skin the lists are built every step; with the
+// default skin, at most every step (the drop hardly moves in 6 steps: typically none).
+TEST_F(CliBench, SetChangesTheSceneAndTheListBuildsAreCounted) {
+  const Result lean = bench({"--particles", "300", "--steps", "6", "--warmup", "1", "--json",
+                             "--set", "fluid.neighbour_skin=0"});
+  ASSERT_EQ(lean.exit_code, 0) << lean;
+  const std::vector<json> a = lines(lean.out);
+  ASSERT_EQ(a.size(), 1u) << lean;
+  EXPECT_EQ(a[0].at("neighbour_builds").get<long>(), 6);
+  const Result verlet = bench({"--particles", "300", "--steps", "6", "--warmup", "1", "--json"});
+  ASSERT_EQ(verlet.exit_code, 0) << verlet;
+  const std::vector<json> b = lines(verlet.out);
+  ASSERT_EQ(b.size(), 1u) << verlet;
+  EXPECT_LT(b[0].at("neighbour_builds").get<long>(), 6);
+  // A bad override names the field and what is expected.
+  const Result bad = bench({"--particles", "300", "--steps", "1", "--set", "fluid.neighbour_skin=2"});
+  EXPECT_EQ(bad.exit_code, 1) << bad;
+  EXPECT_NE(bad.err.find("fluid.neighbour_skin: must be in [0, 1], got 2"), std::string::npos) << bad;
+  const Result malformed = bench({"--particles", "300", "--steps", "1", "--set", "fluid.cfl"});
+  EXPECT_EQ(malformed.exit_code, 1) << malformed;
+  EXPECT_NE(malformed.err.find("expected key=value"), std::string::npos) << malformed;
+}
+
 TEST_F(CliBench, BadArgumentsFailWithAMessage) {
   const std::vector<std::vector<std::string>> bad = {
       {"--particles", "0"},      {"--particles", "-5"},   {"--particles", "ten"},
