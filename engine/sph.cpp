@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <string>
 
+#include <immintrin.h>
+
 #include "engine/parallel.h"
 
 namespace droplet {
@@ -95,8 +97,8 @@ struct DensityPass {
     const std::span<const std::uint32_t> list = nl.of(i);
     double w_lane[kLanes] = {};
     // Gathered in blocks, then the kernel (a square root each) several pairs per instruction.
-    // The block is padded to whole lanes with pairs at r = 2h, where the kernel is 0.
-    const double pad_r2 = k.kernel.support() * k.kernel.support();
+    // The block is padded to whole lanes with pairs at r = 4h, where the kernel is 0.
+    const double pad_r2 = 4.0 * k.kernel.support() * k.kernel.support();
     for (std::size_t begin = 0; begin < list.size(); begin += kPairBlock) {
       const std::size_t count = std::min(kPairBlock, list.size() - begin);
       const std::size_t padded = (count + kLanes - 1) / kLanes * kLanes;
@@ -112,12 +114,17 @@ struct DensityPass {
         for (std::size_t l = 0; l < kLanes; ++l) w_lane[l] += k.kernel.value(std::sqrt(r2[s + l]));
       }
     }
-    double rho = k.particle_mass * (w0 + sum_lanes(w_lane));
+    finish(i, sum_lanes(w_lane), list.size());
+  }
+
+  // Density, pressure, N_i and the wall share of i from its kernel sum over its neighbours.
+  [[gnu::always_inline]] inline void finish(std::size_t i, double w_sum, std::size_t neighbours) const {
+    double rho = k.particle_mass * (w0 + w_sum);
     const double d = p.wall_distance[i];
     const bool near_wall = p.wall_surface[i] >= 0 && d < k.kernel.support();
     if (near_wall) rho += rho0 * k.wall.density_fraction(d);
     p.density[i] = rho;
-    p.neighbour_count[i] = static_cast<int>(list.size());
+    p.neighbour_count[i] = static_cast<int>(neighbours);
     p.wall_neighbours[i] = near_wall ? k.wall.neighbour_share(d) : 0.0;
     // Clamped at zero: cohesion comes from Abe's force, and negative pressure in WCSPH
     // clumps particles (tensile instability).
@@ -208,8 +215,14 @@ struct ForcePass {
         }
       }
     }
-    const Vec3 pressure_sum(sum_lanes(px), sum_lanes(py), sum_lanes(pz));
-    const Vec3 laminar_sum(sum_lanes(lx), sum_lanes(ly), sum_lanes(lz));
+    finish(i, Vec3(sum_lanes(px), sum_lanes(py), sum_lanes(pz)),
+           Vec3(sum_lanes(lx), sum_lanes(ly), sum_lanes(lz)));
+  }
+
+  // The acceleration of i from its two pair sums, the wall, gravity and the tension.
+  [[gnu::always_inline]] inline void finish(std::size_t i, const Vec3& pressure_sum,
+                                            const Vec3& laminar_sum) const {
+    const double pi_term = pressure_term[i];
     Vec3 a = gravity - m * pressure_sum + (m * nu) * laminar_sum;
     const double d = p.wall_distance[i];
     if (p.wall_surface[i] >= 0 && d < k.kernel.support()) {
@@ -223,8 +236,169 @@ struct ForcePass {
 // One particle of each pass, in each instruction set.
 void density_baseline(const DensityPass& pass, std::size_t i) { pass.particle(i); }
 void forces_baseline(const ForcePass& pass, std::size_t i) { pass.particle(i); }
-[[gnu::target("avx2")]] void density_avx2(const DensityPass& pass, std::size_t i) { pass.particle(i); }
-[[gnu::target("avx2")]] void forces_avx2(const ForcePass& pass, std::size_t i) { pass.particle(i); }
+
+// x, y, z of particles j[0..3] (Vec3 arrays as doubles; a masked load, so the double after
+// the third is not read) into three vectors, one coordinate each.
+[[gnu::target("avx2"), gnu::always_inline]] inline void gather_coordinates(
+    const double* base, const std::uint32_t* j, __m256d& x, __m256d& y, __m256d& z) {
+  const __m256i first_three = _mm256_setr_epi64x(-1, -1, -1, 0);
+  const __m256d a = _mm256_maskload_pd(base + 3 * std::size_t{j[0]}, first_three);
+  const __m256d b = _mm256_maskload_pd(base + 3 * std::size_t{j[1]}, first_three);
+  const __m256d c = _mm256_maskload_pd(base + 3 * std::size_t{j[2]}, first_three);
+  const __m256d d = _mm256_maskload_pd(base + 3 * std::size_t{j[3]}, first_three);
+  const __m256d ab_even = _mm256_unpacklo_pd(a, b), ab_odd = _mm256_unpackhi_pd(a, b);  // x x z z, y y 0 0
+  const __m256d cd_even = _mm256_unpacklo_pd(c, d), cd_odd = _mm256_unpackhi_pd(c, d);
+  x = _mm256_permute2f128_pd(ab_even, cd_even, 0x20);
+  y = _mm256_permute2f128_pd(ab_odd, cd_odd, 0x20);
+  z = _mm256_permute2f128_pd(ab_even, cd_even, 0x31);
+}
+
+// The four partial sums of v added in the order of sum_lanes.
+[[gnu::target("avx2"), gnu::always_inline]] inline double lanes_sum(__m256d v) {
+  alignas(32) double lane[kLanes];
+  _mm256_store_pd(lane, v);
+  return sum_lanes(lane);
+}
+
+// DensityPass::particle with AVX2 by hand, as forces_avx2 below: the same operations in the
+// same order, lane l taking entries l, l + 4, ..., the last group padded as there.
+[[gnu::target("avx2")]] void density_avx2(const DensityPass& pass, std::size_t i) {
+  const Particles& p = pass.p;
+  const CubicSplineKernel& kernel = pass.k.kernel;
+  const Vec3 xi = p.position[i];
+  const std::span<const std::uint32_t> list = pass.nl.of(i);
+  const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), two = _mm256_set1_pd(2.0);
+  const __m256d quarter = _mm256_set1_pd(0.25), inv_h = _mm256_set1_pd(kernel.inv_h());
+  const __m256d sigma = _mm256_set1_pd(kernel.sigma());
+  const __m256d x_i = _mm256_set1_pd(xi[0]), y_i = _mm256_set1_pd(xi[1]), z_i = _mm256_set1_pd(xi[2]);
+  __m256d w = zero;
+  // CubicSplineKernel::value: sigma (t^3 / 4 - s^3), t = (2 - q)+, s = (1 - q)+.
+  auto add_kernel = [&](__m256d r2) __attribute__((always_inline, target("avx2"))) {
+    const __m256d q = _mm256_mul_pd(_mm256_sqrt_pd(r2), inv_h);
+    const __m256d t = _mm256_max_pd(_mm256_sub_pd(two, q), zero);
+    const __m256d s = _mm256_max_pd(_mm256_sub_pd(one, q), zero);
+    w = _mm256_add_pd(w, _mm256_mul_pd(sigma, _mm256_sub_pd(_mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(quarter, t), t), t),
+                                                            _mm256_mul_pd(_mm256_mul_pd(s, s), s))));
+  };
+  const std::size_t n = list.size();
+  std::size_t s = 0;
+  for (; s + 4 <= n; s += 4) {
+    __m256d xj, yj, zj;
+    gather_coordinates(pass.position, list.data() + s, xj, yj, zj);
+    const __m256d dx = _mm256_sub_pd(x_i, xj), dy = _mm256_sub_pd(y_i, yj), dz = _mm256_sub_pd(z_i, zj);
+    add_kernel(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz)));
+  }
+  if (s < n) {  // the last one to three pairs, padded as in DensityPass::particle
+    alignas(32) double r2[4];
+    for (std::size_t l = 0; l < 4; ++l) {
+      if (s + l < n) {
+        const double* xj = pass.position + 3 * std::size_t{list[s + l]};
+        const double dx = xi[0] - xj[0], dy = xi[1] - xj[1], dz = xi[2] - xj[2];
+        r2[l] = dx * dx + dy * dy + dz * dz;
+      } else {
+        r2[l] = 4.0 * kernel.support() * kernel.support();
+      }
+    }
+    add_kernel(_mm256_load_pd(r2));
+  }
+  pass.finish(i, lanes_sum(w), n);
+}
+
+// ForcePass::particle with AVX2 by hand, four pairs (one per lane) at a time, without the
+// blocks: the gather of the scalar loop (9 loads and 9 stores a pair, half the pass's time)
+// becomes 8 vector loads and a transpose for four pairs. Every operation is the scalar
+// expression's, in its order, lane l taking entries l, l + 4, ...; the last group is padded as
+// there. So the bits are ForcePass::particle's (SphPasses.Avx2AndBaselineGiveTheSameBits).
+[[gnu::target("avx2")]] void forces_avx2(const ForcePass& f, std::size_t i) {
+  const Particles& p = f.p;
+  const Vec3 xi = p.position[i];
+  const Vec3 vi = p.velocity[i];
+  const double rhoi = p.density[i];
+  const std::span<const std::uint32_t> list = f.nl.of(i);
+  const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), two = _mm256_set1_pd(2.0);
+  const __m256d three = _mm256_set1_pd(3.0), three_quarters = _mm256_set1_pd(0.75);
+  const __m256d eta2 = _mm256_set1_pd(f.eta2), inv_h = _mm256_set1_pd(f.k.kernel.inv_h());
+  const __m256d sigma_inv_h = _mm256_set1_pd(f.k.kernel.sigma() * f.k.kernel.inv_h());
+  const __m256d viscosity = _mm256_set1_pd(f.viscosity_scale);
+  const __m256d rho_i = _mm256_set1_pd(rhoi), pi_term = _mm256_set1_pd(f.pressure_term[i]);
+  const __m256d inv_rho_i = _mm256_set1_pd(f.inv_density[i]);
+  const __m256d x_i = _mm256_set1_pd(xi[0]), y_i = _mm256_set1_pd(xi[1]), z_i = _mm256_set1_pd(xi[2]);
+  const __m256d vx_i = _mm256_set1_pd(vi[0]), vy_i = _mm256_set1_pd(vi[1]), vz_i = _mm256_set1_pd(vi[2]);
+  __m256d px = zero, py = zero, pz = zero, lx = zero, ly = zero, lz = zero;
+
+  auto pairs = [&](__m256d dx, __m256d dy, __m256d dz, __m256d dvx, __m256d dvy, __m256d dvz,
+                   __m256d rho_j, __m256d pressure_term_j, __m256d inv_density_j)
+                   __attribute__((always_inline, target("avx2"))) {
+    const __m256d r2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
+                                     _mm256_mul_pd(dz, dz));
+    const __m256d r = _mm256_sqrt_pd(_mm256_blendv_pd(eta2, r2, _mm256_cmp_pd(r2, zero, _CMP_GT_OQ)));
+    const __m256d rho_sum = _mm256_add_pd(rho_i, rho_j);
+    const __m256d r2eta = _mm256_add_pd(r2, eta2);
+    const __m256d inv_all = _mm256_div_pd(one, _mm256_mul_pd(_mm256_mul_pd(r, r2eta), rho_sum));
+    const __m256d inv_r2eta_rho = _mm256_mul_pd(inv_all, r);
+    // CubicSplineKernel::derivative: sigma / h (3 s^2 - 0.75 t^2), t = (2 - q)+, s = (1 - q)+.
+    const __m256d q = _mm256_mul_pd(r, inv_h);
+    const __m256d t = _mm256_max_pd(_mm256_sub_pd(two, q), zero);
+    const __m256d s = _mm256_max_pd(_mm256_sub_pd(one, q), zero);
+    const __m256d derivative = _mm256_mul_pd(
+        sigma_inv_h, _mm256_sub_pd(_mm256_mul_pd(_mm256_mul_pd(three, s), s),
+                                   _mm256_mul_pd(_mm256_mul_pd(three_quarters, t), t)));
+    const __m256d gradient_over_r =
+        _mm256_mul_pd(derivative, _mm256_mul_pd(_mm256_mul_pd(inv_all, r2eta), rho_sum));
+    const __m256d vx = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dvx, dx), _mm256_mul_pd(dvy, dy)),
+                                     _mm256_mul_pd(dvz, dz));
+    const __m256d approach = _mm256_min_pd(vx, zero);
+    const __m256d scalar = _mm256_mul_pd(
+        _mm256_add_pd(_mm256_add_pd(pi_term, pressure_term_j),
+                      _mm256_mul_pd(_mm256_mul_pd(viscosity, approach), inv_r2eta_rho)),
+        gradient_over_r);
+    px = _mm256_add_pd(px, _mm256_mul_pd(scalar, dx));
+    py = _mm256_add_pd(py, _mm256_mul_pd(scalar, dy));
+    pz = _mm256_add_pd(pz, _mm256_mul_pd(scalar, dz));
+    const __m256d laminar = _mm256_mul_pd(
+        _mm256_mul_pd(_mm256_mul_pd(_mm256_add_pd(inv_rho_i, inv_density_j), gradient_over_r), r2),
+        _mm256_mul_pd(inv_r2eta_rho, rho_sum));
+    lx = _mm256_add_pd(lx, _mm256_mul_pd(laminar, dvx));
+    ly = _mm256_add_pd(ly, _mm256_mul_pd(laminar, dvy));
+    lz = _mm256_add_pd(lz, _mm256_mul_pd(laminar, dvz));
+  };
+
+  const std::size_t n = list.size();
+  const double* const density = p.density.data();
+  std::size_t s = 0;
+  for (; s + 4 <= n; s += 4) {
+    const std::uint32_t* j = list.data() + s;
+    __m256d xj, yj, zj, vxj, vyj, vzj;
+    gather_coordinates(f.position, j, xj, yj, zj);
+    gather_coordinates(f.velocity, j, vxj, vyj, vzj);
+    pairs(_mm256_sub_pd(x_i, xj), _mm256_sub_pd(y_i, yj), _mm256_sub_pd(z_i, zj),
+          _mm256_sub_pd(vx_i, vxj), _mm256_sub_pd(vy_i, vyj), _mm256_sub_pd(vz_i, vzj),
+          _mm256_setr_pd(density[j[0]], density[j[1]], density[j[2]], density[j[3]]),
+          _mm256_setr_pd(f.pressure_term[j[0]], f.pressure_term[j[1]], f.pressure_term[j[2]], f.pressure_term[j[3]]),
+          _mm256_setr_pd(f.inv_density[j[0]], f.inv_density[j[1]], f.inv_density[j[2]], f.inv_density[j[3]]));
+  }
+  if (s < n) {  // the last one to three pairs, padded as in ForcePass::particle
+    alignas(32) double d[9][4];
+    for (int l = 0; l < 4; ++l) {
+      if (s + static_cast<std::size_t>(l) < n) {
+        const std::size_t j = list[s + static_cast<std::size_t>(l)];
+        const double* xj = f.position + 3 * j;
+        const double* vj = f.velocity + 3 * j;
+        d[0][l] = xi[0] - xj[0], d[1][l] = xi[1] - xj[1], d[2][l] = xi[2] - xj[2];
+        d[3][l] = vi[0] - vj[0], d[4][l] = vi[1] - vj[1], d[5][l] = vi[2] - vj[2];
+        d[6][l] = density[j], d[7][l] = f.pressure_term[j], d[8][l] = f.inv_density[j];
+      } else {
+        for (int c = 0; c < 6; ++c) d[c][l] = 0.0;
+        d[6][l] = rhoi, d[7][l] = 0.0, d[8][l] = 0.0;
+      }
+    }
+    pairs(_mm256_load_pd(d[0]), _mm256_load_pd(d[1]), _mm256_load_pd(d[2]), _mm256_load_pd(d[3]),
+          _mm256_load_pd(d[4]), _mm256_load_pd(d[5]), _mm256_load_pd(d[6]), _mm256_load_pd(d[7]),
+          _mm256_load_pd(d[8]));
+  }
+  f.finish(i, Vec3(lanes_sum(px), lanes_sum(py), lanes_sum(pz)),
+           Vec3(lanes_sum(lx), lanes_sum(ly), lanes_sum(lz)));
+}
 
 }  // namespace
 
