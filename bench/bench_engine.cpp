@@ -2,6 +2,9 @@
 // default scene (dx = 3.3e-4 m, h = 1.3 dx, search radius 2h as in a run), jittered by 1% of dx
 // so that no distance ties, at rest, 20 degC, in 30 degC air, no solid.
 //   neighbours/N        NeighbourGrid::build over N particles (cell sort + lists)
+//   verlet_build/N      the same at 2h + skin (the default fluid.neighbour_skin, 0.1 x 2h)
+//   verlet_filter/N     filter_neighbours: the pairs within 2h out of those lists, the work
+//                       of the neighbour stage in a step that does not rebuild
 //   neighbour_query/N   one walk over all lists: sum of squared distances (the memory traffic
 //                       every pair pass pays)
 //   density/N           compute_density
@@ -90,6 +93,34 @@ void neighbours(benchmark::State& state) {
   d.count(state);
 }
 
+// The Verlet lists of a run with the default skin.
+constexpr double kDefaultSkin = 0.1;
+
+void verlet_build(benchmark::State& state) {
+  Drop d(state.range(0));
+  droplet::NeighbourGrid grid;
+  droplet::NeighbourLists wide;
+  for (auto _ : state) {
+    grid.build(d.particles.position, (1.0 + kDefaultSkin) * d.constants.kernel.support(), wide);
+    benchmark::DoNotOptimize(wide.offset.data());
+  }
+  d.count(state);
+  state.counters["wide_pairs_per_particle"] =
+      static_cast<double>(wide.total()) / static_cast<double>(d.particles.size());
+}
+
+void verlet_filter(benchmark::State& state) {
+  Drop d(state.range(0));
+  droplet::NeighbourLists wide;
+  droplet::NeighbourGrid().build(d.particles.position,
+                                 (1.0 + kDefaultSkin) * d.constants.kernel.support(), wide);
+  for (auto _ : state) {
+    droplet::filter_neighbours(wide, d.particles.position, d.constants.kernel.support(), d.lists);
+    benchmark::DoNotOptimize(d.lists.offset.data());
+  }
+  d.count(state);
+}
+
 void neighbour_query(benchmark::State& state) {
   Drop d(state.range(0));
   const auto& x = d.particles.position;
@@ -166,6 +197,8 @@ void erase(benchmark::State& state) {
 
 #define DROPLET_PASS(f) BENCHMARK(f)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime()
 DROPLET_PASS(neighbours)->Arg(1000000);
+DROPLET_PASS(verlet_build);
+DROPLET_PASS(verlet_filter);
 DROPLET_PASS(neighbour_query);
 DROPLET_PASS(density);
 DROPLET_PASS(tension);
