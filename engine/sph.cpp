@@ -66,10 +66,6 @@ double tait_ratio(double ratio, double gamma) {
   return std::pow(ratio, gamma);
 }
 
-}  // namespace
-
-namespace {
-
 // The density and force passes are compiled twice: for baseline x86-64 (two doubles per
 // instruction) and for AVX2 (four), chosen at run time (pair_code()). Both give the same bits:
 // every pair sum is split into kLanes partial sums, entry e of a list into partial e % kLanes,
