@@ -48,6 +48,19 @@ fi
   echo "# load after: $(cut -d' ' -f1-3 /proc/loadavg)"
 } | tee "$out/threads.jsonl"
 
+# The Verlet lists against lists rebuilt every step (fluid.neighbour_skin), alternated.
+{
+  header
+  n=${sizes[-1]}; [ "$n" -gt 200000 ] && n=200000
+  for _ in 1 2; do
+    for skin in 0 0.1; do
+      "$bin" bench --scene slope --particles "$n" --threads 1 2 --steps "$big_steps" --warmup 3 \
+        --set fluid.neighbour_skin="$skin" --json
+    done
+  done
+  echo "# load after: $(cut -d' ' -f1-3 /proc/loadavg)"
+} | tee "$out/neighbour-skin.jsonl"
+
 {
   header
   for cells in 8 22 71 224 500; do
