@@ -231,8 +231,8 @@ void Simulation::find_neighbours() {
   }
   // Verlet lists: the grid lists pairs within support + skin, and they still hold every pair
   // within the support while no particle has moved half the skin since (two particles closing
-  // in on each other). Each step takes the pairs within the support out of them, a tenth of
-  // the distance tests of a grid build (docs/performance.md).
+  // in on each other). Each step takes the pairs within the support out of them: about 90
+  // distance tests per particle, against about 400 slots of a grid scan (docs/performance.md).
   bool rebuild = !lists_valid_ || listed_position_.size() != x.size();
   if (!rebuild) {
     double moved2 = 0.0;  // a max: the same whatever the thread count

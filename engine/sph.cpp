@@ -66,12 +66,13 @@ double tait_ratio(double ratio, double gamma) {
   return std::pow(ratio, gamma);
 }
 
-// The density and force passes are compiled twice: for baseline x86-64 (two doubles per
-// instruction) and for AVX2 (four), chosen at run time (pair_code()). Both give the same bits:
-// every pair sum is split into kLanes partial sums, entry e of a list into partial e % kLanes,
-// each added in list order, then the partials are added in a fixed order. That is the same
-// arithmetic however many lanes an instruction holds, so the vector width only sets the speed.
-// (FMA is not enabled in either: a fused multiply-add rounds once where the other rounds twice.)
+// The density and force passes come twice: vectorised by the compiler for baseline x86-64
+// (two doubles per instruction), and written by hand for AVX2 (four), chosen at run time
+// (pair_code()). Both give the same bits: every pair sum is split into kLanes partial sums,
+// entry e of a list into partial e % kLanes, each added in list order, then the partials are
+// added in a fixed order. That is the same arithmetic however many lanes an instruction holds,
+// so the vector width only sets the speed. (No build fuses multiply-adds, -ffp-contract=off: a
+// fused multiply-add rounds once where the other rounds twice.)
 constexpr std::size_t kLanes = 4;
 static_assert(kPairBlock % kLanes == 0);
 
@@ -87,14 +88,15 @@ struct DensityPass {
   double gamma = model.fluid.tait_gamma;
   double w0 = k.kernel.value(0.0);
   const double* position = p.position.data()->data();  // x, y, z of each particle in turn
+  // The squared distance that pads a group of pairs to whole lanes: r = 4h, where the kernel
+  // is 0.
+  double pad_r2 = 4.0 * k.kernel.support() * k.kernel.support();
 
   [[gnu::always_inline]] inline void particle(std::size_t i) const {
     const Vec3 xi = p.position[i];
     const std::span<const std::uint32_t> list = nl.of(i);
     double w_lane[kLanes] = {};
     // Gathered in blocks, then the kernel (a square root each) several pairs per instruction.
-    // The block is padded to whole lanes with pairs at r = 4h, where the kernel is 0.
-    const double pad_r2 = 4.0 * k.kernel.support() * k.kernel.support();
     for (std::size_t begin = 0; begin < list.size(); begin += kPairBlock) {
       const std::size_t count = std::min(kPairBlock, list.size() - begin);
       const std::size_t padded = (count + kLanes - 1) / kLanes * kLanes;
@@ -292,7 +294,7 @@ void forces_baseline(const ForcePass& pass, std::size_t i) { pass.particle(i); }
         const double dx = xi[0] - xj[0], dy = xi[1] - xj[1], dz = xi[2] - xj[2];
         r2[l] = dx * dx + dy * dy + dz * dz;
       } else {
-        r2[l] = 4.0 * kernel.support() * kernel.support();
+        r2[l] = pass.pad_r2;
       }
     }
     add_kernel(_mm256_load_pd(r2));
