@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # How reproducible the static angle of a calibrated c is (docs/validation.md, "Calibration",
 # "The spread of the angle at a fixed c"). The coarse level drop of the CI check
-# (CliCalibrate.CalibrateThenCacheThenRunReachesTheAngle: 1 mm, dx 0.25 mm, 257 particles) is
-# calibrated to TARGET degrees in a fresh cache, then run RUNS times for T_END s with its start
-# height moved by k * 1e-11 m (k = 0 .. RUNS-1): a change in the last bits of the state, as a
+# (CliCalibrate.CalibrateThenCacheThenRunReachesTheAngle, tests/data/calibrate-level.yaml: 1 mm,
+# dx 0.25 mm, 257 particles) is calibrated to TARGET degrees in a fresh cache, then run RUNS
+# times for T_END s with its start height moved by k * 1e-11 m (k = 0 .. RUNS-1): a change in
+# the last bits of the state, as a
 # change of summation order makes. Prints each run's mean cap-fit angle over the second half of
 # the run, and the mean and sample standard deviation over the runs.
 # Usage: scripts/validate-calibration-spread.sh     env: OUT, TARGET (90), RUNS (12), T_END (1.2)
@@ -16,17 +17,8 @@ target=${TARGET:-90}
 runs=${RUNS:-12}
 t_end=${T_END:-1.2}
 mkdir -p "$out"
-cat > "$out/level.yaml" <<YAML
-name: calibrate-level
-threads: 1
-time: { end: $t_end, output_interval: 0.04 }
-domain: { min: [-0.02, -0.02, -0.01], max: [0.02, 0.02, 0.02] }
-fluid: { particle_spacing: 2.5e-4 }
-model: { remove_net_tension: true, tension_threshold_ramp: 15, evaporation_temperature: 100 }
-air: { temperature: 20 }
-drops: [ { radius: 1.0e-3, position: [0, 0, 1.125e-3], temperature: 20 } ]
-surfaces: [ { slope_deg: 0, length: 0.03, width: 0.03, temperature: 20 } ]
-YAML
+# The CI check's scene, with the run length set to T_END.
+sed "s/^time: { end: [^,]*,/time: { end: $t_end,/" tests/data/calibrate-level.yaml > "$out/level.yaml"
 export XDG_CACHE_HOME="$out/cache"
 OMP_WAIT_POLICY=PASSIVE "$droplet" calibrate --contact-angle "$target" "$out/level.yaml" | grep -E "^(trial|result)"
 one() {

@@ -604,16 +604,8 @@ TEST_F(Cli, MeasureMissingFolderOrPvdNamesThePath) {
 // A coarse drop, cheap enough for CI: 1 mm at dx 0.25 mm (256 particles) on a level 3 cm plate,
 // with the threshold ramp (docs/validation.md: with it the angle rises steadily with c up to
 // about 150 deg). The run is as long as the calibration's settling time for a 1 mm drop (1.2 s).
-const char* const kCoarseLevelDrop = R"(name: calibrate-level
-threads: 1
-time: { end: 1.2, output_interval: 0.04 }
-domain: { min: [-0.02, -0.02, -0.01], max: [0.02, 0.02, 0.02] }
-fluid: { particle_spacing: 2.5e-4 }
-model: { remove_net_tension: true, tension_threshold_ramp: 15, evaporation_temperature: 100 }
-air: { temperature: 20 }
-drops: [ { radius: 1.0e-3, position: [0, 0, 1.125e-3], temperature: 20 } ]
-surfaces: [ { slope_deg: 0, length: 0.03, width: 0.03, temperature: 20 } ]
-)";
+// tests/data/calibrate-level.yaml (also run by scripts/validate-calibration-spread.sh).
+std::string coarse_level_drop() { return read_text(fs::path(DROPLET_SOURCE_DIR) / "tests/data/calibrate-level.yaml"); }
 
 // Each test gets a fresh, empty cache folder: XDG_CACHE_HOME in dir_, for the children too.
 class CliCalibrate : public Cli {
@@ -652,7 +644,7 @@ std::string result_c(const std::string& out, const std::string& deg) {
 // (1 of 8 runs perturbed as below did, at 1.3-2 s).
 TEST_F(CliCalibrate, CalibrateThenCacheThenRunReachesTheAngle) {
   const fs::path scene = dir_ / "level.yaml";
-  write_text(scene, kCoarseLevelDrop);
+  write_text(scene, coarse_level_drop());
 
   const Result first = droplet({"calibrate", "--contact-angle", "90", scene.string()});
   ASSERT_EQ(first.exit_code, 0) << first;
@@ -790,7 +782,7 @@ TEST_F(CliCalibrate, CacheStoresFindsAndSurvivesABrokenFile) {
 TEST(Calibration, SettlingSceneKeepsWhatMattersAndTheKeyIgnoresC) {
   using namespace droplet;
   const scenes::Scene base = scenes::parse_scene(
-      std::string(kCoarseLevelDrop) + "collision: { backend: bullet }\n", "x.yaml",
+      coarse_level_drop() + "collision: { backend: bullet }\n", "x.yaml",
       {{"model.tension_c", "5e-5"}, {"fluid.gravity", "[1, 0, -5]"}, {"air.temperature", "40"},
        {"model.drag_kr", "1e-6"}, {"surfaces.0.friction", "2"}, {"surfaces.0.contact_angle_deg", "70"}});
   const scenes::Scene s = settling_scene(base);
