@@ -3,10 +3,10 @@
 # "The spread of the angle at a fixed c"). The coarse level drop of the CI check
 # (CliCalibrate.CalibrateThenCacheThenRunReachesTheAngle, tests/data/calibrate-level.yaml: 1 mm,
 # dx 0.25 mm, 257 particles) is calibrated to TARGET degrees in a fresh cache, then run RUNS
-# times for T_END s with its start height moved by k * 1e-11 m (k = 0 .. RUNS-1): a change in
-# the last bits of the state, as a
-# change of summation order makes. Prints each run's mean cap-fit angle over the second half of
-# the run, and the mean and sample standard deviation over the runs.
+# times for T_END s with its start height (1.125e-3 m in that file) moved by k * 1e-11 m
+# (k = 0 .. RUNS-1): a change in the last bits of the state, as a new order of a sum makes.
+# Prints each run's mean cap-fit angle over the second half of the run, and the mean and sample
+# standard deviation over the runs.
 # Usage: scripts/validate-calibration-spread.sh     env: OUT, TARGET (90), RUNS (12), T_END (1.2)
 # Two runs at a time, one thread each. Needs build/release/cli/droplet and python3.
 set -euo pipefail

@@ -601,10 +601,11 @@ TEST_F(Cli, MeasureMissingFolderOrPvdNamesThePath) {
 
 // ----- g. droplet calibrate: c for a contact angle, and the cache a scene's contact_angle_deg uses -----
 
-// A coarse drop, cheap enough for CI: 1 mm at dx 0.25 mm (256 particles) on a level 3 cm plate,
-// with the threshold ramp (docs/validation.md: with it the angle rises steadily with c up to
-// about 150 deg). The run is as long as the calibration's settling time for a 1 mm drop (1.2 s).
-// tests/data/calibrate-level.yaml (also run by scripts/validate-calibration-spread.sh).
+// A coarse drop, cheap enough for CI (tests/data/calibrate-level.yaml, which
+// scripts/validate-calibration-spread.sh runs too): 1 mm at dx 0.25 mm (257 particles) on a level
+// 3 cm plate, with the threshold ramp (docs/validation.md: with it the angle rises steadily with
+// c up to about 150 deg). The run is as long as the calibration's settling time for a 1 mm drop
+// (1.2 s).
 std::string coarse_level_drop() { return read_text(fs::path(DROPLET_SOURCE_DIR) / "tests/data/calibrate-level.yaml"); }
 
 // Each test gets a fresh, empty cache folder: XDG_CACHE_HOME in dir_, for the children too.
