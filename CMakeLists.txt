@@ -72,3 +72,9 @@ option(DROPLET_BUILD_BENCH "Build the Google Benchmark programs (bench/)" ON)
 if(DROPLET_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# libFuzzer harnesses (fuzz/), off by default: clang only, the fuzz preset and scripts/fuzz.sh.
+option(DROPLET_BUILD_FUZZERS "Build the libFuzzer harnesses (fuzz/; needs clang)" OFF)
+if(DROPLET_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()

@@ -286,6 +286,8 @@ std::string calibration_key(const Scene& settling, double target_deg) {
   while (std::getline(in, line)) {
     // c is what is calibrated (tension_c, and tension_c_per_length, 0 in a settling scene).
     if (line.starts_with("  tension_c:") || line.starts_with("  tension_c_per_length:")) continue;
+    // Where the run keeps checkpoints changes no result.
+    if (line.starts_with("  checkpoint_interval:")) continue;
     key += line;
     key += '\n';
   }

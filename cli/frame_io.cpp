@@ -1,7 +1,9 @@
 #include "cli/frame_io.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
+#include <cstring>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -28,12 +30,23 @@ namespace {
   throw FrameError(path.string() + ": " + what);
 }
 
+// Frames of droplet's own runs: a 10 million particle frame is about 6 GB of text.
+constexpr std::uintmax_t kMaxFileBytes = std::uintmax_t(16) << 30;
+
 std::string read_whole_file(const std::filesystem::path& path) {
   std::error_code error;
-  if (!std::filesystem::exists(path, error)) fail(path, "file not found");
-  if (std::filesystem::is_directory(path, error)) fail(path, "is a folder, not a file");
+  const std::filesystem::file_status status = std::filesystem::status(path, error);
+  if (!std::filesystem::exists(status)) fail(path, "file not found");
+  if (std::filesystem::is_directory(status)) fail(path, "is a folder, not a file");
+  // A FIFO or a device would block the reader or never end.
+  if (!std::filesystem::is_regular_file(status)) fail(path, "is not a regular file (a FIFO, socket or device?)");
+  const std::uintmax_t size = std::filesystem::file_size(path, error);
+  if (error) fail(path, "cannot read its size: " + error.message());
+  if (size > kMaxFileBytes)
+    fail(path, "is " + std::to_string(size) + " bytes, more than the " +
+                   std::to_string(kMaxFileBytes >> 30) + " GiB a droplet output file can be");
   std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path, "cannot open for reading");
+  if (!in) fail(path, std::string("cannot open for reading: ") + std::strerror(errno));
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) fail(path, "read failed");
@@ -168,9 +181,9 @@ const Array& array(const std::filesystem::path& path, const std::map<std::string
 
 }  // namespace
 
-Particles read_frame(const std::filesystem::path& path) {
-  const std::string file = read_whole_file(path);
-  const std::string_view text = file;
+Particles read_frame(const std::filesystem::path& path) { return parse_frame(read_whole_file(path), path); }
+
+Particles parse_frame(std::string_view text, const std::filesystem::path& path) {
 
   const std::size_t vtk = text.find("<VTKFile");
   if (vtk == std::string_view::npos) fail(path, "not a VTK XML file (no <VTKFile>)");
@@ -188,6 +201,11 @@ Particles read_frame(const std::filesystem::path& path) {
   if (!attribute(tag_at(path, text, piece), "NumberOfPoints", points_text) ||
       !parse_whole(points_text, n))
     fail(path, "<Piece> has no valid NumberOfPoints");
+  // Each point takes at least 2 bytes ("0 ") in each of its arrays: a larger count is a broken
+  // file, and allocating for it would fail late (std::bad_alloc) or take all memory.
+  if (n > text.size() / 2)
+    fail(path, "<Piece> NumberOfPoints=\"" + points_text + "\" is more than a file of " +
+                   std::to_string(text.size()) + " bytes can hold");
 
   const auto point_data = read_arrays(path, text, "<PointData", "</PointData>");
   const auto points = read_arrays(path, text, "<Points>", "</Points>");
@@ -234,8 +252,10 @@ Particles read_frame(const std::filesystem::path& path) {
 }
 
 std::vector<SeriesFrame> read_series_pvd(const std::filesystem::path& path) {
-  const std::string file = read_whole_file(path);
-  const std::string_view text = file;
+  return parse_series_pvd(read_whole_file(path), path);
+}
+
+std::vector<SeriesFrame> parse_series_pvd(std::string_view text, const std::filesystem::path& path) {
   const std::size_t vtk = text.find("<VTKFile");
   if (vtk == std::string_view::npos) fail(path, "not a VTK XML file (no <VTKFile>)");
   std::string type;

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/particles.h"
@@ -37,7 +38,10 @@ constexpr double kFarFromWalls = -1.0;
 // wall_normal, wall_surface, in_contact, tension, drop_label, id; every other field as
 // Particles::add leaves it (acceleration 0, a probe cache to be looked up afresh), and next_id
 // one past the largest id. Throws FrameError "<path>: ..." naming what is missing or wrong.
+// A FIFO, device or a file over 16 GiB is refused without reading it.
 Particles read_frame(const std::filesystem::path& path);
+// The same from the file's text; `path` only names it in messages (fuzz/fuzz_frame.cpp).
+Particles parse_frame(std::string_view text, const std::filesystem::path& path);
 
 struct SeriesFrame {
   double time = 0.0;  // s, the DataSet's timestep
@@ -47,5 +51,6 @@ struct SeriesFrame {
 // The particle frames (part 0) of a droplet.pvd, in file order; the surfaces (part 1) are left
 // out. Throws FrameError "<path>: ..." for a missing file or a malformed DataSet.
 std::vector<SeriesFrame> read_series_pvd(const std::filesystem::path& path);
+std::vector<SeriesFrame> parse_series_pvd(std::string_view text, const std::filesystem::path& path);
 
 }  // namespace droplet

@@ -1,11 +1,13 @@
 // droplet: water droplets on solid surfaces, after Hirayama et al. (SPH, Abe tension, Sato
 // drag, heat transfer and evaporation).
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <iostream>
 #include <optional>
 
 #include "cli/bench.h"
 #include "cli/calibrate.h"
+#include "cli/checkpoint.h"
 #include "cli/inspect.h"
 #include "cli/atomic_file.h"
 #include "cli/measure.h"
@@ -20,78 +22,76 @@
 namespace {
 
 // Exit codes: 0 done, 1 bad input (scene, mesh, parameters), 2 usage, 3 numerical failure,
-// 4 a contact angle that calibration cannot reach, 5 an output file could not be written.
+// 4 a contact angle that calibration cannot reach, 5 an output file could not be written,
+// 130 stopped by SIGINT or SIGTERM (a checkpoint written: droplet resume).
 constexpr int kBadInput = 1;
 constexpr int kUsage = 2;
 constexpr int kBlewUp = 3;
 constexpr int kUnreachable = 4;
 constexpr int kWriteFailed = 5;
+constexpr int kInterrupted = 130;  // 128 + SIGINT, as a shell reports a run stopped by Ctrl-C
 
-int run_command(const std::string& scene_file, std::string output_dir,
-                const std::vector<std::string>& sets, bool quiet, bool overwrite,
-                const droplet::RenderCommands& render_commands) {
+// The summary of a finished run, and where everything went.
+void print_done(const droplet::RunResult& r, const std::string& output_dir, const droplet::RunOptions& options) {
+  using namespace droplet;
+  const FrameSummary& f = r.final_frame;
+  std::cout << "done: t = " << f.time << " s, " << r.steps << " steps, " << r.frames
+            << " frames in " << r.wall_seconds << " s wall\n"
+            << "final: particles " << f.particles << ", evaporated " << f.evaporated
+            << ", left domain " << f.left_domain;
+  if (f.particles == 0) {
+    std::cout << " (no drop left to measure)\n";
+  } else {
+    std::cout << ", mean temperature " << f.temp_mean << " degC, centroid ["
+              << f.centroid.transpose() << "] m\n"
+              << "final drop: contact angle " << f.drop.contact_angle_deg
+              << " deg (advancing " << f.drop.advancing_deg << ", receding "
+              << f.drop.receding_deg << " deg), base radius " << f.drop.base_radius
+              << " m, height " << f.drop.height << " m, wetted area " << f.drop.wetted_area
+              << " m^2, volume " << f.drop.volume << " m^3\n";
+  }
+  std::cout << "time step set by:";
+  for (std::size_t l = 0; l < kTimeStepLimits; ++l) {
+    if (r.limit_counts[l] == 0) continue;
+    std::cout << " " << time_step_limit_name(static_cast<TimeStepLimit>(l)) << " "
+              << r.limit_counts[l] << " steps ("
+              << 100.0 * static_cast<double>(r.limit_counts[l]) / std::max(1L, r.steps) << " %)";
+  }
+  std::cout << "\n";
+  std::cout << "stage seconds: contact " << r.profile.contact << ", neighbours "
+            << r.profile.neighbours << ", density " << r.profile.density << ", tension "
+            << r.profile.tension << ", forces " << r.profile.forces << ", heat " << r.profile.heat
+            << ", integrate " << r.profile.integrate << " (neighbour lists built "
+            << r.neighbour_builds << " times)\n"
+            << "output: " << output_dir << "/\n"
+            << "  droplet.pvd          open in ParaView (particles over time + surfaces)\n"
+            << "  frames/frame_*.vtp   particles: temperature, velocity, density, pressure,\n"
+            << "                       neighbour_count, wall_* (distance -1: none near),\n"
+            << "                       in_contact, tension, drop_label, id\n"
+            << "  surfaces.vtp         the solid surfaces\n"
+            << "  series.csv           one row per frame (measure again: droplet measure "
+            << output_dir << ")\n"
+            << "  scene.yaml           the scene as run (rerun: droplet run " << output_dir
+            << "/scene.yaml)\n"
+            << "  checkpoint.bin       the last state (go on: droplet resume " << output_dir
+            << " --set time.end=T)\n";
+  if (options.images) {
+    std::cout << "  images/frame_*.png   pseudo-colour pictures, one per frame (--color-by: "
+              << options.images->color_by << ")\n";
+  }
+  std::cout << "pictures: droplet render " << output_dir
+            << " --images --surfaces --povray --plots   (water surfaces, POV-Ray, plots)\n";
+}
+
+// Runs `body`, turning what it throws into a message and an exit code.
+template <typename F>
+int with_exit_codes(const std::string& output_dir, F&& body) {
   using namespace droplet;
   try {
-    const auto overrides = droplet::scenes::parse_overrides(sets);
-    scenes::Scene scene =
-        scene_file.empty() ? scenes::default_scene(overrides) : scenes::load_scene(scene_file, overrides);
-    // One folder inside droplet-out/, whatever the name holds ("../x", "/", "..").
-    if (output_dir.empty()) output_dir = "droplet-out/" + droplet::safe_path_component(scene.name);
-    std::cout << "scene: " << (scene_file.empty() ? "built-in default (" + scene.name + ")" : scene_file)
-              << "\n";
-    resolve_calibration(scene, std::cout);  // surfaces[i].contact_angle_deg: c from the cache
-    RunOptions options;
-    options.output_dir = output_dir;
-    options.progress = !quiet;
-    options.overwrite = overwrite;
-    options.images = render_commands.run_images();
-    const RunResult r = run_scene(scene, options, std::cout);
-    const FrameSummary& f = r.final_frame;
-    std::cout << "done: t = " << f.time << " s, " << r.steps << " steps, " << r.frames
-              << " frames in " << r.wall_seconds << " s wall\n"
-              << "final: particles " << f.particles << ", evaporated " << f.evaporated
-              << ", left domain " << f.left_domain;
-    if (f.particles == 0) {
-      std::cout << " (no drop left to measure)\n";
-    } else {
-      std::cout << ", mean temperature " << f.temp_mean << " degC, centroid ["
-                << f.centroid.transpose() << "] m\n"
-                << "final drop: contact angle " << f.drop.contact_angle_deg
-                << " deg (advancing " << f.drop.advancing_deg << ", receding "
-                << f.drop.receding_deg << " deg), base radius " << f.drop.base_radius
-                << " m, height " << f.drop.height << " m, wetted area " << f.drop.wetted_area
-                << " m^2, volume " << f.drop.volume << " m^3\n";
-    }
-    std::cout << "time step set by:";
-    for (std::size_t l = 0; l < kTimeStepLimits; ++l) {
-      if (r.limit_counts[l] == 0) continue;
-      std::cout << " " << time_step_limit_name(static_cast<TimeStepLimit>(l)) << " "
-                << r.limit_counts[l] << " steps ("
-                << 100.0 * static_cast<double>(r.limit_counts[l]) / std::max(1L, r.steps) << " %)";
-    }
-    std::cout << "\n";
-    std::cout << "stage seconds: contact " << r.profile.contact << ", neighbours "
-              << r.profile.neighbours << ", density " << r.profile.density << ", tension "
-              << r.profile.tension << ", forces " << r.profile.forces << ", heat " << r.profile.heat
-              << ", integrate " << r.profile.integrate << " (neighbour lists built "
-              << r.neighbour_builds << " times)\n"
-              << "output: " << output_dir << "/\n"
-              << "  droplet.pvd          open in ParaView (particles over time + surfaces)\n"
-              << "  frames/frame_*.vtp   particles: temperature, velocity, density, pressure,\n"
-              << "                       neighbour_count, wall_* (distance -1: none near),\n"
-              << "                       in_contact, tension, drop_label, id\n"
-              << "  surfaces.vtp         the solid surfaces\n"
-              << "  series.csv           one row per frame (measure again: droplet measure "
-              << output_dir << ")\n"
-              << "  scene.yaml           the scene as run (rerun: droplet run " << output_dir
-              << "/scene.yaml)\n";
-    if (options.images) {
-      std::cout << "  images/frame_*.png   pseudo-colour pictures, one per frame (--color-by: "
-                << options.images->color_by << ")\n";
-    }
-    std::cout << "pictures: droplet render " << output_dir
-              << " --images --surfaces --povray --plots   (water surfaces, POV-Ray, plots)\n";
-    return 0;
+    return body();
+  } catch (const Interrupted& e) {
+    std::cerr << "\n" << e.what() << "; go on with: droplet resume " << output_dir << "\n";
+    return kInterrupted;
   } catch (const scenes::SceneError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kBadInput;
@@ -114,6 +114,50 @@ int run_command(const std::string& scene_file, std::string output_dir,
     std::cerr << "error: " << e.what() << "\n";
     return kBadInput;
   }
+}
+
+int run_command(const std::string& scene_file, std::string output_dir,
+                const std::vector<std::string>& sets, bool quiet, bool overwrite,
+                std::size_t max_particles, const droplet::RenderCommands& render_commands) {
+  using namespace droplet;
+  scenes::Scene scene;
+  try {
+    const auto overrides = droplet::scenes::parse_overrides(sets);
+    scene = scene_file.empty() ? scenes::default_scene(overrides) : scenes::load_scene(scene_file, overrides);
+  } catch (const scenes::SceneError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kBadInput;
+  }
+  // One folder inside droplet-out/, whatever the name holds ("../x", "/", "..").
+  if (output_dir.empty()) output_dir = "droplet-out/" + droplet::safe_path_component(scene.name);
+  return with_exit_codes(output_dir, [&] {
+    std::cout << "scene: " << (scene_file.empty() ? "built-in default (" + scene.name + ")" : scene_file)
+              << "\n";
+    resolve_calibration(scene, std::cout);  // surfaces[i].contact_angle_deg: c from the cache
+    RunOptions options;
+    options.output_dir = output_dir;
+    options.progress = !quiet;
+    options.overwrite = overwrite;
+    options.max_particles = max_particles;
+    options.images = render_commands.run_images();
+    const RunResult r = run_scene(scene, options, std::cout);
+    print_done(r, output_dir, options);
+    return 0;
+  });
+}
+
+int resume_command(const std::string& output_dir, const std::vector<std::string>& sets, bool quiet,
+                   std::size_t max_particles) {
+  using namespace droplet;
+  return with_exit_codes(output_dir, [&] {
+    RunOptions options;
+    options.output_dir = output_dir;
+    options.progress = !quiet;
+    options.max_particles = max_particles;
+    const RunResult r = resume_run(scenes::parse_overrides(sets), options, std::cout);
+    print_done(r, output_dir, options);
+    return 0;
+  });
 }
 
 int measure_command(const std::string& dir) {
@@ -151,6 +195,7 @@ int main(int argc, char** argv) {
   std::string scene_file, output_dir;
   std::vector<std::string> sets;
   bool quiet = false, overwrite = false;
+  std::size_t max_particles = 0;
   CLI::App* run = app.add_subcommand("run", "Run a scene (the built-in sliding, evaporating drop without one)");
   // No CLI11 file check: load_scene names an unreadable file and exits with kBadInput.
   run->add_option("scene", scene_file, "Scene file (YAML); omit for the built-in default");
@@ -158,10 +203,25 @@ int main(int argc, char** argv) {
   run->add_option("--set", sets, "Override a scene field: key=value, e.g. surfaces.0.slope_deg=45")
       ->take_all();
   run->add_flag("-q,--quiet", quiet, "No progress bar");
+  run->add_option("--max-particles", max_particles,
+                  "Run scenes that seed up to this many particles (default: as many as half the "
+                  "machine's memory holds, about 2 kB each)");
   run->add_flag("--overwrite", overwrite,
                 "Replace an earlier run in the output folder (all its frames, images, measures.csv, ...)");
   // `render`, `plot` and run's --images (cli/render_commands.cpp).
   droplet::RenderCommands render_commands(app, *run);
+
+  std::string resume_dir;
+  std::vector<std::string> resume_sets;
+  bool resume_quiet = false;
+  std::size_t resume_max_particles = 0;
+  CLI::App* resume = app.add_subcommand(
+      "resume", "Go on with a stopped or finished run from OUTDIR/checkpoint.bin, bit for bit as if never stopped");
+  resume->add_option("outdir", resume_dir, "Output folder of the run")->required();
+  resume->add_option("--set", resume_sets, "time.end=T: run on to a later end (nothing else may change)")
+      ->take_all();
+  resume->add_flag("-q,--quiet", resume_quiet, "No progress bar");
+  resume->add_option("--max-particles", resume_max_particles, "As for run");
 
   CLI::App* print = app.add_subcommand("default-scene", "Print the built-in default scene as YAML");
 
@@ -211,11 +271,12 @@ int main(int argc, char** argv) {
   if (*inspect_app)
     return droplet::inspect_command(inspect_file, inspect_units, inspect_up_axis, std::cout, std::cerr);
   if (*measure) return measure_command(measure_dir);
+  if (*resume) return resume_command(resume_dir, resume_sets, resume_quiet, resume_max_particles);
   if (const auto code = render_commands.dispatch()) return *code;
   if (*calibrate_app) {
     return calibrate(calibrate_scene, calibrate_sets,
                      angle_option->count() > 0 ? std::optional<double>(contact_angle) : std::nullopt,
                      recalibrate);
   }
-  return run_command(scene_file, output_dir, sets, quiet, overwrite, render_commands);
+  return run_command(scene_file, output_dir, sets, quiet, overwrite, max_particles, render_commands);
 }

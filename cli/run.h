@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <iosfwd>
 #include <optional>
+#include <stdexcept>
+#include <vector>
 
 #include "cli/output.h"
 #include "cli/render.h"
@@ -16,6 +18,7 @@ struct RunOptions {
   std::filesystem::path output_dir;
   bool progress = true;        // a progress line on stderr
   bool overwrite = false;      // replace an earlier run in output_dir (else it is refused)
+  std::size_t max_particles = 0;  // refuse scenes seeding more (0: half the memory, cli/setup.h)
   std::optional<ImageOptions> images;  // a PNG of each frame as it is written (cli/render.h)
 };
 
@@ -31,7 +34,22 @@ struct RunResult {
   double image_seconds = 0;    // wall time they took, s (included in wall_seconds)
 };
 
-// Throws scenes::SceneError, collision::MeshError, SimulationError, std::runtime_error (I/O).
+// SIGINT or SIGTERM stopped the run after a step; a checkpoint was written (exit code 130).
+struct Interrupted : std::runtime_error {
+  Interrupted(int signal_number, double time, long steps);
+  int signal;
+};
+
+// Throws scenes::SceneError, collision::MeshError, SimulationError, OutputError, EarlierRunError,
+// Interrupted, std::runtime_error. Writes a checkpoint every time.checkpoint_interval, on
+// SIGINT / SIGTERM and at the end (cli/checkpoint.h).
 RunResult run_scene(const scenes::Scene& scene, const RunOptions& options, std::ostream& log);
+
+// `droplet resume OUTDIR`: goes on from options.output_dir/checkpoint.bin with the scene it
+// holds, to the same files bit for bit as a run never stopped. `overrides` may set time.end
+// only. Throws CheckpointError for a missing or foreign checkpoint, a changed scene.yaml or
+// mesh, besides what run_scene throws.
+RunResult resume_run(const std::vector<scenes::Override>& overrides, const RunOptions& options,
+                     std::ostream& log);
 
 }  // namespace droplet

@@ -1,9 +1,16 @@
 #include "cli/setup.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <functional>
+#include <limits>
+#include <numbers>
+#include <sstream>
 #include <string>
 #include <utility>
+
+#include <unistd.h>
 
 #include "engine/seeding.h"
 
@@ -79,7 +86,62 @@ collision::MeshReport subset_report(const collision::TriangleMesh& subset, const
 
 }  // namespace
 
-BuiltScene build_scene(const scenes::Scene& scene, int slope_cells) {
+double estimated_particles(const scenes::Scene& scene) {
+  const double dx = scene.model.fluid.particle_spacing;
+  double total = 0.0;
+  for (const scenes::DropSpec& drop : scene.drops) {
+    if (drop.shape == scenes::DropSpec::Shape::sphere) {
+      const double sites = drop.radius / dx + 1.0;  // the sites of the rim's cells too
+      total += 4.0 / 3.0 * std::numbers::pi * sites * sites * sites;
+    } else {
+      total += std::floor(drop.box_size.x() / dx) * std::floor(drop.box_size.y() / dx) *
+               std::floor(drop.box_size.z() / dx);
+    }
+  }
+  return total;
+}
+
+std::size_t default_max_particles() {
+  const double memory = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGESIZE));
+  const double fit = 0.5 * memory / kBytesPerParticle;
+  return static_cast<std::size_t>(std::clamp(fit, 1e4, double(std::numeric_limits<std::int32_t>::max())));
+}
+
+namespace {
+
+void check_particle_budget(const scenes::Scene& scene, std::size_t max_particles) {
+  const double limit = double(max_particles > 0 ? std::min<std::size_t>(max_particles, std::numeric_limits<std::int32_t>::max())
+                                                : default_max_particles());
+  const double count = estimated_particles(scene);
+  if (count <= limit) return;
+  std::ostringstream text;
+  text.precision(3);
+  text << (scene.source.empty() ? std::string("<default scene>") : scene.source.string())
+       << ": drops would seed about " << count << " particles at fluid.particle_spacing = "
+       << scene.model.fluid.particle_spacing << " m (";
+  for (std::size_t i = 0; i < scene.drops.size(); ++i) {
+    const scenes::DropSpec& d = scene.drops[i];
+    text << (i ? ", " : "") << "drops[" << i << "].";
+    if (d.shape == scenes::DropSpec::Shape::sphere) {
+      text << "radius = " << d.radius << " m";
+    } else {
+      text << "size = [" << d.box_size.x() << ", " << d.box_size.y() << ", " << d.box_size.z() << "] m";
+    }
+  }
+  text << "), about " << count * kBytesPerParticle / 1e9 << " GB; the limit is " << limit
+       << " particles (" << (max_particles > 0 ? "--max-particles" : "half of this machine's memory")
+       << (max_particles > 0 && max_particles > std::size_t(std::numeric_limits<std::int32_t>::max())
+               ? ", at most 2^31 - 1"
+               : "")
+       << "); expected a larger fluid.particle_spacing or smaller drops, or --max-particles N to "
+          "run it anyway";
+  throw scenes::SceneError(text.str());
+}
+
+}  // namespace
+
+BuiltScene build_scene(const scenes::Scene& scene, int slope_cells, std::size_t max_particles) {
+  check_particle_budget(scene, max_particles);  // before any allocation
   BuiltScene built;
   Model model = scene.model;  // model.surfaces: one per built surface (material overrides split)
   model.surfaces.clear();
@@ -97,6 +159,16 @@ BuiltScene build_scene(const scenes::Scene& scene, int slope_cells) {
                               ": surfaces[" + std::to_string(i) + "].";
     try {
       collision::ImportedMesh imported = import_surface(spec, slope_cells);
+      // After the surface's own rotation and position (a slope's length, a far position).
+      if (spec.kind == scenes::SurfaceSpec::Kind::mesh) {
+        collision::check_coordinate_range(imported.mesh, spec.mesh.string());
+      } else {
+        try {
+          collision::check_coordinate_range(imported.mesh, "the plate of length, width, position");
+        } catch (const collision::MeshError& e) {
+          throw scenes::SceneError(where.substr(0, where.size() - 1) + ": " + e.what());
+        }
+      }
       if (spec.material_overrides.empty()) {
         add(std::move(imported.mesh), std::move(imported.report), spec.material, i);
         continue;

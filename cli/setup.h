@@ -25,9 +25,24 @@ struct BuiltScene {
 // Cells per side of a generated slope plate (2 triangles each): 8 x 8 = 128 triangles.
 inline constexpr int kSlopePlateCells = 8;
 
+// Memory a particle takes in a run, all arrays, neighbour lists and scratch together: 1.5 kB
+// measured (maximum resident size of runs of 4169 and 33401 particles), rounded up.
+inline constexpr double kBytesPerParticle = 2048;
+
+// The particles the drops of `scene` seed at most (a lattice site per dx^3 within each sphere
+// or box, none taken away by surfaces), computed without seeding them.
+double estimated_particles(const scenes::Scene& scene);
+// Half of this machine's memory at kBytesPerParticle each, at most 2^31 - 1 (the neighbour
+// lists index particles with 32 bits).
+std::size_t default_max_particles();
+
 // Throws scenes::SceneError (bad parameters) or collision::MeshError (bad mesh file).
 // `slope_cells` only changes how finely slope plates are cut (`droplet bench --plate-cells`).
-BuiltScene build_scene(const scenes::Scene& scene, int slope_cells = kSlopePlateCells);
+// Before anything is built or seeded, a scene whose drops would seed more than `max_particles`
+// (0: default_max_particles()) is refused with a SceneError naming the count, the memory, the
+// limit and the override (`--max-particles`).
+BuiltScene build_scene(const scenes::Scene& scene, int slope_cells = kSlopePlateCells,
+                       std::size_t max_particles = 0);
 
 // The triangle mesh of one surface of a scene, transformed into place, with its report.
 // A mesh error is a collision::MeshError naming the file (a MeshSelectionError for parts /

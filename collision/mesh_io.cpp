@@ -243,6 +243,11 @@ RawScene import_raw(const std::filesystem::path& path, double timeout_seconds) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) fail(where, "file not found");
   if (!std::filesystem::is_regular_file(path, ec)) fail(where, "not a regular file");
+  // The importer's tree and the triangles sent back each take several times the file.
+  constexpr std::uintmax_t kMaxMeshBytes = std::uintmax_t(2) << 30;
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > kMaxMeshBytes)
+    fail(where, "is " + std::to_string(bytes) + " bytes, more than the 2 GiB a mesh file can be");
 
   ChildOutcome child;
   try {
@@ -316,7 +321,10 @@ class Welder {
   using Key = std::array<std::int64_t, 3>;
   struct Hash {
     std::size_t operator()(const Key& k) const {
-      return std::size_t(k[0] * 73856093LL ^ k[1] * 19349663LL ^ k[2] * 83492791LL);
+      // Unsigned: the products wrap (a signed overflow here was undefined behaviour, found by
+      // fuzz/fuzz_mesh.cpp).
+      return std::size_t(std::uint64_t(k[0]) * 73856093u ^ std::uint64_t(k[1]) * 19349663u ^
+                         std::uint64_t(k[2]) * 83492791u);
     }
   };
   Key key(const Vec3& v) const {
@@ -395,9 +403,30 @@ MeshReport analyse_mesh(const TriangleMesh& mesh) {
   return r;
 }
 
+namespace {
+
+ImportedMesh finish_import(RawScene raw, const std::string& where, const MeshImportOptions& options);
+
+}  // namespace
+
+ImportedMesh detail::import_from_message(const std::string& where, const std::string& data,
+                                         const MeshImportOptions& options) {
+  return finish_import(decode(where, data), where, options);
+}
+
+std::string detail::import_message_in_process(const std::filesystem::path& path) {
+  return import_in_child(path.string());
+}
+
 ImportedMesh import_mesh(const std::filesystem::path& path, const MeshImportOptions& options) {
-  RawScene raw = import_raw(path, options.timeout_seconds);
-  const std::string where = path.string();
+  ImportedMesh out = finish_import(import_raw(path, options.timeout_seconds), path.string(), options);
+  out.mesh.name = path.stem().string();
+  return out;
+}
+
+namespace {
+
+ImportedMesh finish_import(RawScene raw, const std::string& where, const MeshImportOptions& options) {
   if (!(options.scale > 0) || !std::isfinite(options.scale))
     fail(where, "the scale must be a positive finite number");
 
@@ -437,15 +466,20 @@ ImportedMesh import_mesh(const std::filesystem::path& path, const MeshImportOpti
     if (!raw.vertices[v].allFinite()) fail(where, "a vertex is not finite after scaling to metres");
     if (used[v]) lo = lo.cwiseMin(raw.vertices[v]), hi = hi.cwiseMax(raw.vertices[v]);
   }
+  check_coordinate_range(raw.vertices, used, where);
 
   ImportedMesh out;
   MeshReport& report = out.report;
   TriangleMesh& mesh = out.mesh;
-  mesh.name = path.stem().string();
   mesh.part_names = raw.part_names;
   mesh.material_names = raw.material_names;
   const double diagonal = std::isfinite(lo.x()) ? (hi - lo).norm() : 0.0;
   report.weld_tolerance = kWeldRelativeTolerance * diagonal;
+  // Cells of the tolerance must be countable in 62 bits for every vertex (the cast of a larger
+  // cell index to an integer is undefined): a mesh far smaller than its distance from the
+  // origin has nothing to weld within round-off, so it is welded exactly (found by fuzz_mesh).
+  const double reach = std::isfinite(lo.x()) ? std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff()) : 0.0;
+  if (!(reach / report.weld_tolerance < 0x1p62)) report.weld_tolerance = 0.0;
 
   // Weld the used vertices, then drop triangles without area.
   Welder welder(report.weld_tolerance);
@@ -504,6 +538,8 @@ ImportedMesh import_mesh(const std::filesystem::path& path, const MeshImportOpti
   for (const int p : mesh.part) ++report.parts[std::size_t(p)].triangles;
   return out;
 }
+
+}  // namespace
 
 TriangleMesh load_mesh(const std::filesystem::path& path, const MeshImportOptions& options) {
   return import_mesh(path, options).mesh;

@@ -2,7 +2,10 @@
 #pragma once
 
 #include <cstddef>
+#include <filesystem>
 #include <string>
+
+#include "collision/triangle_mesh.h"
 
 namespace droplet::collision::detail {
 
@@ -10,5 +13,15 @@ namespace droplet::collision::detail {
 // MeshError "<where>: ..." for an error message, and "<where>: the importer sent back
 // malformed data (...)" for anything that is not a complete, consistent message.
 std::size_t decode_import_message(const std::string& where, const std::string& data);
+
+// What import_mesh does once the child has answered: decode `data`, then select the parts and
+// materials, scale, turn, weld, drop degenerate triangles and report (the fuzzer's way in:
+// fuzz/fuzz_mesh.cpp; the bytes a crashed or compromised importer could send).
+ImportedMesh import_from_message(const std::string& where, const std::string& data,
+                                 const MeshImportOptions& options);
+
+// The message the child sends for `path`, made in this process (assimp runs here: for making
+// the fuzzer's seeds from known good files only).
+std::string import_message_in_process(const std::filesystem::path& path);
 
 }  // namespace droplet::collision::detail

@@ -5,9 +5,46 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <sstream>
 #include <utility>
 
 namespace droplet::collision {
+
+std::string MeshError::printable_text(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if ((u < 0x20 && c != '\n' && c != '\t') || u == 0x7f) {
+      const char* digits = "0123456789abcdef";
+      out += "\\x";
+      out += digits[u >> 4];
+      out += digits[u & 15];
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+void check_coordinate_range(const TriangleMesh& mesh, const std::string& where) {
+  check_coordinate_range(mesh.vertices, std::vector<bool>(mesh.vertices.size(), true), where);
+}
+
+void check_coordinate_range(const std::vector<Vec3>& vertices, const std::vector<bool>& used,
+                            const std::string& where) {
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    if (!used[i]) continue;
+    const Vec3& v = vertices[i];
+    if (v.allFinite() && v.cwiseAbs().maxCoeff() <= kMaxSurfaceCoordinate) continue;
+    std::ostringstream text;
+    text.precision(17);
+    text << where << ": vertex " << i << " is at (" << v.x() << ", " << v.y() << ", " << v.z()
+         << ") m, beyond +-" << kMaxSurfaceCoordinate
+         << " m; expected every coordinate within it (far out, distances lose the precision a "
+            "drop needs; check the mesh's units / scale, or the surface's length, width, position)";
+    throw MeshError(text.str());
+  }
+}
 
 namespace {
 

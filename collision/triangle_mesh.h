@@ -31,9 +31,26 @@ struct TriangleMesh {
 };
 
 // Thrown for any mesh that cannot be used; what() names the file and the reason.
+// what() names the file; control bytes of names from the file (a part named "a\0b") are
+// written as \xNN, so that no NUL cuts the message short.
 struct MeshError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  explicit MeshError(const std::string& what) : std::runtime_error(printable_text(what)) {}
+  static std::string printable_text(const std::string& text);
 };
+
+// m: the largest coordinate a surface vertex may have. Distances near a vertex carry a round-off
+// of about |coordinate| x 2.2e-16, 2e-10 m here: 1e-6 of a 0.1 mm particle spacing. Far beyond
+// it the answers lose the precision a drop needs, and the two broad phases no longer agree (a
+// 1e30 m triangle: Bullet let all 406 particles of a drop through it, FCL held them).
+constexpr double kMaxSurfaceCoordinate = 1e6;
+
+// Throws MeshError "<where>: vertex i is at (x, y, z) m, beyond +-1e6 m ..." for the first
+// vertex with a coordinate beyond kMaxSurfaceCoordinate (or not finite).
+void check_coordinate_range(const TriangleMesh& mesh, const std::string& where);
+// The same over `vertices[i]` where `used[i]` (import_mesh: before welding, whose tolerance a
+// vertex far out would blow up).
+void check_coordinate_range(const std::vector<Vec3>& vertices, const std::vector<bool>& used,
+                            const std::string& where);
 
 // A rectangular plate of `length` (down-slope, x before tilting) by `width` (y), centred at
 // `centre`, tilted about the y axis so that it descends towards +x by `slope_deg` degrees.

@@ -2,13 +2,15 @@
 
 #include <limits>
 
+#include "engine/state_io.h"
+
 namespace droplet {
 
 namespace {
 
-// Every per-particle array, so resize and erase can never forget one.
-template <typename F>
-void for_each_field(Particles& p, F&& f) {
+// Every per-particle array, so resize, erase and checkpoints can never forget one.
+template <typename P, typename F>
+void for_each_field(P& p, F&& f) {
   f(p.position);
   f(p.velocity);
   f(p.acceleration);
@@ -57,6 +59,19 @@ void Particles::add(const Vec3& x, const Vec3& v, double temperature_c) {
   // Far from everywhere, so the first contact stage looks its triangles up.
   probe_anchor[i] = Vec3::Constant(std::numeric_limits<double>::max());
   probe_candidates[i] = {};
+}
+
+void Particles::save(StateWriter& out) const {
+  for_each_field(*this, [&](const auto& field) { out.array(field); });
+  out.value(next_id);
+}
+
+void Particles::restore(StateReader& in) {
+  for_each_field(*this, [&](auto& field) { in.array(field); });
+  in.value(next_id);
+  bool same_length = true;
+  for_each_field(*this, [&](const auto& field) { same_length = same_length && field.size() == size(); });
+  if (!same_length) in.fail("particle arrays of different lengths");
 }
 
 std::size_t Particles::erase_if(std::span<const std::uint8_t> remove) {

@@ -10,6 +10,9 @@
 
 namespace droplet {
 
+class StateReader;
+class StateWriter;
+
 struct Particles {
   std::vector<Vec3> position;        // m
   std::vector<Vec3> velocity;        // m/s
@@ -43,6 +46,10 @@ struct Particles {
   // Removes every particle whose flag is set, keeping the order of the rest (all fields in step).
   // Returns how many were removed.
   std::size_t erase_if(std::span<const std::uint8_t> remove);
+  // Every array (the same list resize and erase_if go through) and next_id, for a checkpoint
+  // (engine/state_io.h): a field added to that list is saved and restored with no more code.
+  void save(StateWriter& out) const;
+  void restore(StateReader& in);  // throws StateError for arrays of another layout or length
 };
 
 }  // namespace droplet

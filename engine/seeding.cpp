@@ -1,6 +1,8 @@
 #include "engine/seeding.h"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace droplet {
 
@@ -13,12 +15,22 @@ bool clear_of_solids(const Vec3& x, const collision::ContactBackend* solids, dou
   return probe.surface < 0 || probe.signed_distance >= keep_out;
 }
 
+// Lattice sites per axis, checked before it is made an int (radius 1e308 overflowed it:
+// undefined behaviour). 2^20 sites per axis is 10^18 sites, far past any memory.
+int sites_per_axis(double extent, double spacing, const char* what) {
+  const double sites = std::floor(extent / spacing);
+  if (!(sites >= 0.0 && sites <= double(1 << 20)))
+    throw std::invalid_argument(std::string(what) + " / spacing = " + std::to_string(extent / spacing) +
+                                " lattice sites per axis; expected at most 2^20");
+  return static_cast<int>(sites);
+}
+
 }  // namespace
 
 std::size_t seed_sphere(const Vec3& centre, double radius, double spacing, const Vec3& velocity,
                         double temperature_c, const collision::ContactBackend* solids,
                         double keep_out, Particles& p) {
-  const int m = static_cast<int>(std::floor(radius / spacing));
+  const int m = sites_per_axis(radius, spacing, "seed_sphere: radius");
   std::size_t added = 0;
   for (int z = -m; z <= m; ++z)
     for (int y = -m; y <= m; ++y)
@@ -36,7 +48,9 @@ std::size_t seed_sphere(const Vec3& centre, double radius, double spacing, const
 std::size_t seed_box(const Vec3& centre, const Vec3& size, double spacing, const Vec3& velocity,
                      double temperature_c, const collision::ContactBackend* solids,
                      double keep_out, Particles& p) {
-  const Eigen::Vector3i cells = (size / spacing).array().floor().cast<int>();
+  const Eigen::Vector3i cells(sites_per_axis(size.x(), spacing, "seed_box: size x"),
+                              sites_per_axis(size.y(), spacing, "seed_box: size y"),
+                              sites_per_axis(size.z(), spacing, "seed_box: size z"));
   const Vec3 corner = centre - 0.5 * spacing * cells.cast<double>();
   std::size_t added = 0;
   for (int z = 0; z < cells.z(); ++z)

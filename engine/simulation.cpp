@@ -37,6 +37,20 @@ Model with_tension_in_newtons(Model model) {
   return model;
 }
 
+// The fastest a particle of a droplet scene can physically move, from energy: its start speed,
+// a fall across the whole domain, and all the surface energy of a drop of one particle turned
+// into its speed (water, sigma / rho = 0.0728 / 1000 m^3/s^2: v^2 = 12 sigma / (rho dx)); five
+// times that for the transients of the numerics. model.tension_c = 1 sent the default drop's
+// particles out of the domain at 19 m/s (the bound is 11 m/s there).
+double physical_speed_bound(const Model& model, const Particles& initial) {
+  double start2 = 0.0;
+  for (const Vec3& v : initial.velocity) start2 = std::max(start2, v.squaredNorm());
+  const double fall2 = 2.0 * model.fluid.gravity.norm() * (model.domain_max - model.domain_min).norm();
+  constexpr double kWaterTensionPerDensity = 0.0728 / 1000.0;  // m^3/s^2
+  const double capillary2 = 12.0 * kWaterTensionPerDensity / model.fluid.particle_spacing;
+  return 5.0 * std::sqrt(start2 + fall2 + capillary2);
+}
+
 }  // namespace
 
 Simulation::Simulation(Model model, std::unique_ptr<collision::ContactBackend> solids,
@@ -49,7 +63,8 @@ Simulation::Simulation(Model model, std::unique_ptr<collision::ContactBackend> s
       particles_(std::move(initial)),
       surface_tension_(equivalent_surface_tension(model_, constants_, cohesion_)),
       capillary_dt_(droplet::capillary_time_step(model_, surface_tension_)),
-      initial_count_(particles_.size()) {
+      initial_count_(particles_.size()),
+      speed_bound_(physical_speed_bound(model_, particles_)) {
   if (solids_ && solids_->surface_count() != model_.surfaces.size()) {
     throw std::invalid_argument("Simulation: one SurfaceMaterial per collision surface expected");
   }
@@ -86,6 +101,58 @@ void Simulation::step() {
   last_dt_ = dt;
   ++steps_;
   check_state();
+}
+
+// What outlives a step. Every Particles array (Particles::save goes through the one list of
+// fields); the clock and counters; the heat totals; the Verlet lists' build positions and
+// whether they still stand; the time-step limit counters. Not saved, because every step makes them before it reads them:
+// neighbours_ (filtered from the wide lists in find_neighbours), net_tension_, the scratch
+// buffers, previous_position_ (drift), erase_flags_, grid_; nor what the constructor derives
+// from the model and the seeded drops (constants_, cohesion_, surface_tension_c_, speed_bound_,
+// surface_tension_, capillary_dt_),
+// nor profile_ (wall-clock times). A new member that a later step reads goes here and in
+// restore_state, in the same order; tests/test_checkpoint.cpp fails on one left out.
+void Simulation::save_state(StateWriter& out) const {
+  particles_.save(out);
+  out.value(time_);
+  out.value(last_dt_);
+  out.value(steps_);
+  out.value(initial_count_);
+  out.value(evaporated_);
+  out.value(left_domain_);
+  out.value(heat_total_);
+  out.value(neighbour_builds_);
+  out.value(last_limit_);
+  out.value(limit_counts_);
+  out.value(lists_valid_);
+  out.array(listed_position_);
+}
+
+void Simulation::restore_state(StateReader& in) {
+  particles_.restore(in);
+  in.value(time_);
+  in.value(last_dt_);
+  in.value(steps_);
+  in.value(initial_count_);
+  in.value(evaporated_);
+  in.value(left_domain_);
+  in.value(heat_total_);
+  in.value(neighbour_builds_);
+  in.value(last_limit_);
+  in.value(limit_counts_);
+  in.value(lists_valid_);
+  in.array(listed_position_);
+  if (lists_valid_ && listed_position_.size() != particles_.size())
+    in.fail("Verlet list positions for another number of particles");
+  // The wide lists again, from the positions they were built at: NeighbourGrid::build is a
+  // function of the positions and the radius alone (its list order does not depend on the
+  // thread count), so these are the lists the run had, pair for pair and in the same order.
+  // Not counted in neighbour_builds_: the run being resumed counted them.
+  if (lists_valid_ && model_.fluid.neighbour_skin > 0.0) {
+    const double support = constants_.kernel.support();
+    grid_.build(listed_position_, support + model_.fluid.neighbour_skin * support, wide_neighbours_);
+  }
+  if (solids_ && solids_->surface_count() != model_.surfaces.size()) in.fail("another set of surfaces");
 }
 
 void Simulation::kick(double dt) {
@@ -219,8 +286,31 @@ void Simulation::remove_outside_domain() {
     }
   }
   if (outside > 0) {
+    check_leaving();
     left_domain_ += particles_.erase_if(erase_flags_);
     lists_valid_ = false;
+  }
+}
+
+// A particle may leave the domain (a drop sliding off a plate), but not as the debris of a
+// blow-up: not with a non-finite position or velocity, nor faster than speed_bound() (the
+// check at the end of the step never sees a particle erased during it).
+void Simulation::check_leaving() const {
+  const Particles& p = particles_;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!erase_flags_[i]) continue;
+    const double speed = p.velocity[i].norm();
+    if (p.position[i].allFinite() && std::isfinite(speed) && speed <= speed_bound_) continue;
+    std::ostringstream message;
+    message << "simulation blew up at t = " << time_ << " s (step " << steps_ << "): particle "
+            << p.id[i] << " left the domain at (" << p.position[i].transpose() << ") m with speed "
+            << speed << " m/s (bound " << speed_bound_
+            << " m/s, from the start speeds, a fall across the domain and capillary speeds)";
+    std::size_t leaving = 0;
+    for (std::size_t k = 0; k < p.size(); ++k) leaving += erase_flags_[k];
+    message << "; " << leaving << " of " << p.size() << " particles left in this step"
+            << " (check model.tension_c, fluid.gravity, fluid.rest_density, fluid.sound_speed)";
+    throw SimulationError(message.str());
   }
 }
 
@@ -305,8 +395,9 @@ void Simulation::heat_and_evaporate(double dt) {
 
 void Simulation::check_state() const {
   const Particles& p = particles_;
-  // Beyond a few times the sound speed the weakly compressible model no longer holds.
-  const double speed_limit = 10.0 * constants_.sound_speed;
+  // Beyond a few times the sound speed the weakly compressible model no longer holds, and beyond
+  // the physical bound no droplet moves.
+  const double speed_limit = std::min(10.0 * constants_.sound_speed, speed_bound_);
   auto bad_field = [&](std::size_t i) -> const char* {
     if (!p.position[i].allFinite()) return "position";
     if (!p.velocity[i].allFinite() || p.velocity[i].norm() > speed_limit) return "velocity";
@@ -333,8 +424,10 @@ void Simulation::check_state() const {
   message << "simulation blew up at t = " << time_ << " s (step " << steps_ << "): particle "
           << p.id[i] << " has " << field << " = " << value;
   if (field == "velocity") {
-    message << " m/s (limit " << speed_limit
-            << " m/s = 10 x sound speed); the time step or the forces are too large"
+    message << " m/s (limit " << speed_limit << " m/s: the least of 10 x the sound speed, "
+            << 10.0 * constants_.sound_speed << " m/s, and the physical bound " << speed_bound_
+            << " m/s) at (" << p.position[i].transpose()
+            << ") m; the time step or the forces are too large"
                " (check model.tension_c, fluid.sound_speed, fluid.cfl)";
   }
   throw SimulationError(message.str());

@@ -13,6 +13,7 @@
 #include "engine/particles.h"
 #include "engine/sph.h"
 #include "engine/time_step.h"
+#include "engine/state_io.h"
 
 namespace droplet {
 
@@ -39,6 +40,12 @@ class Simulation {
   // Advances by one adaptive time step.
   void step();
 
+  // All the state a later step reads, for a checkpoint (cli/checkpoint.h): restored into a
+  // Simulation made from the same scene, it steps on to the same bits as this one. THE place to
+  // extend when a member that outlives a step is added (docs/architecture.md, "Checkpoints").
+  void save_state(StateWriter& out) const;
+  void restore_state(StateReader& in);  // throws StateError
+
   const Model& model() const { return model_; }
   const SphConstants& constants() const { return constants_; }
   const Particles& particles() const { return particles_; }
@@ -54,6 +61,8 @@ class Simulation {
   std::size_t evaporated() const { return evaporated_; }   // erased by Step 6
   std::size_t left_domain() const { return left_domain_; } // removed outside the domain box
   const HeatFlow& heat_total() const { return heat_total_; }
+  // m/s: a particle faster than this has blown up (check_state, remove_outside_domain).
+  double speed_bound() const { return speed_bound_; }
   const StageProfile& profile() const { return profile_; }
   // N/m, the surface tension the tension form amounts to (0: none), and the capillary limit on
   // the time step it sets, s (+inf: none) (engine/time_step.h).
@@ -72,6 +81,7 @@ class Simulation {
   void compute_forces();
   void heat_and_evaporate(double dt);
   void check_state() const;
+  void check_leaving() const;
 
   Model model_;
   SphConstants constants_;
@@ -105,6 +115,7 @@ class Simulation {
   std::size_t evaporated_ = 0;
   std::size_t left_domain_ = 0;
   HeatFlow heat_total_;
+  double speed_bound_ = 0.0;  // m/s, from the initial state and the model (constant)
   StageProfile profile_;
 };
 

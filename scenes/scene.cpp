@@ -188,6 +188,24 @@ struct Context {
   }
 };
 
+// A message as printable text: a NUL would cut it short (what() is a C string), other control
+// bytes garble the terminal; each becomes \xNN, as the name or value holds it.
+std::string printable(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    if ((static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t') || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+[[noreturn]] void throw_scene_error(const std::string& message) { throw SceneError(printable(message)); }
+
 [[noreturn]] void fail_at(const Context& ctx, const Path& path, int line, const std::string& what) {
   if (const std::string* key = ctx.override_for(path)) {
     const std::string field = file_style(path);
@@ -196,14 +214,14 @@ struct Context {
       if (!dotted.empty()) dotted += ".";
       dotted += st.index >= 0 ? std::to_string(st.index) : st.key;
     }
-    if (dotted == *key) throw SceneError("--set " + *key + ": " + what);
-    throw SceneError("--set " + *key + ": " + field + ": " + what);
+    if (dotted == *key) throw_scene_error("--set " + *key + ": " + what);
+    throw_scene_error("--set " + *key + ": " + field + ": " + what);
   }
   std::string msg = ctx.source + ":";
   if (line > 0) msg += std::to_string(line) + ":";
   msg += " ";
   if (!path.empty()) msg += file_style(path) + ": ";
-  throw SceneError(msg + what);
+  throw_scene_error(msg + what);
 }
 
 int line_of(const YAML::Node& node, int fallback) {
@@ -816,6 +834,9 @@ const KeyTable<TimeSpec>& time_keys() {
       K::number("end", MEMBER(end), kPositive, "s", "simulated time to stop at"),
       K::number("output_interval", MEMBER(output_interval), kPositive, "s",
                 "simulated time between output frames"),
+      K::number("checkpoint_interval", MEMBER(checkpoint_interval), kNonNegative, "s",
+                "simulated time between checkpoints (`OUTDIR/checkpoint.bin`, for `droplet "
+                "resume`); 0 = only at the start, at the end and on Ctrl-C / SIGTERM"),
   };
   return table;
 }
@@ -1309,7 +1330,7 @@ bool is_index(const std::string& s) {
 }
 
 [[noreturn]] void override_error(const std::string& key, const std::string& what) {
-  throw SceneError("--set " + key + ": " + what);
+  throw_scene_error("--set " + key + ": " + what);
 }
 
 // Puts one `--set` value into the tree, creating missing maps on the way.
@@ -1338,8 +1359,9 @@ void apply_override(YAML::Node& root, const Override& o, Context& ctx) {
       const std::string here = file_style(path);
       if (!is_index(part))
         fail(here + " is a list; expected an index such as " + here + ".0, got " + part);
-      const std::size_t index = std::stoul(part);
-      if (index >= cur.size()) {
+      std::size_t index = 0;
+      const auto parsed = std::from_chars(part.data(), part.data() + part.size(), index);
+      if (parsed.ec != std::errc() || index >= cur.size()) {
         fail("there is no " + here + "[" + part + "] (the scene has " + std::to_string(cur.size()) +
              ")");
       }
@@ -1380,7 +1402,7 @@ std::vector<Override> parse_overrides(const std::vector<std::string>& sets) {
   for (const std::string& s : sets) {
     const auto eq = s.find('=');
     if (eq == std::string::npos || eq == 0) {
-      throw SceneError("--set " + s + ": expected key=value, e.g. surfaces.0.slope_deg=45");
+      throw_scene_error("--set " + s + ": expected key=value, e.g. surfaces.0.slope_deg=45");
     }
     overrides.emplace_back(s.substr(0, eq), s.substr(eq + 1));
   }
@@ -1395,19 +1417,19 @@ Scene parse_scene(const std::string& yaml_text, const std::filesystem::path& sou
   try {
     root = YAML::Load(yaml_text);
   } catch (const YAML::ParserException& e) {
-    throw SceneError(ctx.source + ":" + std::to_string(e.mark.line + 1) +
+    throw_scene_error(ctx.source + ":" + std::to_string(e.mark.line + 1) +
                      ": YAML syntax error: " + e.msg);
   } catch (const YAML::Exception& e) {
-    throw SceneError(ctx.source + ": YAML error: " + e.msg);
+    throw_scene_error(ctx.source + ": YAML error: " + e.msg);
   }
   if (root.IsNull()) {
-    throw SceneError(
+    throw_scene_error(
         ctx.source +
         ":1: the scene file is empty; expected a YAML map of scene fields "
         "(name, time, domain, fluid, air, model, drops, surfaces; see docs/scene-format.md)");
   }
   if (!root.IsMap()) {
-    throw SceneError(ctx.source + ":" + std::to_string(line_of(root, 1)) +
+    throw_scene_error(ctx.source + ":" + std::to_string(line_of(root, 1)) +
                      ": expected a YAML map of scene fields (name, time, domain, ...), got " +
                      describe(root));
   }
@@ -1418,22 +1440,34 @@ Scene parse_scene(const std::string& yaml_text, const std::filesystem::path& sou
     return scene;
   } catch (const YAML::Exception& e) {
     // Should not happen (every read is checked), but must not escape as a non-SceneError.
-    throw SceneError(ctx.source + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+    throw_scene_error(ctx.source + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
 }
 
 Scene load_scene(const std::filesystem::path& path, const std::vector<Override>& overrides) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw SceneError(path.string() + ": cannot read scene file (it is a directory)");
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (std::filesystem::is_directory(status)) {
+    throw_scene_error(path.string() + ": cannot read scene file (it is a directory)");
+  }
+  // A FIFO or a device would block the reader or never end.
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    throw_scene_error(path.string() + ": cannot read scene file (not a regular file: a FIFO, socket or device?)");
+  }
+  // A scene lists drops and surfaces (meshes are files of their own): 4 MiB is far more than
+  // any needs, and keeps the YAML tree (about 70 bytes per byte of text) within reason.
+  constexpr std::uintmax_t kMaxSceneBytes = std::uintmax_t(4) << 20;
+  if (std::filesystem::exists(status) && std::filesystem::file_size(path, ec) > kMaxSceneBytes) {
+    throw_scene_error(path.string() + ": scene file is " + std::to_string(std::filesystem::file_size(path, ec)) +
+                      " bytes, more than the 4 MiB a scene file can be");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    throw SceneError(path.string() + ": cannot read scene file (" + std::strerror(errno) + ")");
+    throw_scene_error(path.string() + ": cannot read scene file (" + std::strerror(errno) + ")");
   }
   std::ostringstream text;
   text << in.rdbuf();
-  if (in.bad()) throw SceneError(path.string() + ": cannot read scene file (read error)");
+  if (in.bad()) throw_scene_error(path.string() + ": cannot read scene file (read error)");
   return parse_scene(text.str(), path, overrides);
 }
 

@@ -71,6 +71,10 @@ struct CollisionSpec {
 struct TimeSpec {
   double end = 4.0;                // s, simulated time to stop at
   double output_interval = 0.05;   // s, simulated time between output frames
+  // s, simulated time between checkpoints (OUTDIR/checkpoint.bin, `droplet resume`); 0 = only
+  // at the end and on Ctrl-C / SIGTERM. Five frames of the default scene, about 10 s of its wall
+  // time: a killed run loses little, and writing one (about 700 bytes a particle) costs little.
+  double checkpoint_interval = 0.25;
   bool operator==(const TimeSpec&) const = default;
 };
 

@@ -88,7 +88,7 @@ TEST_F(CliOutput, SecondRunIsRefusedAndTouchesNothing) {
   const Result again = run(out, {"--set", "time.end=0.01"});
   EXPECT_EQ(again.exit_code, 1) << again;
   EXPECT_NE(again.err.find(out.string() + ": holds an earlier run (droplet.pvd, series.csv, "
-                                           "scene.yaml, surfaces.vtp, frames)"),
+                                           "scene.yaml, surfaces.vtp, checkpoint.bin, frames)"),
             std::string::npos)
       << again;
   EXPECT_NE(again.err.find("--overwrite"), std::string::npos) << again;
@@ -115,7 +115,7 @@ TEST_F(CliOutput, OverwriteLeavesNothingOfTheEarlierRun) {
   for (const auto& entry : fs::recursive_directory_iterator(out))
     left.push_back(fs::relative(entry.path(), out).string());
   std::sort(left.begin(), left.end());
-  EXPECT_EQ(left, (std::vector<std::string>{"droplet.pvd", "frames",
+  EXPECT_EQ(left, (std::vector<std::string>{"checkpoint.bin", "droplet.pvd", "frames",
                                             "frames/frame_00000.vtp", "frames/frame_00001.vtp",
                                             "scene.yaml", "series.csv", "surfaces.vtp"}));
 }

@@ -537,6 +537,41 @@ std::vector<std::pair<int, int>> sorted_pairs(const TriangleCandidates& c) {
   return pairs;
 }
 
+// The largest surface import and build_scene accept (kMaxSurfaceCoordinate): a triangle
+// reaching +-1e6 m. Both broad phases find it under a mm-sized drop and give the same bits; a
+// 1e30 m one (refused since) had Bullet let every particle through while FCL held them.
+TEST(CollisionBackends, FclAndBulletAgreeOnTheLargestAllowedTriangle) {
+  const double l = kMaxSurfaceCoordinate;
+  TriangleMesh big;
+  big.vertices = {Vec3(-l, -l, 0), Vec3(l, -l, 0), Vec3(0, l, 0)};
+  big.triangles = {Eigen::Vector3i(0, 1, 2)};
+  big.part = {0};
+  EXPECT_NO_THROW(check_coordinate_range(big, "big"));
+  const auto fcl = make_fcl_backend({big});
+  const auto bullet = make_bullet_backend({big});
+  for (int i = 0; i < 100; ++i) {
+    const Vec3 point(1e-3 * (i % 10 - 5), 1e-3 * (i / 10 - 5), 1e-4 * (i % 7 - 3));
+    const SurfaceProbe a = fcl->probe(point, 1e-3);
+    const SurfaceProbe b = bullet->probe(point, 1e-3);
+    ASSERT_EQ(a.surface, 0) << "point " << i;
+    ASSERT_EQ(b.surface, 0) << "point " << i;
+    EXPECT_EQ(a.signed_distance, b.signed_distance) << "point " << i;
+    EXPECT_EQ(a.normal, b.normal) << "point " << i;
+    EXPECT_NEAR(a.signed_distance, point.z(), 1e-9) << "point " << i;
+  }
+  TriangleMesh huge = big;
+  huge.vertices[1].x() = 1e30;
+  try {
+    check_coordinate_range(huge, "huge.obj");
+    ADD_FAILURE() << "a 1e30 m vertex was accepted";
+  } catch (const MeshError& e) {
+    EXPECT_NE(std::string(e.what()).find("huge.obj: vertex 1 is at (1e+30, -1000000, 0) m, beyond "
+                                         "+-1000000 m"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(CollisionBackends, FclAndBulletAgreeOnProbes) {
   for (const ComparisonCase& c : comparison_cases()) {
     SCOPED_TRACE(c.name);

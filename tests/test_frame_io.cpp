@@ -204,6 +204,11 @@ TEST_F(FrameIo, BrokenFramesAreErrorsNamingFileAndProblem) {
       frame.string() + ": point array 'wall_distance' holds 3 values, expected 4 (4 points x 1)");
   EXPECT_EQ(edited("NumberOfPoints=\"4\"", "NumberOfPoints=\"four\""),
             frame.string() + ": <Piece> has no valid NumberOfPoints");
+  // Was std::bad_alloc: the count is checked against the file before anything is allocated.
+  const std::string huge = edited("NumberOfPoints=\"4\"", "NumberOfPoints=\"99999999999\"");
+  EXPECT_TRUE(huge.starts_with(frame.string() + ": <Piece> NumberOfPoints=\"99999999999\" is more "
+                                                "than a file of "))
+      << huge;
 }
 
 TEST_F(FrameIo, SeriesPvdListsTheParticleFramesInOrder) {

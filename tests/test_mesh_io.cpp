@@ -242,6 +242,39 @@ TEST_F(MeshIo, NonFiniteCoordinates) {
                     "non-finite coordinate");
 }
 
+TEST_F(MeshIo, CoordinatesBeyondTheRangeAreRefusedAfterScaling) {
+  const std::string far = "v -1e30 0 0\nv 1e30 0 0\nv 0 1 0\nf 1 2 3\n";
+  // assimp reads floats: 1e30 as the nearest float.
+  expect_mesh_error(write("far.obj", far), "vertex 0 is at (-1.0000000150474662e+30, 0, 0) m, beyond +-1000000 m");
+  // 2e6 mm is 2 km: within the range once scaled to metres.
+  const std::string mm = "v -2e6 0 0\nv 2e6 0 0\nv 0 1 0\nf 1 2 3\n";
+  MeshImportOptions options;
+  options.scale = 0.001;
+  EXPECT_EQ(import_mesh(write("mm.obj", mm), options).mesh.triangles.size(), 1u);
+  expect_mesh_error(write("m.obj", mm), "beyond +-1000000 m");
+}
+
+// Found by fuzz/fuzz_mesh.cpp (fuzz/corpus/mesh/weld-hash-overflow.msg): a signed integer
+// overflow in the weld's cell hash (UBSan), from a mesh much smaller than its distance from the
+// origin. It is imported (welded exactly) or refused; under the sanitizers, without a report.
+TEST(MeshImportMessage, FuzzFindingsImportOrFailCleanly) {
+  const fs::path corpus = fs::path(DROPLET_SOURCE_DIR) / "fuzz" / "corpus" / "mesh";
+  for (const std::string name : {"weld-hash-overflow.msg"}) {
+    std::ifstream in(corpus / name, std::ios::binary);
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    const std::string input = bytes.str();
+    ASSERT_GT(input.size(), 1u) << name;
+    MeshImportOptions options;  // the option byte is 0: metres, z up, everything
+    try {
+      const ImportedMesh m = detail::import_from_message("x.obj", input.substr(1), options);
+      EXPECT_EQ(m.report.triangles, m.mesh.triangles.size()) << name;
+    } catch (const MeshError& e) {
+      EXPECT_TRUE(std::string(e.what()).starts_with("x.obj: ")) << e.what();
+    }
+  }
+}
+
 TEST_F(MeshIo, NoTriangles) {
   expect_mesh_error(write("lines.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\np 1\nl 1 2\nl 2 3\n"), "contains no triangles");
   // assimp itself rejects a mesh without faces.

@@ -338,7 +338,7 @@ TEST(SceneErrors, UnknownKeyNamesLineAndSuggests) {
   const std::string far = error_of("time: { end: 1, zzzzzz: 2 }\n");
   EXPECT_NE(
       far.find(
-          "scenes/x.yaml:1: time.zzzzzz: unknown field (expected one of: end, output_interval)"),
+          "scenes/x.yaml:1: time.zzzzzz: unknown field (expected one of: end, output_interval, checkpoint_interval)"),
       std::string::npos)
       << far;
   EXPECT_NE(error_of("drops:\n  - { radius: 1e-3, temprature: 3 }\n")
@@ -420,7 +420,7 @@ TEST(SceneErrors, BadValuesNameFileLineAndField) {
        "scenes/x.yaml:1: model.remove_net_tension: expected true or false, got \"maybe\""},
       {"threads: -2\n", "scenes/x.yaml:1: threads: must be >= 0, got -2"},
       {"time: 5\n",
-       "scenes/x.yaml:1: time: expected a map with keys end, output_interval, got \"5\""},
+       "scenes/x.yaml:1: time: expected a map with keys end, output_interval, checkpoint_interval, got \"5\""},
       {"drops: { radius: 1 }\n", "scenes/x.yaml:1: drops: expected a list of drops, got a map"},
       {"domain:\n  min: [0, 0, 0]\n  max: [1, 0, 1]\n",
        "scenes/x.yaml:1: domain: min must be below max on every axis; on y min is 0 m and max is 0 "

@@ -404,5 +404,44 @@ TEST(SimulationModel, TensionPerLengthIsCTimesTheSpacing) {
   EXPECT_EQ(built.simulation->model().tension.c_per_length, 0.0);
 }
 
+// Issue 18: model.tension_c = 1 sent every particle of the default drop out of the domain at
+// 19 m/s and the run exited 0. A particle faster than the physical bound (5 x the speed start
+// speeds, a fall across the domain and capillary energy can give) is a blow-up that names the
+// particle, where and when, inside the domain and when it leaves it.
+TEST(SimulationBlowUp, FasterThanThePhysicalBoundIsABlowUpNamingWhereAndWhen) {
+  const scenes::Scene scene = scenes::default_scene(scenes::parse_overrides({"fluid.particle_spacing=5e-4"}));
+  BuiltScene built = build_scene(scene);
+  Simulation& sim = *built.simulation;
+  const double bound = sim.speed_bound();
+  // 5 sqrt(2 |g| D + 12 sigma / (rho dx)) for the default domain (diagonal D) and dx = 0.5 mm.
+  const double diagonal = (scene.model.domain_max - scene.model.domain_min).norm();
+  EXPECT_NEAR(bound, 5.0 * std::sqrt(2.0 * 9.81 * diagonal + 12.0 * 7.28e-5 / 5e-4), 1e-9);
+  ASSERT_LT(bound, 10.0 * sim.constants().sound_speed);
+  sim.particles_for_testing().velocity[3] = Vec3(2.0 * bound, 0.0, 0.0);
+  try {
+    sim.step();
+    ADD_FAILURE() << "a particle at twice the bound went on";
+  } catch (const SimulationError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("simulation blew up at t = "), std::string::npos) << what;
+    EXPECT_NE(what.find("has velocity = "), std::string::npos) << what;
+    EXPECT_NE(what.find("the physical bound"), std::string::npos) << what;
+  }
+
+  // The same speed on the way out of the domain: not a drop sliding off, debris.
+  BuiltScene again = build_scene(scene);
+  Particles& p = again.simulation->particles_for_testing();
+  p.position[3].x() = again.simulation->model().domain_max.x() - 1e-6;
+  p.velocity[3] = Vec3(2.0 * bound, 0.0, 0.0);
+  try {
+    again.simulation->step();
+    ADD_FAILURE() << "a particle leaving at twice the bound went unnoticed";
+  } catch (const SimulationError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(" left the domain at ("), std::string::npos) << what;
+    EXPECT_NE(what.find("1 of "), std::string::npos) << what;
+  }
+}
+
 }  // namespace
 }  // namespace droplet
