@@ -61,6 +61,7 @@ add_subdirectory(collision)
 add_subdirectory(scenes)
 add_subdirectory(render)
 add_subdirectory(cli)
+add_subdirectory(tools)
 
 if(DROPLET_BUILD_TESTS)
   enable_testing()

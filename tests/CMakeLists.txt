@@ -48,6 +48,7 @@ add_dependencies(test_cli_inspect droplet)  # runs the real executable (DROPLET_
 droplet_test(test_contact_physics droplet_app)
 droplet_test(test_cli_bench nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_bench droplet)  # runs the real executable (DROPLET_BINARY)
+droplet_test(test_young_laplace droplet_young_laplace)
 
 # Every mutant of tests/mutants.txt still applies (its fragment occurs exactly once): an edit
 # of a line the list targets shows here at once, not only when scripts/mutate.sh runs. Fix: bring

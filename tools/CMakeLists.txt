@@ -1,0 +1,7 @@
+# References the simulation is checked against, not part of it.
+add_library(droplet_young_laplace young_laplace.cpp)
+target_include_directories(droplet_young_laplace PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(droplet_young_laplace PRIVATE droplet_flags)
+
+add_executable(young_laplace young_laplace_main.cpp)
+target_link_libraries(young_laplace PRIVATE droplet_young_laplace droplet_flags CLI11::CLI11)
