@@ -60,6 +60,14 @@ const std::vector<Column<DropMeasures>>& drop_columns() {
        [](const D& d) { return number_or_nan(d.wetted_area); }},
       {"volume", "m³", "particles of the drop times dx³",
        [](const D& d) { return number_or_nan(d.volume); }},
+      {"footprint_radius", "m", "sqrt(area / π) of the footprint at the contact line (docs/model.md §9)",
+       [](const D& d) { return number_or_nan(d.footprint_radius); }},
+      {"line_angle_deg", "deg", "contact angle at the contact line, all round it",
+       [](const D& d) { return number_or_nan(d.line_angle_deg); }},
+      {"line_advancing_deg", "deg", "contact angle at the line, front (direction of motion or down-slope)",
+       [](const D& d) { return number_or_nan(d.line_advancing_deg); }},
+      {"line_receding_deg", "deg", "contact angle at the line, rear",
+       [](const D& d) { return number_or_nan(d.line_receding_deg); }},
   };
   return columns;
 }

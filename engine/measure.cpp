@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 #include "engine/sph.h"
@@ -207,6 +208,519 @@ double grown_hull_area(std::vector<Eigen::Vector2d> pts, double grow) {
   return 0.5 * std::abs(area) + perimeter * grow + std::numbers::pi * grow * grow;
 }
 
+// ----- At the contact line (header: "Measures at the contact line") -----
+
+struct LineMeasures {
+  double footprint_radius = kNaN;  // m
+  double angle_deg = kNaN;
+  double advancing_deg = kNaN;
+  double receding_deg = kNaN;
+};
+
+// The cubic spline (M4) in two dimensions, support 2h, normalised over the plane.
+double spline_2d(double r, double h) {
+  const double q = r / h;
+  const double t = std::max(0.0, 2.0 - q);
+  const double s = std::max(0.0, 1.0 - q);
+  return 10.0 / (7.0 * std::numbers::pi * h * h) * (0.25 * t * t * t - s * s * s);
+}
+
+// One layer of the drop (particles of heights in [k dx, (k+1) dx) above the base plane) in the
+// base plane's coordinates about the footprint centre, binned on a square grid of cells of the
+// kernel support so that a sample visits the 3 x 3 cells around it.
+class LayerField {
+ public:
+  LayerField(const std::vector<Eigen::Vector2d>& xy, const std::vector<double>& z, double h)
+      : h_(h), cell_(2.0 * h) {
+    if (xy.empty()) return;
+    Eigen::Vector2d lo = xy[0], hi = xy[0];
+    for (const auto& q : xy) {
+      lo = lo.cwiseMin(q);
+      hi = hi.cwiseMax(q);
+      reach_ = std::max(reach_, q.norm());
+    }
+    origin_ = lo;
+    nx_ = static_cast<int>(std::floor((hi.x() - lo.x()) / cell_)) + 1;
+    ny_ = static_cast<int>(std::floor((hi.y() - lo.y()) / cell_)) + 1;
+    std::vector<std::size_t> count(static_cast<std::size_t>(nx_ * ny_) + 1, 0);
+    std::vector<std::size_t> cell_of(xy.size());
+    for (std::size_t i = 0; i < xy.size(); ++i) {
+      cell_of[i] = cell_index(cell_coord(xy[i].x(), origin_.x(), nx_),
+                              cell_coord(xy[i].y(), origin_.y(), ny_));
+      ++count[cell_of[i] + 1];
+    }
+    for (std::size_t c = 1; c < count.size(); ++c) count[c] += count[c - 1];
+    start_ = count;
+    xy_.resize(xy.size());
+    z_.resize(xy.size());
+    for (std::size_t i = 0; i < xy.size(); ++i) {  // in index order within a cell: deterministic
+      const std::size_t slot = count[cell_of[i]]++;
+      xy_[slot] = xy[i];
+      z_[slot] = z[i];
+    }
+  }
+
+  bool empty() const { return xy_.empty(); }
+  double reach() const { return reach_; }  // m, the farthest particle from the centre
+  double support() const { return cell_; }  // m, 2h
+
+  // Number density sum_j W2(|q - x_j|) (1/m^2) and the kernel-weighted mean height there.
+  std::pair<double, double> sample(const Eigen::Vector2d& q) const {
+    if (xy_.empty()) return {0.0, kNaN};
+    const int cx = static_cast<int>(std::floor((q.x() - origin_.x()) / cell_));
+    const int cy = static_cast<int>(std::floor((q.y() - origin_.y()) / cell_));
+    double sum = 0.0, sum_z = 0.0;
+    for (int y = std::max(0, cy - 1); y <= std::min(ny_ - 1, cy + 1); ++y) {
+      for (int x = std::max(0, cx - 1); x <= std::min(nx_ - 1, cx + 1); ++x) {
+        const std::size_t c = cell_index(x, y);
+        for (std::size_t j = start_[c]; j < start_[c + 1]; ++j) {
+          const double w = spline_2d((q - xy_[j]).norm(), h_);
+          sum += w;
+          sum_z += w * z_[j];
+        }
+      }
+    }
+    return {sum, sum > 0.0 ? sum_z / sum : kNaN};
+  }
+
+ private:
+  int cell_coord(double v, double lo, int n) const {
+    return std::clamp(static_cast<int>(std::floor((v - lo) / cell_)), 0, n - 1);
+  }
+  std::size_t cell_index(int x, int y) const { return static_cast<std::size_t>(y * nx_ + x); }
+
+  double h_, cell_;
+  Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();
+  int nx_ = 0, ny_ = 0;
+  double reach_ = 0.0;
+  std::vector<std::size_t> start_;
+  std::vector<Eigen::Vector2d> xy_;
+  std::vector<double> z_;
+};
+
+// Where the ray from the centre in direction e last leaves the layer: the outermost r with
+// sample(r e) = level, found by stepping in from outside the layer and halving. The section's
+// edge there, with the height of the liquid sampled, or nothing if the ray never enters it.
+struct EdgePoint {
+  double radius = kNaN;  // m, from the centre
+  double height = kNaN;  // m, above the base plane
+};
+
+EdgePoint outer_edge(const LayerField& f, const Eigen::Vector2d& e, double level, double step) {
+  EdgePoint edge;
+  if (f.empty()) return edge;
+  double r_out = f.reach() + f.support() + step;
+  double r_in = r_out;
+  bool found = false;
+  while (r_out > 0.0) {
+    r_in = std::max(0.0, r_out - step);
+    if (f.sample(r_in * e).first >= level) {
+      found = true;
+      break;
+    }
+    r_out = r_in;
+  }
+  if (!found) return edge;
+  for (int halving = 0; halving < 40; ++halving) {
+    const double mid = 0.5 * (r_in + r_out);
+    (f.sample(mid * e).first >= level ? r_in : r_out) = mid;
+  }
+  edge.radius = 0.5 * (r_in + r_out);
+  edge.height = f.sample(edge.radius * e).second;
+  return edge;
+}
+
+// A circular arc of the meridian plane leaving the solid at radius r_c with the angle theta
+// inside the liquid and curving by kappa (> 0 towards the liquid, 0 a straight line); lengths in
+// spacings. Only the start of the fit below.
+struct Arc {
+  double contact_radius = kNaN;
+  double angle = kNaN;  // rad
+  double curvature = 0.0;
+};
+
+// Signed distance from q to the arc (r_c, theta, kappa), written so that it holds for kappa = 0
+// (a line) without dividing by kappa.
+double arc_distance(const Eigen::Vector2d& q, const Eigen::Vector3d& arc) {
+  const Eigen::Vector2d w = q - Eigen::Vector2d(arc(0), 0.0);
+  const Eigen::Vector2d inward(-std::sin(arc(1)), -std::cos(arc(1)));  // towards the liquid
+  const double kappa = arc(2);
+  return (kappa * w.squaredNorm() - 2.0 * w.dot(inward)) / (1.0 + (kappa * w - inward).norm());
+}
+
+// Least squares (Levenberg-Marquardt) of the arc through the points (radius, height); the line
+// through the lowest two to start, and for two points.
+Arc fit_arc(const std::vector<Eigen::Vector2d>& q) {
+  Arc out;
+  const std::size_t n = q.size();
+  if (n < 2) return out;
+  const double slope = (q[1].x() - q[0].x()) / (q[1].y() - q[0].y());  // d radius / d height
+  Eigen::Vector3d arc(q[0].x() - slope * q[0].y(), std::atan2(1.0, -slope), 0.0);
+  if (n >= 3) {
+    auto cost_of = [&](const Eigen::Vector3d& a) {
+      double c = 0.0;
+      for (const auto& x : q) c += std::pow(arc_distance(x, a), 2);
+      return c;
+    };
+    double cost = cost_of(arc);
+    double lambda = 1e-3;
+    for (int iteration = 0; iteration < 200; ++iteration) {
+      Eigen::MatrixXd jac(static_cast<Eigen::Index>(n), 3);
+      Eigen::VectorXd res(static_cast<Eigen::Index>(n));
+      for (std::size_t i = 0; i < n; ++i) {
+        const auto r = static_cast<Eigen::Index>(i);
+        res(r) = arc_distance(q[i], arc);
+        for (int k = 0; k < 3; ++k) {
+          Eigen::Vector3d plus = arc, minus = arc;
+          plus(k) += 1e-7;
+          minus(k) -= 1e-7;
+          jac(r, k) = (arc_distance(q[i], plus) - arc_distance(q[i], minus)) / 2e-7;
+        }
+      }
+      const Eigen::Matrix3d jtj = jac.transpose() * jac;
+      const Eigen::Vector3d jtr = jac.transpose() * res;
+      bool accepted = false;
+      Eigen::Vector3d step = Eigen::Vector3d::Zero();
+      for (int tries = 0; tries < 30 && !accepted; ++tries) {
+        Eigen::Matrix3d a = jtj;
+        a.diagonal() += lambda * (jtj.diagonal().array() + 1e-12).matrix();
+        step = a.ldlt().solve(-jtr);
+        if (!step.allFinite()) return out;
+        Eigen::Vector3d trial = arc + step;
+        trial(1) = std::clamp(trial(1), 1e-6, std::numbers::pi - 1e-6);
+        const double c = cost_of(trial);
+        if (c <= cost) {
+          arc = trial;
+          cost = c;
+          lambda = std::max(1e-12, lambda / 3.0);
+          accepted = true;
+        } else {
+          lambda *= 4.0;
+        }
+      }
+      if (!accepted || step.norm() < 1e-12) break;
+    }
+  }
+  if (!arc.allFinite()) return out;
+  out.contact_radius = arc(0);
+  out.angle = arc(1);
+  out.curvature = arc(2);
+  return out;
+}
+
+// The meridian of a surface of revolution whose mean curvature is linear in the height,
+// 2H = c0 + c1 z (a drop at rest under gravity, Young-Laplace; a cap, c1 = 0), climbing from the
+// contact point (r_c, 0) at the angle theta inside the liquid. With alpha the tangent's angle
+// (tangent (-cos alpha, sin alpha), alpha(0) = theta) and x the distance from the axis,
+//   dx/ds = -cos(alpha),  dz/ds = sin(alpha),  dalpha/ds = -(c0 + c1 z - sin(alpha) / x),
+// the meridian's curvature being 2H less the azimuthal one, sin(alpha)/x. Integrated by RK4 in
+// s (step 0.05 spacings) up to the height `top`, or until it turns over. Lengths in spacings;
+// params = (r_c, theta, c0, c1).
+struct Meridian {
+  std::vector<double> x, z, alpha;
+};
+
+Meridian climb(const Eigen::Vector4d& prm, double top) {
+  Meridian out;
+  constexpr double kStep = 0.05;
+  auto rate = [&](const Eigen::Vector3d& y) {
+    return Eigen::Vector3d(-std::cos(y(2)), std::sin(y(2)),
+                           -(prm(2) + prm(3) * y(1) - std::sin(y(2)) / std::max(y(0), 1e-9)));
+  };
+  Eigen::Vector3d y(prm(0), 0.0, prm(1));
+  out.x.push_back(y(0));
+  out.z.push_back(y(1));
+  out.alpha.push_back(y(2));
+  for (int i = 0; i < 100000 && y(1) < top; ++i) {
+    const Eigen::Vector3d k1 = rate(y);
+    const Eigen::Vector3d k2 = rate(y + 0.5 * kStep * k1);
+    const Eigen::Vector3d k3 = rate(y + 0.5 * kStep * k2);
+    const Eigen::Vector3d k4 = rate(y + kStep * k3);
+    y += kStep / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    if (!(y(2) > 0.0) || !(y(2) < std::numbers::pi) || !(y(0) > 0.0)) break;  // turned over
+    out.x.push_back(y(0));
+    out.z.push_back(y(1));
+    out.alpha.push_back(y(2));
+  }
+  return out;
+}
+
+// Levenberg-Marquardt of the meridian to the points (radius, height), the first `free` of the
+// four parameters free, the others held. The residual of a point: its horizontal offset from the
+// meridian at its height times sin(alpha) there (its distance normal to the meridian); above
+// the meridian's top, its distance to the top.
+struct MeridianFit {
+  Eigen::Vector4d params = Eigen::Vector4d::Zero();
+  double cost = std::numeric_limits<double>::infinity();
+  bool ok = false;
+};
+
+MeridianFit fit_meridian(const std::vector<Eigen::Vector2d>& q, const Eigen::Vector4d& start,
+                         int free) {
+  MeridianFit fit;
+  const auto n = static_cast<Eigen::Index>(q.size());
+  if (n < free || !start.allFinite()) return fit;
+  double top = 0.0;
+  for (const auto& p : q) top = std::max(top, p.y());
+  auto residuals = [&](const Eigen::Vector4d& a, Eigen::VectorXd& res) {
+    const Meridian m = climb(a, top + 0.1);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const Eigen::Vector2d& p = q[static_cast<std::size_t>(i)];
+      const auto it = std::lower_bound(m.z.begin(), m.z.end(), p.y());
+      if (it == m.z.begin()) {
+        res(i) = p.x() - m.x.front();
+      } else if (it == m.z.end()) {
+        res(i) = (p - Eigen::Vector2d(m.x.back(), m.z.back())).norm();
+      } else {
+        const auto k = static_cast<std::size_t>(it - m.z.begin());
+        const double f = (p.y() - m.z[k - 1]) / (m.z[k] - m.z[k - 1]);
+        const double x = m.x[k - 1] + f * (m.x[k] - m.x[k - 1]);
+        const double alpha = m.alpha[k - 1] + f * (m.alpha[k] - m.alpha[k - 1]);
+        res(i) = (p.x() - x) * std::sin(alpha);
+      }
+    }
+  };
+  Eigen::Vector4d prm = start;
+  Eigen::VectorXd res(n), trial_res(n), plus_res(n), minus_res(n);
+  residuals(prm, res);
+  double cost = res.squaredNorm();
+  double lambda = 1e-3;
+  Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(n, 4);
+  for (int iteration = 0; iteration < 100; ++iteration) {
+    for (int k = 0; k < free; ++k) {
+      Eigen::Vector4d plus = prm, minus = prm;
+      plus(k) += 1e-6;
+      minus(k) -= 1e-6;
+      residuals(plus, plus_res);
+      residuals(minus, minus_res);
+      jac.col(k) = (plus_res - minus_res) / 2e-6;
+    }
+    const Eigen::Matrix4d jtj = jac.transpose() * jac;
+    const Eigen::Vector4d jtr = jac.transpose() * res;
+    bool accepted = false;
+    Eigen::Vector4d step = Eigen::Vector4d::Zero();
+    for (int tries = 0; tries < 30 && !accepted; ++tries) {
+      Eigen::Matrix4d a = jtj;
+      a.diagonal() += lambda * (jtj.diagonal().array() + 1e-12).matrix();
+      for (int k = free; k < 4; ++k) a(k, k) = 1.0;  // held: jtr is 0 there, so no step
+      step = a.ldlt().solve(-jtr);
+      if (!step.allFinite()) return fit;
+      Eigen::Vector4d trial = prm + step;
+      trial(1) = std::clamp(trial(1), 1e-6, std::numbers::pi - 1e-6);
+      residuals(trial, trial_res);
+      const double c = trial_res.squaredNorm();
+      if (c <= cost) {
+        prm = trial;
+        res = trial_res;
+        cost = c;
+        lambda = std::max(1e-12, lambda / 3.0);
+        accepted = true;
+      } else {
+        lambda *= 4.0;
+      }
+    }
+    if (!accepted || step.norm() < 1e-10) break;
+  }
+  fit.params = prm;
+  fit.cost = cost;
+  fit.ok = prm.allFinite() && prm(0) > 0.0;
+  return fit;
+}
+
+// The meridian through the points (radius, height, in spacings from the solid up), from the
+// starts given and from arcs through all the points and through their lower half (nearer the
+// tangent at the line where gravity bends the profile); the best of these. Four parameters
+// free from four points on, c1 held at 0 with three, c0 too (a straight profile) with two.
+MeridianFit best_meridian(const std::vector<Eigen::Vector2d>& q,
+                          std::vector<Eigen::Vector4d> starts) {
+  MeridianFit best;
+  if (q.size() < 2) return best;
+  auto start_from = [](const Arc& arc) {
+    return Eigen::Vector4d(arc.contact_radius, arc.angle,
+                           arc.curvature + std::sin(arc.angle) / arc.contact_radius, 0.0);
+  };
+  const int free = q.size() >= 4 ? 4 : q.size() == 3 ? 3 : 2;
+  const Arc all = fit_arc(q);
+  if (std::isfinite(all.angle) && all.contact_radius > 0.0) {
+    Eigen::Vector4d s = start_from(all);
+    if (free == 2) s(2) = std::sin(s(1)) / s(0);  // the line through the two
+    starts.push_back(s);
+  }
+  if (q.size() >= 6) {
+    const Arc lower = fit_arc({q.begin(), q.begin() + static_cast<std::ptrdiff_t>((q.size() + 1) / 2)});
+    if (std::isfinite(lower.angle) && lower.contact_radius > 0.0) starts.push_back(start_from(lower));
+  }
+  for (Eigen::Vector4d s : starts) {
+    if (free < 4) s(3) = 0.0;
+    const MeridianFit f = fit_meridian(q, s, free);
+    if (f.ok && f.cost < best.cost) best = f;
+  }
+  return best;
+}
+
+LineMeasures measure_line(const Particles& p, const std::vector<std::size_t>& drop,
+                          const Vec3& base_point, const Vec3& nrm,
+                          const std::optional<Vec3>& motion, const MeasureSettings& settings) {
+  LineMeasures out;
+  const double dx = settings.particle_spacing;
+  const double h = settings.line_smoothing * dx;
+  // The frame of the rays: e1 along the motion (ray 0 points to the front), e2 across.
+  const Vec3 e1 = motion ? *motion : nrm.unitOrthogonal();
+  const Vec3 e2 = nrm.cross(e1);
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  std::size_t touching = 0;
+  double top = -std::numeric_limits<double>::infinity();
+  for (std::size_t i : drop) {
+    const Vec3 d = p.position[i] - base_point;
+    top = std::max(top, d.dot(nrm));
+    if (p.in_contact[i] != 0 && std::isfinite(p.wall_distance[i]) &&
+        p.wall_normal[i].squaredNorm() > 0.0) {
+      centre += Eigen::Vector2d(d.dot(e1), d.dot(e2));
+      ++touching;
+    }
+  }
+  if (touching == 0) return out;
+  centre /= static_cast<double>(touching);
+
+  // The layers read: those whose middle lies in the lower line_fit_fraction of the drop's
+  // height (its top particle's height + dx/2), at most line_max_layers.
+  const double drop_height = top + 0.5 * dx;
+  const int layers = std::clamp(
+      static_cast<int>(std::floor(settings.line_fit_fraction * drop_height / dx + 0.5)), 1,
+      std::max(1, settings.line_max_layers));
+  std::vector<std::vector<Eigen::Vector2d>> xy(static_cast<std::size_t>(layers));
+  std::vector<std::vector<double>> zs(static_cast<std::size_t>(layers));
+  for (std::size_t i : drop) {
+    const Vec3 d = p.position[i] - base_point;
+    const double z = d.dot(nrm);
+    const int k = std::max(0, static_cast<int>(std::floor(z / dx)));
+    if (k >= layers) continue;
+    xy[static_cast<std::size_t>(k)].emplace_back(d.dot(e1) - centre.x(), d.dot(e2) - centre.y());
+    zs[static_cast<std::size_t>(k)].push_back(z);
+  }
+  std::vector<LayerField> fields;
+  fields.reserve(static_cast<std::size_t>(layers));
+  for (int k = 0; k < layers; ++k)
+    fields.emplace_back(xy[static_cast<std::size_t>(k)], zs[static_cast<std::size_t>(k)], h);
+
+  // A layer's edge is where its number density falls to half that of a full lattice layer
+  // (1/dx^2 times the lattice sum of W2, which is not exactly 1).
+  double lattice_sum = 0.0;
+  const int reach = static_cast<int>(std::ceil(2.0 * h / dx));
+  for (int a = -reach; a <= reach; ++a)
+    for (int b = -reach; b <= reach; ++b) lattice_sum += spline_2d(dx * std::hypot(a, b), h);
+  const double level = 0.5 * lattice_sum;
+
+  // Rays at most half a spacing apart along the outermost edge, so that their averages see the
+  // section's area rather than single lattice facets.
+  double outer = 0.0;
+  for (const LayerField& f : fields) outer = std::max(outer, f.reach());
+  const int rays = std::max(
+      settings.line_rays, 8 * static_cast<int>(std::ceil(4.0 * std::numbers::pi * outer / dx / 8.0)));
+  const double dphi = 2.0 * std::numbers::pi / rays;
+  // edges[j][k]: the edge of layer k on ray j, from the solid up to the first layer it misses.
+  std::vector<std::vector<EdgePoint>> edges(static_cast<std::size_t>(rays));
+  for (int j = 0; j < rays; ++j) {
+    const Eigen::Vector2d e(std::cos(j * dphi), std::sin(j * dphi));
+    for (int k = 0; k < layers; ++k) {
+      EdgePoint edge = outer_edge(fields[static_cast<std::size_t>(k)], e, level, 0.25 * dx);
+      if (!std::isfinite(edge.radius) || !std::isfinite(edge.height)) break;
+      // The half-density line of a convex section lies inside its edge by kappa E[t^2 | n = 0]/2
+      // = kappa h^2 / 6 for this kernel, kappa the section's curvature, about 1 / radius.
+      edge.radius += h * h / (6.0 * std::max(edge.radius, h));
+      edges[static_cast<std::size_t>(j)].push_back(edge);
+    }
+  }
+
+  // The mean profile of a window of rays (weights 1 - |phi - phi_c| / half, or all rays alike
+  // when half <= 0), in spacings: per layer the rms edge radius (the radius of a section of the
+  // same area) and the mean height, up to the first layer a ray of the window misses.
+  auto window_points = [&](double phi_c, double half) {
+    std::vector<Eigen::Vector2d> pts;
+    for (int k = 0; k < layers; ++k) {
+      double w_sum = 0.0, r2 = 0.0, z = 0.0;
+      bool complete = true;
+      for (int j = 0; j < rays && complete; ++j) {
+        double w = 1.0;
+        if (half > 0.0) {
+          const double d = std::abs(std::remainder(j * dphi - phi_c, 2.0 * std::numbers::pi));
+          w = 1.0 - d / half;
+          if (w <= 0.0) continue;
+        }
+        const auto& ray = edges[static_cast<std::size_t>(j)];
+        if (static_cast<int>(ray.size()) <= k) {
+          complete = false;
+          break;
+        }
+        const EdgePoint& e = ray[static_cast<std::size_t>(k)];
+        w_sum += w;
+        r2 += w * e.radius * e.radius;
+        z += w * e.height;
+      }
+      if (!complete || !(w_sum > 0.0)) break;
+      pts.emplace_back(std::sqrt(r2 / w_sum) / dx, z / w_sum / dx);
+    }
+    return pts;
+  };
+
+  // All round: the drop of revolution with the same section areas layer by layer.
+  const std::vector<Eigen::Vector2d> mean_points = window_points(0.0, -1.0);
+  const MeridianFit rim = best_meridian(mean_points, {});
+  if (!rim.ok) return out;
+  out.footprint_radius = dx * rim.params(0);
+  // Its profile leaves the solid at the angle theta_eq with cot(theta_eq) = q cot(theta), q the
+  // footprint's perimeter over that of the circle of its area (1 for a circle): a section
+  // offset inwards by z cot(theta) along its outline loses P z cot(theta) of area. q from the
+  // bottom layer's edge, smoothed to Fourier order 4 (a jagged outline would lengthen it).
+  double perimeter_ratio = 1.0;
+  {
+    std::vector<double> r0(static_cast<std::size_t>(rays));
+    double r2 = 0.0;
+    for (int j = 0; j < rays; ++j) {
+      r0[static_cast<std::size_t>(j)] = edges[static_cast<std::size_t>(j)][0].radius;
+      r2 += r0[static_cast<std::size_t>(j)] * r0[static_cast<std::size_t>(j)];
+    }
+    constexpr int kOrder = 4;
+    double a[kOrder + 1] = {}, b[kOrder + 1] = {};
+    for (int m = 0; m <= kOrder; ++m) {
+      for (int j = 0; j < rays; ++j) {
+        a[m] += r0[static_cast<std::size_t>(j)] * std::cos(m * j * dphi);
+        b[m] += r0[static_cast<std::size_t>(j)] * std::sin(m * j * dphi);
+      }
+      a[m] *= (m == 0 ? 1.0 : 2.0) / rays;
+      b[m] *= 2.0 / rays;
+    }
+    double perimeter = 0.0;
+    const int samples = 720;
+    for (int i = 0; i < samples; ++i) {
+      const double phi = 2.0 * std::numbers::pi * (i + 0.5) / samples;
+      double r = a[0], dr = 0.0;
+      for (int m = 1; m <= kOrder; ++m) {
+        r += a[m] * std::cos(m * phi) + b[m] * std::sin(m * phi);
+        dr += m * (-a[m] * std::sin(m * phi) + b[m] * std::cos(m * phi));
+      }
+      perimeter += std::hypot(r, dr) * 2.0 * std::numbers::pi / samples;
+    }
+    const double equivalent = std::sqrt(r2 / rays);
+    if (equivalent > 0.0) perimeter_ratio = std::max(1.0, perimeter / (2.0 * std::numbers::pi * equivalent));
+  }
+  const double theta_eq = rim.params(1);
+  out.angle_deg = degrees(std::atan2(std::sin(theta_eq), std::cos(theta_eq) * perimeter_ratio));
+
+  // Front and rear: the same fit to the mean profile of the rays within line_sector_deg of the
+  // direction of motion (weights falling linearly to 0 there), and opposite to it.
+  if (motion) {
+    const double half = settings.line_sector_deg * std::numbers::pi / 180.0;
+    auto sector_angle = [&](double phi_c) {
+      const MeridianFit f = best_meridian(window_points(phi_c, half), {rim.params});
+      return f.ok ? degrees(f.params(1)) : kNaN;
+    };
+    out.advancing_deg = sector_angle(0.0);
+    out.receding_deg = sector_angle(std::numbers::pi);
+  }
+  return out;
+}
+
 }  // namespace
 
 DropMeasures::DropMeasures()
@@ -217,7 +731,11 @@ DropMeasures::DropMeasures()
       advancing_deg(kNaN),
       receding_deg(kNaN),
       sphere_radius(kNaN),
-      sphere_fit_rms(kNaN) {}
+      sphere_fit_rms(kNaN),
+      footprint_radius(kNaN),
+      line_angle_deg(kNaN),
+      line_advancing_deg(kNaN),
+      line_receding_deg(kNaN) {}
 
 MeasureSettings measure_settings(const Model& model, const SphConstants& k) {
   MeasureSettings s;
@@ -310,6 +828,27 @@ DropMeasures measure_drop(const Particles& p, const MeasureSettings& settings) {
     m.wetted_area = grown_hull_area(std::move(footprint), 0.5 * dx);
   }
 
+  // The plane of motion: down-slope, or the way the drop moves on a level surface.
+  std::optional<Vec3> motion;
+  {
+    const Vec3 g_t = settings.gravity - settings.gravity.dot(nrm) * nrm;
+    const Vec3 v_t = velocity - velocity.dot(nrm) * nrm;
+    if (g_norm > 0.0 && g_t.norm() > 1e-3 * g_norm) {
+      motion = g_t.normalized();
+    } else if (v_t.norm() >= settings.still_speed && v_t.norm() > 0.0) {
+      motion = v_t.normalized();
+    }
+  }
+
+  // At the contact line: the footprint radius and the angles read next to the solid.
+  {
+    const LineMeasures line = measure_line(p, drop, m.base_point, nrm, motion, settings);
+    m.footprint_radius = line.footprint_radius;
+    m.line_angle_deg = line.angle_deg;
+    m.line_advancing_deg = line.advancing_deg;
+    m.line_receding_deg = line.receding_deg;
+  }
+
   // Static angle: sphere through the free-surface particles above the wall layer.
   std::vector<Vec3> cap_points;
   for (std::size_t i : drop) {
@@ -328,16 +867,8 @@ DropMeasures measure_drop(const Particles& p, const MeasureSettings& settings) {
   m.height = z_c + radius;
   m.base_radius = std::sqrt(std::max(0.0, radius * radius - z_c * z_c));
 
-  // The plane of motion: down-slope, or the way the drop moves on a level surface.
-  const Vec3 g_t = settings.gravity - settings.gravity.dot(nrm) * nrm;
-  Vec3 s;
-  if (g_norm > 0.0 && g_t.norm() > 1e-3 * g_norm) {
-    s = g_t.normalized();
-  } else {
-    const Vec3 v_t = velocity - velocity.dot(nrm) * nrm;
-    if (!(v_t.norm() >= settings.still_speed) || v_t.norm() == 0.0) return m;
-    s = v_t.normalized();
-  }
+  if (!motion) return m;
+  const Vec3 s = *motion;
   const Vec3 across = nrm.cross(s);
 
   std::vector<std::size_t> slab;

@@ -1,6 +1,7 @@
 // What a user looks at in a drop: volume, contact and surface particle counts, the static contact
 // angle with base radius and height from a spherical-cap fit, the advancing and receding angles in
-// the plane of motion, and the wetted area. A pure function of the particle state; no I/O.
+// the plane of motion, the wetted area, and the footprint radius and contact angles read at the
+// contact line itself. A pure function of the particle state; no I/O.
 //
 // Which particles: the largest connected drop (the drop_label with the most particles; ties go to
 // the lower label). Every quantity below, the volume included, refers to that drop only; stray
@@ -56,6 +57,56 @@
 // (tests/test_measure.cpp, sheared cap). Above 90 degrees the front and rear windows overlap.
 // The circle keeps the drop's curvature so that a window this long does not read the chord.
 //
+// At the contact line (footprint_radius, line_angle_deg, line_advancing_deg, line_receding_deg),
+// read from the liquid's sections layer by layer, without assuming a cap:
+//   Layers. The drop's particles are binned by height above the base plane into layers
+//     [k dx, (k+1) dx), k = 0 the contact layer (its centres at dx/2), up to the lower
+//     line_fit_fraction (0.85) of the drop's height (its top particle + dx/2), at most
+//     line_max_layers (24). In the plane, about the footprint centre C (the mean position of the
+//     contact particles), each layer's edge is found along rays: where the layer's number density
+//     sum_j W2(|x - x_j|) (the 2-D cubic spline, h = line_smoothing dx = 1.3 dx) falls to half
+//     that of a full lattice layer, outermost crossing. That half-density line lies where a
+//     particle's cell ends, dx/2 beyond the outermost centres (the liquid's edge as the volume
+//     N dx^3 has it); on a convex section it lies inside the edge by kappa h^2/6 (kappa the
+//     section's curvature, taken as 1/radius), which is added back. The rays are at most dx/2
+//     apart along the outermost edge (at least line_rays, 48).
+//   Why layers and many rays: a lattice drop's surface is a staircase of facets up to
+//     sqrt(2 R dx) long; one ray, or the outermost particle in a few height bins, reads a facet,
+//     and a line through 2-3 such points reads the lattice (errors of 10-20 degrees, tried).
+//     Averaged over many rays, a layer's mean edge is the radius of a section of the same area,
+//     known to the few sites by which a lattice layer differs from its section's area (the Gauss
+//     circle discrepancy, ~0.03 dx at R = 13 dx, ~0.1 dx when the lattice is symmetric about the
+//     axis).
+//   The profile. The mean profile of the rays (per layer the rms edge radius and the mean
+//     height) is fitted by the meridian of a surface of revolution whose mean curvature is linear
+//     in height, 2H = c0 + c1 z: a spherical cap (c1 = 0) and a sessile drop of Young-Laplace
+//     (c1 = -rho g / gamma) exactly, at any height. From the contact point (r_c, 0) at the angle
+//     theta, dx/ds = -cos a, dz/ds = sin a, da/ds = -(c0 + c1 z - sin(a)/x), a(0) = theta (RK4),
+//     (r_c, theta, c0, c1) by Levenberg-Marquardt on the distances of the layer points normal to
+//     it, from arcs through all the layers and through their lower half, keeping the better.
+//     A short arc through the lowest 2-3 layers instead reads the curvature of the lattice's
+//     counts (its lever arm is too short); a fixed curvature from higher up misses how gravity
+//     bends the profile near the line (10 degrees at Bo = 3, tried).
+//   footprint_radius = r_c: the radius of the circle of the footprint's area, at the solid (the
+//     contact layer's edge carried down dx/2 along the fitted profile; the convex hull of the
+//     contact particles, wetted_area, is the section at dx/2 grown by dx/2, which above 90
+//     degrees is wider than the footprint).
+//   line_angle_deg: theta, corrected for a footprint that is not round: a section offset inwards
+//     by z cot(theta) along its outline of length P loses P z cot(theta) of area, so the profile
+//     of equal areas has cot(theta_eq) = q cot(theta), q = P / (2 pi r) >= 1 (P of the contact
+//     layer's edge smoothed to Fourier order 4).
+//   line_advancing_deg, line_receding_deg: the same fit to the mean profile of the rays within
+//     line_sector_deg (60) of the direction of motion (the plane of motion above; weights
+//     falling linearly to 0 at 60 degrees), and of those opposite: the angle at the front and
+//     at the rear averaged over that sector (for theta = t0 + d cos(phi) around the rim, about
+//     t0 + 0.91 d). NaN without a plane of motion.
+//   Errors on cut lattice drops of known shape, jittered (tests/test_measure.cpp; table in
+//   docs/validation.md): at R0 = 13 dx (R0 the radius of the sphere of the drop's volume) caps of
+//   30-150 degrees and sheared caps within 1.7 degrees all round and 1.5 % in footprint, front
+//   and rear within 3 degrees in the mean over lattice placements (single frames to 4 degrees);
+//   Young-Laplace drops of Bo 0.1-3 within 3.7 degrees (2.8 at R0 = 18 dx). At R0 = 9 dx most
+//   cases are within 4 degrees, a few to 12; at 6 dx errors reach 10-20 degrees.
+//
 // Undefined quantities are NaN: no contact particles (a drop in flight has no contact angle), too
 // few surface points for a fit, no plane of motion. Zero particles give zeros and NaNs.
 #pragma once
@@ -77,6 +128,12 @@ struct MeasureSettings {
   double contact_window = 3.0;    // dx; least reach of the front and rear fits
   double contact_window_scale = 1.0;  // their reach in drop half-widths, if more
   double still_speed = 1.0e-5;        // m/s; below it a drop on a level surface has no direction
+  // At the contact line (see above):
+  double line_smoothing = 1.3;     // dx; h of the in-plane kernel that finds each layer's edge
+  int line_rays = 48;              // least number of rays from the footprint centre
+  double line_fit_fraction = 0.85; // the layers in this lower part of the drop's height,
+  int line_max_layers = 24;        // at most this many
+  double line_sector_deg = 60.0;   // half-width of the front (rear) window of rays, degrees
 };
 
 // The settings a simulation's model and constants imply.
@@ -100,6 +157,10 @@ struct DropMeasures {
   double sphere_radius;               // m, R = R_fit + dx/2
   double sphere_fit_rms;              // m, rms geometric residual of the fitted surface particles
   std::size_t fit_points = 0;         // surface particles in the sphere fit
+  double footprint_radius;            // m, sqrt(footprint area / pi) at the contact line
+  double line_angle_deg;              // at the contact line, mean all round it
+  double line_advancing_deg;          // at the contact line, front sector
+  double line_receding_deg;           // at the contact line, rear sector
   DropMeasures();                     // the NaN quantities start as NaN
 };
 
