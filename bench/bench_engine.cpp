@@ -57,12 +57,14 @@ struct Drop {
   droplet::Particles particles;
   droplet::NeighbourLists lists;
   std::vector<Vec3> net_tension{Vec3::Zero()};
+  std::vector<double> scratch;  // of the density pass
 
   explicit Drop(std::int64_t count) : model(make_model()), constants(model, 2.0e-3) {
-    for (const Vec3& x : lattice_ball(count, kSpacing)) particles.add(x, Vec3::Zero(), 20.0);
+    for (const Vec3& x : lattice_ball(count, kSpacing))
+      particles.add(x, Vec3::Zero(), 20.0, droplet::lattice_particle_mass(model.fluid));
     droplet::NeighbourGrid grid;
     grid.build(particles.position, constants.kernel.support(), lists);
-    droplet::compute_density(model, constants, lists, particles);
+    droplet::compute_density(model, constants, lists, particles, scratch);
     droplet::compute_abe_tension(model.tension, constants.neighbour_threshold, lists, particles);
     droplet::label_drops(lists, particles);
   }
@@ -140,7 +142,7 @@ void neighbour_query(benchmark::State& state) {
 void density(benchmark::State& state) {
   Drop d(state.range(0));
   for (auto _ : state) {
-    droplet::compute_density(d.model, d.constants, d.lists, d.particles);
+    droplet::compute_density(d.model, d.constants, d.lists, d.particles, d.scratch);
     benchmark::DoNotOptimize(d.particles.density.data());
   }
   d.count(state);

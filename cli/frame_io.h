@@ -36,9 +36,10 @@ constexpr double kFarFromWalls = -1.0;
 // The particles of one frame. Filled from the file: position, velocity, density, pressure,
 // temperature, neighbour_count, wall_neighbours, wall_distance (kFarFromWalls back to +inf),
 // wall_normal, wall_surface, in_contact, tension, drop_label, id; every other field as
-// Particles::add leaves it (acceleration 0, a probe cache to be looked up afresh), and next_id
-// one past the largest id. Throws FrameError "<path>: ..." naming what is missing or wrong.
-// A FIFO, device or a file over 16 GiB is refused without reading it.
+// Particles::add leaves it (acceleration 0, a probe cache to be looked up afresh), mass 0 (a
+// frame does not hold it), and next_id one past the largest id. Throws FrameError "<path>: ..."
+// naming what is missing or wrong. A FIFO, device or a file over 16 GiB is refused without
+// reading it.
 Particles read_frame(const std::filesystem::path& path);
 // The same from the file's text; `path` only names it in messages (fuzz/fuzz_frame.cpp).
 Particles parse_frame(std::string_view text, const std::filesystem::path& path);

@@ -222,6 +222,7 @@ BuiltScene build_scene(const scenes::Scene& scene, int slope_cells, std::size_t 
   }
 
   const double dx = scene.model.fluid.particle_spacing;
+  const double mass = lattice_particle_mass(scene.model.fluid);
   Particles particles;
   double largest = 0.0;
   for (std::size_t i = 0; i < scene.drops.size(); ++i) {
@@ -230,10 +231,10 @@ BuiltScene build_scene(const scenes::Scene& scene, int slope_cells, std::size_t 
     // Seeded at least the contact radius clear of every surface.
     if (drop.shape == scenes::DropSpec::Shape::sphere) {
       added = seed_sphere(drop.position, drop.radius, dx, drop.velocity, drop.temperature,
-                          solids.get(), 0.5 * dx, particles);
+                          mass, solids.get(), 0.5 * dx, particles);
       largest = std::max(largest, 2.0 * drop.radius);
     } else {
-      added = seed_box(drop.position, drop.box_size, dx, drop.velocity, drop.temperature,
+      added = seed_box(drop.position, drop.box_size, dx, drop.velocity, drop.temperature, mass,
                        solids.get(), 0.5 * dx, particles);
       largest = std::max(largest, drop.box_size.maxCoeff());
     }

@@ -17,6 +17,7 @@ void for_each_field(P& p, F&& f) {
   f(p.density);
   f(p.pressure);
   f(p.temperature);
+  f(p.mass);
   f(p.neighbour_count);
   f(p.wall_neighbours);
   f(p.wall_distance);
@@ -37,7 +38,7 @@ void Particles::resize(std::size_t n) {
   for_each_field(*this, [n](auto& field) { field.resize(n); });
 }
 
-void Particles::add(const Vec3& x, const Vec3& v, double temperature_c) {
+void Particles::add(const Vec3& x, const Vec3& v, double temperature_c, double mass_kg) {
   resize(size() + 1);
   const std::size_t i = size() - 1;
   position[i] = x;
@@ -46,6 +47,7 @@ void Particles::add(const Vec3& x, const Vec3& v, double temperature_c) {
   density[i] = 0.0;
   pressure[i] = 0.0;
   temperature[i] = temperature_c;
+  mass[i] = mass_kg;
   neighbour_count[i] = 0;
   wall_neighbours[i] = 0.0;
   wall_distance[i] = std::numeric_limits<double>::infinity();

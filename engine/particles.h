@@ -20,6 +20,7 @@ struct Particles {
   std::vector<double> density;       // kg/m^3, SPH sum plus the wall's share
   std::vector<double> pressure;      // Pa, Tait equation of state
   std::vector<double> temperature;   // degC
+  std::vector<double> mass;          // kg; rho_0 dx^3 when seeded (lattice_particle_mass)
   std::vector<int> neighbour_count;  // N_i: other fluid particles within the kernel support
   std::vector<double> wall_neighbours; // lattice neighbours the solid stands in for (docs/model.md)
   std::vector<double> wall_distance; // m, signed distance to the nearest surface (+inf: none near)
@@ -41,8 +42,8 @@ struct Particles {
 
   std::size_t size() const { return position.size(); }
   void resize(std::size_t n);
-  // Appends one particle at rest state with the given position, velocity, temperature.
-  void add(const Vec3& x, const Vec3& v, double temperature_c);
+  // Appends one particle at rest state with the given position, velocity, temperature, mass.
+  void add(const Vec3& x, const Vec3& v, double temperature_c, double mass_kg);
   // Removes every particle whose flag is set, keeping the order of the rest (all fields in step).
   // Returns how many were removed.
   std::size_t erase_if(std::span<const std::uint8_t> remove);

@@ -72,16 +72,16 @@ void spread_contact_line_friction(const DragParams& params, const CubicSplineKer
   }
 }
 
-void apply_sato_drag(const DragParams& params, double particle_mass, double particle_spacing,
-                     int neighbour_threshold, double dt, Particles& p) {
+void apply_sato_drag(const DragParams& params, double particle_spacing, int neighbour_threshold,
+                     double dt, Particles& p) {
   const bool friction = params.contact_line_friction > 0.0;
   const bool pinning = params.pinning > 0.0;
   if (params.k_r <= 0.0 && params.contact_line_k <= 0.0 && !friction && !pinning) return;
   // Pinning: each band particle stands for dx^2 / h of line (h = the band's height), so it is
   // held with at most pinning * dx^2 / h, and its speed across the line changes by at most
-  // that force times dt / m in this update.
-  const double pin_dv = params.pinning * particle_spacing * particle_spacing /
-                        (kPinningBandHeight * particle_spacing) * dt / particle_mass;
+  // that force times dt / m_i in this update.
+  const double pin_impulse = params.pinning * particle_spacing * particle_spacing /
+                             (kPinningBandHeight * particle_spacing) * dt;  // N s
   const double line_k = params.contact_line_k * particle_spacing;  // N per line particle
   const double eps2 = params.velocity_epsilon * params.velocity_epsilon;
   const auto n = static_cast<std::int64_t>(p.size());
@@ -89,17 +89,18 @@ void apply_sato_drag(const DragParams& params, double particle_mass, double part
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     Vec3& v = p.velocity[i];
-    double gamma = friction ? p.line_friction[i] / particle_mass : 0.0;  // 1/s
+    const double mass = p.mass[i];
+    double gamma = friction ? p.line_friction[i] / mass : 0.0;  // 1/s
     const double f = p.tension[i].norm();
     if (f > 0.0) {
       const double speed_reg = std::sqrt(v.squaredNorm() + eps2);
       const double cos_angle = std::abs(v.dot(p.tension[i])) / (speed_reg * f);
       const double k = params.k_r + (on_contact_line(neighbour_threshold, p, i) ? line_k : 0.0);  // N
-      gamma += k * cos_angle / (particle_mass * speed_reg);
+      gamma += k * cos_angle / (mass * speed_reg);
     }
     if (gamma > 0.0) v /= 1.0 + dt * gamma;
     if (pinning && in_pinning_band(particle_spacing, neighbour_threshold, p, i))
-      pin_line_velocity(p.wall_normal[i], p.tension[i], pin_dv, v);
+      pin_line_velocity(p.wall_normal[i], p.tension[i], pin_impulse / mass, v);
   }
 }
 

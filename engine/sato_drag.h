@@ -67,10 +67,9 @@ void spread_contact_line_friction(const DragParams& params, const CubicSplineKer
                                   const NeighbourLists& nl, Particles& p,
                                   std::vector<double>& scratch);
 
-// Reads tension, in_contact, neighbour_count, wall_neighbours, line_friction. Updates velocity
-// over `dt` (s); `particle_mass` in kg, `particle_spacing` in m, `neighbour_threshold` the
-// paper's N.
-void apply_sato_drag(const DragParams& params, double particle_mass, double particle_spacing,
-                     int neighbour_threshold, double dt, Particles& p);
+// Reads mass, tension, in_contact, neighbour_count, wall_neighbours, line_friction. Updates
+// velocity over `dt` (s); `particle_spacing` in m, `neighbour_threshold` the paper's N.
+void apply_sato_drag(const DragParams& params, double particle_spacing, int neighbour_threshold,
+                     double dt, Particles& p);
 
 }  // namespace droplet

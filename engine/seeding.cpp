@@ -28,7 +28,7 @@ int sites_per_axis(double extent, double spacing, const char* what) {
 }  // namespace
 
 std::size_t seed_sphere(const Vec3& centre, double radius, double spacing, const Vec3& velocity,
-                        double temperature_c, const collision::ContactBackend* solids,
+                        double temperature_c, double mass, const collision::ContactBackend* solids,
                         double keep_out, Particles& p) {
   const int m = sites_per_axis(radius, spacing, "seed_sphere: radius");
   std::size_t added = 0;
@@ -39,14 +39,14 @@ std::size_t seed_sphere(const Vec3& centre, double radius, double spacing, const
         if (offset.norm() > radius) continue;
         const Vec3 site = centre + offset;
         if (!clear_of_solids(site, solids, keep_out)) continue;
-        p.add(site, velocity, temperature_c);
+        p.add(site, velocity, temperature_c, mass);
         ++added;
       }
   return added;
 }
 
 std::size_t seed_box(const Vec3& centre, const Vec3& size, double spacing, const Vec3& velocity,
-                     double temperature_c, const collision::ContactBackend* solids,
+                     double temperature_c, double mass, const collision::ContactBackend* solids,
                      double keep_out, Particles& p) {
   const Eigen::Vector3i cells(sites_per_axis(size.x(), spacing, "seed_box: size x"),
                               sites_per_axis(size.y(), spacing, "seed_box: size y"),
@@ -58,7 +58,7 @@ std::size_t seed_box(const Vec3& centre, const Vec3& size, double spacing, const
       for (int x = 0; x < cells.x(); ++x) {
         const Vec3 site = corner + spacing * (Vec3(x, y, z) + Vec3::Constant(0.5));
         if (!clear_of_solids(site, solids, keep_out)) continue;
-        p.add(site, velocity, temperature_c);
+        p.add(site, velocity, temperature_c, mass);
         ++added;
       }
   return added;

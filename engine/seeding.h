@@ -6,15 +6,16 @@
 
 namespace droplet {
 
-// Lattice sites within `radius` of `centre` (a site at the centre itself). Sites closer than
-// `keep_out` to a surface of `solids` (or behind it) are skipped. Returns how many were added.
+// Lattice sites within `radius` of `centre` (a site at the centre itself), each a particle of
+// `mass` (kg). Sites closer than `keep_out` to a surface of `solids` (or behind it) are skipped.
+// Returns how many were added.
 std::size_t seed_sphere(const Vec3& centre, double radius, double spacing, const Vec3& velocity,
-                        double temperature_c, const collision::ContactBackend* solids,
+                        double temperature_c, double mass, const collision::ContactBackend* solids,
                         double keep_out, Particles& p);
 
 // Cell-centred lattice sites filling an axis-aligned box of `size` about `centre`.
 std::size_t seed_box(const Vec3& centre, const Vec3& size, double spacing, const Vec3& velocity,
-                     double temperature_c, const collision::ContactBackend* solids,
+                     double temperature_c, double mass, const collision::ContactBackend* solids,
                      double keep_out, Particles& p);
 
 }  // namespace droplet

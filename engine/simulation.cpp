@@ -163,8 +163,8 @@ void Simulation::kick(double dt) {
     const auto k = static_cast<std::size_t>(i);
     particles_.velocity[k] += dt * particles_.acceleration[k];
   }
-  apply_sato_drag(model_.drag, constants_.particle_mass, model_.fluid.particle_spacing,
-                  constants_.neighbour_threshold, dt, particles_);
+  apply_sato_drag(model_.drag, model_.fluid.particle_spacing, constants_.neighbour_threshold, dt,
+                  particles_);
 }
 
 void Simulation::drift(double dt) {
@@ -351,7 +351,7 @@ void Simulation::find_neighbours() {
 void Simulation::compute_forces() {
   {
     StageTimer timer(profile_.density);
-    compute_density(model_, constants_, neighbours_, particles_);
+    compute_density(model_, constants_, neighbours_, particles_, pass_scratch_);
   }
   {
     StageTimer timer(profile_.tension);
@@ -403,6 +403,7 @@ void Simulation::check_state() const {
     if (!p.velocity[i].allFinite() || p.velocity[i].norm() > speed_limit) return "velocity";
     if (!std::isfinite(p.density[i]) || p.density[i] <= 0.0) return "density";
     if (!std::isfinite(p.temperature[i])) return "temperature";
+    if (!std::isfinite(p.mass[i]) || p.mass[i] <= 0.0) return "mass";
     return nullptr;
   };
   // The lowest bad index, so the message names the same particle whatever the thread count.
@@ -419,6 +420,7 @@ void Simulation::check_state() const {
   const double value = field == "position"   ? p.position[i].norm()
                        : field == "velocity" ? p.velocity[i].norm()
                        : field == "density"  ? p.density[i]
+                       : field == "mass"     ? p.mass[i]
                                              : p.temperature[i];
   std::ostringstream message;
   message << "simulation blew up at t = " << time_ << " s (step " << steps_ << "): particle "

@@ -41,10 +41,14 @@ int lattice_neighbour_count(double smoothing_ratio) {
   return count;
 }
 
+double lattice_particle_mass(const FluidParams& fluid) {
+  return fluid.rest_density * std::pow(fluid.particle_spacing, 3);
+}
+
 SphConstants::SphConstants(const Model& model, double largest_drop_size)
     : kernel(model.fluid.smoothing_ratio * model.fluid.particle_spacing),
       wall(kernel, model.fluid.particle_spacing),
-      particle_mass(model.fluid.rest_density * std::pow(model.fluid.particle_spacing, 3)),
+      particle_mass(lattice_particle_mass(model.fluid)),
       sound_speed(model.fluid.sound_speed > 0 ? model.fluid.sound_speed
                                               : automatic_sound_speed(model, largest_drop_size)),
       tait_stiffness(model.fluid.rest_density * sound_speed * sound_speed / model.fluid.tait_gamma),
@@ -78,11 +82,30 @@ static_assert(kPairBlock % kLanes == 0);
 
 double sum_lanes(const double (&lane)[kLanes]) { return (lane[0] + lane[1]) + (lane[2] + lane[3]); }
 
+// mass / particle_mass of each particle into `scale`: exactly 1 for a particle of the seeded
+// mass (x / x is 1 in IEEE arithmetic), so 1 * w leaves every pair term's bits as they were.
+// Returns whether any differs from 1; while none does, the passes skip the multiplications
+// (the same bits; with the weights always on, bench_engine density and forces at 100k took
+// 9-10 % more CPU time, 1 thread).
+bool fill_mass_scale(const SphConstants& k, const Particles& p, double* scale) {
+  const auto n = static_cast<std::int64_t>(p.size());
+  const double m0 = k.particle_mass;
+  bool unequal = false;  // an or: the same whatever the thread count
+#pragma omp parallel for schedule(static) reduction(|| : unequal) if (n >= kLightLoopParallelMin)
+  for (std::int64_t ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    scale[i] = p.mass[i] / m0;
+    unequal = unequal || scale[i] != 1.0;
+  }
+  return unequal;
+}
+
 struct DensityPass {
   const Model& model;
   const SphConstants& k;
   const NeighbourLists& nl;
   Particles& p;
+  const double* mass_scale;  // mass / particle_mass of each particle
   double rho0 = model.fluid.rest_density;
   double inv_rho0 = 1.0 / rho0;
   double gamma = model.fluid.tait_gamma;
@@ -92,6 +115,8 @@ struct DensityPass {
   // is 0.
   double pad_r2 = 4.0 * k.kernel.support() * k.kernel.support();
 
+  // kScaled: weigh each pair by mass_scale[j] (some particle does not have the seeded mass).
+  template <bool kScaled>
   [[gnu::always_inline]] inline void particle(std::size_t i) const {
     const Vec3 xi = p.position[i];
     const std::span<const std::uint32_t> list = nl.of(i);
@@ -100,24 +125,33 @@ struct DensityPass {
     for (std::size_t begin = 0; begin < list.size(); begin += kPairBlock) {
       const std::size_t count = std::min(kPairBlock, list.size() - begin);
       const std::size_t padded = (count + kLanes - 1) / kLanes * kLanes;
-      double r2[kPairBlock];
+      double r2[kPairBlock], scale_j[kPairBlock];
       for (std::size_t s = 0; s < count; ++s) {
-        const double* xj = position + 3 * std::size_t{list[begin + s]};
+        const std::size_t j = list[begin + s];
+        const double* xj = position + 3 * j;
         const double dx = xi[0] - xj[0], dy = xi[1] - xj[1], dz = xi[2] - xj[2];
         r2[s] = dx * dx + dy * dy + dz * dz;
+        if constexpr (kScaled) scale_j[s] = mass_scale[j];
       }
-      for (std::size_t s = count; s < padded; ++s) r2[s] = pad_r2;
+      for (std::size_t s = count; s < padded; ++s) r2[s] = pad_r2, scale_j[s] = 1.0;
       for (std::size_t s = 0; s < padded; s += kLanes) {
 #pragma omp simd
-        for (std::size_t l = 0; l < kLanes; ++l) w_lane[l] += k.kernel.value(std::sqrt(r2[s + l]));
+        for (std::size_t l = 0; l < kLanes; ++l) {
+          if constexpr (kScaled) {
+            w_lane[l] += scale_j[s + l] * k.kernel.value(std::sqrt(r2[s + l]));
+          } else {
+            w_lane[l] += k.kernel.value(std::sqrt(r2[s + l]));
+          }
+        }
       }
     }
     finish(i, sum_lanes(w_lane), list.size());
   }
 
-  // Density, pressure, N_i and the wall share of i from its kernel sum over its neighbours.
+  // Density, pressure, N_i and the wall share of i from its kernel sum over its neighbours
+  // (each term weighted by m_j / particle_mass).
   [[gnu::always_inline]] inline void finish(std::size_t i, double w_sum, std::size_t neighbours) const {
-    double rho = k.particle_mass * (w0 + w_sum);
+    double rho = k.particle_mass * (mass_scale[i] * w0 + w_sum);
     const double d = p.wall_distance[i];
     const bool near_wall = p.wall_surface[i] >= 0 && d < k.kernel.support();
     if (near_wall) rho += rho0 * k.wall.density_fraction(d);
@@ -138,6 +172,7 @@ struct ForcePass {
   Particles& p;
   const double* pressure_term;  // p / rho^2 of each particle
   const double* inv_density;    // 1 / rho
+  const double* mass_scale;     // mass / particle_mass
   Vec3 gravity;
   double m = k.particle_mass;
   double h = k.kernel.h();
@@ -151,6 +186,8 @@ struct ForcePass {
   const double* position = p.position.data()->data();  // x, y, z of each particle in turn
   const double* velocity = p.velocity.data()->data();
 
+  // kScaled: weigh each pair by mass_scale[j] (some particle does not have the seeded mass).
+  template <bool kScaled>
   [[gnu::always_inline]] inline void particle(std::size_t i) const {
     const Vec3 xi = p.position[i];
     const Vec3 vi = p.velocity[i];
@@ -158,8 +195,9 @@ struct ForcePass {
     const double pi_term = pressure_term[i];
     const double inv_rhoi = inv_density[i];
     // Summed per particle, mass and m nu factored out of the pair sums:
-    //   pressure_sum = sum (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) grad_i W_ij
-    //   laminar_sum  = sum (1/rho_i + 1/rho_j) x_ij.grad_i W_ij / (r^2 + eta^2) v_ij
+    //   pressure_sum = sum s_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) grad_i W_ij
+    //   laminar_sum  = sum s_j (1/rho_i + 1/rho_j) x_ij.grad_i W_ij / (r^2 + eta^2) v_ij
+    // with s_j = m_j / particle_mass (1 for a particle of the seeded mass).
     double px[kLanes] = {}, py[kLanes] = {}, pz[kLanes] = {};
     double lx[kLanes] = {}, ly[kLanes] = {}, lz[kLanes] = {};
     const std::span<const std::uint32_t> list = nl.of(i);
@@ -171,6 +209,7 @@ struct ForcePass {
       const std::size_t padded = (count + kLanes - 1) / kLanes * kLanes;
       double dx[kPairBlock], dy[kPairBlock], dz[kPairBlock], dvx[kPairBlock], dvy[kPairBlock], dvz[kPairBlock];
       double rho_j[kPairBlock], pressure_term_j[kPairBlock], inv_density_j[kPairBlock];
+      double scale_j[kPairBlock];
       for (std::size_t s = 0; s < count; ++s) {
         const std::size_t j = list[begin + s];
         const double* xj = position + 3 * j;
@@ -180,10 +219,11 @@ struct ForcePass {
         rho_j[s] = p.density[j];
         pressure_term_j[s] = pressure_term[j];
         inv_density_j[s] = inv_density[j];
+        if constexpr (kScaled) scale_j[s] = mass_scale[j];
       }
       for (std::size_t s = count; s < padded; ++s) {
         dx[s] = dy[s] = dz[s] = dvx[s] = dvy[s] = dvz[s] = 0.0;
-        rho_j[s] = rhoi, pressure_term_j[s] = 0.0, inv_density_j[s] = 0.0;
+        rho_j[s] = rhoi, pressure_term_j[s] = 0.0, inv_density_j[s] = 0.0, scale_j[s] = 1.0;
       }
       for (std::size_t s0 = 0; s0 < padded; s0 += kLanes) {
 #pragma omp simd
@@ -202,13 +242,15 @@ struct ForcePass {
           // Monaghan's artificial viscosity on approaching pairs only (v.x < 0), without a branch.
           const double vx = dvx[s] * dx[s] + dvy[s] * dy[s] + dvz[s] * dz[s];
           const double approach = vx < 0.0 ? vx : 0.0;
-          const double scalar =
+          double scalar =
               (pi_term + pressure_term_j[s] + viscosity_scale * approach * inv_r2eta_rho) *
               gradient_over_r;
+          if constexpr (kScaled) scalar = scale_j[s] * scalar;
           px[l] += scalar * dx[s], py[l] += scalar * dy[s], pz[l] += scalar * dz[s];
           // Morris et al. (1997) with mu = rho nu: nu (rho_i + rho_j) / (rho_i rho_j).
-          const double laminar =
+          double laminar =
               (inv_rhoi + inv_density_j[s]) * gradient_over_r * r2 * (inv_r2eta_rho * rho_sum);
+          if constexpr (kScaled) laminar = scale_j[s] * laminar;
           lx[l] += laminar * dvx[s], ly[l] += laminar * dvy[s], lz[l] += laminar * dvz[s];
         }
       }
@@ -226,14 +268,16 @@ struct ForcePass {
     if (p.wall_surface[i] >= 0 && d < k.kernel.support()) {
       a += wall_pressure_factor * pi_term * rho0 * k.wall.density_gradient(d) * p.wall_normal[i];
     }
-    if (p.tension[i].squaredNorm() > 0.0) a += (p.tension[i] - net_tension[p.drop_label[i]]) / m;
+    if (p.tension[i].squaredNorm() > 0.0) a += (p.tension[i] - net_tension[p.drop_label[i]]) / p.mass[i];
     p.acceleration[i] = a;
   }
 };
 
 // One particle of each pass, in each instruction set.
-void density_baseline(const DensityPass& pass, std::size_t i) { pass.particle(i); }
-void forces_baseline(const ForcePass& pass, std::size_t i) { pass.particle(i); }
+template <bool kScaled>
+void density_baseline(const DensityPass& pass, std::size_t i) { pass.particle<kScaled>(i); }
+template <bool kScaled>
+void forces_baseline(const ForcePass& pass, std::size_t i) { pass.particle<kScaled>(i); }
 
 // x, y, z of particles j[0..3] (Vec3 arrays as doubles; a masked load, so the double after
 // the third is not read) into three vectors, one coordinate each.
@@ -260,6 +304,7 @@ void forces_baseline(const ForcePass& pass, std::size_t i) { pass.particle(i); }
 
 // DensityPass::particle with AVX2 by hand, as forces_avx2 below: the same operations in the
 // same order, lane l taking entries l, l + 4, ..., the last group padded as there.
+template <bool kScaled>
 [[gnu::target("avx2")]] void density_avx2(const DensityPass& pass, std::size_t i) {
   const Particles& p = pass.p;
   const CubicSplineKernel& kernel = pass.k.kernel;
@@ -270,34 +315,50 @@ void forces_baseline(const ForcePass& pass, std::size_t i) { pass.particle(i); }
   const __m256d sigma = _mm256_set1_pd(kernel.sigma());
   const __m256d x_i = _mm256_set1_pd(xi[0]), y_i = _mm256_set1_pd(xi[1]), z_i = _mm256_set1_pd(xi[2]);
   __m256d w = zero;
-  // CubicSplineKernel::value: sigma (t^3 / 4 - s^3), t = (2 - q)+, s = (1 - q)+.
-  auto add_kernel = [&](__m256d r2) __attribute__((always_inline, target("avx2"))) {
+  // m_j / particle_mass times CubicSplineKernel::value: sigma (t^3 / 4 - s^3), t = (2 - q)+,
+  // s = (1 - q)+.
+  auto add_kernel = [&](__m256d r2, __m256d scale) __attribute__((always_inline, target("avx2"))) {
     const __m256d q = _mm256_mul_pd(_mm256_sqrt_pd(r2), inv_h);
     const __m256d t = _mm256_max_pd(_mm256_sub_pd(two, q), zero);
     const __m256d s = _mm256_max_pd(_mm256_sub_pd(one, q), zero);
-    w = _mm256_add_pd(w, _mm256_mul_pd(sigma, _mm256_sub_pd(_mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(quarter, t), t), t),
-                                                            _mm256_mul_pd(_mm256_mul_pd(s, s), s))));
+    const __m256d value = _mm256_mul_pd(sigma, _mm256_sub_pd(_mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(quarter, t), t), t),
+                                                             _mm256_mul_pd(_mm256_mul_pd(s, s), s)));
+    if constexpr (kScaled) {
+      w = _mm256_add_pd(w, _mm256_mul_pd(scale, value));
+    } else {
+      w = _mm256_add_pd(w, value);
+    }
   };
+  const double* const mass_scale = pass.mass_scale;
   const std::size_t n = list.size();
   std::size_t s = 0;
   for (; s + 4 <= n; s += 4) {
+    const std::uint32_t* j = list.data() + s;
     __m256d xj, yj, zj;
-    gather_coordinates(pass.position, list.data() + s, xj, yj, zj);
+    gather_coordinates(pass.position, j, xj, yj, zj);
     const __m256d dx = _mm256_sub_pd(x_i, xj), dy = _mm256_sub_pd(y_i, yj), dz = _mm256_sub_pd(z_i, zj);
-    add_kernel(_mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz)));
+    const __m256d r2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz));
+    if constexpr (kScaled) {
+      add_kernel(r2, _mm256_setr_pd(mass_scale[j[0]], mass_scale[j[1]], mass_scale[j[2]], mass_scale[j[3]]));
+    } else {
+      add_kernel(r2, one);
+    }
   }
   if (s < n) {  // the last one to three pairs, padded as in DensityPass::particle
-    alignas(32) double r2[4];
+    alignas(32) double r2[4], scale[4];
     for (std::size_t l = 0; l < 4; ++l) {
       if (s + l < n) {
-        const double* xj = pass.position + 3 * std::size_t{list[s + l]};
+        const std::size_t j = list[s + l];
+        const double* xj = pass.position + 3 * j;
         const double dx = xi[0] - xj[0], dy = xi[1] - xj[1], dz = xi[2] - xj[2];
         r2[l] = dx * dx + dy * dy + dz * dz;
+        scale[l] = kScaled ? mass_scale[j] : 1.0;
       } else {
         r2[l] = pass.pad_r2;
+        scale[l] = 1.0;
       }
     }
-    add_kernel(_mm256_load_pd(r2));
+    add_kernel(_mm256_load_pd(r2), _mm256_load_pd(scale));
   }
   pass.finish(i, lanes_sum(w), n);
 }
@@ -307,6 +368,7 @@ void forces_baseline(const ForcePass& pass, std::size_t i) { pass.particle(i); }
 // becomes 8 vector loads and a transpose for four pairs. Every operation is the scalar
 // expression's, in its order, lane l taking entries l, l + 4, ...; the last group is padded as
 // there. So the bits are ForcePass::particle's (SphPasses.Avx2AndBaselineGiveTheSameBits).
+template <bool kScaled>
 [[gnu::target("avx2")]] void forces_avx2(const ForcePass& f, std::size_t i) {
   const Particles& p = f.p;
   const Vec3 xi = p.position[i];
@@ -325,7 +387,7 @@ void forces_baseline(const ForcePass& pass, std::size_t i) { pass.particle(i); }
   __m256d px = zero, py = zero, pz = zero, lx = zero, ly = zero, lz = zero;
 
   auto pairs = [&](__m256d dx, __m256d dy, __m256d dz, __m256d dvx, __m256d dvy, __m256d dvz,
-                   __m256d rho_j, __m256d pressure_term_j, __m256d inv_density_j)
+                   __m256d rho_j, __m256d pressure_term_j, __m256d inv_density_j, __m256d scale_j)
                    __attribute__((always_inline, target("avx2"))) {
     const __m256d r2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
                                      _mm256_mul_pd(dz, dz));
@@ -346,16 +408,18 @@ void forces_baseline(const ForcePass& pass, std::size_t i) { pass.particle(i); }
     const __m256d vx = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dvx, dx), _mm256_mul_pd(dvy, dy)),
                                      _mm256_mul_pd(dvz, dz));
     const __m256d approach = _mm256_min_pd(vx, zero);
-    const __m256d scalar = _mm256_mul_pd(
+    __m256d scalar = _mm256_mul_pd(
         _mm256_add_pd(_mm256_add_pd(pi_term, pressure_term_j),
                       _mm256_mul_pd(_mm256_mul_pd(viscosity, approach), inv_r2eta_rho)),
         gradient_over_r);
+    if constexpr (kScaled) scalar = _mm256_mul_pd(scale_j, scalar);
     px = _mm256_add_pd(px, _mm256_mul_pd(scalar, dx));
     py = _mm256_add_pd(py, _mm256_mul_pd(scalar, dy));
     pz = _mm256_add_pd(pz, _mm256_mul_pd(scalar, dz));
-    const __m256d laminar = _mm256_mul_pd(
+    __m256d laminar = _mm256_mul_pd(
         _mm256_mul_pd(_mm256_mul_pd(_mm256_add_pd(inv_rho_i, inv_density_j), gradient_over_r), r2),
         _mm256_mul_pd(inv_r2eta_rho, rho_sum));
+    if constexpr (kScaled) laminar = _mm256_mul_pd(scale_j, laminar);
     lx = _mm256_add_pd(lx, _mm256_mul_pd(laminar, dvx));
     ly = _mm256_add_pd(ly, _mm256_mul_pd(laminar, dvy));
     lz = _mm256_add_pd(lz, _mm256_mul_pd(laminar, dvz));
@@ -373,10 +437,12 @@ void forces_baseline(const ForcePass& pass, std::size_t i) { pass.particle(i); }
           _mm256_sub_pd(vx_i, vxj), _mm256_sub_pd(vy_i, vyj), _mm256_sub_pd(vz_i, vzj),
           _mm256_setr_pd(density[j[0]], density[j[1]], density[j[2]], density[j[3]]),
           _mm256_setr_pd(f.pressure_term[j[0]], f.pressure_term[j[1]], f.pressure_term[j[2]], f.pressure_term[j[3]]),
-          _mm256_setr_pd(f.inv_density[j[0]], f.inv_density[j[1]], f.inv_density[j[2]], f.inv_density[j[3]]));
+          _mm256_setr_pd(f.inv_density[j[0]], f.inv_density[j[1]], f.inv_density[j[2]], f.inv_density[j[3]]),
+          kScaled ? _mm256_setr_pd(f.mass_scale[j[0]], f.mass_scale[j[1]], f.mass_scale[j[2]], f.mass_scale[j[3]])
+                  : one);
   }
   if (s < n) {  // the last one to three pairs, padded as in ForcePass::particle
-    alignas(32) double d[9][4];
+    alignas(32) double d[10][4];
     for (int l = 0; l < 4; ++l) {
       if (s + static_cast<std::size_t>(l) < n) {
         const std::size_t j = list[s + static_cast<std::size_t>(l)];
@@ -385,14 +451,15 @@ void forces_baseline(const ForcePass& pass, std::size_t i) { pass.particle(i); }
         d[0][l] = xi[0] - xj[0], d[1][l] = xi[1] - xj[1], d[2][l] = xi[2] - xj[2];
         d[3][l] = vi[0] - vj[0], d[4][l] = vi[1] - vj[1], d[5][l] = vi[2] - vj[2];
         d[6][l] = density[j], d[7][l] = f.pressure_term[j], d[8][l] = f.inv_density[j];
+        d[9][l] = kScaled ? f.mass_scale[j] : 1.0;
       } else {
         for (int c = 0; c < 6; ++c) d[c][l] = 0.0;
-        d[6][l] = rhoi, d[7][l] = 0.0, d[8][l] = 0.0;
+        d[6][l] = rhoi, d[7][l] = 0.0, d[8][l] = 0.0, d[9][l] = 1.0;
       }
     }
     pairs(_mm256_load_pd(d[0]), _mm256_load_pd(d[1]), _mm256_load_pd(d[2]), _mm256_load_pd(d[3]),
           _mm256_load_pd(d[4]), _mm256_load_pd(d[5]), _mm256_load_pd(d[6]), _mm256_load_pd(d[7]),
-          _mm256_load_pd(d[8]));
+          _mm256_load_pd(d[8]), _mm256_load_pd(d[9]));
   }
   f.finish(i, Vec3(lanes_sum(px), lanes_sum(py), lanes_sum(pz)),
            Vec3(lanes_sum(lx), lanes_sum(ly), lanes_sum(lz)));
@@ -410,9 +477,12 @@ PairCode pair_code() {
 }
 
 void compute_density(const Model& model, const SphConstants& k, const NeighbourLists& nl,
-                     Particles& p, PairCode code) {
-  const DensityPass pass{model, k, nl, p};
-  const auto one = code == PairCode::avx2 ? density_avx2 : density_baseline;
+                     Particles& p, std::vector<double>& scratch, PairCode code) {
+  scratch.resize(p.size());
+  const bool scaled = fill_mass_scale(k, p, scratch.data());
+  const DensityPass pass{model, k, nl, p, scratch.data()};
+  const auto one = code == PairCode::avx2 ? (scaled ? density_avx2<true> : density_avx2<false>)
+                                          : (scaled ? density_baseline<true> : density_baseline<false>);
   const auto n = static_cast<std::int64_t>(p.size());
 #pragma omp parallel for schedule(static)
   for (std::int64_t ii = 0; ii < n; ++ii) one(pass, static_cast<std::size_t>(ii));
@@ -424,18 +494,21 @@ void compute_fluid_forces(const Model& model, const SphConstants& k, const Neigh
   const auto n = static_cast<std::int64_t>(p.size());
   // Per particle once, rather than per pair: p / rho^2 and 1 / rho (the pair loop is bound by
   // divisions; docs/performance.md).
-  scratch.resize(2 * p.size());
+  scratch.resize(3 * p.size());
   double* const pressure_term = scratch.data();
   double* const inv_density = scratch.data() + p.size();
+  double* const mass_scale = scratch.data() + 2 * p.size();
+  const bool scaled = fill_mass_scale(k, p, mass_scale);
 #pragma omp parallel for schedule(static) if (n >= kLightLoopParallelMin)
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     inv_density[i] = 1.0 / p.density[i];
     pressure_term[i] = p.pressure[i] * inv_density[i] * inv_density[i];
   }
-  const ForcePass pass{model, k, nl, net_tension, p, pressure_term, inv_density,
+  const ForcePass pass{model, k, nl, net_tension, p, pressure_term, inv_density, mass_scale,
                        gravity_scale * model.fluid.gravity};
-  const auto one = code == PairCode::avx2 ? forces_avx2 : forces_baseline;
+  const auto one = code == PairCode::avx2 ? (scaled ? forces_avx2<true> : forces_avx2<false>)
+                                          : (scaled ? forces_baseline<true> : forces_baseline<false>);
 #pragma omp parallel for schedule(static)
   for (std::int64_t ii = 0; ii < n; ++ii) one(pass, static_cast<std::size_t>(ii));
 }

@@ -13,11 +13,17 @@
 
 namespace droplet {
 
+// kg, rho_0 dx^3: the mass of a particle seeded on the lattice.
+double lattice_particle_mass(const FluidParams& fluid);
+
 // Quantities derived once from the Model (and the drops it starts with).
 struct SphConstants {
   CubicSplineKernel kernel;
   WallBoundary wall;
-  double particle_mass;       // kg, rho_0 dx^3
+  // kg, rho_0 dx^3, what a seeded particle weighs (Particles::mass; it may shrink from there).
+  // The passes sum mass / particle_mass per pair, exactly 1 while a particle has its seeded
+  // mass, so they give the bits of a single mass then.
+  double particle_mass;
   double sound_speed;         // m/s, c_0
   double tait_stiffness;      // Pa, B = rho_0 c_0^2 / gamma
   int neighbour_threshold;    // the paper's N, resolved
@@ -36,14 +42,16 @@ int lattice_neighbour_count(double smoothing_ratio);
 enum class PairCode { baseline, avx2 };
 PairCode pair_code();
 
-// Reads position, wall_distance. Writes density, pressure, neighbour_count, wall_neighbours.
+// Reads position, mass, wall_distance. Writes density, pressure, neighbour_count,
+// wall_neighbours. `scratch` holds per-particle mass / particle_mass (kept by the caller).
 void compute_density(const Model& model, const SphConstants& k, const NeighbourLists& nl,
-                     Particles& p, PairCode code = pair_code());
+                     Particles& p, std::vector<double>& scratch, PairCode code = pair_code());
 
-// Reads position, velocity, density, pressure, wall_*, tension. Writes acceleration:
-// gravity + pressure + viscosity + wall pressure + (tension - net_tension[drop]) / m.
+// Reads position, velocity, mass, density, pressure, wall_*, tension. Writes acceleration:
+// gravity + pressure + viscosity + wall pressure + (tension - net_tension[drop]) / m_i.
 // `gravity_scale` multiplies model.fluid.gravity (FluidParams::gravity_ramp_time).
-// `scratch` holds per-particle p / rho^2 and 1 / rho (kept by the caller from step to step).
+// `scratch` holds per-particle p / rho^2, 1 / rho and mass / particle_mass (kept by the caller
+// from step to step).
 void compute_fluid_forces(const Model& model, const SphConstants& k, const NeighbourLists& nl,
                           std::span<const Vec3> net_tension, Particles& p, double gravity_scale,
                           std::vector<double>& scratch, PairCode code = pair_code());

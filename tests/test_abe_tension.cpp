@@ -11,6 +11,8 @@
 namespace droplet {
 namespace {
 
+constexpr double kAnyMass = 1e-9;  // kg, a particle's mass where nothing here depends on it
+
 struct Cloud {
   Particles p;
   NeighbourLists nl;
@@ -19,7 +21,7 @@ struct Cloud {
       for (int y = -radius_cells; y <= radius_cells; ++y)
         for (int x = -radius_cells; x <= radius_cells; ++x)
           if (x * x + y * y + z * z <= radius_cells * radius_cells)
-            p.add(centre + dx * Vec3(x, y, z), Vec3::Zero(), 20.0);
+            p.add(centre + dx * Vec3(x, y, z), Vec3::Zero(), 20.0, kAnyMass);
   }
   void connect(double radius) {
     NeighbourGrid grid;
@@ -61,10 +63,10 @@ TEST(AbeTension, MagnitudeIsCOverNAndPointsIntoTheDrop) {
 TEST(AbeTension, ZeroAtExactlyNNeighboursAndCOverNAlongTheUnitVectorsBelow) {
   Cloud cloud;
   const double dx = 1e-3;
-  cloud.p.add(Vec3::Zero(), Vec3::Zero(), 20.0);
+  cloud.p.add(Vec3::Zero(), Vec3::Zero(), 20.0, kAnyMass);
   // Four neighbours of particle 0 at different distances, all on one side.
   const std::vector<Vec3> around = {Vec3(1, 0, 0), Vec3(0, 2, 0), Vec3(0, 0, 0.5), Vec3(1.2, 1.2, 0)};
-  for (const Vec3& x : around) cloud.p.add(dx * x, Vec3::Zero(), 20.0);
+  for (const Vec3& x : around) cloud.p.add(dx * x, Vec3::Zero(), 20.0, kAnyMass);
   cloud.connect(2.6 * dx);
   ASSERT_EQ(cloud.p.neighbour_count[0], 4);
   Vec3 unit_sum = Vec3::Zero();
@@ -96,7 +98,7 @@ TEST(AbeTension, NetForceOfEachDropIsRemoved) {
   cloud.add_lattice_ball(Vec3::Zero(), 3, dx);
   // A second, lopsided drop far away: its raw net tension is not zero.
   cloud.add_lattice_ball(Vec3(0.1, 0, 0), 3, dx);
-  for (int k = 0; k < 6; ++k) cloud.p.add(Vec3(0.1 + 4 * dx, k * dx * 0.5, 0), Vec3::Zero(), 20.0);
+  for (int k = 0; k < 6; ++k) cloud.p.add(Vec3(0.1 + 4 * dx, k * dx * 0.5, 0), Vec3::Zero(), 20.0, kAnyMass);
   cloud.connect(2.6 * dx);
   TensionParams params;
   params.c = 1e-4;
@@ -143,7 +145,7 @@ TEST(AbeTension, DropLabelsFollowTheLowestIndexOfEachDrop) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     Cloud cloud;
-    for (int i = 0; i < 3000; ++i) cloud.p.add(Vec3(u(rng), u(rng), u(rng)), Vec3::Zero(), 20.0);
+    for (int i = 0; i < 3000; ++i) cloud.p.add(Vec3(u(rng), u(rng), u(rng)), Vec3::Zero(), 20.0, kAnyMass);
     cloud.connect(0.06);
     const int drops = label_drops(cloud.nl, cloud.p);
     const std::vector<int> want = labels_by_walking(cloud.nl, cloud.p.size());
@@ -156,7 +158,7 @@ TEST(AbeTension, DropLabelsFollowTheLowestIndexOfEachDrop) {
 
 TEST(AbeTension, LoneParticleFeelsNothing) {
   Cloud cloud;
-  cloud.p.add(Vec3::Zero(), Vec3::Zero(), 20.0);
+  cloud.p.add(Vec3::Zero(), Vec3::Zero(), 20.0, kAnyMass);
   cloud.connect(1.0);
   compute_abe_tension(TensionParams{}, 60, cloud.nl, cloud.p);
   EXPECT_EQ(cloud.p.tension[0].norm(), 0.0);

@@ -11,6 +11,8 @@
 namespace droplet {
 namespace {
 
+constexpr double kAnyMass = 1e-9;  // kg, a particle's mass where nothing here depends on it
+
 constexpr double kDx = 1e-3;
 constexpr double kSupport = 2.6 * kDx;  // 2h at h = 1.3 dx
 constexpr int kThreshold = 60;
@@ -43,7 +45,7 @@ TEST(PairCohesion, PairsAreEqualAndOppositeSoADropFeelsNoNetForce) {
       for (int x = -4; x <= 4; ++x)
         if (x * x + y * y + z * z <= 16)
           cloud.p.add(kDx * Vec3(x, y, z) + Vec3(jitter(rng), jitter(rng), jitter(rng)),
-                      Vec3::Zero(), 20.0);
+                      Vec3::Zero(), 20.0, kAnyMass);
   for (std::size_t i = 0; i < cloud.p.size(); i += 2) cloud.p.wall_surface[i] = 0;
   cloud.connect();
   const PairCohesion cohesion(kSupport, kDx, kThreshold);
@@ -63,7 +65,7 @@ TEST(PairCohesion, TopOfAFlatLatticeIsPulledInWithCOverNAndTheInteriorNotAtAll) 
   Cloud cloud;
   for (int z = -8; z <= 0; ++z)
     for (int y = -6; y <= 6; ++y)
-      for (int x = -6; x <= 6; ++x) cloud.p.add(kDx * Vec3(x, y, z), Vec3::Zero(), 20.0);
+      for (int x = -6; x <= 6; ++x) cloud.p.add(kDx * Vec3(x, y, z), Vec3::Zero(), 20.0, kAnyMass);
   cloud.connect();
   const PairCohesion cohesion(kSupport, kDx, kThreshold);
   const double c = 2e-4;
@@ -108,7 +110,7 @@ TEST(PairCohesion, SolidPullsLikeTheLatticeItStandsInFor) {
 
 TEST(PairCohesion, SolidPullIsTowardTheWallAndScalesWithTheAdhesion) {
   Cloud cloud;
-  cloud.p.add(Vec3::Zero(), Vec3::Zero(), 20.0);
+  cloud.p.add(Vec3::Zero(), Vec3::Zero(), 20.0, kAnyMass);
   cloud.p.wall_surface[0] = 0;
   cloud.p.wall_distance[0] = kDx;
   cloud.p.wall_normal[0] = Vec3(0, 0, 1);

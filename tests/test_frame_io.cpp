@@ -19,6 +19,8 @@
 
 namespace {
 
+constexpr double kAnyMass = 1e-9;  // kg, a particle's mass where nothing here depends on it
+
 namespace fs = std::filesystem;
 using droplet::FrameError;
 using droplet::Particles;
@@ -61,7 +63,7 @@ class FrameIo : public ::testing::Test {
 // Four particles with the values a shortest-text writer and reader could get wrong.
 Particles awkward_particles() {
   Particles p;
-  for (int i = 0; i < 4; ++i) p.add(Vec3::Zero(), Vec3::Zero(), 20.0);
+  for (int i = 0; i < 4; ++i) p.add(Vec3::Zero(), Vec3::Zero(), 20.0, kAnyMass);
   p.position[0] = Vec3(-0.0, 1e-300, -1e300);
   p.position[1] = Vec3(0.1 + 0.2, std::nextafter(1.0, 2.0), 4.9406564584124654e-324);  // a denormal
   p.position[2] = Vec3(-1.7976931348623157e308, 2.2250738585072014e-308, 123456789.123456789);

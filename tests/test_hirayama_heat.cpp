@@ -11,6 +11,8 @@
 namespace droplet {
 namespace {
 
+constexpr double kAnyMass = 1e-9;  // kg, a particle's mass where nothing here depends on it
+
 constexpr int kThreshold = 60;
 
 struct HeatFixture {
@@ -31,7 +33,7 @@ struct HeatFixture {
 
 TEST(HirayamaHeat, ParticleOnSolidFollowsTheExactGeometricLaw) {
   HeatFixture f;
-  f.p.add(Vec3::Zero(), Vec3::Zero(), 10.0);
+  f.p.add(Vec3::Zero(), Vec3::Zero(), 10.0, kAnyMass);
   f.p.in_contact[0] = 1;
   f.p.wall_surface[0] = 0;
   f.surfaces[0].temperature = 80.0;
@@ -49,7 +51,7 @@ TEST(HirayamaHeat, ParticleOnSolidFollowsTheExactGeometricLaw) {
 
 TEST(HirayamaHeat, LoneParticleDividesByNothing) {
   HeatFixture f;
-  f.p.add(Vec3::Zero(), Vec3::Zero(), 20.0);
+  f.p.add(Vec3::Zero(), Vec3::Zero(), 20.0, kAnyMass);
   f.connect(1.0);
   ASSERT_EQ(f.p.neighbour_count[0], 0);
   HeatParams params;
@@ -65,7 +67,7 @@ TEST(HirayamaHeat, UniformDropGainsNothingFromNeighbours) {
   HeatFixture f;
   for (int x = 0; x < 6; ++x)
     for (int y = 0; y < 6; ++y)
-      for (int z = 0; z < 6; ++z) f.p.add(Vec3(x, y, z), Vec3::Zero(), 25.0);
+      for (int z = 0; z < 6; ++z) f.p.add(Vec3(x, y, z), Vec3::Zero(), 25.0, kAnyMass);
   f.connect(2.6);
   for (auto rule : {NeighbourHeatRule::paper_one_sided, NeighbourHeatRule::symmetric}) {
     HeatParams params;
@@ -79,9 +81,9 @@ TEST(HirayamaHeat, UniformDropGainsNothingFromNeighbours) {
 
 TEST(HirayamaHeat, HeatFlowsOnlyFromWarmerToColder) {
   HeatFixture f;
-  f.p.add(Vec3(0, 0, 0), Vec3::Zero(), 10.0);
-  f.p.add(Vec3(1, 0, 0), Vec3::Zero(), 50.0);
-  f.p.add(Vec3(2, 0, 0), Vec3::Zero(), 30.0);
+  f.p.add(Vec3(0, 0, 0), Vec3::Zero(), 10.0, kAnyMass);
+  f.p.add(Vec3(1, 0, 0), Vec3::Zero(), 50.0, kAnyMass);
+  f.p.add(Vec3(2, 0, 0), Vec3::Zero(), 30.0, kAnyMass);
   f.connect(1.5);  // a chain 0 - 1 - 2
   HeatParams params;
   params.conductivity_k = 0.5;
@@ -98,7 +100,7 @@ TEST(HirayamaHeat, HeatFlowsOnlyFromWarmerToColder) {
 
 TEST(HirayamaHeat, SymmetricRuleConservesHeatBetweenParticles) {
   HeatFixture f;
-  for (int i = 0; i < 40; ++i) f.p.add(Vec3(i % 4, (i / 4) % 4, i / 16), Vec3::Zero(), 10.0 + i);
+  for (int i = 0; i < 40; ++i) f.p.add(Vec3(i % 4, (i / 4) % 4, i / 16), Vec3::Zero(), 10.0 + i, kAnyMass);
   f.connect(1.8);
   HeatParams params;
   params.neighbour_rule = NeighbourHeatRule::symmetric;
@@ -114,8 +116,8 @@ TEST(HirayamaHeat, SymmetricRuleConservesHeatBetweenParticles) {
 
 TEST(HirayamaHeat, AirHeatsOnlyExposedParticles) {
   HeatFixture f;
-  f.p.add(Vec3::Zero(), Vec3::Zero(), 20.0);
-  f.p.add(Vec3(1, 0, 0), Vec3::Zero(), 20.0);
+  f.p.add(Vec3::Zero(), Vec3::Zero(), 20.0, kAnyMass);
+  f.p.add(Vec3(1, 0, 0), Vec3::Zero(), 20.0, kAnyMass);
   f.connect(1.5);
   f.p.wall_neighbours[1] = kThreshold;  // particle 1 is buried in the solid's share
   HeatParams params;
@@ -130,9 +132,9 @@ TEST(HirayamaHeat, AirHeatsOnlyExposedParticles) {
 // area factor counting the wall share too (docs/model.md, section 5).
 TEST(HirayamaHeat, AirHeatIsZeroAtExactlyNAndKOverNaBelow) {
   HeatFixture f;
-  f.p.add(Vec3::Zero(), Vec3::Zero(), 20.0);           // alone: N_i = 0
-  f.p.add(Vec3(10, 0, 0), Vec3::Zero(), 20.0);         // a pair: N_i = 1 each
-  f.p.add(Vec3(11, 0, 0), Vec3::Zero(), 20.0);
+  f.p.add(Vec3::Zero(), Vec3::Zero(), 20.0, kAnyMass);           // alone: N_i = 0
+  f.p.add(Vec3(10, 0, 0), Vec3::Zero(), 20.0, kAnyMass);         // a pair: N_i = 1 each
+  f.p.add(Vec3(11, 0, 0), Vec3::Zero(), 20.0, kAnyMass);
   f.connect(1.5);
   f.p.wall_neighbours = {kThreshold, kThreshold - 1.0, kThreshold - 1.5};  // N_a = 60, 60, 59.5
   HeatParams params;
@@ -152,8 +154,8 @@ TEST(HirayamaHeat, AirHeatIsZeroAtExactlyNAndKOverNaBelow) {
 // within the kernel's reach (wall_surface set, in_contact 0) gets nothing.
 TEST(HirayamaHeat, SolidHeatsOnlyParticlesInContactWithTheHeatTimeScale) {
   HeatFixture f;
-  f.p.add(Vec3::Zero(), Vec3::Zero(), 10.0);
-  f.p.add(Vec3(10, 0, 0), Vec3::Zero(), 10.0);
+  f.p.add(Vec3::Zero(), Vec3::Zero(), 10.0, kAnyMass);
+  f.p.add(Vec3(10, 0, 0), Vec3::Zero(), 10.0, kAnyMass);
   f.connect(1.0);
   for (int i = 0; i < 2; ++i) f.p.wall_surface[i] = 0, f.p.wall_neighbours[i] = kThreshold;  // no air
   f.p.in_contact[1] = 1;
@@ -177,7 +179,7 @@ TEST(HirayamaHeat, EachParticleGainsItsThreeTermsAndTheTotalsAreTheirSums) {
   for (auto rule : {NeighbourHeatRule::paper_one_sided, NeighbourHeatRule::symmetric}) {
     HeatFixture f;
     for (int i = 0; i < 64; ++i)
-      f.p.add(Vec3(i % 4, (i / 4) % 4, i / 16), Vec3::Zero(), 10.0 + std::fmod(7.3 * i, 23.0));
+      f.p.add(Vec3(i % 4, (i / 4) % 4, i / 16), Vec3::Zero(), 10.0 + std::fmod(7.3 * i, 23.0), kAnyMass);
     f.connect(1.8);
     f.surfaces[0].temperature = 50.0;
     f.surfaces[0].conductivity_l = 0.15;
@@ -228,9 +230,9 @@ TEST(HirayamaHeat, EachParticleGainsItsThreeTermsAndTheTotalsAreTheirSums) {
 
 TEST(HirayamaHeat, EvaporationMarksParticlesAtTheThreshold) {
   Particles p;
-  p.add(Vec3::Zero(), Vec3::Zero(), 28.9);
-  p.add(Vec3::Zero(), Vec3::Zero(), 29.0);
-  p.add(Vec3::Zero(), Vec3::Zero(), 35.0);
+  p.add(Vec3::Zero(), Vec3::Zero(), 28.9, kAnyMass);
+  p.add(Vec3::Zero(), Vec3::Zero(), 29.0, kAnyMass);
+  p.add(Vec3::Zero(), Vec3::Zero(), 35.0, kAnyMass);
   HeatParams params;
   params.evaporation_temperature = 29.0;
   std::vector<std::uint8_t> flags;

@@ -36,6 +36,8 @@
 namespace droplet {
 namespace {
 
+constexpr double kAnyMass = 1e-9;  // kg, a particle's mass where nothing here depends on it
+
 constexpr double kDx = 1.0e-4;  // m
 constexpr double kSmoothing = 1.3;
 constexpr double kPi = std::numbers::pi;
@@ -106,7 +108,7 @@ LatticeDrop make_cap(const CapSpec& spec) {
                          z);
         const Vec3 unsheared(local.x() - spec.shear * z, local.y(), z);
         if ((unsheared - Vec3(0, 0, zc)).norm() >= r) continue;
-        d.p.add(rot * local, Vec3::Zero(), 20.0);
+        d.p.add(rot * local, Vec3::Zero(), 20.0, kAnyMass);
         d.p.wall_distance.back() = z;
         d.p.wall_normal.back() = rot * Vec3::UnitZ();
       }
@@ -138,7 +140,7 @@ TEST(Measure, NoParticlesGiveNaNAndNoCrash) {
 TEST(Measure, FewParticlesGiveNaNAngles) {
   LatticeDrop d;
   for (int i = 0; i < 3; ++i) {
-    d.p.add(Vec3(i * kDx, 0.0, 0.5 * kDx), Vec3::Zero(), 20.0);
+    d.p.add(Vec3(i * kDx, 0.0, 0.5 * kDx), Vec3::Zero(), 20.0, kAnyMass);
     d.p.wall_distance.back() = 0.5 * kDx;
     d.p.wall_normal.back() = Vec3::UnitZ();
   }
@@ -161,7 +163,7 @@ TEST(Measure, FreeSurfaceStopsAtExactlyNNeighbours) {
   const std::vector<std::pair<int, double>> counts = {{49, 0.0}, {50, 0.0}, {51, 0.0},
                                                       {30, 19.5}, {30, 20.0}, {30, 20.5}};
   for (std::size_t k = 0; k < counts.size(); ++k) {
-    p.add(Vec3(k * kDx, 0, 5 * kDx), Vec3::Zero(), 20.0);
+    p.add(Vec3(k * kDx, 0, 5 * kDx), Vec3::Zero(), 20.0, kAnyMass);
     p.neighbour_count[k] = counts[k].first;
     p.wall_neighbours[k] = counts[k].second;
   }
@@ -367,7 +369,7 @@ TEST(Measure, TheLargestDropIsMeasured) {
   Particles& p = big.p;
   for (std::size_t i = 0; i < big_count; ++i) p.drop_label[i] = 1;
   for (std::size_t i = 0; i < small.p.size(); ++i) {
-    p.add(small.p.position[i] + Vec3(40.0 * kDx, 0, 0), Vec3::Zero(), 20.0);
+    p.add(small.p.position[i] + Vec3(40.0 * kDx, 0, 0), Vec3::Zero(), 20.0, kAnyMass);
     p.wall_distance.back() = small.p.wall_distance[i];
     p.wall_normal.back() = small.p.wall_normal[i];
     p.drop_label.back() = 0;
@@ -504,7 +506,7 @@ ShapeDrop make_line_case(const LineCase& c, unsigned seed) {
         if (!inside(site)) continue;
         Vec3 x = site + Vec3(jitter(random), jitter(random), jitter(random));
         x.z() = std::max(x.z(), 0.5 * kDx);
-        d.p.add(rot * x, Vec3::Zero(), 20.0);
+        d.p.add(rot * x, Vec3::Zero(), 20.0, kAnyMass);
         d.p.wall_distance.back() = x.z();
         d.p.wall_normal.back() = rot * Vec3::UnitZ();
       }
@@ -605,7 +607,7 @@ TEST(MeasureLine, OneLayerOrNoContactHasNoAngleAtTheLine) {
   LatticeDrop d;
   for (int i = -5; i <= 5; ++i)
     for (int j = -5; j <= 5; ++j) {
-      d.p.add(Vec3(i * kDx, j * kDx, 0.5 * kDx), Vec3::Zero(), 20.0);
+      d.p.add(Vec3(i * kDx, j * kDx, 0.5 * kDx), Vec3::Zero(), 20.0, kAnyMass);
       d.p.wall_distance.back() = 0.5 * kDx;
       d.p.wall_normal.back() = Vec3::UnitZ();
     }

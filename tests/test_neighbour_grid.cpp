@@ -12,6 +12,8 @@
 namespace droplet {
 namespace {
 
+constexpr double kAnyMass = 1e-9;  // kg, a particle's mass where nothing here depends on it
+
 std::vector<std::vector<std::uint32_t>> as_sets(const NeighbourLists& nl, std::size_t n) {
   std::vector<std::vector<std::uint32_t>> sets(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -25,7 +27,7 @@ Particles random_cloud(std::size_t n, double size, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-size, size);
   Particles p;
-  for (std::size_t i = 0; i < n; ++i) p.add(Vec3(u(rng), u(rng), 0.3 * u(rng)), Vec3::Zero(), 20.0);
+  for (std::size_t i = 0; i < n; ++i) p.add(Vec3(u(rng), u(rng), 0.3 * u(rng)), Vec3::Zero(), 20.0, kAnyMass);
   return p;
 }
 
@@ -57,8 +59,8 @@ TEST(NeighbourGrid, EqualsBruteForceAfterErasingParticles) {
 TEST(NeighbourGrid, HandlesPointsOnCellBordersAndCoincidentPoints) {
   Particles p;
   const double r = 1e-3;
-  for (int i = 0; i < 5; ++i) p.add(Vec3(i * r, 0, 0), Vec3::Zero(), 0);  // exactly r apart
-  p.add(Vec3(0, 0, 0), Vec3::Zero(), 0);                                 // on top of particle 0
+  for (int i = 0; i < 5; ++i) p.add(Vec3(i * r, 0, 0), Vec3::Zero(), 0, kAnyMass);  // exactly r apart
+  p.add(Vec3(0, 0, 0), Vec3::Zero(), 0, kAnyMass);                                 // on top of particle 0
   NeighbourGrid grid;
   NeighbourLists fast, slow;
   grid.build(p.position, r, fast);
@@ -198,7 +200,7 @@ TEST(NeighbourGrid, EmptyAndSingle) {
 
 TEST(Particles, EraseKeepsEveryFieldInStep) {
   Particles p;
-  for (int i = 0; i < 10; ++i) p.add(Vec3(i, 0, 0), Vec3(0, i, 0), 10.0 + i);
+  for (int i = 0; i < 10; ++i) p.add(Vec3(i, 0, 0), Vec3(0, i, 0), 10.0 + i, kAnyMass);
   for (std::size_t i = 0; i < p.size(); ++i) p.neighbour_count[i] = static_cast<int>(i);
   std::vector<std::uint8_t> remove(p.size(), 0);
   remove[0] = remove[4] = remove[9] = 1;
@@ -214,7 +216,7 @@ TEST(Particles, EraseKeepsEveryFieldInStep) {
     EXPECT_EQ(p.probe_anchor.size(), p.size());
   }
   // Ids are never reused.
-  p.add(Vec3::Zero(), Vec3::Zero(), 0);
+  p.add(Vec3::Zero(), Vec3::Zero(), 0, kAnyMass);
   EXPECT_EQ(p.id.back(), 10u);
 }
 

@@ -10,12 +10,21 @@
 namespace droplet {
 namespace {
 
+constexpr double kAnyMass = 1e-9;  // kg, replaced by each test's mass (drag below)
+
 constexpr double kSpacing = 1e-4;  // m
 constexpr int kThreshold = 60;
 
+// apply_sato_drag with every particle of mass m (kg).
+void drag(const DragParams& params, double m, double particle_spacing, int neighbour_threshold,
+          double dt, Particles& p) {
+  std::fill(p.mass.begin(), p.mass.end(), m);
+  apply_sato_drag(params, particle_spacing, neighbour_threshold, dt, p);
+}
+
 Particles one_particle(const Vec3& v, const Vec3& tension) {
   Particles p;
-  p.add(Vec3::Zero(), v, 20.0);
+  p.add(Vec3::Zero(), v, 20.0, kAnyMass);
   p.tension[0] = tension;
   return p;
 }
@@ -28,7 +37,7 @@ TEST(SatoDrag, MatchesTheExplicitForceForSmallSteps) {
   const Vec3 v(0.1, 0.0, 0.0);
   const Vec3 f = Vec3(1, 1, 0).normalized() * 3e-6;
   Particles p = one_particle(v, f);
-  apply_sato_drag(params, m, kSpacing, kThreshold, dt, p);
+  drag(params, m, kSpacing, kThreshold, dt, p);
   // R = k_r |v.f| (-v), as acceleration R/m over dt.
   const double cos_angle = std::abs(v.normalized().dot(f.normalized()));
   const Vec3 explicit_v = v - dt * params.k_r * cos_angle / m * v.normalized();
@@ -47,7 +56,7 @@ TEST(SatoDrag, AtTheRegularisationSpeedTheUpdateIsTheImplicitFormula) {
   const Vec3 f = Vec3(2, 1, -2) / 3.0 * 4e-6;
   for (const Vec3& v : {Vec3(1e-3, 0, 0), Vec3(-0.6e-3, 0, 0.8e-3), Vec3(0, -2e-3, 0)}) {
     Particles p = one_particle(v, f);
-    apply_sato_drag(params, m, kSpacing, kThreshold, dt, p);
+    drag(params, m, kSpacing, kThreshold, dt, p);
     const double s2 = v.squaredNorm() + 1e-6;
     const double gamma = params.k_r * std::abs(v.dot(f)) / (m * s2 * f.norm());
     ASSERT_GT(dt * gamma, 0.02);  // the drag is more than round-off here
@@ -61,7 +70,7 @@ TEST(SatoDrag, NeverReversesAVelocityAtAnyStrength) {
     params.k_r = k_r;
     const Vec3 v(0.05, -0.02, 0.01);
     Particles p = one_particle(v, Vec3(-1, 0, 0) * 1e-5);
-    apply_sato_drag(params, 1e-8, kSpacing, kThreshold, 1e-4, p);
+    drag(params, 1e-8, kSpacing, kThreshold, 1e-4, p);
     EXPECT_GT(p.velocity[0].dot(v), 0.0) << "k_r " << k_r;
     EXPECT_LT(p.velocity[0].norm(), v.norm());
   }
@@ -71,10 +80,10 @@ TEST(SatoDrag, NoDragSidewaysToTensionOrWithoutTension) {
   DragParams params;
   params.k_r = 1.0;
   Particles sideways = one_particle(Vec3(0.1, 0, 0), Vec3(0, 1e-5, 0));
-  apply_sato_drag(params, 1e-8, kSpacing, kThreshold, 1e-4, sideways);
+  drag(params, 1e-8, kSpacing, kThreshold, 1e-4, sideways);
   EXPECT_EQ(sideways.velocity[0], Vec3(0.1, 0, 0));
   Particles free = one_particle(Vec3(0.1, 0, 0), Vec3::Zero());
-  apply_sato_drag(params, 1e-8, kSpacing, kThreshold, 1e-4, free);
+  drag(params, 1e-8, kSpacing, kThreshold, 1e-4, free);
   EXPECT_EQ(free.velocity[0], Vec3(0.1, 0, 0));
 }
 
@@ -83,7 +92,7 @@ Particles contact_line_row(double length, double dx, double speed) {
   Particles p;
   const int count = static_cast<int>(std::lround(length / dx));
   for (int k = 0; k < count; ++k) {
-    p.add(Vec3((k + 0.5) * dx, 0, 0.5 * dx), Vec3(speed, 0, 0), 20.0);
+    p.add(Vec3((k + 0.5) * dx, 0, 0.5 * dx), Vec3(speed, 0, 0), 20.0, kAnyMass);
     const std::size_t i = p.size() - 1;
     p.tension[i] = Vec3(-1, 0, 1).normalized() * 1e-6;
     p.in_contact[i] = 1;
@@ -102,7 +111,7 @@ TEST(SatoDrag, ContactLineDragIsTheSameTotalForceAtAnySpacing) {
   for (double dx : {1e-4, 5e-5, 2.5e-5}) {
     Particles p = contact_line_row(length, dx, speed);
     const double m = rho * dx * dx * dx, dt = 1e-12;  // dt * gamma < 1e-6: the explicit force
-    apply_sato_drag(params, m, dx, kThreshold, dt, p);
+    drag(params, m, dx, kThreshold, dt, p);
     double force = 0.0;  // N, summed over the row
     for (std::size_t i = 0; i < p.size(); ++i) force += m * (speed - p.velocity[i].x()) / dt;
     EXPECT_NEAR(force, params.contact_line_k * length * cos_angle,
@@ -117,7 +126,7 @@ TEST(SatoDrag, ContactLineDragSparesTheBaseInteriorAndTheFreeSurface) {
   Particles p = contact_line_row(3e-4, 1e-4, 0.01);
   p.wall_neighbours[1] = 40.0;  // 30 + 40 >= N: under the drop, not on its rim
   p.in_contact[2] = 0;          // exposed but off the solid: free surface
-  apply_sato_drag(params, 1e-9, 1e-4, kThreshold, 1e-4, p);
+  drag(params, 1e-9, 1e-4, kThreshold, 1e-4, p);
   EXPECT_LT(p.velocity[0].x(), 0.01);
   EXPECT_EQ(p.velocity[1].x(), 0.01);
   EXPECT_EQ(p.velocity[2].x(), 0.01);
@@ -137,7 +146,7 @@ LineSlab line_slab(double length, double dx, double speed) {
   for (int z = 0; z < 3; ++z)
     for (int y = 0; y < 4; ++y)
       for (int x = 0; x < count; ++x) {
-        s.p.add(Vec3((x + 0.5) * dx, y * dx, (z + 0.5) * dx), Vec3(speed, 0, 0), 20.0);
+        s.p.add(Vec3((x + 0.5) * dx, y * dx, (z + 0.5) * dx), Vec3(speed, 0, 0), 20.0, kAnyMass);
         const std::size_t i = s.p.size() - 1;
         s.p.neighbour_count[i] = 70;  // interior: at or above N
         if (z == 0 && y == 0) {
@@ -174,7 +183,7 @@ TEST(SatoDrag, ContactLineFrictionIsSpreadNearTheLineOnly) {
   const double dx = 1e-4;
   LineSlab s = line_slab(1e-3, dx, 0.01);
   spread(params, dx, s);
-  apply_sato_drag(params, 1e-9, dx, kThreshold, 1e-4, s.p);
+  drag(params, 1e-9, dx, kThreshold, 1e-4, s.p);
   const double support = CubicSplineKernel(1.3 * dx).support();
   int slowed_off_line = 0;
   for (std::size_t i = 0; i < s.p.size(); ++i) {
@@ -204,7 +213,7 @@ TEST(SatoDrag, ContactLineFrictionIsForcePerLengthProportionalToSpeed) {
       LineSlab s = line_slab(length, dx, speed);
       spread(params, dx, s);
       const double m = rho * dx * dx * dx, dt = 1e-12;
-      apply_sato_drag(params, m, dx, kThreshold, dt, s.p);
+      drag(params, m, dx, kThreshold, dt, s.p);
       const double force = total_drag(s, m, speed, dt), on_line = total_drag(s, m, speed, dt, true);
       const double expected = params.contact_line_friction * length * cos_angle * speed;
       EXPECT_NEAR(force, expected, 1e-4 * expected) << "dx " << dx << ", speed " << speed;
@@ -222,7 +231,7 @@ TEST(SatoDrag, ContactLineFrictionIsImplicitAndStableAtAnyStrength) {
     params.contact_line_friction = friction;
     LineSlab s = line_slab(1e-3, dx, 0.02);
     spread(params, dx, s);
-    apply_sato_drag(params, m, dx, kThreshold, dt, s.p);
+    drag(params, m, dx, kThreshold, dt, s.p);
     for (std::size_t i = 0; i < s.p.size(); ++i) {
       EXPECT_GT(s.p.velocity[i].x(), 0.0);
       EXPECT_NEAR(s.p.velocity[i].x(), 0.02 / (1.0 + dt * s.p.line_friction[i] / m), 1e-15);
@@ -238,7 +247,7 @@ Particles pinning_band(double length, double dx, int rows, const Vec3& v) {
   const int count = static_cast<int>(std::lround(length / dx));
   for (int z = 0; z < rows; ++z)
     for (int y = 0; y < count; ++y) {
-      p.add(Vec3(0, (y + 0.5) * dx, (z + 0.5) * dx), v, 20.0);
+      p.add(Vec3(0, (y + 0.5) * dx, (z + 0.5) * dx), v, 20.0, kAnyMass);
       const std::size_t i = p.size() - 1;
       p.tension[i] = Vec3(-1, 0, 1).normalized() * 1e-6;
       p.wall_distance[i] = (z + 0.5) * dx;
@@ -260,7 +269,7 @@ TEST(SatoDrag, PinningStopsOrSlowsTheLineButNeverReversesIt) {
     params.pinning = pinning;
     for (double vx : {-0.02, 0.02}) {  // receding (into the drop) and advancing (out of it)
       Particles p = pinning_band(1e-4, dx, 1, Vec3(vx, v.y(), v.z()));
-      apply_sato_drag(params, m, dx, kThreshold, dt, p);
+      drag(params, m, dx, kThreshold, dt, p);
       const double cap = pinning * dx / 2.0 * dt / m;  // m/s
       const Vec3& out = p.velocity[0];
       // Tension (-1, 0, 1): across the line is x; y (along the line) and z (off the solid) stay.
@@ -283,7 +292,7 @@ TEST(SatoDrag, PinningIsTheSameForcePerLengthOfLineAtAnySpacing) {
   for (double dx : {1e-4, 5e-5, 2.5e-5}) {
     Particles p = pinning_band(length, dx, 3, Vec3(speed, 0, 0));  // a third row above the band
     const double m = rho * dx * dx * dx, dt = 1e-9;               // cap << speed: sliding
-    apply_sato_drag(params, m, dx, kThreshold, dt, p);
+    drag(params, m, dx, kThreshold, dt, p);
     double force = 0.0, above = 0.0;
     for (std::size_t i = 0; i < p.size(); ++i) {
       const double f = m * (speed - p.velocity[i].x()) / dt;
@@ -303,13 +312,13 @@ TEST(SatoDrag, PinningSparesInteriorAndTensionFreeParticles) {
   Particles p = pinning_band(3e-4, dx, 1, Vec3(0.01, 0, 0));
   p.wall_neighbours[1] = 40.0;  // 30 + 40 >= N: interior
   p.tension[2].setZero();
-  apply_sato_drag(params, 1e-9, dx, kThreshold, 1e-4, p);
+  drag(params, 1e-9, dx, kThreshold, 1e-4, p);
   EXPECT_EQ(p.velocity[0].x(), 0.0);  // held
   EXPECT_EQ(p.velocity[1].x(), 0.01);
   EXPECT_EQ(p.velocity[2].x(), 0.01);
   params.pinning = 0.0;
   Particles off = pinning_band(3e-4, dx, 1, Vec3(0.01, 0, 0));
-  apply_sato_drag(params, 1e-9, dx, kThreshold, 1e-4, off);
+  drag(params, 1e-9, dx, kThreshold, 1e-4, off);
   for (const Vec3& v : off.velocity) EXPECT_EQ(v.x(), 0.01);
 }
 

@@ -18,6 +18,7 @@
 namespace droplet {
 namespace {
 
+
 // A 1 mm drop at R/5 resolution (about 500 particles) keeps each run to seconds.
 constexpr double kRadius = 1.0e-3;
 constexpr double kSpacing = 2.0e-4;
@@ -224,7 +225,8 @@ struct PlateParticles {
   double dx() const { return model.fluid.particle_spacing; }
   std::size_t add(double height, const Vec3& velocity) {
     // Over the plate, 1.5 mm from the last particle (up to six of them).
-    particles.add(Vec3(-3.7e-3 + 1.5e-3 * static_cast<double>(particles.size()), 0.6e-3, height), velocity, 20.0);
+    particles.add(Vec3(-3.7e-3 + 1.5e-3 * static_cast<double>(particles.size()), 0.6e-3, height), velocity, 20.0,
+                  lattice_particle_mass(model.fluid));
     return particles.size() - 1;
   }
   Simulation make() {

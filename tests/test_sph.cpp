@@ -27,7 +27,7 @@ Particles moving_ball(const Model& model) {
       for (int x = -6; x <= 6; ++x)
         if (x * x + y * y + z * z <= 36)
           p.add(Vec3(x * dx + jitter(rng), y * dx + jitter(rng), z * dx + jitter(rng)),
-                Vec3(speed(rng), speed(rng), speed(rng)), 20.0);
+                Vec3(speed(rng), speed(rng), speed(rng)), 20.0, lattice_particle_mass(model.fluid));
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.position[i].z() < -5 * dx) {
       p.wall_surface[i] = 0;
@@ -50,8 +50,9 @@ TEST(SphPasses, Avx2AndBaselineGiveTheSameBits) {
   Particles wide = base;
   const std::size_t n = base.size();
 
-  compute_density(model, k, nl, base, PairCode::baseline);
-  compute_density(model, k, nl, wide, PairCode::avx2);
+  std::vector<double> scratch;
+  compute_density(model, k, nl, base, scratch, PairCode::baseline);
+  compute_density(model, k, nl, wide, scratch, PairCode::avx2);
   EXPECT_TRUE(same_bits(base.density.data(), wide.density.data(), n * sizeof(double)));
   EXPECT_TRUE(same_bits(base.pressure.data(), wide.pressure.data(), n * sizeof(double)));
   // The test must reach pressures and every list length modulo 4 (the padded blocks).
@@ -63,7 +64,6 @@ TEST(SphPasses, Avx2AndBaselineGiveTheSameBits) {
   for (int r = 0; r < 4; ++r) EXPECT_GT(lengths[r], 0) << "no list of length " << r << " mod 4";
 
   const std::vector<Vec3> net{Vec3::Zero()};
-  std::vector<double> scratch;
   compute_fluid_forces(model, k, nl, net, base, 1.0, scratch, PairCode::baseline);
   compute_fluid_forces(model, k, nl, net, wide, 1.0, scratch, PairCode::avx2);
   EXPECT_TRUE(same_bits(base.acceleration.data(), wide.acceleration.data(), n * sizeof(Vec3)));
@@ -107,14 +107,15 @@ TEST(SphSingleParticle, DensityIsTheSelfTermPlusTheWallShareAndPressureIsClamped
   const SphConstants k(model, 2e-3);
   for (PairCode code : pair_codes()) {
     Particles p;
-    p.add(Vec3::Zero(), Vec3(0.1, 0, 0), 20.0);
-    p.add(Vec3(1, 0, 0), Vec3::Zero(), 20.0);  // far away, near a wall
+    p.add(Vec3::Zero(), Vec3(0.1, 0, 0), 20.0, k.particle_mass);
+    p.add(Vec3(1, 0, 0), Vec3::Zero(), 20.0, k.particle_mass);  // far away, near a wall
     p.wall_surface[1] = 0;
     p.wall_distance[1] = 0.7 * dx;
     p.wall_normal[1] = Vec3::UnitZ();
     NeighbourLists nl;
     NeighbourGrid().build(p.position, k.kernel.support(), nl);
-    compute_density(model, k, nl, p, code);
+    std::vector<double> density_scratch;
+    compute_density(model, k, nl, p, density_scratch, code);
     const double self = k.particle_mass * k.kernel.value(0.0);
     EXPECT_DOUBLE_EQ(p.density[0], self);
     EXPECT_DOUBLE_EQ(p.density[1], self + 1000.0 * k.wall.density_fraction(0.7 * dx));
@@ -150,10 +151,11 @@ TEST(SphSingleParticle, CompressedParticleHasTheTaitPressure) {
     Particles p;
     for (int z = -3; z <= 3; ++z)
       for (int y = -3; y <= 3; ++y)
-        for (int x = -3; x <= 3; ++x) p.add(0.93 * dx * Vec3(x, y, z), Vec3::Zero(), 20.0);
+        for (int x = -3; x <= 3; ++x) p.add(0.93 * dx * Vec3(x, y, z), Vec3::Zero(), 20.0, k.particle_mass);
     NeighbourLists nl;
     NeighbourGrid().build(p.position, k.kernel.support(), nl);
-    compute_density(model, k, nl, p, code);
+    std::vector<double> density_scratch;
+    compute_density(model, k, nl, p, density_scratch, code);
     const std::size_t centre = p.size() / 2;
     ASSERT_EQ(p.position[centre], Vec3::Zero());
     double w = k.kernel.value(0.0);
@@ -180,8 +182,8 @@ TEST(SphPair, AccelerationIsTheMomentumEquationAndEqualAndOpposite) {
     for (double approach : {1.0, -1.0}) {  // approaching, then moving apart
       Particles p;
       const Vec3 x1(1.1 * h, 0.3 * h, -0.2 * h);
-      p.add(Vec3::Zero(), approach * Vec3(0.3, 0.05, 0), 20.0);
-      p.add(x1, approach * Vec3(-0.2, 0, 0.1), 20.0);
+      p.add(Vec3::Zero(), approach * Vec3(0.3, 0.05, 0), 20.0, k.particle_mass);
+      p.add(x1, approach * Vec3(-0.2, 0, 0.1), 20.0, k.particle_mass);
       NeighbourLists nl;
       NeighbourGrid().build(p.position, k.kernel.support(), nl);
       ASSERT_EQ(nl.count(0), 1u);
@@ -223,7 +225,8 @@ TEST(SphPasses, PairForcesConserveMomentum) {
     }
     NeighbourLists nl;
     NeighbourGrid().build(p.position, k.kernel.support(), nl);
-    compute_density(model, k, nl, p, code);
+    std::vector<double> density_scratch;
+    compute_density(model, k, nl, p, density_scratch, code);
     std::vector<double> scratch;
     compute_fluid_forces(model, k, nl, std::vector<Vec3>{Vec3::Zero()}, p, 1.0, scratch, code);
     Vec3 total = Vec3::Zero();
@@ -244,7 +247,7 @@ TEST(SphSingleParticle, WallPushIsTheMirrorOrTheConsistentTerm) {
     const SphConstants k(model, 2e-3);
     for (PairCode code : pair_codes()) {
       Particles p;
-      p.add(Vec3::Zero(), Vec3::Zero(), 20.0);
+      p.add(Vec3::Zero(), Vec3::Zero(), 20.0, k.particle_mass);
       p.wall_surface[0] = 0;
       p.wall_distance[0] = 0.6 * dx;
       const Vec3 n = Vec3(1, 2, 2) / 3.0;
@@ -260,6 +263,103 @@ TEST(SphSingleParticle, WallPushIsTheMirrorOrTheConsistentTerm) {
       EXPECT_NEAR((p.acceleration[0] - model.fluid.gravity - push).norm(), 0.0, 1e-12 * push.norm());
     }
   }
+}
+
+// Masses between 0.3 and 1.2 of the seeded one, as evaporation leaves them.
+void shrink_masses_at_random(const SphConstants& k, Particles& p) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> fraction(0.3, 1.2);
+  for (double& m : p.mass) m = fraction(rng) * k.particle_mass;
+}
+
+TEST(SphPasses, Avx2AndBaselineGiveTheSameBitsWithUnequalMasses) {
+  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "this CPU has no AVX2";
+  Model model;
+  const SphConstants k(model, 2.0e-3);
+  Particles base = moving_ball(model);
+  shrink_masses_at_random(k, base);
+  NeighbourLists nl;
+  NeighbourGrid().build(base.position, k.kernel.support(), nl);
+  Particles wide = base;
+  const std::size_t n = base.size();
+  std::vector<double> scratch;
+  compute_density(model, k, nl, base, scratch, PairCode::baseline);
+  compute_density(model, k, nl, wide, scratch, PairCode::avx2);
+  EXPECT_TRUE(same_bits(base.density.data(), wide.density.data(), n * sizeof(double)));
+  const std::vector<Vec3> net{Vec3::Zero()};
+  compute_fluid_forces(model, k, nl, net, base, 1.0, scratch, PairCode::baseline);
+  compute_fluid_forces(model, k, nl, net, wide, 1.0, scratch, PairCode::avx2);
+  EXPECT_TRUE(same_bits(base.acceleration.data(), wide.acceleration.data(), n * sizeof(Vec3)));
+}
+
+// The passes skip the mass weights while every particle has the seeded mass. With one far
+// particle of another mass they weigh every pair, and the ball, all of the seeded mass, must
+// come out with the same bits as without it (1 * x = x).
+TEST(SphPasses, WeighingBySeededMassesChangesNoBit) {
+  Model model;
+  const SphConstants k(model, 2.0e-3);
+  Particles plain = moving_ball(model);
+  Particles weighed = plain;
+  weighed.add(Vec3(1.0, 0.0, 0.0), Vec3::Zero(), 20.0, 0.5 * k.particle_mass);  // 1 m away
+  const std::size_t n = plain.size();
+  for (PairCode code : {PairCode::baseline, pair_code()}) {
+    Particles a = plain, b = weighed;
+    NeighbourLists nl_a, nl_b;
+    NeighbourGrid().build(a.position, k.kernel.support(), nl_a);
+    NeighbourGrid().build(b.position, k.kernel.support(), nl_b);
+    ASSERT_EQ(nl_b.count(n), 0u);
+    std::vector<double> scratch;
+    compute_density(model, k, nl_a, a, scratch, code);
+    compute_density(model, k, nl_b, b, scratch, code);
+    EXPECT_TRUE(same_bits(a.density.data(), b.density.data(), n * sizeof(double)));
+    const std::vector<Vec3> net{Vec3::Zero()};
+    compute_fluid_forces(model, k, nl_a, net, a, 1.0, scratch, code);
+    compute_fluid_forces(model, k, nl_b, net, b, 1.0, scratch, code);
+    EXPECT_TRUE(same_bits(a.acceleration.data(), b.acceleration.data(), n * sizeof(Vec3)));
+  }
+}
+
+TEST(SphPasses, DensityIsTheSumOfEachNeighboursOwnMass) {
+  Model model;
+  const SphConstants k(model, 2.0e-3);
+  Particles p = moving_ball(model);
+  shrink_masses_at_random(k, p);
+  NeighbourLists nl;
+  NeighbourGrid().build(p.position, k.kernel.support(), nl);
+  std::vector<double> scratch;
+  compute_density(model, k, nl, p, scratch);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    double rho = p.mass[i] * k.kernel.value(0.0);
+    for (std::uint32_t j : nl.of(i)) rho += p.mass[j] * k.kernel.value((p.position[i] - p.position[j]).norm());
+    if (p.wall_surface[i] >= 0 && p.wall_distance[i] < k.kernel.support())
+      rho += model.fluid.rest_density * k.wall.density_fraction(p.wall_distance[i]);
+    ASSERT_NEAR(p.density[i], rho, 1e-12 * rho) << "particle " << i;
+  }
+}
+
+// The pair terms are antisymmetric in i and j once weighted by m_i m_j, so the pressure and
+// viscous forces of particles of unequal masses sum to zero (no gravity, wall or tension).
+TEST(SphPasses, PairForcesConserveMomentumWithUnequalMasses) {
+  Model model;
+  model.fluid.gravity = Vec3::Zero();
+  const SphConstants k(model, 2.0e-3);
+  Particles p = moving_ball(model);
+  for (std::size_t i = 0; i < p.size(); ++i) p.wall_surface[i] = -1;
+  shrink_masses_at_random(k, p);
+  NeighbourLists nl;
+  NeighbourGrid().build(p.position, k.kernel.support(), nl);
+  std::vector<double> scratch;
+  compute_density(model, k, nl, p, scratch);
+  const std::vector<Vec3> net{Vec3::Zero()};
+  compute_fluid_forces(model, k, nl, net, p, 1.0, scratch);
+  Vec3 total = Vec3::Zero();
+  double scale = 0.0;  // N, the sum of the magnitudes, for the rounding
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    total += p.mass[i] * p.acceleration[i];
+    scale += p.mass[i] * p.acceleration[i].norm();
+  }
+  EXPECT_GT(scale, 0.0);
+  EXPECT_LT(total.norm(), 1e-12 * scale);
 }
 
 }  // namespace

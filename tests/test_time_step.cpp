@@ -19,7 +19,7 @@ namespace {
 
 Particles one_particle(const Vec3& v, const Vec3& a) {
   Particles p;
-  p.add(Vec3::Zero(), v, 20.0);
+  p.add(Vec3::Zero(), v, 20.0, lattice_particle_mass(Model{}.fluid));
   p.acceleration[0] = a;
   return p;
 }
@@ -95,11 +95,13 @@ double lattice_surface_tension(const Model& model) {
         for (int y = -m; y <= m; ++y)
           for (int x = -m; x <= m; ++x) {
             const Vec3 u(x + offset, y + 0.7 * offset, z + 0.3 * offset);
-            if (u.squaredNorm() <= radius * radius) p.add(u * dx, Vec3::Zero(), 20.0);
+            if (u.squaredNorm() <= radius * radius)
+              p.add(u * dx, Vec3::Zero(), 20.0, lattice_particle_mass(model.fluid));
           }
       NeighbourLists nl;
       NeighbourGrid().build(p.position, k.kernel.support(), nl);
-      compute_density(model, k, nl, p);
+      std::vector<double> scratch;
+      compute_density(model, k, nl, p, scratch);
       compute_abe_tension(model.tension, k.neighbour_threshold, nl, p);
       Vec3 centre = Vec3::Zero();
       for (const Vec3& x : p.position) centre += x;
