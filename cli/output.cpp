@@ -68,6 +68,8 @@ const std::vector<Column<DropMeasures>>& drop_columns() {
        [](const D& d) { return number_or_nan(d.line_advancing_deg); }},
       {"line_receding_deg", "deg", "contact angle at the line, rear",
        [](const D& d) { return number_or_nan(d.line_receding_deg); }},
+      {"line_fit_rms", "m", "rms distance of the layers from the profile the line measures read (nan above 0.1 dx)",
+       [](const D& d) { return number_or_nan(d.line_fit_rms); }},
   };
   return columns;
 }

@@ -215,6 +215,7 @@ struct LineMeasures {
   double angle_deg = kNaN;
   double advancing_deg = kNaN;
   double receding_deg = kNaN;
+  double fit_rms = kNaN;  // m
 };
 
 // The cubic spline (M4) in two dimensions, support 2h, normalised over the plane.
@@ -523,7 +524,12 @@ MeridianFit fit_meridian(const std::vector<Eigen::Vector2d>& q, const Eigen::Vec
   }
   fit.params = prm;
   fit.cost = cost;
-  fit.ok = prm.allFinite() && prm(0) > 0.0;
+  // A fit that ran to the bound of the angle (0 or 180 degrees, to half a degree) found no
+  // meridian through the points, only the edge of the range: no angle. It happens where the
+  // lowest layer is pulled in under the drop so far that the profile turns back (docs/model.md).
+  constexpr double kAngleBound = 0.5 * std::numbers::pi / 180.0;
+  fit.ok = prm.allFinite() && prm(0) > 0.0 && prm(1) > kAngleBound &&
+           prm(1) < std::numbers::pi - kAngleBound;
   return fit;
 }
 
@@ -667,6 +673,13 @@ LineMeasures measure_line(const Particles& p, const std::vector<std::size_t>& dr
   const std::vector<Eigen::Vector2d> mean_points = window_points(0.0, -1.0);
   const MeridianFit rim = best_meridian(mean_points, {});
   if (!rim.ok) return out;
+  // The layers' mean edges lie on the fitted profile to the lattice's noise (a layer holds a few
+  // particles more or fewer than its section's area: up to ~0.1 dx on its mean edge) or they
+  // lie on no drop profile of this family, and the angle read is not the liquid's at the line:
+  // a contact layer pulled in under the drop (the paper's tension on the default scenes, by
+  // 1.6-2.7 dx) gives a kinked profile that a meridian fits only to 0.2-0.7 dx.
+  out.fit_rms = dx * std::sqrt(rim.cost / static_cast<double>(mean_points.size()));
+  if (!(out.fit_rms <= settings.line_fit_tolerance * dx)) return out;
   out.footprint_radius = dx * rim.params(0);
   // Its profile leaves the solid at the angle theta_eq with cot(theta_eq) = q cot(theta), q the
   // footprint's perimeter over that of the circle of its area (1 for a circle): a section
@@ -735,7 +748,8 @@ DropMeasures::DropMeasures()
       footprint_radius(kNaN),
       line_angle_deg(kNaN),
       line_advancing_deg(kNaN),
-      line_receding_deg(kNaN) {}
+      line_receding_deg(kNaN),
+      line_fit_rms(kNaN) {}
 
 MeasureSettings measure_settings(const Model& model, const SphConstants& k) {
   MeasureSettings s;
@@ -847,6 +861,7 @@ DropMeasures measure_drop(const Particles& p, const MeasureSettings& settings) {
     m.line_angle_deg = line.angle_deg;
     m.line_advancing_deg = line.advancing_deg;
     m.line_receding_deg = line.receding_deg;
+    m.line_fit_rms = line.fit_rms;
   }
 
   // Static angle: sphere through the free-surface particles above the wall layer.

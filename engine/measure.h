@@ -100,6 +100,14 @@
 //     falling linearly to 0 at 60 degrees), and of those opposite: the angle at the front and
 //     at the rear averaged over that sector (for theta = t0 + d cos(phi) around the rim, about
 //     t0 + 0.91 d). NaN without a plane of motion.
+//   line_fit_rms: the rms distance (normal to it) of the layers' mean edges from the profile
+//     fitted all round. A lattice layer's mean edge is off its section by up to ~0.1 dx (below);
+//     beyond line_fit_tolerance (0.1 dx) the layers lie on no profile of this family and the four
+//     measures above are NaN (line_fit_rms is still given). So are they when a fit runs to the
+//     bound of the angle (within 0.5 degrees of 0 or 180). On the cut lattice drops below the
+//     rms is at most 0.052 dx from R0 = 9 dx on (median 0.02 dx); on the paper's drops at
+//     dx = 0.33 mm (default slope, scenes/sessile.yaml) 0.18-0.67 dx, the contact layer pulled
+//     in 1.6-2.7 dx under the layer above (docs/validation.md).
 //   Errors on cut lattice drops of known shape, jittered (tests/test_measure.cpp; table in
 //   docs/validation.md): at R0 = 13 dx (R0 the radius of the sphere of the drop's volume) caps of
 //   30-150 degrees and sheared caps within 1.7 degrees all round and 1.5 % in footprint, front
@@ -134,6 +142,7 @@ struct MeasureSettings {
   double line_fit_fraction = 0.85; // the layers in this lower part of the drop's height,
   int line_max_layers = 24;        // at most this many
   double line_sector_deg = 60.0;   // half-width of the front (rear) window of rays, degrees
+  double line_fit_tolerance = 0.1; // dx; largest rms distance of the layers from the profile
 };
 
 // The settings a simulation's model and constants imply.
@@ -161,6 +170,7 @@ struct DropMeasures {
   double line_angle_deg;              // at the contact line, mean all round it
   double line_advancing_deg;          // at the contact line, front sector
   double line_receding_deg;           // at the contact line, rear sector
+  double line_fit_rms;                // m, rms distance of the layers' edges from that profile
   DropMeasures();                     // the NaN quantities start as NaN
 };
 

@@ -578,6 +578,29 @@ TEST(MeasureLine, YoungLaplaceDropsAtBondNumbersFrom01To3) {
       expect_line_within_tolerance({Shape::young_laplace, theta, bond, 18.0, 0.0});
 }
 
+TEST(MeasureLine, ThreeSpacingsAFactorTwoApart) {
+  // R0 = 13, 18 and 26 dx: a flat, a right-angled and a steep cap and a sheared one on the 30
+  // degree plate, one lattice placement each. All round and footprint within 3 degrees and 3 %
+  // at each; at 26 dx front and rear too in a single frame (the lattice's facets are short enough
+  // there: largest 2.3 degrees over every case in docs/validation.md's table).
+  for (const double r0 : {13.0, 18.0, 26.0}) {
+    for (const LineCase& c : {LineCase{Shape::cap, 30.0, 0.0, r0, 30.0},
+                              LineCase{Shape::cap, 90.0, 0.0, r0, 30.0},
+                              LineCase{Shape::cap, 150.0, 0.0, r0, 30.0},
+                              LineCase{Shape::sheared, 90.0, std::tan(radians(15.0)), r0, 30.0}}) {
+      const LineErrors e = line_errors(c, 2);
+      SCOPED_TRACE(::testing::Message() << shape_name(c.shape) << " theta " << c.theta_deg
+                                        << " R0 " << r0);
+      EXPECT_NEAR(e.angle, 0.0, 3.0);
+      EXPECT_NEAR(e.footprint, 0.0, 0.03);
+      if (r0 == 26.0) {
+        EXPECT_NEAR(e.front, 0.0, 3.0);
+        EXPECT_NEAR(e.rear, 0.0, 3.0);
+      }
+    }
+  }
+}
+
 TEST(MeasureLine, TheSameParticlesTiltedGiveTheSameLineMeasures) {
   for (const double theta : {45.0, 120.0}) {
     const ShapeDrop level = make_line_case({Shape::sheared, theta, 0.2, 9.0, 0.0}, 5u);
@@ -600,6 +623,43 @@ TEST(MeasureLine, AtRestOnALevelPlateThereIsNoFrontButAnAngleAllRound) {
   EXPECT_NEAR(m.footprint_radius, s.known.footprint_radius, 0.06 * s.known.footprint_radius);
   EXPECT_TRUE(std::isnan(m.line_advancing_deg));
   EXPECT_TRUE(std::isnan(m.line_receding_deg));
+}
+
+TEST(MeasureLine, AContactLayerPulledInUnderTheDropHasNoAngleAtTheLine) {
+  // The paper's drops at dx = 0.33 mm: the contact layer 1.6-2.7 dx inside the layer above. A cap
+  // of 90 degrees at R0 = 9 dx with its contact layer cut back lies on no meridian. Cut back by
+  // 1 dx, the best one misses the layers by more than the lattice's 0.1 dx (0.13-0.20 dx); by
+  // 2 dx, every fit runs to 180 degrees. Either way the line measures are NaN, not an angle of
+  // the fit's choosing. The whole cap lies on one to the lattice's noise (0.02-0.05 dx).
+  for (const double cut_dx : {1.0, 2.0}) {
+    for (const unsigned placement : {1u, 2u, 3u}) {
+      ShapeDrop whole = make_line_case({Shape::cap, 90.0, 0.0, 9.0, 30.0}, placement);
+      const DropMeasures m = measure_drop(whole.d.p, whole.d.settings);
+      ASSERT_TRUE(std::isfinite(m.line_angle_deg));
+      EXPECT_LT(m.line_fit_rms, 0.1 * kDx);
+      LatticeDrop cut;
+      const Eigen::Matrix3d back = rotation_about_y(30.0).transpose();
+      for (std::size_t i = 0; i < whole.d.p.size(); ++i) {
+        const Vec3 x = back * whole.d.p.position[i];
+        if (x.z() < kDx && std::hypot(x.x(), x.y()) > whole.known.footprint_radius - cut_dx * kDx)
+          continue;
+        cut.p.add(whole.d.p.position[i], whole.d.p.velocity[i], 20.0, kAnyMass);
+        cut.p.wall_distance.back() = whole.d.p.wall_distance[i];
+        cut.p.wall_normal.back() = whole.d.p.wall_normal[i];
+      }
+      derive_engine_fields(cut);
+      cut.settings = whole.d.settings;
+      const DropMeasures pulled = measure_drop(cut.p, cut.settings);
+      SCOPED_TRACE(::testing::Message() << "cut " << cut_dx << " dx, placement " << placement);
+      if (cut_dx == 1.0) {
+        EXPECT_GT(pulled.line_fit_rms, 0.1 * kDx);  // and finite
+      }
+      EXPECT_TRUE(std::isnan(pulled.line_angle_deg));
+      EXPECT_TRUE(std::isnan(pulled.footprint_radius));
+      EXPECT_TRUE(std::isnan(pulled.line_advancing_deg));
+      EXPECT_TRUE(std::isnan(pulled.line_receding_deg));
+    }
+  }
 }
 
 TEST(MeasureLine, OneLayerOrNoContactHasNoAngleAtTheLine) {
