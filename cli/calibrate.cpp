@@ -584,6 +584,8 @@ std::optional<CalibrationResult> resolve_calibration(Scene& scene, std::ostream&
                                                      const CalibrationOptions& options) {
   const std::optional<double> angle = scene_contact_angle(scene);
   if (!angle) return std::nullopt;
+  // The physical form takes the angle as Young's, directly: there is no c to calibrate.
+  if (scene.model.tension.form == TensionForm::physical) return std::nullopt;
   const Scene settling = settling_scene(scene, options);
   const double target = round_target(*angle);
   const std::string key = calibration_key(settling, target);

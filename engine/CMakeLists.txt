@@ -6,6 +6,7 @@ add_library(droplet_engine
   time_step.cpp
   abe_tension.cpp
   cohesion.cpp
+  physical_tension.cpp
   sato_drag.cpp
   hirayama_heat.cpp
   seeding.cpp

@@ -122,8 +122,9 @@ std::vector<Vec3> net_tension_per_drop(const TensionParams& params, int drop_cou
                                        const Particles& p) {
   std::vector<Vec3> net(static_cast<std::size_t>(drop_count), Vec3::Zero());
   // The pairwise cohesion sums to zero over a drop by itself; what is left is the solid's pull,
-  // an outside force like gravity, which must not be taken away.
-  if (!params.remove_net_force || params.form == TensionForm::conservative) return net;
+  // an outside force like gravity, which must not be taken away. The physical form's surface
+  // force sums to zero over a closed surface, and its line force is the solid's.
+  if (!params.remove_net_force || params.form != TensionForm::paper) return net;
   std::vector<int> feeling(static_cast<std::size_t>(drop_count), 0);
   // Serial, in index order: the sum must not depend on the thread count.
   for (std::size_t i = 0; i < p.size(); ++i) {

@@ -48,6 +48,8 @@ struct FluidParams {
 enum class TensionForm {
   paper,         // eq. (1) as written: (c / N_i) into the drop, no reaction partner (default)
   conservative,  // beyond the paper: pairwise cohesion, equal and opposite (engine/cohesion.h)
+  physical,      // beyond the paper: surface tension gamma in N/m and Young's angle per surface
+                 // (engine/physical_tension.h)
 };
 
 // Abe et al. interfacial tension, eq. (1): F_i = (c / N_i) * unit direction into the drop.
@@ -70,6 +72,12 @@ struct TensionParams {
   // acos(2 wall_adhesion - 1): 0 (the default; the solid is not counted, as in the paper's
   // N_i) does not wet, 0.5 gives 90 deg, 1 spreads (docs/model.md, section 3).
   double wall_adhesion = 0.0;
+  // Physical form only: the liquid's surface tension gamma, N/m (water at 20 degC: 0.072).
+  double surface_tension = 0.072;
+  // Physical form only: contact-line friction zeta, Pa s, the linearised molecular-kinetic line
+  // friction (Blake & Haynes 1969): the line moves at U = gamma (cos theta_e - cos theta) / zeta.
+  // 0 = none (the line moves as the liquid next to it does).
+  double line_friction = 0.0;
   double c_at(double particle_spacing) const {
     return c_per_length > 0.0 ? c_per_length * particle_spacing : c;
   }
@@ -132,6 +140,9 @@ struct SurfaceMaterial {
   // N, beyond the paper: Abe's c for the particles within reach of this surface (wall_surface),
   // so each surface has a wettability of its own; < 0 = the model's c (docs/model.md, 3).
   double tension_c = -1.0;
+  // deg, physical tension form only: Young's equilibrium contact angle theta_e of the liquid on
+  // this surface, used as it is by the contact-line force (docs/model.md, 3).
+  double contact_angle_deg = 90.0;
   bool operator==(const SurfaceMaterial&) const = default;
 };
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <sstream>
 #include <string>
 
@@ -59,6 +60,7 @@ Simulation::Simulation(Model model, std::unique_ptr<collision::ContactBackend> s
       constants_(model_, largest_drop_size),
       cohesion_(constants_.kernel.support(), model_.fluid.particle_spacing,
                 constants_.neighbour_threshold),
+      physical_(constants_.kernel, constants_.wall, model_.fluid.particle_spacing),
       solids_(std::move(solids)),
       particles_(std::move(initial)),
       surface_tension_(equivalent_surface_tension(model_, constants_, cohesion_)),
@@ -74,6 +76,8 @@ Simulation::Simulation(Model model, std::unique_ptr<collision::ContactBackend> s
     for (const SurfaceMaterial& m : model_.surfaces)
       surface_tension_c_.push_back(sets_c(m) ? m.tension_c : model_.tension.c);
   }
+  for (const SurfaceMaterial& m : model_.surfaces)
+    contact_cos_.push_back(std::cos(m.contact_angle_deg * std::numbers::pi / 180.0));
   // Forces of the initial state, so the first half kick has an acceleration to use.
   previous_position_ = particles_.position;
   resolve_contacts(0.0);
@@ -165,6 +169,9 @@ void Simulation::kick(double dt) {
   }
   apply_sato_drag(model_.drag, model_.fluid.particle_spacing, constants_.neighbour_threshold, dt,
                   particles_);
+  if (model_.tension.form == TensionForm::physical) {
+    physical_.apply_line_friction(model_.tension.line_friction, dt, particles_);
+  }
 }
 
 void Simulation::drift(double dt) {
@@ -355,7 +362,9 @@ void Simulation::compute_forces() {
   }
   {
     StageTimer timer(profile_.tension);
-    if (model_.tension.form == TensionForm::conservative) {
+    if (model_.tension.form == TensionForm::physical) {
+      physical_.compute(model_.tension.surface_tension, contact_cos_, neighbours_, particles_);
+    } else if (model_.tension.form == TensionForm::conservative) {
       cohesion_.compute(model_.tension, neighbours_, particles_, surface_tension_c_,
                         pass_scratch_);
     } else {

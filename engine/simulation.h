@@ -11,6 +11,7 @@
 #include "engine/model.h"
 #include "engine/neighbour_grid.h"
 #include "engine/particles.h"
+#include "engine/physical_tension.h"
 #include "engine/sph.h"
 #include "engine/time_step.h"
 #include "engine/state_io.h"
@@ -51,6 +52,7 @@ class Simulation {
   const Particles& particles() const { return particles_; }
   Particles& particles_for_testing() { return particles_; }
   const NeighbourLists& neighbours() const { return neighbours_; }
+  const PhysicalTension& physical_tension() const { return physical_; }
   // How many times the neighbour lists were built (once per step without a skin).
   long neighbour_builds() const { return neighbour_builds_; }
   const collision::ContactBackend* solids() const { return solids_.get(); }
@@ -86,6 +88,8 @@ class Simulation {
   Model model_;
   SphConstants constants_;
   PairCohesion cohesion_;  // TensionParams::form = conservative
+  PhysicalTension physical_;  // TensionParams::form = physical
+  std::vector<double> contact_cos_;  // cos(theta_e) per surface, physical form
   std::unique_ptr<collision::ContactBackend> solids_;
   Particles particles_;
   NeighbourGrid grid_;

@@ -23,7 +23,13 @@ double automatic_sound_speed(const Model& model, double largest_drop_size) {
   const double gravity_speed = 10.0 * std::sqrt(2.0 * g * std::max(largest_drop_size, dx));
   double c = std::abs(model.tension.c);
   for (const SurfaceMaterial& m : model.surfaces) c = std::max(c, m.tension_c);  // < 0: unset
-  const double tension_pressure = c / (40.0 * dx * dx);
+  double tension_pressure = c / (40.0 * dx * dx);
+  // The physical form's pressure at the particle scale, gamma / dx: the curvature read from
+  // the particles has noise of order 1 / dx, and the fluid must stay stiff against it (a free
+  // drop at R = 13 dx shed particles with the drop's own Laplace pressure 2 gamma / R here).
+  if (model.tension.form == TensionForm::physical) {
+    tension_pressure = model.tension.surface_tension / dx;
+  }
   const double tension_speed = std::sqrt(100.0 * tension_pressure / rho0);
   return std::max({gravity_speed, tension_speed, 1e-3});
 }

@@ -114,6 +114,7 @@ double equivalent_surface_tension(const Model& model, const SphConstants& k,
     case TensionForm::conservative:
       return cohesion_surface_tension(c, model.fluid.particle_spacing, k.kernel.support(),
                                       cohesion);
+    case TensionForm::physical: return model.tension.surface_tension;
   }
   return 0.0;
 }

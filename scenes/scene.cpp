@@ -820,7 +820,7 @@ struct Keys {
 
 // Enum names, in the order of each enum's values.
 constexpr std::array<const char*, 2> kWallPressureNames{"mirror", "consistent"};
-constexpr std::array<const char*, 2> kTensionFormNames{"paper", "conservative"};
+constexpr std::array<const char*, 3> kTensionFormNames{"paper", "conservative", "physical"};
 constexpr std::array<const char*, 2> kNeighbourHeatRuleNames{"paper", "symmetric"};
 constexpr std::array<const char*, 2> kCollisionBackendNames{"fcl", "bullet"};
 constexpr std::array<const char*, 2> kShapeNames{"sphere", "box"};
@@ -910,7 +910,16 @@ const KeyTable<Model>& model_keys() {
       K::choice("tension_form", MEMBER(tension.form), kTensionFormNames,
                 "`paper`: eq. 1 as written; `conservative` (beyond the paper): pairwise cohesion, "
                 "equal and opposite pair forces from a potential, so a drop at rest stays at rest "
-                "and none pushes itself; `remove_net_tension` is then ignored (docs/model.md §3)"),
+                "and none pushes itself; `remove_net_tension` is then ignored (docs/model.md §3); "
+                "`physical` (beyond the paper): continuum surface force from `surface_tension` "
+                "and a contact-line force from each surface's `contact_angle_deg` read as "
+                "Young's angle, nothing calibrated; `tension_c` and `remove_net_tension` are "
+                "then ignored (docs/model.md §3)"),
+      K::number("surface_tension", MEMBER(tension.surface_tension), kNonNegative, "N/m",
+                "`physical` only: the liquid's surface tension γ (water at 20 °C: 0.072)"),
+      K::number("line_friction", MEMBER(tension.line_friction), kNonNegative, "Pa s",
+                "`physical` only: contact-line friction ζ (linearised molecular-kinetic theory: "
+                "the line moves at γ (cos θ_e − cos θ) / ζ); 0 = none"),
       K::whole("neighbour_threshold", MEMBER(tension.neighbour_threshold), 0,
                "N of Abe eq. 1; 0 = 0.75 × full lattice neighbour count"),
       K::flag("remove_net_tension", MEMBER(tension.remove_net_force),
@@ -1144,7 +1153,9 @@ const KeyTable<SurfaceSpec>& surface_keys() {
                                    Range{0.0, 180.0, true, true}, "deg",
                                    "static contact angle wanted on this surface: `model.tension_c` "
                                    "is replaced by the c calibrated for it (below); not set = "
-                                   "`tension_c` as given"));
+                                   "`tension_c` as given. With `model.tension_form: physical`: "
+                                   "Young's angle θ_e of this surface, used as it is (nothing "
+                                   "calibrated; each surface its own); not set = 90"));
     K::Spec overrides = K::make(
         "material_overrides", "material_overrides", "",
         "map: material name → { " + material_key_names() + " }",
@@ -1291,7 +1302,8 @@ Scene read_scene(const Field& root, const std::filesystem::path& base) {
       const double angle = *s.surfaces.back().contact_angle_deg;
       const double want =
           s.surfaces[static_cast<std::size_t>(first->path[1].index)].contact_angle_deg.value();
-      if (angle != want) {
+      // The physical form takes each surface's angle as its own Young's angle.
+      if (angle != want && m.tension.form != TensionForm::physical) {
         a.fail(fmt(angle) + " deg differs from " + file_style(first->path) + " " + fmt(want) +
                " deg (" + where(*first) +
                "); different contact angles per surface are not supported yet");
@@ -1307,6 +1319,13 @@ Scene read_scene(const Field& root, const std::filesystem::path& base) {
     // The documented default, checked like a written one.
     Field none{root.ctx, YAML::Node(YAML::NodeType::Map), {{"drops"}, {"", 0}}, root.line};
     s.drops.push_back(read_drop(none, m, evaporation_field ? &*evaporation_field : nullptr));
+  }
+  // The physical form reads contact_angle_deg as Young's angle of each surface, used as it is.
+  for (SurfaceSpec& surface : s.surfaces) {
+    if (!surface.contact_angle_deg) continue;
+    surface.material.contact_angle_deg = *surface.contact_angle_deg;
+    for (SurfaceSpec::MaterialOverride& o : surface.material_overrides)
+      o.material.contact_angle_deg = *surface.contact_angle_deg;
   }
   m.surfaces.clear();
   for (const SurfaceSpec& surface : s.surfaces) m.surfaces.push_back(surface.material);

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "cli/calibrate.h"
+#include "scenes/scene.h"
 #include "collision/triangle_mesh.h"
 #include "tests/cli_process.h"
 
@@ -725,6 +726,20 @@ TEST_F(CliCalibrate, BadAngleOrSceneIsBadInput) {
   r = run({"-q", "-o", (dir_ / "out").string(), "--set", "surfaces=[{contact_angle_deg: 90}, {contact_angle_deg: 60}]"});
   EXPECT_EQ(r.exit_code, 1) << r;
   EXPECT_NE(r.err.find("different contact angles per surface are not supported yet"), std::string::npos) << r;
+  EXPECT_FALSE(fs::exists(cache_file()));
+}
+
+// model.tension_form: physical takes contact_angle_deg as Young's angle: nothing is calibrated,
+// c is left as it is, nothing is cached.
+TEST_F(CliCalibrate, PhysicalFormCalibratesNothing) {
+  droplet::scenes::Scene scene = droplet::scenes::default_scene(droplet::scenes::parse_overrides(
+      {"model.tension_form=physical", "surfaces.0.contact_angle_deg=60"}));
+  const double c = scene.model.tension.c;
+  std::ostringstream log;
+  EXPECT_FALSE(droplet::resolve_calibration(scene, log).has_value());
+  EXPECT_EQ(log.str(), "");
+  EXPECT_EQ(scene.model.tension.c, c);
+  EXPECT_EQ(scene.model.surfaces.at(0).contact_angle_deg, 60.0);
   EXPECT_FALSE(fs::exists(cache_file()));
 }
 

@@ -415,7 +415,8 @@ TEST(SceneErrors, BadValuesNameFileLineAndField) {
       {"fluid: { wall_pressure: soft }\n",
        "scenes/x.yaml:1: fluid.wall_pressure: expected one of mirror | consistent, got \"soft\""},
       {"model: { tension_form: abe }\n",
-       "scenes/x.yaml:1: model.tension_form: expected one of paper | conservative, got \"abe\""},
+       "scenes/x.yaml:1: model.tension_form: expected one of paper | conservative | physical, got "
+       "\"abe\""},
       {"model: { remove_net_tension: maybe }\n",
        "scenes/x.yaml:1: model.remove_net_tension: expected true or false, got \"maybe\""},
       {"threads: -2\n", "scenes/x.yaml:1: threads: must be >= 0, got -2"},
@@ -897,6 +898,28 @@ TEST(SceneContactAngle, DisagreeingSurfacesAreAnErrorNamingBothFields) {
             "scenes/x.yaml:3: surfaces[1].contact_angle_deg: 90 deg differs from "
             "surfaces[0].contact_angle_deg 100 deg (--set surfaces.0.contact_angle_deg); "
             "different contact angles per surface are not supported yet");
+}
+
+// model.tension_form: physical reads each surface's contact_angle_deg as its own Young's angle:
+// surfaces may differ, each material carries its angle, an unset one is 90 deg; gamma and the
+// line friction are read, and the scene's YAML reads back the same.
+TEST(SceneContactAngle, PhysicalFormTakesEachSurfacesAngleAsYoungs) {
+  const Scene s = parse_scene(
+      "model: { tension_form: physical, surface_tension: 0.05, line_friction: 0.02 }\n"
+      "surfaces:\n  - { slope_deg: 0, contact_angle_deg: 60 }\n  - { slope_deg: 5 }\n"
+      "  - { slope_deg: 10, contact_angle_deg: 120 }\n",
+      "scenes/x.yaml");
+  EXPECT_EQ(s.model.tension.form, TensionForm::physical);
+  EXPECT_EQ(s.model.tension.surface_tension, 0.05);
+  EXPECT_EQ(s.model.tension.line_friction, 0.02);
+  ASSERT_EQ(s.model.surfaces.size(), 3u);
+  EXPECT_EQ(s.model.surfaces[0].contact_angle_deg, 60.0);
+  EXPECT_EQ(s.model.surfaces[1].contact_angle_deg, 90.0);
+  EXPECT_EQ(s.model.surfaces[2].contact_angle_deg, 120.0);
+  EXPECT_EQ(without_source(parse_scene(to_yaml(s), "scenes/x.yaml")), without_source(s));
+  EXPECT_NE(error_of("surface_tension: 0.072\n"), "");  // a model key, not a top-level one
+  EXPECT_EQ(error_of("model: { surface_tension: -1 }\n"),
+            "scenes/x.yaml:1: model.surface_tension: must be >= 0 N/m, got -1");
 }
 
 }  // namespace

@@ -1,0 +1,233 @@
+// The physical surface tension (TensionParams::form = physical, engine/physical_tension.h): the
+// normalisation of the surface delta on a flat lattice face, the Laplace pressure force on a
+// lattice ball at three spacings, the contact-line force's direction and its cos(theta_e).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "cli/setup.h"
+#include "engine/neighbour_grid.h"
+#include "engine/physical_tension.h"
+#include "scenes/scene.h"
+#include <cstdio>
+#include <string>
+
+namespace droplet {
+namespace {
+
+constexpr double kDx = 1e-4;
+constexpr double kRatio = 1.3;      // h / dx, the default smoothing ratio
+constexpr double kGamma = 0.072;    // N/m
+constexpr double kPi = std::numbers::pi;
+constexpr double kMass = 1000.0 * kDx * kDx * kDx;  // kg, rho0 dx^3
+
+struct Cloud {
+  Particles p;
+  NeighbourLists nl;
+  void connect() {
+    NeighbourGrid grid;
+    grid.build(p.position, 2.0 * kRatio * kDx, nl);
+    for (std::size_t i = 0; i < p.size(); ++i) p.neighbour_count[i] = static_cast<int>(nl.count(i));
+  }
+};
+
+struct Forms {
+  CubicSplineKernel kernel{kRatio * kDx};
+  WallBoundary wall{kernel, kDx};
+  PhysicalTension tension{kernel, wall, kDx};
+};
+
+// Lattice sites within radius (dx) of the origin, as seed_sphere puts them.
+Cloud lattice_ball(double radius) {
+  Cloud c;
+  const int m = static_cast<int>(radius);
+  for (int z = -m; z <= m; ++z)
+    for (int y = -m; y <= m; ++y)
+      for (int x = -m; x <= m; ++x)
+        if (Vec3(x, y, z).norm() <= radius) c.p.add(kDx * Vec3(x, y, z), Vec3::Zero(), 20.0, kMass);
+  c.connect();
+  return c;
+}
+
+// Lattice sites of a sphere of radius R (dx) about (0, 0, zc) above the wall z = 0, sites at
+// z = (k + 1/2) dx: a spherical cap of angle acos(-zc / R).
+Cloud lattice_cap(double radius, double zc) {
+  Cloud c;
+  const int m = static_cast<int>(radius) + 2;
+  for (int k = 0; k < 2 * m; ++k)
+    for (int y = -m; y <= m; ++y)
+      for (int x = -m; x <= m; ++x) {
+        const Vec3 s(x, y, k + 0.5);
+        if ((s - Vec3(0, 0, zc)).norm() <= radius) c.p.add(kDx * s, Vec3::Zero(), 20.0, kMass);
+      }
+  for (std::size_t i = 0; i < c.p.size(); ++i) {
+    c.p.wall_surface[i] = 0;
+    c.p.wall_distance[i] = c.p.position[i].z();
+    c.p.wall_normal[i] = Vec3::UnitZ();
+  }
+  c.connect();
+  return c;
+}
+
+// The delta normalisation D: dx times the sum of |g| over the layers of a flat lattice face,
+// so the area each particle of a column through a flat slab stands for sums to dx^2 per face;
+// the faces are flat, so no particle feels a force; only the outermost layers are surface.
+TEST(PhysicalTension, FlatLatticeFaceCarriesItsAreaAndNoForce) {
+  Forms s;
+  Cloud c;
+  const int half = 7, depth = 8;
+  for (int z = -depth; z <= 0; ++z)
+    for (int y = -half; y <= half; ++y)
+      for (int x = -half; x <= half; ++x) c.p.add(kDx * Vec3(x, y, z), Vec3::Zero(), 20.0, kMass);
+  c.connect();
+  s.tension.compute(kGamma, {}, c.nl, c.p);
+  const double V = kDx * kDx * kDx;
+  double column_area = 0.0;
+  int column = 0;
+  for (std::size_t i = 0; i < c.p.size(); ++i) {
+    const Vec3 x = c.p.position[i] / kDx;
+    if (std::abs(x.x()) > 0.5 || std::abs(x.y()) > 0.5) continue;  // the central column
+    ++column;
+    column_area += V * s.tension.colour_gradient()[i].norm() / s.tension.surface_norm();
+    EXPECT_LT(c.p.tension[i].norm(), 1e-9 * kGamma * kDx) << "z = " << x.z();
+    if (x.z() < -0.5 && x.z() > -depth + 0.5) {  // between the two faces
+      EXPECT_EQ(s.tension.normal()[i].squaredNorm(), 0.0) << "z = " << x.z();
+    }
+  }
+  EXPECT_EQ(column, depth + 1);
+  EXPECT_NEAR(column_area, 2.0 * kDx * kDx, 1e-9 * kDx * kDx);  // top and bottom face
+  // The top layer is surface, with the outward normal +z and no curvature.
+  const std::size_t top = static_cast<std::size_t>(
+      std::find_if(c.p.position.begin(), c.p.position.end(),
+                   [](const Vec3& x) { return x.norm() < 1e-3 * kDx; }) -
+      c.p.position.begin());
+  EXPECT_NEAR(s.tension.normal()[top].z(), 1.0, 1e-12);
+  EXPECT_NEAR(s.tension.curvature()[top], 0.0, 1e-9 / kDx);
+}
+
+// Young-Laplace in the coefficients: on a seeded ball the surface force pushes inward with
+// 2 gamma / R per unit area, within the 10 % the free drop's pressure is held to (issue 14), at
+// R/dx = 6, 9, 13. R from the particles' volume, N dx^3 = 4/3 pi R^3. Measured 0.935, 0.992,
+// 1.023 (docs/validation.md). The force is linear in gamma and sums to zero over the ball.
+TEST(PhysicalTension, BallIsPressedWithLaplacesPressureAtThreeSpacings) {
+  for (double radius : {6.0, 9.0, 13.0}) {
+    Forms s;
+    Cloud c = lattice_ball(radius);
+    const double r_eff = std::cbrt(3.0 * static_cast<double>(c.p.size()) / (4.0 * kPi)) * kDx;
+    s.tension.compute(kGamma, {}, c.nl, c.p);
+    double inward = 0.0, largest = 0.0;
+    Vec3 total = Vec3::Zero();
+    for (std::size_t i = 0; i < c.p.size(); ++i) {
+      if (c.p.position[i].norm() > 0.0) inward -= c.p.tension[i].dot(c.p.position[i].normalized());
+      total += c.p.tension[i];
+      largest = std::max(largest, c.p.tension[i].norm());
+    }
+    const double pressure = inward / (4.0 * kPi * r_eff * r_eff);
+    EXPECT_NEAR(pressure / (2.0 * kGamma / r_eff), 1.0, 0.10) << "R/dx = " << radius;
+    EXPECT_LT(total.norm(), 1e-9 * largest) << "R/dx = " << radius;
+    // Twice gamma, twice the force, particle by particle.
+    const std::vector<Vec3> once = c.p.tension;
+    s.tension.compute(2.0 * kGamma, {}, c.nl, c.p);
+    for (std::size_t i = 0; i < c.p.size(); ++i)
+      ASSERT_NEAR((c.p.tension[i] - 2.0 * once[i]).norm(), 0.0, 1e-12 * largest);
+  }
+}
+
+// The contact-line force: zero at theta_e = 90 deg, along the wall, outward (spreading) for
+// theta_e < 90 and inward for theta_e > 90, and proportional to cos(theta_e) sin(theta_e) on a
+// fixed shape (gamma cos theta_e per unit length of line, times the sin theta_e of the line's
+// cross-section; engine/physical_tension.h); only within the wall's support.
+TEST(PhysicalTension, ContactLineForceFollowsCosThetaAlongTheWall) {
+  Forms s;
+  Cloud c = lattice_cap(9.0, 0.0);  // a hemisphere
+  s.tension.compute(kGamma, std::vector<double>{0.0}, c.nl, c.p);
+  const std::vector<Vec3> surface_only = c.p.tension;
+  auto line_force = [&](double theta_deg) {
+    s.tension.compute(kGamma, std::vector<double>{std::cos(theta_deg * kPi / 180.0)}, c.nl, c.p);
+    std::vector<Vec3> line(c.p.size());
+    for (std::size_t i = 0; i < c.p.size(); ++i) line[i] = c.p.tension[i] - surface_only[i];
+    return line;
+  };
+  const std::vector<Vec3> at60 = line_force(60.0), at120 = line_force(120.0),
+                          at30 = line_force(30.0);
+  double radial60 = 0.0, radial120 = 0.0, scale = 0.0;
+  for (std::size_t i = 0; i < c.p.size(); ++i) {
+    scale = std::max(scale, at60[i].norm());
+    Vec3 r = c.p.position[i];
+    r.z() = 0.0;
+    if (c.p.position[i].z() >= s.kernel.support()) {
+      EXPECT_EQ(at60[i].norm(), 0.0) << "beyond the wall's support";
+      continue;
+    }
+    EXPECT_NEAR(at60[i].z(), 0.0, 1e-12 * kGamma * kDx);  // along the wall
+    if (r.norm() > 0.0) radial60 += at60[i].dot(r.normalized()), radial120 += at120[i].dot(r.normalized());
+    // cos 30 sin 30 = cos 60 sin 60 = -cos 120 sin 120, particle by particle.
+    EXPECT_NEAR((at30[i] - at60[i]).norm(), 0.0, 1e-9 * kGamma * kDx);
+    EXPECT_NEAR((at120[i] + at60[i]).norm(), 0.0, 1e-9 * kGamma * kDx);
+  }
+  EXPECT_GT(scale, 0.0);
+  EXPECT_GT(radial60, 0.0);   // a wetting solid pulls the line outward
+  EXPECT_LT(radial120, 0.0);  // a non-wetting one pulls it in
+}
+
+}  // namespace
+}  // namespace droplet
+
+namespace droplet {
+namespace {
+
+// A free drop (no gravity, no solid) of R = 6 dx, from the lattice sphere at rest: after
+// 0.015 s of settling (its mode-2 period is 8 ms) its interior (r < R/2) holds Laplace's
+// 2 gamma / R over the ambient 0 within 10 % (issue 14; measured 1.050 at this spacing, docs/validation.md, where the script
+// scripts/validate-physical-laplace.sh remakes R/dx = 6, 9, 13), and it is at rest: kinetic
+// energy below 0.5 % of m g R, g = 9.81 m/s^2 as the scale.
+TEST(PhysicalTension, FreeDropHoldsLaplacesPressureAndComesToRest) {
+  const double radius = 1.00001e-3, dx = 1e-3 / 6.0;
+  auto exact = [](double v) {
+    char text[40];
+    std::snprintf(text, sizeof text, "%.17g", v);
+    return std::string(text);
+  };
+  const scenes::Scene scene = scenes::parse_scene(
+      "name: free\nthreads: 2\ntime: { end: 0.02, output_interval: 0.01 }\n"
+      "domain: { min: [-0.005, -0.005, -0.005], max: [0.005, 0.005, 0.005] }\n"
+      "fluid: { particle_spacing: " + exact(dx) + ", gravity: [0, 0, 0] }\n"
+      "model: { tension_form: physical, surface_tension: 0.072, evaporation_temperature: 100 }\n"
+      "drops: [ { radius: " + exact(radius) + ", position: [0, 0, 0], temperature: 20 } ]\n",
+      "free.yaml");
+  BuiltScene built = build_scene(scene);
+  Simulation& sim = *built.simulation;
+  const Particles& p = sim.particles();
+  const double count = static_cast<double>(p.size());
+  ASSERT_EQ(p.size(), 925u);  // the R = 6 dx lattice ball
+  const double r_eff = std::cbrt(3.0 * count / (4.0 * kPi)) * dx;
+  const double laplace = 2.0 * 0.072 / r_eff;
+  const double mass = count * 1000.0 * dx * dx * dx;
+  double pressure_sum = 0.0, kinetic_max = 0.0;
+  int samples = 0;
+  while (sim.time() < 0.02) {
+    sim.step();
+    if (sim.time() < 0.015) continue;
+    Vec3 centre = Vec3::Zero();
+    for (const Vec3& x : p.position) centre += x;
+    centre /= count;
+    double inner = 0.0, kinetic = 0.0;
+    int n_inner = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      kinetic += 0.5 * (mass / count) * p.velocity[i].squaredNorm();
+      if ((p.position[i] - centre).norm() < 0.5 * r_eff) inner += p.pressure[i], ++n_inner;
+    }
+    pressure_sum += inner / n_inner;
+    kinetic_max = std::max(kinetic_max, kinetic);
+    ++samples;
+  }
+  ASSERT_GT(samples, 0);
+  EXPECT_NEAR(pressure_sum / samples / laplace, 1.0, 0.10);
+  EXPECT_LT(kinetic_max, 0.005 * mass * 9.81 * r_eff);
+}
+
+}  // namespace
+}  // namespace droplet
