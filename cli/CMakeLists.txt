@@ -7,3 +7,4 @@ target_link_libraries(droplet_app PUBLIC droplet_engine droplet_scenes droplet_c
 
 add_executable(droplet main.cpp render_commands.cpp bench.cpp)
 target_link_libraries(droplet PRIVATE droplet_app droplet_flags CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(droplet PRIVATE DROPLET_VERSION="${PROJECT_VERSION}")

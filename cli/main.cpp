@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <iostream>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "cli/bench.h"
 #include "cli/calibrate.h"
@@ -186,11 +188,48 @@ int calibrate(const std::string& scene_file, const std::vector<std::string>& set
   }
 }
 
+// Levenshtein distance of two short words (a command name and what was typed).
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// `droplet WORD ...` where WORD is no command: the usage error names it, the closest command
+// (`rnu` -> `run`) when one is within two edits, and every command.
+std::optional<int> unknown_command(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return std::nullopt;
+  const std::string word = argv[1];
+  std::string closest, names;
+  std::size_t best = 3;  // more than two edits away is no suggestion
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    const std::string& name = sub->get_name();
+    if (name == word) return std::nullopt;
+    names += (names.empty() ? "" : ", ") + name;
+    const std::size_t d = edit_distance(word, name);
+    if (d < best) best = d, closest = name;
+  }
+  std::cerr << "error: no command '" << word << "'";
+  if (!closest.empty()) std::cerr << "; did you mean '" << closest << "'?";
+  std::cerr << "\ncommands: " << names << " (droplet --help)\n";
+  return kUsage;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"droplet: SPH water droplets that bead up, slide and evaporate on solid surfaces"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", "droplet " DROPLET_VERSION);
 
   std::string scene_file, output_dir;
   std::vector<std::string> sets;
@@ -202,6 +241,10 @@ int main(int argc, char** argv) {
   run->add_option("-o,--output", output_dir, "Output folder (default: droplet-out/<scene name>)");
   run->add_option("--set", sets, "Override a scene field: key=value, e.g. surfaces.0.slope_deg=45")
       ->take_all();
+  int run_threads = -1;  // -1: not given
+  run->add_option("--threads", run_threads,
+                  "Worker threads, 0 = all hardware threads (the same as --set threads=N)")
+      ->check(CLI::NonNegativeNumber);
   run->add_flag("-q,--quiet", quiet, "No progress bar");
   run->add_option("--max-particles", max_particles,
                   "Run scenes that seed up to this many particles (default: as many as half the "
@@ -257,6 +300,7 @@ int main(int argc, char** argv) {
   inspect_app->add_option("--up-axis", inspect_up_axis, "The file's up axis: y | z (default z)");
 
   droplet::BenchCommand bench_command(app);  // `droplet bench` (cli/bench.cpp)
+  if (const auto code = unknown_command(app, argc, argv)) return *code;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -278,5 +322,6 @@ int main(int argc, char** argv) {
                      angle_option->count() > 0 ? std::optional<double>(contact_angle) : std::nullopt,
                      recalibrate);
   }
+  if (run_threads >= 0) sets.push_back("threads=" + std::to_string(run_threads));  // after --set: it wins
   return run_command(scene_file, output_dir, sets, quiet, overwrite, max_particles, render_commands);
 }

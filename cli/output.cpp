@@ -84,24 +84,25 @@ const std::vector<Column<FrameSummary>>& frame_columns() {
       {"left_domain", "", "particles that left the domain so far",
        [](const F& s) { return integer(s.left_domain); }},
       {"temp_mean", "°C", "mean particle temperature",
-       [](const F& s) { return number(s.temp_mean); }},
+       [](const F& s) { return number_or_nan(s.temp_mean); }},
       {"temp_min", "°C", "lowest particle temperature",
-       [](const F& s) { return number(s.temp_min); }},
+       [](const F& s) { return number_or_nan(s.temp_min); }},
       {"temp_max", "°C", "highest particle temperature",
-       [](const F& s) { return number(s.temp_max); }},
+       [](const F& s) { return number_or_nan(s.temp_max); }},
       {"centroid_x", "m", "mean particle position",
-       [](const F& s) { return number(s.centroid.x()); }},
+       [](const F& s) { return number_or_nan(s.centroid.x()); }},
       {"centroid_y", "m", "mean particle position",
-       [](const F& s) { return number(s.centroid.y()); }},
+       [](const F& s) { return number_or_nan(s.centroid.y()); }},
       {"centroid_z", "m", "mean particle position",
-       [](const F& s) { return number(s.centroid.z()); }},
-      {"speed_mean", "m/s", "mean particle speed", [](const F& s) { return number(s.speed_mean); }},
+       [](const F& s) { return number_or_nan(s.centroid.z()); }},
+      {"speed_mean", "m/s", "mean particle speed",
+       [](const F& s) { return number_or_nan(s.speed_mean); }},
       {"velocity_x", "m/s", "mean particle velocity",
-       [](const F& s) { return number(s.centroid_velocity.x()); }},
+       [](const F& s) { return number_or_nan(s.centroid_velocity.x()); }},
       {"velocity_y", "m/s", "mean particle velocity",
-       [](const F& s) { return number(s.centroid_velocity.y()); }},
+       [](const F& s) { return number_or_nan(s.centroid_velocity.y()); }},
       {"velocity_z", "m/s", "mean particle velocity",
-       [](const F& s) { return number(s.centroid_velocity.z()); }},
+       [](const F& s) { return number_or_nan(s.centroid_velocity.z()); }},
       {"contact_particles", "", "particles touching a surface",
        [](const F& s) { return integer(s.contact_particles); }},
       {"surface_particles", "", "particles with N_i < N (the wall's share not counted)",
@@ -149,7 +150,12 @@ FrameSummary summarize(const Simulation& sim) {
   s.evaporated = sim.evaporated();
   s.left_domain = sim.left_domain();
   s.drop = measure_drop(p, measure_settings(sim.model(), sim.constants()));
-  if (p.size() == 0) return s;
+  if (p.size() == 0) {  // means over no particle are undefined (`nan`), not 0 degC at the origin
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    s.temp_mean = s.temp_min = s.temp_max = s.speed_mean = nan;
+    s.centroid = s.centroid_velocity = Vec3::Constant(nan);
+    return s;
+  }
   s.temp_min = std::numeric_limits<double>::infinity();
   s.temp_max = -std::numeric_limits<double>::infinity();
   const double mass = sim.constants().particle_mass;
@@ -299,11 +305,14 @@ void RunOutput::write_pvd() const {
   AtomicFile file(dir_ / "droplet.pvd");
   std::ostream& out = file.stream();
   out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+  // The surfaces as a second part, listed again at every frame's time: ParaView shows a part
+  // only at the times it is listed for (listed once, at 0, the plate vanished after the first
+  // frame; without a timestep ParaView drops it). Surfaces do not move, so every time names the
+  // one surfaces.vtp, which holds all of them (cell field `surface`).
   for (const auto& [time, frame] : state_.frame_files) {
-    out << "<DataSet timestep=\"" << number(time) << "\" part=\"0\" file=\"" << frame << "\"/>\n";
+    out << "<DataSet timestep=\"" << number(time) << "\" part=\"0\" file=\"" << frame << "\"/>\n"
+        << "<DataSet timestep=\"" << number(time) << "\" part=\"1\" file=\"surfaces.vtp\"/>\n";
   }
-  // The surfaces as a second part with one time: ParaView shows it at every time.
-  out << "<DataSet timestep=\"0\" part=\"1\" file=\"surfaces.vtp\"/>\n";
   out << "</Collection>\n</VTKFile>\n";
   file.commit();
 }

@@ -17,7 +17,8 @@
 
 namespace droplet {
 
-// One row of series.csv.
+// One row of series.csv. With no particle left, the means (temperatures, centroid, speed,
+// velocity) are NaN, written as `nan`; the counts and the kinetic energy are 0.
 struct FrameSummary {
   double time = 0;               // s
   std::size_t particles = 0;

@@ -425,7 +425,11 @@ RenderReport render_output(const std::filesystem::path& dir, const RenderOptions
     }
     if (surfaces) {
       const render::WaterSurface water = render::water_surface(p.position, surface_settings);
-      if (options.surfaces) {
+      // No particles (or too few for a surface): no file rather than a PLY without vertices,
+      // which readers (assimp) reject. The frame's number is left out of surfaces/.
+      if (options.surfaces && water.mesh.triangles.empty()) {
+        report.frames_without_water.push_back(frame);
+      } else if (options.surfaces) {
         const std::filesystem::path path = dir / "surfaces" / frame_name("water_", frame, ".ply");
         render::write_ply(path, water);
         report.written.push_back(path);
@@ -464,7 +468,14 @@ RenderReport render_output(const std::filesystem::path& dir, const RenderOptions
   if (images)
     out << "  images/frame_*.png      coloured by " << title << ", colour bar " << lo << " .. "
         << hi << "\n";
-  if (options.surfaces) out << "  surfaces/water_*.ply    water surface (closed triangle mesh, m)\n";
+  if (options.surfaces) {
+    out << "  surfaces/water_*.ply    water surface (closed triangle mesh, m)\n";
+    if (!report.frames_without_water.empty()) {
+      out << "  no water surface (no particles, or too few) in frame";
+      for (const int f : report.frames_without_water) out << " " << f;
+      out << ": no surfaces/water_*.ply for it\n";
+    }
+  }
   if (options.povray) {
     out << "  povray/frame_*.pov      POV-Ray scenes\n";
     if (povray) {
@@ -479,14 +490,15 @@ RenderReport render_output(const std::filesystem::path& dir, const RenderOptions
   }
   if (options.movie) {
     const std::optional<std::filesystem::path> ffmpeg = find_on_path("ffmpeg");
-    // Real time: one image per output interval, bounded to a watchable frame rate.
-    const int fps = std::clamp(static_cast<int>(std::lround(1.0 / scene.time.output_interval)), 1, 60);
+    // Real time by default: one image per output interval, bounded to a watchable frame rate.
+    const double fps = options.movie_frame_rate.value_or(
+        std::clamp(static_cast<double>(std::lround(1.0 / scene.time.output_interval)), 1.0, 60.0));
     const std::string pattern = (dir / "images" / "frame_%05d.png").string();
     const std::filesystem::path movie = dir / "movie.mp4";
     if (ffmpeg) {
       const std::filesystem::path log = dir / "movie.log";
       const int status =
-          run_program({ffmpeg->string(), "-y", "-loglevel", "error", "-framerate", std::to_string(fps),
+          run_program({ffmpeg->string(), "-y", "-loglevel", "error", "-framerate", format_number(fps),
                        "-i", pattern, "-c:v", "libx264", "-pix_fmt", "yuv420p", "-vf",
                        "pad=ceil(iw/2)*2:ceil(ih/2)*2", movie.string()},
                       log);
@@ -496,11 +508,11 @@ RenderReport render_output(const std::filesystem::path& dir, const RenderOptions
       std::filesystem::remove(log, error);
       report.written.push_back(movie);
       report.movie_written = true;
-      out << "  movie.mp4               " << fps << " images per second\n";
+      out << "  movie.mp4               " << format_number(fps) << " images per second\n";
     } else {
       out << "ffmpeg is not installed, so no movie.mp4: install it (Debian: sudo apt-get install "
              "ffmpeg) and run this again, or join the images yourself:\n  ffmpeg -framerate "
-          << fps << " -i " << pattern << " -pix_fmt yuv420p " << movie.string() << "\n";
+          << format_number(fps) << " -i " << pattern << " -pix_fmt yuv420p " << movie.string() << "\n";
     }
   }
   return report;

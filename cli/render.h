@@ -72,6 +72,8 @@ struct ImageOptions {
 struct RenderOptions {
   bool images = true, surfaces = true, povray = false, movie = false;
   ImageOptions image;
+  // Images per second of movie.mp4; unset: one image per output interval (real time), in [1, 60].
+  std::optional<double> movie_frame_rate;
 };
 
 struct RenderReport {
@@ -79,6 +81,7 @@ struct RenderReport {
   double value_min = 0, value_max = 0;  // the colour bar's range
   std::vector<render::Camera> cameras;  // one per frame
   std::vector<std::filesystem::path> written;  // every file, in order
+  std::vector<int> frames_without_water;  // no particles: no surfaces/water_NNNNN.ply
   bool povray_rendered = false, movie_written = false;
 };
 

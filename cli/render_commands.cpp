@@ -43,6 +43,10 @@ RenderCommands::RenderCommands(CLI::App& app, CLI::App& run) {
   render_->add_flag("--povray", povray_,
                     "POV-Ray scene per frame, povray/frame_NNNNN.pov, rendered when povray is installed");
   render_->add_flag("--movie", movie_, "Join the images into movie.mp4 (needs ffmpeg)");
+  render_->add_option("--frame-rate", frame_rate_,
+                      "With --movie: images per second (default: one per output interval, real "
+                      "time, at most 60)")
+      ->check(CLI::Range(0.1, 240.0));
   render_->add_flag("--plots", plots_, "Also the plots of series.csv, as `droplet plot OUTDIR` makes them");
   render_->add_option(
       "--color-by", color_by_,
@@ -93,6 +97,7 @@ std::optional<int> RenderCommands::dispatch() {
       if (!eye_.empty()) parse_camera(eye_, options.image.camera_mode, options.image.eye);
       if (!look_at_.empty()) options.image.look_at = parse_point(look_at_, "--look-at");
       options.image.fov_deg = fov_deg_;
+      if (frame_rate_ > 0.0) options.movie_frame_rate = frame_rate_;
       if (!range_.empty()) options.image.range = parse_range(range_);
       render_output(dir_, options, std::cout);
       if (plots_) {

@@ -32,6 +32,7 @@ class RenderCommands {
   bool images_ = false, surfaces_ = false, povray_ = false, movie_ = false, plots_ = false;
   std::string color_by_ = "temperature", size_ = "1280x720", eye_, look_at_, range_;
   double fov_deg_ = 30.0;
+  double frame_rate_ = 0.0;  // 0: not given
   std::string plot_dir_, plot_size_ = "1280x720";
   bool run_images_ = false;
   std::string run_color_by_ = "temperature", run_size_ = "1280x720";

@@ -282,6 +282,7 @@ class RunLoop {
 void describe_run(const scenes::Scene& scene, const BuiltScene& built, std::ostream& log) {
   const Simulation& sim = *built.simulation;
   describe_surfaces(built, scene, log);  // triangles, bounds, clean-up, warnings
+  for (const std::string& warning : built.warnings) log << "warning: " << warning << "\n";
   log << "particles: " << sim.particles().size() << ", spacing " << scene.model.fluid.particle_spacing
       << " m, sound speed " << sim.constants().sound_speed << " m/s, neighbour threshold N = "
       << sim.constants().neighbour_threshold << ", threads " << omp_get_max_threads() << "\n";
@@ -318,6 +319,9 @@ RunResult run_scene(const scenes::Scene& scene, const RunOptions& options, std::
   describe_run(scene, built, log);
 
   RunOutput output(options.output_dir, scene, built.surfaces, options.overwrite);
+  // What was printed so far before the first progress line: stdout is buffered, stderr is not,
+  // so with both sent to one file the header came after the progress bar.
+  log.flush();
   RunLoop loop(scene, built, output, RunLoopState{}, options, log);
   loop.write_frame();
   loop.write_checkpoint_now();  // so that a run killed at any time can be resumed

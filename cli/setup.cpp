@@ -140,6 +140,53 @@ void check_particle_budget(const scenes::Scene& scene, std::size_t max_particles
 
 }  // namespace
 
+SeedingCheck check_seeding(const std::vector<Vec3>& sites, const collision::ContactBackend* solids,
+                           std::size_t surfaces, double keep_out, double reach) {
+  SeedingCheck check;
+  check.sites = sites.size();
+  check.into.assign(surfaces, 0);
+  check.behind.assign(surfaces, 0);
+  for (const Vec3& x : sites) {
+    const collision::SurfaceProbe probe =
+        solids ? solids->probe(x, std::max(reach, keep_out)) : collision::SurfaceProbe{};
+    if (probe.surface < 0) {
+      ++check.seeded;
+      continue;
+    }
+    const auto s = static_cast<std::size_t>(probe.surface);
+    // As engine/seeding.cpp decides: an open surface may have fluid on either side.
+    const double clearance = probe.open ? std::abs(probe.signed_distance) : probe.signed_distance;
+    if (clearance < keep_out) {
+      ++check.into[s];
+    } else {
+      ++check.seeded;
+      if (probe.open && probe.signed_distance < 0) ++check.behind[s];
+    }
+  }
+  return check;
+}
+
+std::vector<std::string> seeding_warnings(std::size_t drop, const SeedingCheck& check,
+                                          const std::vector<std::size_t>& surface_spec) {
+  std::vector<std::string> lines;
+  const std::string where = "drops[" + std::to_string(drop) + "]: ";
+  for (std::size_t s = 0; s < check.into.size(); ++s) {
+    const std::string surface = "surfaces[" + std::to_string(surface_spec.at(s)) + "]";
+    if (check.behind[s] > 0) {
+      lines.push_back(where + std::to_string(check.behind[s]) + " of " +
+                      std::to_string(check.seeded) + " particles start behind " + surface +
+                      " (on its back side, e.g. under the plate); move the drop with the surface "
+                      "(its position, along the surface's normal)");
+    }
+    if (check.into[s] > 0) {
+      lines.push_back(where + std::to_string(check.into[s]) + " of " +
+                      std::to_string(check.sites) + " lattice sites left out: " + surface +
+                      " cuts the drop (inside it or closer than dx/2); move the drop clear of it");
+    }
+  }
+  return lines;
+}
+
 BuiltScene build_scene(const scenes::Scene& scene, int slope_cells, std::size_t max_particles) {
   check_particle_budget(scene, max_particles);  // before any allocation
   BuiltScene built;
@@ -237,6 +284,21 @@ BuiltScene build_scene(const scenes::Scene& scene, int slope_cells, std::size_t 
       added = seed_box(drop.position, drop.box_size, dx, drop.velocity, drop.temperature, mass,
                        solids.get(), 0.5 * dx, particles);
       largest = std::max(largest, drop.box_size.maxCoeff());
+    }
+    if (solids) {
+      // The same lattice without surfaces, checked against them: what the surfaces cut off or
+      // have behind them (a slope turned under a drop that was placed for another angle).
+      Particles lattice;
+      if (drop.shape == scenes::DropSpec::Shape::sphere)
+        seed_sphere(drop.position, drop.radius, dx, drop.velocity, drop.temperature, nullptr, 0.0, lattice);
+      else
+        seed_box(drop.position, drop.box_size, dx, drop.velocity, drop.temperature, nullptr, 0.0, lattice);
+      const double size = drop.shape == scenes::DropSpec::Shape::sphere ? 2.0 * drop.radius
+                                                                        : drop.box_size.maxCoeff();
+      const SeedingCheck check =
+          check_seeding(lattice.position, solids.get(), built.surfaces.size(), 0.5 * dx, size);
+      for (std::string& line : seeding_warnings(i, check, built.surface_spec))
+        built.warnings.push_back(std::move(line));
     }
     if (added == 0) {
       throw scenes::SceneError(scene.source.string() + ": drops[" + std::to_string(i) +

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "collision/triangle_mesh.h"
@@ -19,8 +20,31 @@ struct BuiltScene {
   // mesh with material_overrides becomes several surfaces (the materials without an override,
   // then one per override), each with its own SurfaceMaterial in the simulation's model.
   std::vector<std::size_t> surface_spec;
+  // A drop seeded into or behind a surface, one line each (seeding_warnings); the run prints them.
+  std::vector<std::string> warnings;
   std::unique_ptr<Simulation> simulation;
 };
+
+// Where a drop's lattice sites lie against the surfaces (per built surface): `into` sites were
+// left out, inside a closed surface or within the keep-out distance of one (the surface cuts
+// the drop); `behind` particles were seeded on the back side of an open surface (its normal
+// points away from them: under the plate instead of on it).
+struct SeedingCheck {
+  std::size_t sites = 0;       // lattice sites of the drop, with no surface
+  std::size_t seeded = 0;      // particles placed
+  std::vector<std::size_t> into, behind;  // per built surface
+};
+
+// The check of one drop's lattice `sites` against `solids` (null: none), as the seeding decides
+// (engine/seeding.h: closer than `keep_out`, or behind a closed surface, is left out). `reach`
+// (m) bounds how far from a surface a site is still counted behind it.
+SeedingCheck check_seeding(const std::vector<Vec3>& sites, const collision::ContactBackend* solids,
+                           std::size_t surfaces, double keep_out, double reach);
+
+// "drops[i]: ..." lines for a check with any site into or behind a surface, naming each surface
+// as the scene does (surfaces[j], through `surface_spec`), the counts and what to do.
+std::vector<std::string> seeding_warnings(std::size_t drop, const SeedingCheck& check,
+                                          const std::vector<std::size_t>& surface_spec);
 
 // Cells per side of a generated slope plate (2 triangles each): 8 x 8 = 128 triangles.
 inline constexpr int kSlopePlateCells = 8;

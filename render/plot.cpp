@@ -32,8 +32,11 @@ Rgb series_colour(int index) {
   return kTableau[((index % 10) + 10) % 10];
 }
 
-void draw_plot(Image& image, int x0, int y0, int x1, int y1, const PlotPanel& panel) {
-  const int scale = std::max(1, std::min(x1 - x0, 2 * (y1 - y0)) / 500);
+int plot_text_scale(int width, int height) { return std::max(1, std::min(width, 2 * height) / 500); }
+
+void draw_plot(Image& image, int x0, int y0, int x1, int y1, const PlotPanel& panel,
+               int text_scale) {
+  const int scale = text_scale > 0 ? text_scale : plot_text_scale(x1 - x0, y1 - y0);
   const int th = text_height(scale);
   // Plot area: room for the title above, numbers and the title below and on the left.
   const int left = x0 + 16 * scale + th + 44 * scale, right = x1 - 16 * scale;
@@ -149,7 +152,8 @@ Image plot_image(int width, int height, const std::vector<PlotPanel>& panels) {
   Image image(width, height);
   const int n = std::max<int>(1, static_cast<int>(panels.size()));
   for (int i = 0; i < static_cast<int>(panels.size()); ++i) {
-    draw_plot(image, 0, i * height / n, width, (i + 1) * height / n, panels[i]);
+    draw_plot(image, 0, i * height / n, width, (i + 1) * height / n, panels[i],
+              plot_text_scale(width, height));
   }
   return image;
 }

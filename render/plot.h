@@ -21,11 +21,18 @@ struct PlotPanel {
   std::vector<PlotSeries> series;
 };
 
-// Draws `panel` into the rectangle [x0, x1) x [y0, y1) of `image`. Axis ranges are the data's,
-// padded by 5%; a panel with no finite point says so.
-void draw_plot(Image& image, int x0, int y0, int x1, int y1, const PlotPanel& panel);
+// The integer scale of the 5x7 font (render/text.h) in a plot of `width` x `height` pixels:
+// 2 (14 px letters) at 1280x720, 1 below about 640x360.
+int plot_text_scale(int width, int height);
 
-// A white image of `width` x `height` with the panels stacked from top to bottom.
+// Draws `panel` into the rectangle [x0, x1) x [y0, y1) of `image`, its text at `text_scale`
+// (0: plot_text_scale of the rectangle). Axis ranges are the data's, padded by 5%; a panel with
+// no finite point says so.
+void draw_plot(Image& image, int x0, int y0, int x1, int y1, const PlotPanel& panel,
+               int text_scale = 0);
+
+// A white image of `width` x `height` with the panels stacked from top to bottom, their text at
+// the whole image's plot_text_scale (a panel of two stacked ones had 7 px letters at 1280x720).
 Image plot_image(int width, int height, const std::vector<PlotPanel>& panels);
 
 // Distinct line colours (Tableau 10), by series index.

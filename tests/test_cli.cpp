@@ -95,10 +95,15 @@ void read_series(const fs::path& path, Series& s) {
     const std::vector<std::string> cells = split(line, ',');
     ASSERT_EQ(cells.size(), s.header.size()) << path << ":" << line_no << ": " << line;
     std::vector<double> row;
+    // A frame without particles: the means over them are undefined too.
+    const int particles = s.column("particles");
+    const bool none = particles >= 0 && cells[static_cast<std::size_t>(particles)] == "0";
     for (std::size_t i = 0; i < cells.size(); ++i) {
       char* end = nullptr;
       const double v = std::strtod(cells[i].c_str(), &end);
-      const bool undefined = cells[i] == "nan" && !always_defined(s.header[i]);
+      const bool mean = s.header[i].starts_with("temp_") || s.header[i].starts_with("centroid_") ||
+                        s.header[i].starts_with("velocity_") || s.header[i] == "speed_mean";
+      const bool undefined = cells[i] == "nan" && (!always_defined(s.header[i]) || (none && mean));
       ASSERT_TRUE(!cells[i].empty() && *end == '\0' && (std::isfinite(v) || undefined))
           << path << ":" << line_no << ": " << s.header[i] << " = '" << cells[i] << "' is not a finite number";
       row.push_back(v);
@@ -242,6 +247,17 @@ void check_run_output(const fs::path& out, RunFiles& files) {
     if (e.part == 0) particle_frames.push_back(e);
   }
   ASSERT_EQ(particle_frames.size(), s.rows.size()) << "one .vtp frame per series.csv row";
+  // The surfaces (part 1) at every frame's time: ParaView shows a part only at the times it is
+  // listed for (listed once at 0, the plate vanished after the first frame), and no other.
+  std::vector<double> surface_times;
+  for (const PvdEntry& e : pvd) {
+    if (e.part != 1) continue;
+    EXPECT_EQ(e.file, "surfaces.vtp");
+    surface_times.push_back(e.timestep);
+  }
+  ASSERT_EQ(surface_times.size(), particle_frames.size()) << "surfaces.vtp once per frame";
+  for (std::size_t i = 0; i < particle_frames.size(); ++i)
+    EXPECT_EQ(surface_times[i], particle_frames[i].timestep) << "frame " << i;
   for (std::size_t i = 0; i < particle_frames.size(); ++i) {
     const PvdEntry& e = particle_frames[i];
     EXPECT_TRUE(e.file.ends_with(".vtp")) << e.file;
@@ -437,6 +453,101 @@ TEST_F(Cli, MalformedSetIsBadInputAndUnknownOptionIsUsage) {
   EXPECT_NE(r.err.find("--no-such-option"), std::string::npos) << r;
   r = droplet({});
   EXPECT_EQ(r.exit_code, 2) << r;  // a subcommand is required
+}
+
+TEST_F(Cli, VersionAndAMisspeltCommandAreAnswered) {
+  Result r = droplet({"--version"});
+  EXPECT_EQ(r.exit_code, 0) << r;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(^droplet \d+\.\d+\.\d+\n$)"))) << r;
+  r = droplet({"rnu", "scenes/slope.yaml"});
+  EXPECT_EQ(r.exit_code, 2) << r;
+  EXPECT_NE(r.err.find("no command 'rnu'; did you mean 'run'?"), std::string::npos) << r;
+  EXPECT_NE(r.err.find("commands: run, default-scene, measure"), std::string::npos) << r;
+  r = droplet({"xyzzyplugh"});  // nothing close: no suggestion, the list of commands
+  EXPECT_EQ(r.exit_code, 2) << r;
+  EXPECT_EQ(r.err.find("did you mean"), std::string::npos) << r;
+  EXPECT_NE(r.err.find("commands: run,"), std::string::npos) << r;
+}
+
+// run --threads N is --set threads=N: the run says it used N, and scene.yaml records it.
+TEST_F(Cli, RunThreadsOptionSetsTheScenesThreads) {
+  const fs::path out = dir_ / "out";
+  const Result r = run({"-q", "-o", out.string(), "--threads", "1", "--set", "time.end=0.001",
+                        "--set", "time.output_interval=0.001"});
+  ASSERT_EQ(r.exit_code, 0) << r;
+  EXPECT_NE(r.out.find(", threads 1\n"), std::string::npos) << r;
+  EXPECT_NE(read_text(out / "scene.yaml").find("threads: 1\n"), std::string::npos);
+  EXPECT_EQ(run({"--threads", "-2"}).exit_code, 2);
+}
+
+// With stdout and stderr in one file (a batch job's log), the header is there before the
+// progress lines: stdout is flushed before the first one.
+TEST_F(Cli, HeaderComesBeforeTheProgressInOneLog) {
+  const fs::path log = dir_ / "log.txt";
+  const std::string command = shell_quote(kBinary.string()) + " run -o " +
+                              shell_quote((dir_ / "out").string()) +
+                              " --set time.end=0.002 --set time.output_interval=0.001 > " +
+                              shell_quote(log.string()) + " 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  const std::string text = read_text(log);
+  const std::size_t header = text.find("particles: "), progress = text.find("] t = ");
+  ASSERT_NE(progress, std::string::npos) << text;
+  EXPECT_LT(header, progress) << text;
+}
+
+// A drop placed for another slope: at 45 deg the default drop lies wholly behind the plate (it
+// would fall away under it), at 40 deg the plate cuts it; both are named with their counts. The
+// README's tour moves the drop with the plate, and its command warns of nothing.
+TEST_F(Cli, DropSeededBehindOrIntoASurfaceIsWarnedOf) {
+  const std::vector<std::string> brief = {"-q", "--set", "time.end=0.001", "--set",
+                                          "time.output_interval=0.001"};
+  auto tilted = [&](const std::string& name, std::vector<std::string> sets) {
+    std::vector<std::string> args = {"-o", (dir_ / name).string()};
+    args.insert(args.end(), brief.begin(), brief.end());
+    args.insert(args.end(), sets.begin(), sets.end());
+    return run(args);
+  };
+  Result r = tilted("45", {"--set", "surfaces.0.slope_deg=45"});
+  ASSERT_EQ(r.exit_code, 0) << r;
+  const std::regex all_behind(R"(warning: drops\[0\]: (\d+) of (\d+) particles start behind surfaces\[0\])");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.out, m, all_behind)) << r;
+  EXPECT_EQ(m[1], m[2]) << "every particle behind the plate";
+  EXPECT_EQ(r.out.find("cuts the drop"), std::string::npos) << r;
+
+  r = tilted("40", {"--set", "surfaces.0.slope_deg=40"});
+  ASSERT_EQ(r.exit_code, 0) << r;
+  ASSERT_TRUE(std::regex_search(r.out, m, all_behind)) << r;
+  EXPECT_LT(std::stoi(m[1]), std::stoi(m[2])) << "some behind, some in front";
+  EXPECT_GT(std::stoi(m[1]), 0);
+  EXPECT_TRUE(std::regex_search(
+      r.out, std::regex(R"(warning: drops\[0\]: \d+ of \d+ lattice sites left out: surfaces\[0\] cuts the drop)")))
+      << r;
+
+  r = tilted("30", {});  // the default: placed on its plate
+  ASSERT_EQ(r.exit_code, 0) << r;
+  EXPECT_EQ(r.out.find("warning: drops"), std::string::npos) << r;
+
+  // The tour's 45 deg line of README.md, run as it stands there (its --set arguments).
+  const std::string readme = read_text(kSource / "README.md");
+  const std::size_t at = readme.find("--set surfaces.0.slope_deg=45");
+  ASSERT_NE(at, std::string::npos) << "README.md has no 45 deg example";
+  const std::string line = readme.substr(at, readme.find('\n', at) - at);
+  std::vector<std::string> sets;
+  std::istringstream words(line.substr(0, line.find('#')));
+  for (std::string w; words >> w;) {
+    if (w.size() > 1 && w.front() == '\'' && w.back() == '\'') w = w.substr(1, w.size() - 2);
+    if (w.starts_with("time.end")) w = "time.end=0.001";
+    sets.push_back(w);
+  }
+  std::vector<std::string> args = {"-o", (dir_ / "readme").string(),
+                                   (kSource / "scenes" / "slope.yaml").string()};
+  args.insert(args.end(), sets.begin(), sets.end());
+  args.insert(args.end(), {"-q", "--set", "time.output_interval=0.001"});
+  r = run(args);
+  ASSERT_EQ(r.exit_code, 0) << r;
+  EXPECT_EQ(r.out.find("warning: drops"), std::string::npos) << r;
+  EXPECT_GT(sets.size(), 4u) << line << ": the drop moved too";
 }
 
 TEST_F(Cli, BlowUpExitsWithCode3) {

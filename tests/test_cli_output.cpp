@@ -209,6 +209,27 @@ TEST(SeriesColumns, HeaderAndRowComeFromTheSameLists) {
   EXPECT_EQ(std::adjacent_find(names.begin(), names.end()), names.end()) << "a column twice";
 }
 
+// The last row of a run that evaporated: means over no particle are `nan` (the temperature plot
+// had dropped to 0 degC and the centroid to the origin), counts and the kinetic energy are 0.
+TEST(SeriesColumns, FrameWithoutParticlesWritesNanForItsMeans) {
+  using namespace droplet;
+  const Simulation sim(Model{}, nullptr, Particles{}, 2e-3);
+  const std::vector<std::string> header = cells(series_header()),
+                                 row = cells(series_row(summarize(sim)));
+  ASSERT_EQ(row.size(), header.size());
+  auto cell = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    return it == header.end() ? std::string("(no column)")
+                              : row[static_cast<std::size_t>(it - header.begin())];
+  };
+  for (const char* mean : {"temp_mean", "temp_min", "temp_max", "centroid_x", "centroid_y",
+                           "centroid_z", "speed_mean", "velocity_x", "velocity_y", "velocity_z"})
+    EXPECT_EQ(cell(mean), "nan") << mean;
+  for (const char* count : {"particles", "evaporated", "left_domain", "contact_particles",
+                            "surface_particles", "kinetic_energy"})
+    EXPECT_EQ(cell(count), "0") << count;
+}
+
 // docs/architecture.md's table of the columns is made from the lists, so a column cannot be
 // added without its unit and meaning there.
 TEST(SeriesColumns, DocsTableIsMadeFromTheLists) {

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "cli/frame_io.h"
+#include "cli/output.h"
 #include "cli/render.h"
 #include "collision/triangle_mesh.h"
 #include "render/image.h"
@@ -320,6 +321,35 @@ TEST_F(CliRender, MovieJoinsTheImagesWhenFfmpegIsInstalled) {
   ASSERT_GT(movie.size(), 8u);
   EXPECT_EQ(movie.substr(4, 4), "ftyp");
   EXPECT_NE(r.out.find("movie.mp4"), std::string::npos) << r.out;
+}
+
+// A frame with no particle left (the last one of an evaporated drop) has no water surface: no
+// PLY for it, instead of one without vertices that assimp rejects; the other frames have theirs.
+TEST_F(CliRender, FrameWithoutParticlesGetsNoEmptySurfaceFile) {
+  const fs::path run = tiny_run();
+  droplet::write_particles_vtp(run / "frames" / "frame_00002.vtp", droplet::Particles{});
+  const Result r = droplet({"render", run.string(), "--surfaces"});
+  ASSERT_EQ(r.exit_code, 0) << r;
+  EXPECT_TRUE(fs::exists(run / "surfaces" / "water_00000.ply"));
+  EXPECT_TRUE(fs::exists(run / "surfaces" / "water_00001.ply"));
+  EXPECT_FALSE(fs::exists(run / "surfaces" / "water_00002.ply"));
+  EXPECT_NE(r.out.find("no water surface (no particles, or too few) in frame 2:"),
+            std::string::npos)
+      << r;
+}
+
+// --frame-rate sets the movie's images per second (default: one per output interval, real time);
+// without ffmpeg the command printed to join them by hand carries it.
+TEST_F(CliRender, MovieFrameRateIsAnOption) {
+  const fs::path run = tiny_run();
+  const Result r =
+      droplet({"render", run.string(), "--movie", "--size", "96x64", "--frame-rate", "12"});
+  ASSERT_EQ(r.exit_code, 0) << r;
+  const bool made = r.out.find("  movie.mp4               12 images per second") != std::string::npos;
+  const bool told = r.out.find("ffmpeg -framerate 12 -i ") != std::string::npos;
+  EXPECT_TRUE(made || told) << r;
+  const Result bad = droplet({"render", run.string(), "--movie", "--frame-rate", "0"});
+  EXPECT_EQ(bad.exit_code, 2) << bad;  // out of range: a usage error
 }
 
 TEST_F(CliRender, UnknownFieldListsTheChoices) {

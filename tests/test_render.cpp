@@ -408,4 +408,33 @@ TEST(RenderPlot, ImageHasTheSizeAndDrawsTheLinesAndLegend) {
   EXPECT_EQ(empty.width, 300);
 }
 
+// The rows of `image` in [y0, y1) with a pixel of the plots' ink (30, 30, 30): the height of the
+// text drawn there, when only text is.
+int ink_rows(const Image& image, int y0, int y1) {
+  int rows = 0;
+  for (int y = y0; y < y1; ++y) {
+    bool ink = false;
+    for (int x = 0; x < image.width && !ink; ++x) {
+      const Rgb c = image.at(x, y);
+      ink = c.r == 30 && c.g == 30 && c.b == 30;
+    }
+    rows += ink;
+  }
+  return rows;
+}
+
+// Two panels stacked in 1280x720 (particles_volume.png) letter as one panel does: 14 px letters
+// (font scale 2; the titles one size up, 21 px), not the 7 px each half-height panel gave.
+TEST(RenderPlot, StackedPanelsKeepTheImagesTextSize) {
+  EXPECT_EQ(plot_text_scale(1280, 720), 2);
+  const PlotPanel a{"Particles", "time (s)", "particles", {}}, b{"Volume", "time (s)", "mm^3", {}};
+  const Image one = plot_image(1280, 720, {a});
+  const Image two = plot_image(1280, 720, {a, b});
+  // The title band: above the plot area, which starts three text heights (scale 2: 3 x 14 px)
+  // below the panel's top.
+  EXPECT_EQ(ink_rows(one, 0, 40), 21);
+  EXPECT_EQ(ink_rows(two, 0, 40), 21);
+  EXPECT_EQ(ink_rows(two, 360, 400), 21);
+}
+
 }  // namespace
