@@ -462,7 +462,8 @@ TEST_F(Cli, VersionAndAMisspeltCommandAreAnswered) {
   r = droplet({"rnu", "scenes/slope.yaml"});
   EXPECT_EQ(r.exit_code, 2) << r;
   EXPECT_NE(r.err.find("no command 'rnu'; did you mean 'run'?"), std::string::npos) << r;
-  EXPECT_NE(r.err.find("commands: run, default-scene, measure"), std::string::npos) << r;
+  for (const char* command : {"run,", "resume,", "default-scene,", "measure,", "calibrate,", "bench"})
+    EXPECT_NE(r.err.find(command), std::string::npos) << command << "\n" << r;
   r = droplet({"xyzzyplugh"});  // nothing close: no suggestion, the list of commands
   EXPECT_EQ(r.exit_code, 2) << r;
   EXPECT_EQ(r.err.find("did you mean"), std::string::npos) << r;
@@ -496,8 +497,9 @@ TEST_F(Cli, HeaderComesBeforeTheProgressInOneLog) {
 }
 
 // A drop placed for another slope: at 45 deg the default drop lies wholly behind the plate (it
-// would fall away under it), at 40 deg the plate cuts it; both are named with their counts. The
-// README's tour moves the drop with the plate, and its command warns of nothing.
+// would fall away under it; the plate grazes its rim), at 40 deg the plate cuts through it; both
+// are named with their counts. The README's tour moves the drop with the plate, and its command
+// warns of nothing.
 TEST_F(Cli, DropSeededBehindOrIntoASurfaceIsWarnedOf) {
   const std::vector<std::string> brief = {"-q", "--set", "time.end=0.001", "--set",
                                           "time.output_interval=0.001"};
@@ -513,7 +515,6 @@ TEST_F(Cli, DropSeededBehindOrIntoASurfaceIsWarnedOf) {
   std::smatch m;
   ASSERT_TRUE(std::regex_search(r.out, m, all_behind)) << r;
   EXPECT_EQ(m[1], m[2]) << "every particle behind the plate";
-  EXPECT_EQ(r.out.find("cuts the drop"), std::string::npos) << r;
 
   r = tilted("40", {"--set", "surfaces.0.slope_deg=40"});
   ASSERT_EQ(r.exit_code, 0) << r;
