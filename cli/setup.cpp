@@ -290,9 +290,11 @@ BuiltScene build_scene(const scenes::Scene& scene, int slope_cells, std::size_t 
       // have behind them (a slope turned under a drop that was placed for another angle).
       Particles lattice;
       if (drop.shape == scenes::DropSpec::Shape::sphere)
-        seed_sphere(drop.position, drop.radius, dx, drop.velocity, drop.temperature, nullptr, 0.0, lattice);
+        seed_sphere(drop.position, drop.radius, dx, drop.velocity, drop.temperature, mass, nullptr,
+                    0.0, lattice);
       else
-        seed_box(drop.position, drop.box_size, dx, drop.velocity, drop.temperature, nullptr, 0.0, lattice);
+        seed_box(drop.position, drop.box_size, dx, drop.velocity, drop.temperature, mass, nullptr,
+                 0.0, lattice);
       const double size = drop.shape == scenes::DropSpec::Shape::sphere ? 2.0 * drop.radius
                                                                         : drop.box_size.maxCoeff();
       const SeedingCheck check =
