@@ -37,7 +37,8 @@ class StateWriter {
     value(std::uint32_t(sizeof(T)));
     if constexpr (std::is_same_v<T, Vec3>) {
       static_assert(sizeof(Vec3) == 3 * sizeof(double));
-      out_.write(reinterpret_cast<const char*>(values.data()->data()),
+      // values.data(), not values.data()->data(): an empty array has no first element to ask.
+      out_.write(reinterpret_cast<const char*>(values.data()),
                  static_cast<std::streamsize>(values.size() * sizeof(Vec3)));
     } else if constexpr (std::is_same_v<T, bool>) {
       static_assert(!std::is_same_v<T, bool>, "std::vector<bool> has no bytes to write");

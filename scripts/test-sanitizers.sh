@@ -5,7 +5,9 @@
 # Left out: the tests that run whole simulations for seconds of simulated time (test_simulation,
 # *_physics, test_cli, test_cli_render, calibration, test_cli_resume), which under the
 # sanitizers' -O0 would take most of the CI's half hour; the release pass runs them.
-# Not yet called by scripts/test.sh (.ci/run): its time from a fresh clone is not measured yet.
+# Also left out: test_collision's brute-force agreement sweeps (thousands of probes through both
+# backends; their code paths are run by the smaller collision tests kept here).
+# Called by scripts/test.sh (.ci/run) after the release suite.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -19,10 +21,19 @@ export OMP_NUM_THREADS=2 OMP_WAIT_POLICY=PASSIVE
 # Every report is an error; leaks too (LeakSanitizer, part of ASan).
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+# Per program: a gtest filter, and ASan options beyond the common ones.
+declare -A filter=(
+  [test_collision]="-CollisionBackends.FclAndBulletAgreeOnProbes:CollisionBackends.FclAndBulletFindTheSameCandidates:*ProbeNearHasTheBitsOfTheProbe*:*MatchesSphereWithinFacetError*:CollisionSphere.SignAtVerticesAndEdges"
+)
+# ChildProcess.ACrashIsReportedWithItsSignal raises SIGSEGV in a child on purpose: ASan's own
+# handler would turn it into exit 1 instead of the signal the test expects.
+declare -A asan_extra=([test_mesh_io]=":handle_segv=0")
 failed=()
 for t in "${tests[@]}"; do
   start=$(date +%s)
-  if ! build/debug/tests/"$t" --gtest_brief=1 >build/debug/"$t".log 2>&1; then
+  if ! ASAN_OPTIONS="$ASAN_OPTIONS${asan_extra[$t]:-}" \
+       build/debug/tests/"$t" --gtest_brief=1 --gtest_filter="${filter[$t]:-*}" \
+       >build/debug/"$t".log 2>&1; then
     failed+=("$t")
     tail -40 build/debug/"$t".log
   fi
