@@ -83,6 +83,35 @@ std::string slope_yaml(long particles) {
   return y.str();
 }
 
+// The built-in default scene's 2 mm drop and model on a level plate, at the spacing that gives
+// about `particles` particles.
+std::string drop_yaml(long particles) {
+  const double r = 2.0e-3;
+  const double dx = r * std::cbrt(4.0 * std::numbers::pi / (3.0 * static_cast<double>(particles)));
+  std::ostringstream y;
+  y << "name: bench-drop\n"
+    << "time: {end: 1.0, output_interval: 1.0}\n"
+    << "domain: {min: [-0.025, -0.025, -0.01], max: [0.025, 0.025, 0.02]}\n"
+    << "fluid: {particle_spacing: " << num(dx) << "}\n"
+    << "air: {temperature: 35.0}\n"
+    << "model:\n"
+    << "  tension_c: 8.0e-5\n"
+    << "  remove_net_tension: true\n"
+    << "  tension_threshold_ramp: 15\n"
+    << "  drag_kr: 7.0e-7\n"
+    << "  evaporation_temperature: 30.0\n"
+    << "  heat_time_scale: 30.0\n"
+    << "collision: {backend: bullet}\n"
+    << "drops:\n"
+    << "  - shape: sphere\n"
+    << "    position: " << vec(0.0, 0.0, r + 0.5 * dx) << "\n"
+    << "    radius: " << num(r) << "\n"
+    << "    temperature: 20.0\n"
+    << "surfaces:\n"
+    << plate(0.0, 0.03, 0.03, 0, 0, 0, vec(0, 0, 0), 35.0, 0.05);
+  return y.str();
+}
+
 std::string dambreak_yaml(long particles) {
   const double dx = kDamSpacing;
   // A column of k x k x 2k lattice sites (2 k^3 particles), one dx clear of the walls.
@@ -151,7 +180,14 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-const char* scene_name(BenchScene s) { return s == BenchScene::slope ? "slope" : "dambreak"; }
+const char* scene_name(BenchScene s) {
+  switch (s) {
+    case BenchScene::slope: return "slope";
+    case BenchScene::dambreak: return "dambreak";
+    case BenchScene::drop: return "drop";
+  }
+  return "?";
+}
 
 // "sound 3, force 2": the steps each limit set, those that set any.
 std::string limit_text(const BenchResult& r) {
@@ -175,11 +211,17 @@ void print_text(const BenchResult& r, std::ostream& out) {
       << " (set-up " << r.setup_seconds << " s, simulated " << r.simulated_seconds << " s, "
       << r.neighbour_builds << " neighbour builds)\n"
       << "  time step " << r.simulated_seconds / r.steps << " s on average, set by "
-      << r.time_step_limit << " (" << limit_text(r) << ")\n"
+      << r.time_step_limit << " (" << limit_text(r) << "); solver " << r.solver;
+  if (r.solver == "dfsph") {
+    out << ", " << r.density_iterations << " density and " << r.divergence_iterations
+        << " divergence iterations per step";
+  }
+  out << "\n"
       << "  stage seconds: neighbours " << s.neighbours << ", density " << s.density
       << ", tension " << s.tension << ", forces " << s.forces << ", contact " << s.contact
       << ", heat " << s.heat << ", evaporation " << s.evaporation << ", integrate "
-      << s.integrate << ", output " << s.output << ", other " << s.other << "\n"
+      << s.integrate << ", pressure " << s.pressure << ", output " << s.output << ", other "
+      << s.other << "\n"
       << "  peak memory " << static_cast<double>(r.peak_bytes) / 1048576.0 << " MiB above a "
       << static_cast<double>(r.baseline_bytes) / 1048576.0 << " MiB baseline = "
       << r.peak_bytes_per_particle << " bytes/particle (" << r.peak_method << ")\n";
@@ -200,6 +242,7 @@ void print_json(const BenchResult& r, std::ostream& out) {
   j["threads"] = r.threads;
   j["steps"] = r.steps;
   j["warmup"] = r.warmup;
+  j["until"] = r.until;
   j["wall_seconds"] = r.wall_seconds;
   j["seconds_per_step"] = r.wall_seconds / r.steps;
   j["particle_steps_per_second"] = r.particle_steps_per_second;
@@ -212,6 +255,9 @@ void print_json(const BenchResult& r, std::ostream& out) {
   for (std::size_t l = 0; l < kTimeStepLimits; ++l)
     limits[time_step_limit_name(static_cast<TimeStepLimit>(l))] = r.limit_steps[l];
   j["time_step_limit_steps"] = limits;
+  j["solver"] = r.solver;
+  j["density_iterations_per_step"] = r.density_iterations;
+  j["divergence_iterations_per_step"] = r.divergence_iterations;
   j["baseline_bytes"] = r.baseline_bytes;
   j["peak_bytes"] = r.peak_bytes;
   j["peak_bytes_per_particle"] = r.peak_bytes_per_particle;
@@ -220,14 +266,20 @@ void print_json(const BenchResult& r, std::ostream& out) {
                         {"tension", s.tension},       {"forces", s.forces},
                         {"contact", s.contact},       {"heat", s.heat},
                         {"evaporation", s.evaporation}, {"integrate", s.integrate},
-                        {"output", s.output},         {"other", s.other}};
+                        {"pressure", s.pressure},     {"output", s.output},
+                        {"other", s.other}};
   out << j.dump() << "\n";
 }
 
 }  // namespace
 
 std::string bench_scene_yaml(BenchScene scene, long particles) {
-  return scene == BenchScene::slope ? slope_yaml(particles) : dambreak_yaml(particles);
+  switch (scene) {
+    case BenchScene::slope: return slope_yaml(particles);
+    case BenchScene::dambreak: return dambreak_yaml(particles);
+    case BenchScene::drop: return drop_yaml(particles);
+  }
+  return {};
 }
 
 BenchResult run_bench(BenchScene scene, long particles, int threads, const BenchOptions& options) {
@@ -235,8 +287,10 @@ BenchResult run_bench(BenchScene scene, long particles, int threads, const Bench
   r.scene = scene_name(scene);
   r.requested_particles = particles;
   r.threads = threads;
+  const bool until = options.until > 0.0;
   r.steps = options.steps;
-  r.warmup = options.warmup;
+  r.warmup = until ? 0 : options.warmup;
+  r.until = options.until;
   omp_set_num_threads(threads);
 
   // The baseline: what the process holds before the scene exists (code, libraries, the
@@ -254,18 +308,29 @@ BenchResult run_bench(BenchScene scene, long particles, int threads, const Bench
   Simulation& sim = *built.simulation;
   for (const auto& mesh : built.surfaces) r.triangles += static_cast<long>(mesh.triangles.size());
   r.particles = static_cast<long>(sim.particles().size());
-  for (int i = 0; i < options.warmup; ++i) sim.step();
+  r.solver = s.model.fluid.solver == PressureSolver::dfsph ? "dfsph" : "wcsph";
+  for (int i = 0; i < r.warmup; ++i) sim.step();
   r.setup_seconds = seconds_since(setup_start);
 
   const StageProfile p0 = sim.profile();
   const double t0 = sim.time();
   const long builds_before = sim.neighbour_builds();
   const std::array<long, kTimeStepLimits> limits_before = sim.time_step_limit_counts();
+  const DfsphCounts solver_before = sim.solver_counts();
   const auto start = std::chrono::steady_clock::now();
   long particle_steps = 0;
-  for (int i = 0; i < options.steps; ++i) {
-    particle_steps += static_cast<long>(sim.particles().size());
-    sim.step();
+  if (until) {
+    r.steps = 0;
+    while (sim.time() < options.until && sim.particles().size() > 0) {
+      particle_steps += static_cast<long>(sim.particles().size());
+      sim.step();
+      ++r.steps;
+    }
+  } else {
+    for (int i = 0; i < options.steps; ++i) {
+      particle_steps += static_cast<long>(sim.particles().size());
+      sim.step();
+    }
   }
   r.wall_seconds = seconds_since(start);
   r.neighbour_builds = sim.neighbour_builds() - builds_before;
@@ -275,6 +340,12 @@ BenchResult run_bench(BenchScene scene, long particles, int threads, const Bench
     if (r.limit_steps[l] > r.limit_steps[most]) most = l;
   }
   r.time_step_limit = time_step_limit_name(static_cast<TimeStepLimit>(most));
+  const DfsphCounts& solver_after = sim.solver_counts();
+  r.density_iterations = static_cast<double>(solver_after.density_iterations - solver_before.density_iterations) /
+                         std::max(1, r.steps);
+  r.divergence_iterations =
+      static_cast<double>(solver_after.divergence_iterations - solver_before.divergence_iterations) /
+      std::max(1, r.steps);
   const StageProfile& p1 = sim.profile();
   r.simulated_seconds = sim.time() - t0;
   r.particles_end = static_cast<long>(sim.particles().size());
@@ -289,6 +360,7 @@ BenchResult run_bench(BenchScene scene, long particles, int threads, const Bench
   st.heat = p1.heat - p0.heat;
   st.evaporation = p1.evaporation - p0.evaporation;
   st.integrate = p1.integrate - p0.integrate;
+  st.pressure = p1.pressure - p0.pressure;
   st.output = 0.0;
   st.other = std::max(0.0, r.wall_seconds - (p1.total() - p0.total()));
 
@@ -316,10 +388,15 @@ BenchCommand::BenchCommand(CLI::App& app) {
   bench_->add_option("--steps", options_.steps, "Timed steps")->check(CLI::Range(1, 100000000));
   bench_->add_option("--warmup", options_.warmup, "Steps before timing starts")
       ->check(CLI::Range(0, 100000000));
+  bench_->add_option("--until", options_.until,
+                     "Run from t = 0 until this simulated time (s) instead of --warmup and --steps: "
+                     "the wall time to a solution")
+      ->check(CLI::PositiveNumber);
   bench_->add_option("--scene", scene_name_,
                      "slope: full droplet model on a 30 deg plate; dambreak: plain water column "
-                     "in a tank")
-      ->check(CLI::IsMember({"slope", "dambreak"}));
+                     "in a tank; drop: the default 2 mm drop on a level plate, the spacing set by "
+                     "--particles (25000: 0.11 mm)")
+      ->check(CLI::IsMember({"slope", "dambreak", "drop"}));
   bench_->add_option("--plate-cells", options_.plate_cells,
                      "Cells per side of each plate, 2 c^2 triangles (default 8: 128)")
       ->check(CLI::Range(1, 2000));
@@ -333,7 +410,9 @@ BenchCommand::BenchCommand(CLI::App& app) {
 
 std::optional<int> BenchCommand::dispatch() const {
   if (!*bench_) return std::nullopt;
-  const BenchScene scene = scene_name_ == "dambreak" ? BenchScene::dambreak : BenchScene::slope;
+  const BenchScene scene = scene_name_ == "dambreak" ? BenchScene::dambreak
+                           : scene_name_ == "drop"   ? BenchScene::drop
+                                                     : BenchScene::slope;
   const int all_threads = omp_get_max_threads();
   try {
     for (const long n : options_.particles) {

@@ -8,6 +8,9 @@
 //             30 degree slope plate, Bullet contact
 //   dambreak  a 1 x 1 x 2 column of water at one end of an open-topped tank (floor and four
 //             walls, each a plate) 4 columns long: tension, drag and heat transfer off
+//   drop      the built-in default drop (2 mm, its whole model) seeded resting on a level
+//             plate; the particle count sets the spacing (25k particles: dx = 0.11 mm), for
+//             the time to solution (`--until`, issue "Time to solution")
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -22,13 +25,16 @@
 
 namespace droplet {
 
-enum class BenchScene { slope, dambreak };
+enum class BenchScene { slope, dambreak, drop };
 
 struct BenchOptions {
   std::vector<long> particles{20000};  // requested particle counts, run in this order
   std::vector<int> threads{0};         // OpenMP threads per run; 0 = all (OMP_NUM_THREADS)
   int steps = 50;                      // timed steps
   int warmup = 5;                      // steps run before timing starts
+  // s of simulated time: > 0 runs from t = 0 until this time instead of warm-up and steps
+  // (the time to solution: wall seconds to get there)
+  double until = 0.0;
   BenchScene scene = BenchScene::slope;
   int plate_cells = 8;                 // cells per side of each plate: 2 c^2 triangles
   bool json = false;                   // one JSON object per run instead of text
@@ -45,7 +51,7 @@ std::string bench_scene_yaml(BenchScene scene, long particles);
 // state check).
 struct BenchStageSeconds {
   double neighbours = 0, density = 0, tension = 0, forces = 0, contact = 0, heat = 0,
-         evaporation = 0, integrate = 0, output = 0, other = 0;
+         evaporation = 0, integrate = 0, pressure = 0, output = 0, other = 0;
 };
 
 struct BenchResult {
@@ -56,6 +62,7 @@ struct BenchResult {
   long triangles = 0;          // of all surfaces
   int threads = 0;
   int steps = 0, warmup = 0;
+  double until = 0;            // s, BenchOptions::until (0: fixed steps)
   double wall_seconds = 0;     // the timed steps only
   double simulated_seconds = 0;
   double particle_steps_per_second = 0;
@@ -65,6 +72,9 @@ struct BenchResult {
   // Time steps of the timed steps set by each limit (TimeStepLimit), and the one that set most.
   std::array<long, kTimeStepLimits> limit_steps{};
   std::string time_step_limit;
+  std::string solver;          // fluid.solver
+  // DFSPH iterations per timed step: constant-density and divergence solves (0 for WCSPH)
+  double density_iterations = 0, divergence_iterations = 0;
   long baseline_bytes = 0;     // resident set before the scene was built
   long peak_bytes = 0;         // peak resident set during build and run, minus the baseline
   double peak_bytes_per_particle = 0;

@@ -60,10 +60,22 @@ void print_done(const droplet::RunResult& r, const std::string& output_dir, cons
               << 100.0 * static_cast<double>(r.limit_counts[l]) / std::max(1L, r.steps) << " %)";
   }
   std::cout << "\n";
+  if (r.solver.density_solves > 0) {
+    const DfsphCounts& c = r.solver;
+    std::cout << "pressure solver (dfsph): "
+              << static_cast<double>(c.density_iterations) / static_cast<double>(c.density_solves)
+              << " density and "
+              << static_cast<double>(c.divergence_iterations) /
+                     static_cast<double>(std::max(1L, c.divergence_solves))
+              << " divergence iterations per step, " << c.unconverged
+              << " solves stopped at max_solver_iterations; last errors " << c.density_error
+              << " (density) and " << c.divergence_error << " (divergence) of rho0\n";
+  }
   std::cout << "stage seconds: contact " << r.profile.contact << ", neighbours "
             << r.profile.neighbours << ", density " << r.profile.density << ", tension "
             << r.profile.tension << ", forces " << r.profile.forces << ", heat " << r.profile.heat
-            << ", integrate " << r.profile.integrate << " (neighbour lists built "
+            << ", integrate " << r.profile.integrate << ", pressure " << r.profile.pressure
+            << " (neighbour lists built "
             << r.neighbour_builds << " times)\n"
             << "output: " << output_dir << "/\n"
             << "  droplet.pvd          open in ParaView (particles over time + surfaces)\n"

@@ -257,6 +257,7 @@ class RunLoop {
     result.wall_seconds = wall();
     result.profile = sim_.profile();
     result.limit_counts = sim_.time_step_limit_counts();
+    result.solver = sim_.solver_counts();
     if (imager_) {
       result.images = imager_->images();
       result.image_seconds = imager_->seconds();

@@ -4,6 +4,7 @@ add_library(droplet_engine
   wall_boundary.cpp
   sph.cpp
   time_step.cpp
+  dfsph.cpp
   abe_tension.cpp
   cohesion.cpp
   physical_tension.cpp

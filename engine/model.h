@@ -16,6 +16,12 @@ enum class WallPressure {
   consistent,  // (p_i / rho_i^2) rho0 G(d) n: the gradient of the wall's share in the density
 };
 
+// How the pressure is found (docs/model.md, section 1).
+enum class PressureSolver {
+  wcsph,  // weakly compressible: the Tait equation of state, a step set by the sound (default)
+  dfsph,  // divergence-free SPH (Bender & Koschier 2015, 2017): solved for, a step set by the flow
+};
+
 // Smoothed-particle hydrodynamics after Monaghan (1992), weakly compressible.
 struct FluidParams {
   double rest_density = 1000.0;        // kg/m^3, rho_0
@@ -41,6 +47,13 @@ struct FluidParams {
   // the physics is the same; only the order of the sums, and so their last bits, differs.
   // 0 = lists of the support itself, rebuilt every step (docs/performance.md).
   double neighbour_skin = 0.1;
+  // Beyond the paper (which says only "SPH"): the pressure from the Tait equation (wcsph) or
+  // solved for each step so that the fluid stays at rest density (dfsph, engine/dfsph.h).
+  PressureSolver solver = PressureSolver::wcsph;
+  // DFSPH only: the mean density excess left after a step, as a fraction of rho0, and the
+  // same for the divergence (per step); each solve stops once below it.
+  double density_tolerance = 1.0e-3;
+  int max_solver_iterations = 100;     // DFSPH only: iterations per solve at most
   bool operator==(const FluidParams&) const = default;
 };
 

@@ -73,7 +73,7 @@ void spread_contact_line_friction(const DragParams& params, const CubicSplineKer
 }
 
 void apply_sato_drag(const DragParams& params, double particle_spacing, int neighbour_threshold,
-                     double dt, Particles& p) {
+                     double dt, Particles& p, DragUpdate update) {
   const bool friction = params.contact_line_friction > 0.0;
   const bool pinning = params.pinning > 0.0;
   if (params.k_r <= 0.0 && params.contact_line_k <= 0.0 && !friction && !pinning) return;
@@ -92,6 +92,26 @@ void apply_sato_drag(const DragParams& params, double particle_spacing, int neig
     const double mass = p.mass[i];
     double gamma = friction ? p.line_friction[i] / mass : 0.0;  // 1/s
     const double f = p.tension[i].norm();
+    if (update == DragUpdate::exact) {
+      const double u = v.norm();
+      if (u > 0.0) {
+        double u_new = u * std::exp(-dt * gamma);  // the linear friction
+        const bool pulled = f > 0.0;                 // Sato's term needs a tension direction
+        if (pulled) {
+          const double k = params.k_r + (on_contact_line(neighbour_threshold, p, i) ? line_k : 0.0);
+          const double decel = k * std::abs(v.dot(p.tension[i])) / (u * f) / mass;  // A
+          // u - eps^2 / u falls by A dt; u_new is the positive root of u^2 - C u - eps^2 = 0,
+          // written without the cancellation of C + sqrt(C^2 + 4 eps^2) for C < 0.
+          const double c = u_new - eps2 / u_new - decel * dt;
+          const double root = std::sqrt(c * c + 4.0 * eps2);
+          if (decel > 0.0) u_new = c >= 0.0 ? 0.5 * (c + root) : 2.0 * eps2 / (root - c);
+        }
+        v *= u_new / u;
+      }
+      if (pinning && in_pinning_band(particle_spacing, neighbour_threshold, p, i))
+        pin_line_velocity(p.wall_normal[i], p.tension[i], pin_impulse / mass, v);
+      continue;
+    }
     if (f > 0.0) {
       const double speed_reg = std::sqrt(v.squaredNorm() + eps2);
       const double cos_angle = std::abs(v.dot(p.tension[i])) / (speed_reg * f);

@@ -34,6 +34,15 @@
 //    front or receding at the rear, and then moves against that constant force. It never
 //    reverses a velocity, so it is stable at any value.
 // The first three terms share the implicit update above.
+//
+// The implicit update is accurate only while dt * gamma << 1: at a larger step it applies less
+// than the drag's impulse (half of it where k_r |v_i . f_i| dt / m equals the speed). WCSPH's
+// steps keep it small; DFSPH's, ten or more times longer, do not, and the default drop, whose
+// k_r sits at the edge of sliding, then slid off (docs/model.md, section 4). The exact update
+// (DragUpdate::exact) solves the drag's own equation over dt instead: the direction of v does not
+// change, and its magnitude u obeys du/dt = -A u^2 / (u^2 + eps^2) - g u with
+// A = k |cos(v, f)| / m and g = line_friction / m, solved term by term (the linear one,
+// exp(-g dt), first), each exactly: u - eps^2 / u falls by A dt.
 #pragma once
 
 #include <vector>
@@ -67,9 +76,13 @@ void spread_contact_line_friction(const DragParams& params, const CubicSplineKer
                                   const NeighbourLists& nl, Particles& p,
                                   std::vector<double>& scratch);
 
+// How the drag's velocity update is integrated over dt (above): `implicit` (backward Euler, the
+// default; WCSPH) or `exact` (DFSPH's long steps).
+enum class DragUpdate { implicit, exact };
+
 // Reads mass, tension, in_contact, neighbour_count, wall_neighbours, line_friction. Updates
 // velocity over `dt` (s); `particle_spacing` in m, `neighbour_threshold` the paper's N.
 void apply_sato_drag(const DragParams& params, double particle_spacing, int neighbour_threshold,
-                     double dt, Particles& p);
+                     double dt, Particles& p, DragUpdate update = DragUpdate::implicit);
 
 }  // namespace droplet

@@ -61,6 +61,7 @@ Simulation::Simulation(Model model, std::unique_ptr<collision::ContactBackend> s
       cohesion_(constants_.kernel.support(), model_.fluid.particle_spacing,
                 constants_.neighbour_threshold),
       physical_(constants_.kernel, constants_.wall, model_.fluid.particle_spacing),
+      dfsph_(model_, constants_),
       solids_(std::move(solids)),
       particles_(std::move(initial)),
       surface_tension_(equivalent_surface_tension(model_, constants_, cohesion_)),
@@ -83,12 +84,16 @@ Simulation::Simulation(Model model, std::unique_ptr<collision::ContactBackend> s
   resolve_contacts(0.0);
   remove_outside_domain();
   find_neighbours();
-  compute_forces();
+  compute_forces(0.0);
   check_state();
 }
 
 // One step, kick-drift-kick leapfrog (symplectic, second order):
 void Simulation::step() {
+  if (model_.fluid.solver == PressureSolver::dfsph) {
+    step_dfsph();
+    return;
+  }
   const TimeStepChoice choice = stable_time_step(model_, constants_, particles_, capillary_dt_);
   const double dt = choice.dt;
   last_limit_ = choice.limit;
@@ -98,7 +103,7 @@ void Simulation::step() {
   resolve_contacts(dt);        // surfaces: distance, push-out, contact flags
   remove_outside_domain();
   find_neighbours();
-  compute_forces();            // density, pressure, Abe tension, a
+  compute_forces(dt);          // density, pressure, Abe tension, a
   kick(0.5 * dt);
   heat_and_evaporate(dt);      // eqs. (4)-(7), Step 6
   time_ += dt;
@@ -130,6 +135,10 @@ void Simulation::save_state(StateWriter& out) const {
   out.value(limit_counts_);
   out.value(lists_valid_);
   out.array(listed_position_);
+  // DFSPH's iteration counts (reported by run and bench); its factors and pair-gradient cache
+  // are made again by the first step after a restore (the lists are empty then), from the
+  // same positions, so they need not be kept. Only with dfsph: a wcsph checkpoint is unchanged.
+  if (model_.fluid.solver == PressureSolver::dfsph) out.value(dfsph_.counts());
 }
 
 void Simulation::restore_state(StateReader& in) {
@@ -146,6 +155,14 @@ void Simulation::restore_state(StateReader& in) {
   in.value(limit_counts_);
   in.value(lists_valid_);
   in.array(listed_position_);
+  if (model_.fluid.solver == PressureSolver::dfsph) {
+    DfsphCounts counts;
+    in.value(counts);
+    dfsph_.restore_counts(counts);
+    // The lists (and DFSPH's factors) are still those of the seeded state, which may have as
+    // many particles: emptied, so that the next step_dfsph makes both again from these positions.
+    neighbours_ = NeighbourLists{};
+  }
   if (lists_valid_ && listed_position_.size() != particles_.size())
     in.fail("Verlet list positions for another number of particles");
   // The wide lists again, from the positions they were built at: NeighbourGrid::build is a
@@ -159,7 +176,42 @@ void Simulation::restore_state(StateReader& in) {
   if (solids_ && solids_->surface_count() != model_.surfaces.size()) in.fail("another set of surfaces");
 }
 
-void Simulation::kick(double dt) {
+// One DFSPH step (engine/dfsph.h): symplectic Euler, the pressure solved for twice.
+void Simulation::step_dfsph() {
+  // Particles erased at the end of the last step: the lists and factors are of the old ones.
+  if (neighbours_.offset.size() != particles_.size() + 1) {
+    find_neighbours();
+    StageTimer timer(profile_.pressure);
+    compute_density(model_, constants_, neighbours_, particles_, pass_scratch_, pair_code(), false);
+    dfsph_.compute_factors(neighbours_, particles_);
+  }
+  const TimeStepChoice choice = stable_time_step(model_, constants_, particles_, capillary_dt_);
+  const double dt = choice.dt;
+  last_limit_ = choice.limit;
+  ++limit_counts_[static_cast<std::size_t>(choice.limit)];
+  kick(dt, false);             // v += a dt with the forces other than pressure
+  {
+    StageTimer timer(profile_.pressure);
+    dfsph_.correct_density(neighbours_, particles_, dt);  // so that the density after is rho0
+  }
+  {
+    // On the velocity the step moves with, as WCSPH's after its kick with every force.
+    StageTimer timer(profile_.integrate);
+    apply_drag(dt, DragUpdate::exact);
+  }
+  drift(dt);                   // x += v dt
+  resolve_contacts(dt);
+  remove_outside_domain();
+  find_neighbours();
+  compute_forces(dt);          // density, factors, divergence solve, tension, a (no pressure)
+  heat_and_evaporate(dt);
+  time_ += dt;
+  last_dt_ = dt;
+  ++steps_;
+  check_state();
+}
+
+void Simulation::kick(double dt, bool drag) {
   StageTimer timer(profile_.integrate);
   const auto n = static_cast<std::int64_t>(particles_.size());
 #pragma omp parallel for schedule(static) if (n >= kLightLoopParallelMin)
@@ -167,8 +219,12 @@ void Simulation::kick(double dt) {
     const auto k = static_cast<std::size_t>(i);
     particles_.velocity[k] += dt * particles_.acceleration[k];
   }
+  if (drag) apply_drag(dt);
+}
+
+void Simulation::apply_drag(double dt, DragUpdate update) {
   apply_sato_drag(model_.drag, model_.fluid.particle_spacing, constants_.neighbour_threshold, dt,
-                  particles_);
+                  particles_, update);
   if (model_.tension.form == TensionForm::physical) {
     physical_.apply_line_friction(model_.tension.line_friction, dt, particles_);
   }
@@ -355,10 +411,16 @@ void Simulation::find_neighbours() {
   filter_neighbours(wide_neighbours_, x, support, neighbours_);
 }
 
-void Simulation::compute_forces() {
+void Simulation::compute_forces(double dt) {
+  const bool dfsph = model_.fluid.solver == PressureSolver::dfsph;
   {
     StageTimer timer(profile_.density);
-    compute_density(model_, constants_, neighbours_, particles_, pass_scratch_);
+    compute_density(model_, constants_, neighbours_, particles_, pass_scratch_, pair_code(), !dfsph);
+  }
+  if (dfsph) {
+    StageTimer timer(profile_.pressure);
+    dfsph_.compute_factors(neighbours_, particles_);
+    if (dt > 0.0) dfsph_.correct_divergence(neighbours_, particles_, dt);
   }
   {
     StageTimer timer(profile_.tension);
@@ -382,7 +444,7 @@ void Simulation::compute_forces() {
   const double ramp = model_.fluid.gravity_ramp_time;
   const double gravity_scale = ramp > 0.0 ? std::min(1.0, time_ / ramp) : 1.0;
   compute_fluid_forces(model_, constants_, neighbours_, net_tension_, particles_, gravity_scale,
-                       pass_scratch_);
+                       pass_scratch_, pair_code(), !dfsph);
 }
 
 void Simulation::heat_and_evaporate(double dt) {

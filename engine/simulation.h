@@ -7,11 +7,13 @@
 
 #include "collision/contact.h"
 #include "engine/cohesion.h"
+#include "engine/dfsph.h"
 #include "engine/hirayama_heat.h"
 #include "engine/model.h"
 #include "engine/neighbour_grid.h"
 #include "engine/particles.h"
 #include "engine/physical_tension.h"
+#include "engine/sato_drag.h"
 #include "engine/sph.h"
 #include "engine/time_step.h"
 #include "engine/state_io.h"
@@ -22,8 +24,10 @@ namespace droplet {
 struct StageProfile {
   double integrate = 0, contact = 0, neighbours = 0, density = 0, tension = 0, forces = 0,
          heat = 0, evaporation = 0;
+  double pressure = 0;  // the DFSPH solves (fluid.solver: dfsph; WCSPH's pressure is in density)
   double total() const {
-    return integrate + contact + neighbours + density + tension + forces + heat + evaporation;
+    return integrate + contact + neighbours + density + tension + forces + heat + evaporation +
+           pressure;
   }
 };
 
@@ -73,14 +77,19 @@ class Simulation {
   // Which limit set the last step, and how many steps each limit set (by TimeStepLimit).
   TimeStepLimit last_time_step_limit() const { return last_limit_; }
   const std::array<long, kTimeStepLimits>& time_step_limit_counts() const { return limit_counts_; }
+  // The DFSPH solves' iterations and errors (all zero with fluid.solver: wcsph).
+  const DfsphCounts& solver_counts() const { return dfsph_.counts(); }
 
  private:
-  void kick(double dt);
+  void kick(double dt, bool drag = true);  // v += a dt, then (drag) the Sato drag over dt
+  void apply_drag(double dt, DragUpdate update = DragUpdate::implicit);
   void drift(double dt);
   void resolve_contacts(double dt);
   void remove_outside_domain();
   void find_neighbours();
-  void compute_forces();
+  void step_dfsph();
+  // Density, then (DFSPH: the factors and, for dt > 0, the divergence solve over dt), tension, a.
+  void compute_forces(double dt);
   void heat_and_evaporate(double dt);
   void check_state() const;
   void check_leaving() const;
@@ -90,6 +99,7 @@ class Simulation {
   PairCohesion cohesion_;  // TensionParams::form = conservative
   PhysicalTension physical_;  // TensionParams::form = physical
   std::vector<double> contact_cos_;  // cos(theta_e) per surface, physical form
+  DfsphSolver dfsph_;      // FluidParams::solver = dfsph
   std::unique_ptr<collision::ContactBackend> solids_;
   Particles particles_;
   NeighbourGrid grid_;

@@ -120,6 +120,7 @@ struct DensityPass {
   // The squared distance that pads a group of pairs to whole lanes: r = 4h, where the kernel
   // is 0.
   double pad_r2 = 4.0 * k.kernel.support() * k.kernel.support();
+  bool equation_of_state = true;
 
   // kScaled: weigh each pair by mass_scale[j] (some particle does not have the seeded mass).
   template <bool kScaled>
@@ -166,7 +167,9 @@ struct DensityPass {
     p.wall_neighbours[i] = near_wall ? k.wall.neighbour_share(d) : 0.0;
     // Clamped at zero: cohesion comes from Abe's force, and negative pressure in WCSPH
     // clumps particles (tensile instability).
-    p.pressure[i] = std::max(0.0, k.tait_stiffness * (tait_ratio(rho * inv_rho0, gamma) - 1.0));
+    if (equation_of_state) {
+      p.pressure[i] = std::max(0.0, k.tait_stiffness * (tait_ratio(rho * inv_rho0, gamma) - 1.0));
+    }
   }
 };
 
@@ -483,10 +486,12 @@ PairCode pair_code() {
 }
 
 void compute_density(const Model& model, const SphConstants& k, const NeighbourLists& nl,
-                     Particles& p, std::vector<double>& scratch, PairCode code) {
+                     Particles& p, std::vector<double>& scratch, PairCode code,
+                     bool equation_of_state) {
   scratch.resize(p.size());
   const bool scaled = fill_mass_scale(k, p, scratch.data());
-  const DensityPass pass{model, k, nl, p, scratch.data()};
+  DensityPass pass{model, k, nl, p, scratch.data()};
+  pass.equation_of_state = equation_of_state;
   const auto one = code == PairCode::avx2 ? (scaled ? density_avx2<true> : density_avx2<false>)
                                           : (scaled ? density_baseline<true> : density_baseline<false>);
   const auto n = static_cast<std::int64_t>(p.size());
@@ -496,7 +501,7 @@ void compute_density(const Model& model, const SphConstants& k, const NeighbourL
 
 void compute_fluid_forces(const Model& model, const SphConstants& k, const NeighbourLists& nl,
                           std::span<const Vec3> net_tension, Particles& p, double gravity_scale,
-                          std::vector<double>& scratch, PairCode code) {
+                          std::vector<double>& scratch, PairCode code, bool with_pressure) {
   const auto n = static_cast<std::int64_t>(p.size());
   // Per particle once, rather than per pair: p / rho^2 and 1 / rho (the pair loop is bound by
   // divisions; docs/performance.md).
@@ -509,7 +514,7 @@ void compute_fluid_forces(const Model& model, const SphConstants& k, const Neigh
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     inv_density[i] = 1.0 / p.density[i];
-    pressure_term[i] = p.pressure[i] * inv_density[i] * inv_density[i];
+    pressure_term[i] = with_pressure ? p.pressure[i] * inv_density[i] * inv_density[i] : 0.0;
   }
   const ForcePass pass{model, k, nl, net_tension, p, pressure_term, inv_density, mass_scale,
                        gravity_scale * model.fluid.gravity};

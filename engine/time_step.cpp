@@ -138,7 +138,11 @@ TimeStepChoice stable_time_step(const Model& model, const SphConstants& k, const
   const FluidParams& f = model.fluid;
   const double h = k.kernel.h();
   // The first of the smallest wins, in this order (ties keep the earlier name).
-  TimeStepChoice choice{f.cfl * h / (k.sound_speed + v_max), TimeStepLimit::sound};
+  const double inf = std::numeric_limits<double>::infinity();
+  // WCSPH: sound crosses h in 1 / cfl steps; DFSPH has no sound speed, the flow itself does.
+  TimeStepChoice choice = f.solver == PressureSolver::dfsph
+                              ? TimeStepChoice{v_max > 0.0 ? f.cfl * h / v_max : inf, TimeStepLimit::flow}
+                              : TimeStepChoice{f.cfl * h / (k.sound_speed + v_max), TimeStepLimit::sound};
   auto limit = [&](double dt, TimeStepLimit which) {
     if (dt < choice.dt) choice = {dt, which};
   };

@@ -820,6 +820,7 @@ struct Keys {
 
 // Enum names, in the order of each enum's values.
 constexpr std::array<const char*, 2> kWallPressureNames{"mirror", "consistent"};
+constexpr std::array<const char*, 2> kPressureSolverNames{"wcsph", "dfsph"};
 constexpr std::array<const char*, 3> kTensionFormNames{"paper", "conservative", "physical"};
 constexpr std::array<const char*, 2> kNeighbourHeatRuleNames{"paper", "symmetric"};
 constexpr std::array<const char*, 2> kCollisionBackendNames{"fcl", "bullet"};
@@ -888,6 +889,18 @@ const KeyTable<FluidParams>& fluid_keys() {
                 "pair term with mirror particles; `consistent` = (p/ρ²) ρ0 G(d) n, the exact "
                 "gradient of the wall's share in the density, which does no net work over a "
                 "closed path (docs/model.md §2)"),
+      K::choice("solver", MEMBER(solver), kPressureSolverNames,
+                "beyond the paper, which says only SPH: how the pressure is found. `wcsph` = the "
+                "Tait equation, weakly compressible, a time step set by the sound speed; `dfsph` "
+                "= divergence-free SPH (Bender & Koschier 2015, 2017), solved for each step so "
+                "that the density stays rho0 and the flow does not compress, a time step set by "
+                "the flow (about ten times longer; docs/model.md §1)"),
+      K::number("density_tolerance", MEMBER(density_tolerance), Range{0.0, 1.0, true, false}, "",
+                "`dfsph` only: each solve stops once the mean density excess it leaves (and the "
+                "mean compression rate times the step) is below this fraction of rho0"),
+      K::whole("max_solver_iterations", MEMBER(max_solver_iterations), 1,
+               "`dfsph` only: iterations per solve at most (a solve that reaches it is counted "
+               "and reported, and the step goes on)"),
   };
   return table;
 }

@@ -53,6 +53,9 @@ std::vector<Case> cases() {
       {"leaving", {"drops.0.velocity=[0, 0.5, 0]", "domain.max=[0.045, 0.0012, 0.03]"}, "", 20, 150},
       {"mesh_fcl", {"collision.backend=fcl"}, "tilted_mesh.yaml", 100, 100},
       {"open_surface", {}, "grooved.yaml", 100, 100},
+      // DFSPH: the factors and the gradient cache are made again after the restore.
+      {"dfsph", {"fluid.solver=dfsph"}, "", 60, 60},
+      {"dfsph_evaporating", {"fluid.solver=dfsph", "model.heat_time_scale=1e3"}, "", 20, 60},
   };
 }
 
@@ -91,7 +94,12 @@ TEST_P(Resume, RestoredSimulationStepsOnToTheSameBits) {
   EXPECT_EQ(b.simulation->steps(), c.steps_before + c.steps_after);
   EXPECT_GT(a.simulation->time(), 0.0);
   // The cases do what they are for.
-  if (std::string(c.name) == "evaporating") {
+  if (std::string(c.name).starts_with("dfsph")) {
+    EXPECT_EQ(b.simulation->solver_counts().density_iterations,
+              a.simulation->solver_counts().density_iterations);
+    EXPECT_GT(a.simulation->solver_counts().density_solves, c.steps_before + c.steps_after - 1);
+  }
+  if (std::string(c.name) == "evaporating" || std::string(c.name) == "dfsph_evaporating") {
     EXPECT_GT(a.simulation->evaporated(), 0u);
   }
   if (std::string(c.name) == "leaving") {

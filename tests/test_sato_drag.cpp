@@ -17,9 +17,9 @@ constexpr int kThreshold = 60;
 
 // apply_sato_drag with every particle of mass m (kg).
 void drag(const DragParams& params, double m, double particle_spacing, int neighbour_threshold,
-          double dt, Particles& p) {
+          double dt, Particles& p, DragUpdate update = DragUpdate::implicit) {
   std::fill(p.mass.begin(), p.mass.end(), m);
-  apply_sato_drag(params, particle_spacing, neighbour_threshold, dt, p);
+  apply_sato_drag(params, particle_spacing, neighbour_threshold, dt, p, update);
 }
 
 Particles one_particle(const Vec3& v, const Vec3& tension) {
@@ -74,6 +74,46 @@ TEST(SatoDrag, NeverReversesAVelocityAtAnyStrength) {
     EXPECT_GT(p.velocity[0].dot(v), 0.0) << "k_r " << k_r;
     EXPECT_LT(p.velocity[0].norm(), v.norm());
   }
+}
+
+// The exact update (DragUpdate::exact, for DFSPH's long steps) is the limit of ever smaller
+// implicit steps, and one step of it equals two of half the length: it does not depend on dt.
+// At k_r dt / m against the speed as here (the drag's impulse 1.5 times the momentum across the
+// regularisation), one implicit step applies far too little.
+TEST(SatoDrag, ExactUpdateIsTheDragsOwnSolutionAtAnyStep) {
+  const double m = 1e-8, dt = 2e-4;
+  DragParams params;
+  params.k_r = 4e-6;
+  params.velocity_epsilon = 1e-3;
+  params.contact_line_friction = 1.0;  // and a linear friction, through line_friction
+  const Vec3 v(0.03, 0.01, 0.0);
+  const Vec3 f = Vec3(-1, 0.2, 0).normalized() * 3e-6;
+  auto with_friction = [&](Particles p) {
+    p.line_friction[0] = 2e-6;  // kg/s: a rate of 200 1/s
+    return p;
+  };
+  Particles exact = with_friction(one_particle(v, f));
+  drag(params, m, kSpacing, kThreshold, dt, exact, DragUpdate::exact);
+  Particles fine = with_friction(one_particle(v, f));
+  constexpr int kSubsteps = 100000;
+  for (int s = 0; s < kSubsteps; ++s)
+    drag(params, m, kSpacing, kThreshold, dt / kSubsteps, fine);
+  Particles coarse = with_friction(one_particle(v, f));
+  drag(params, m, kSpacing, kThreshold, dt, coarse);
+  // The two terms are split (friction first): that, not the fine steps, limits the agreement
+  // to about (dt g) (dt A / u) / 2 of the change.
+  const double change = (v - fine.velocity[0]).norm();
+  EXPECT_NEAR((exact.velocity[0] - fine.velocity[0]).norm(), 0.0, 0.05 * change);
+  EXPECT_GT((coarse.velocity[0] - fine.velocity[0]).norm(), 0.2 * change);
+  // Direction kept.
+  EXPECT_NEAR(exact.velocity[0].normalized().dot(v.normalized()), 1.0, 1e-12);
+  // Without the friction the Coulomb part alone is exact: halves compose.
+  params.contact_line_friction = 0.0;
+  Particles whole = one_particle(v, f), halves = one_particle(v, f);
+  drag(params, m, kSpacing, kThreshold, dt, whole, DragUpdate::exact);
+  drag(params, m, kSpacing, kThreshold, 0.5 * dt, halves, DragUpdate::exact);
+  drag(params, m, kSpacing, kThreshold, 0.5 * dt, halves, DragUpdate::exact);
+  EXPECT_NEAR((whole.velocity[0] - halves.velocity[0]).norm(), 0.0, 1e-12 * v.norm());
 }
 
 TEST(SatoDrag, NoDragSidewaysToTensionOrWithoutTension) {
