@@ -494,6 +494,14 @@ int DfsphSolver::correct_divergence(const NeighbourLists& nl, Particles& p, doub
   double error = 0.0;
   const int iterations = solve(nl, p, dt, 1.0 / dt, dt / rho0, &left_out_,
                                kDivergenceMinimumIterations, error);
+  // Its pressure adds to the constant-density solve's: both change the velocity by dt a(pi)
+  // within the step, and at rest they share the load of gravity (at a short step the divergence
+  // solve carries half of it), so `pressure` is the pressure of both solves (Pa).
+#pragma omp parallel for schedule(static) if (count >= kLightLoopParallelMin)
+  for (std::int64_t ii = 0; ii < count; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    p.pressure[i] += total_[i] * p.density[i] * p.density[i];
+  }
   ++counts_.divergence_solves;
   counts_.divergence_iterations += iterations;
   counts_.divergence_error = error;

@@ -6,7 +6,7 @@
 #   PARTICLES=25000 UNTIL=0.02 REPEATS=3 THREADS=2 scripts/bench-solvers.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
-droplet=build/release/cli/droplet
+droplet=${DROPLET:-build/release/cli/droplet}
 particles=${PARTICLES:-25000}
 until_s=${UNTIL:-0.02}
 repeats=${REPEATS:-3}

@@ -3,6 +3,7 @@
 # the cap of the measured angle and base radius holds the drop's volume; with full gravity a
 # larger drop flattens. Level plate, dx = 0.2 mm, c = 2e-5 N, threshold ramp 15, averaged over
 # the second half of T_END s. Prints a Markdown table.
+# SETS adds options to every run, e.g. SETS="--set fluid.solver=dfsph".
 set -euo pipefail
 cd "$(dirname "$0")/.."
 droplet=build/release/cli/droplet
@@ -26,7 +27,7 @@ air: { temperature: 20 }
 drops: [ { radius: $radius, position: [0, 0, $lift], temperature: 20 } ]
 surfaces: [ { slope_deg: 0, length: 0.03, width: 0.03, temperature: 20 } ]
 YAML
-  OMP_WAIT_POLICY=PASSIVE "$droplet" run "$dir.yaml" -q -o "$dir" --set threads=1 > "$dir.log" 2>&1 ||
+  OMP_WAIT_POLICY=PASSIVE "$droplet" run "$dir.yaml" -q -o "$dir" --set threads=1 ${SETS:-} > "$dir.log" 2>&1 ||
     { echo "| $radius | $g | run failed: $(tail -1 "$dir.log") |"; continue; }
   awk -F, -v t_end="$t_end" -v r="$radius" -v g="$g" '
     NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }

@@ -12,9 +12,11 @@
 #   - the column's mean height against the seeded one (settling of the lattice).
 # The reference is rho0 g depth (no tuning); the tolerance of dfsph is fluid.density_tolerance
 # (0.1 % of rho0 by default, on the mean excess). Prints a Markdown table (docs/validation.md).
+# SOLVERS, SPACINGS, T_SETTLE, T_END choose the runs; SETS adds options to every run (e.g.
+# SETS="--set fluid.max_time_step=2e-4"); DROPLET names another binary.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-droplet=build/release/cli/droplet
+droplet=${DROPLET:-build/release/cli/droplet}
 out=${OUT:-/tmp/droplet-validate/dfsph}
 t_settle=${T_SETTLE:-0.1}
 t_end=${T_END:-0.2}
@@ -44,7 +46,7 @@ surfaces:
   - { slope_deg: 0, length: 0.018, width: 0.02, position: [0.005, 0.010001, 0.008], rotation_deg: [90, 0, 0], conductivity_l: 0 }
 YAML
     start=$(date +%s.%N)
-    OMP_WAIT_POLICY=PASSIVE "$droplet" run "$dir.yaml" -q --overwrite -o "$dir" --set threads=1 > "$dir.log" 2>&1 ||
+    OMP_WAIT_POLICY=PASSIVE "$droplet" run "$dir.yaml" -q --overwrite -o "$dir" --set threads=1 ${SETS:-} > "$dir.log" 2>&1 ||
       { echo "| $solver | $dx | run failed: $(tail -1 "$dir.log") |"; continue; }
     wall=$(echo "$(date +%s.%N) - $start" | bc)
     python3 - "$dir" "$dx" "$solver" "$t_settle" "$wall" <<'PY'
