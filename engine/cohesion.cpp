@@ -68,7 +68,7 @@ void PairCohesion::compute(const TensionParams& params, const NeighbourLists& nl
     const double c = params.c_near(p.wall_surface[i], surface_c);
     kappa[i] = c * kappa_per_c_;
   }
-  const double* const position = p.position.data()->data();
+  const double* const position = packed_xyz(p.position);
   const double adhesion = params.wall_adhesion;
 #pragma omp parallel for schedule(static)
   for (std::int64_t ii = 0; ii < n; ++ii) {

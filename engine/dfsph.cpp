@@ -316,7 +316,7 @@ void DfsphSolver::rates(const NeighbourLists& nl, const Particles& p, const Vec3
     factor_.resize(n);
     gradient_.resize(nl.total());
   }
-  const Pass pass{nl, p, PairKernel(k_.kernel), p.position.data()->data(), field->data(),
+  const Pass pass{nl, p, PairKernel(k_.kernel), packed_xyz(p.position), field->data(),
                   gradient_.data()};
   const bool avx2 = code_ == PairCode::avx2;
   const double m = k_.particle_mass;
@@ -344,7 +344,7 @@ void DfsphSolver::rates(const NeighbourLists& nl, const Particles& p, const Vec3
 void DfsphSolver::accelerations(const NeighbourLists& nl, const Particles& p) {
   const std::size_t n = p.size();
   trial_.resize(n);
-  const Pass pass{nl, p, PairKernel(k_.kernel), p.position.data()->data(), nullptr,
+  const Pass pass{nl, p, PairKernel(k_.kernel), packed_xyz(p.position), nullptr,
                   gradient_.data()};
   const bool avx2 = code_ == PairCode::avx2;
   const double m = k_.particle_mass;

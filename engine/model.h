@@ -10,6 +10,12 @@ namespace droplet {
 
 using Vec3 = Eigen::Vector3d;
 
+// x, y, z of every vector in turn (a Vec3 is three packed doubles), null when there are none:
+// not v.data()->data(), which asks an empty array for a first vector it has not (UBSan).
+inline const double* packed_xyz(const std::vector<Vec3>& v) {
+  return v.empty() ? nullptr : v.front().data();
+}
+
 // How hard the solid's continuum pushes a particle away (docs/model.md, section 2).
 enum class WallPressure {
   mirror,      // 2 (p_i / rho_i^2) rho0 G(d) n: the pair term with mirror particles (default)

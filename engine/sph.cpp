@@ -116,7 +116,7 @@ struct DensityPass {
   double inv_rho0 = 1.0 / rho0;
   double gamma = model.fluid.tait_gamma;
   double w0 = k.kernel.value(0.0);
-  const double* position = p.position.data()->data();  // x, y, z of each particle in turn
+  const double* position = packed_xyz(p.position);  // x, y, z of each particle in turn
   // The squared distance that pads a group of pairs to whole lanes: r = 4h, where the kernel
   // is 0.
   double pad_r2 = 4.0 * k.kernel.support() * k.kernel.support();
@@ -192,8 +192,8 @@ struct ForcePass {
   double nu = model.fluid.kinematic_viscosity;
   double rho0 = model.fluid.rest_density;
   double wall_pressure_factor = model.fluid.wall_pressure == WallPressure::consistent ? 1.0 : 2.0;
-  const double* position = p.position.data()->data();  // x, y, z of each particle in turn
-  const double* velocity = p.velocity.data()->data();
+  const double* position = packed_xyz(p.position);  // x, y, z of each particle in turn
+  const double* velocity = packed_xyz(p.velocity);
 
   // kScaled: weigh each pair by mass_scale[j] (some particle does not have the seeded mass).
   template <bool kScaled>
