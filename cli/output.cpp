@@ -109,6 +109,18 @@ const std::vector<Column<FrameSummary>>& frame_columns() {
        [](const F& s) { return integer(s.surface_particles); }},
       {"kinetic_energy", "J", "sum of m v² / 2",
        [](const F& s) { return number(s.kinetic_energy); }},
+      {"physical_time", "s",
+       "the time the state stands for: S t with `evaporation_form: diffusion` (S = "
+       "`evaporation_time_scale`), `heat_time_scale` t with the paper's threshold",
+       [](const F& s) { return number(s.physical_time); }},
+      {"evaporated_mass", "kg", "mass gone as vapour so far",
+       [](const F& s) { return number(s.evaporated_mass); }},
+      {"evaporation_rate", "kg/s",
+       "evaporation rate in physical time from the last vapour solve (`nan` without "
+       "`evaporation_form: diffusion`)",
+       [](const F& s) { return number_or_nan(s.evaporation_rate); }},
+      {"temp_surface_mean", "°C", "mean temperature of the surface particles (N_i < N)",
+       [](const F& s) { return number_or_nan(s.temp_surface_mean); }},
   };
   return columns;
 }
@@ -150,6 +162,10 @@ FrameSummary summarize(const Simulation& sim) {
   s.evaporated = sim.evaporated();
   s.left_domain = sim.left_domain();
   s.drop = measure_drop(p, measure_settings(sim.model(), sim.constants()));
+  s.physical_time = sim.physical_time();
+  s.evaporated_mass = sim.evaporated_mass();
+  s.evaporation_rate = sim.evaporation_rate();
+  s.temp_surface_mean = std::numeric_limits<double>::quiet_NaN();
   if (p.size() == 0) {  // means over no particle are undefined (`nan`), not 0 degC at the origin
     const double nan = std::numeric_limits<double>::quiet_NaN();
     s.temp_mean = s.temp_min = s.temp_max = s.speed_mean = nan;
@@ -158,8 +174,8 @@ FrameSummary summarize(const Simulation& sim) {
   }
   s.temp_min = std::numeric_limits<double>::infinity();
   s.temp_max = -std::numeric_limits<double>::infinity();
-  const double mass = sim.constants().particle_mass;
   const int threshold = sim.constants().neighbour_threshold;
+  double surface_temp_sum = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     s.temp_mean += p.temperature[i];
     s.temp_min = std::min(s.temp_min, p.temperature[i]);
@@ -167,10 +183,14 @@ FrameSummary summarize(const Simulation& sim) {
     s.centroid += p.position[i];
     s.centroid_velocity += p.velocity[i];
     s.speed_mean += p.velocity[i].norm();
-    s.kinetic_energy += 0.5 * mass * p.velocity[i].squaredNorm();
+    s.kinetic_energy += 0.5 * p.mass[i] * p.velocity[i].squaredNorm();
     s.contact_particles += p.in_contact[i];
-    s.surface_particles += p.neighbour_count[i] < threshold;
+    if (p.neighbour_count[i] < threshold) {
+      ++s.surface_particles;
+      surface_temp_sum += p.temperature[i];
+    }
   }
+  if (s.surface_particles > 0) s.temp_surface_mean = surface_temp_sum / static_cast<double>(s.surface_particles);
   const double n = static_cast<double>(p.size());
   s.temp_mean /= n;
   s.centroid /= n;

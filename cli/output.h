@@ -31,6 +31,13 @@ struct FrameSummary {
   std::size_t contact_particles = 0;  // touching a surface
   std::size_t surface_particles = 0;  // N_i < N
   double kinetic_energy = 0;     // J
+  // Evaporation in physical time (docs/model.md §5b): the time the state stands for, the mass
+  // gone as vapour, the rate of the last vapour solve (NaN without `evaporation_form:
+  // diffusion`), and the mean temperature of the surface particles (N_i < N).
+  double physical_time = 0;      // s
+  double evaporated_mass = 0;    // kg
+  double evaporation_rate = 0;   // kg/s of physical time
+  double temp_surface_mean = 0;  // degC (NaN: no surface particle)
   // Contact angles, base radius, height, wetted area and volume of the largest drop
   // (engine/measure.h); NaN where undefined, written as `nan`.
   DropMeasures drop;

@@ -10,6 +10,11 @@ add_library(droplet_engine
   physical_tension.cpp
   sato_drag.cpp
   hirayama_heat.cpp
+  vapour_field.cpp
+  evaporation.cpp
+  evaporation_reference.cpp
+  physical_heat.cpp
+  diffusion_evaporation.cpp
   seeding.cpp
   measure.cpp
   simulation.cpp

@@ -147,7 +147,40 @@ struct HeatParams {
   double evaporation_temperature = 29.0; // degC, a particle reaching it is erased
   double heat_time_scale = 1.0;          // multiplies dt in eqs. (4)-(6); 1 = the paper
   NeighbourHeatRule neighbour_rule = NeighbourHeatRule::paper_one_sided;
+  // Beyond the paper (EvaporationParams): the air's humidity H, 0-1, so that the far air holds
+  // H c_sat(t_a) of vapour; and, with HeatForm::physical, the air-to-surface heat-transfer
+  // coefficient, W/(m^2 K), on the colour-gradient area (0 = conduction through the still air
+  // around the drop, in the vapour grid's geometry).
+  double relative_humidity = 0.5;
+  double air_heat_transfer = 0.0;
   bool operator==(const HeatParams&) const = default;
+};
+
+// How particles evaporate (docs/model.md, section 5).
+enum class EvaporationForm {
+  threshold,  // the paper's Step 6: a particle is erased at the evaporation temperature (default)
+  diffusion,  // beyond the paper: mass leaves as vapour diffusing into the air (section 5b)
+};
+
+// How heat is counted (docs/model.md, section 5).
+enum class HeatForm {
+  paper,     // eqs. (4)-(7): temperature increments, k and l in 1/s (default)
+  physical,  // beyond the paper: joules, water's heat capacity, latent heat (section 5c)
+};
+
+// Beyond the paper: evaporation by vapour diffusion in physical time, and heat in joules.
+struct EvaporationParams {
+  EvaporationForm form = EvaporationForm::threshold;
+  HeatForm heat_form = HeatForm::paper;
+  // S: mass and heat exchange run S times faster than the flow; the state stands for the
+  // physical time S t (docs/model.md, section 5b says when S is small enough).
+  double time_scale = 1.0;
+  // A particle whose mass falls below this fraction of its seeded mass is removed, and what it
+  // holds passes to its neighbours.
+  double removal_fraction = 0.5;
+  double vapour_cell_size = 0.0;  // m, the vapour grid's core cells; 0 = the particle spacing
+  int vapour_refresh_steps = 20;  // flow steps between two solves of the vapour field
+  bool operator==(const EvaporationParams&) const = default;
 };
 
 // What a solid surface is made of.
@@ -162,6 +195,9 @@ struct SurfaceMaterial {
   // deg, physical tension form only: Young's equilibrium contact angle theta_e of the liquid on
   // this surface, used as it is by the contact-line force (docs/model.md, 3).
   double contact_angle_deg = 90.0;
+  // W/(m^2 K), heat_form physical: heat through the solid into the liquid on it, per area of
+  // footprint and kelvin between the surface's temperature and the particle's; 0 = insulating.
+  double conductance = 0.0;
   bool operator==(const SurfaceMaterial&) const = default;
 };
 
@@ -170,6 +206,7 @@ struct Model {
   TensionParams tension;
   DragParams drag;
   HeatParams heat;
+  EvaporationParams evaporation;
   std::vector<SurfaceMaterial> surfaces;   // one per collision surface, same order
   Vec3 domain_min{-0.05, -0.05, -0.05};    // m; particles leaving the box are removed
   Vec3 domain_max{0.05, 0.05, 0.05};       // m

@@ -18,6 +18,8 @@ void for_each_field(P& p, F&& f) {
   f(p.pressure);
   f(p.temperature);
   f(p.mass);
+  f(p.vapour_flux);
+  f(p.air_heat);
   f(p.neighbour_count);
   f(p.wall_neighbours);
   f(p.wall_distance);
@@ -48,6 +50,8 @@ void Particles::add(const Vec3& x, const Vec3& v, double temperature_c, double m
   pressure[i] = 0.0;
   temperature[i] = temperature_c;
   mass[i] = mass_kg;
+  vapour_flux[i] = 0.0;
+  air_heat[i] = 0.0;
   neighbour_count[i] = 0;
   wall_neighbours[i] = 0.0;
   wall_distance[i] = std::numeric_limits<double>::infinity();

@@ -21,6 +21,10 @@ struct Particles {
   std::vector<double> pressure;      // Pa, Tait equation of state
   std::vector<double> temperature;   // degC
   std::vector<double> mass;          // kg; rho_0 dx^3 when seeded (lattice_particle_mass)
+  // kg/s of physical time: vapour leaving this particle, from the last solve of the vapour
+  // field (EvaporationForm::diffusion; 0 otherwise)
+  std::vector<double> vapour_flux;
+  std::vector<double> air_heat;      // W: heat the still air conducts into it (same solve)
   std::vector<int> neighbour_count;  // N_i: other fluid particles within the kernel support
   std::vector<double> wall_neighbours; // lattice neighbours the solid stands in for (docs/model.md)
   std::vector<double> wall_distance; // m, signed distance to the nearest surface (+inf: none near)

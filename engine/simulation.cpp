@@ -71,6 +71,13 @@ Simulation::Simulation(Model model, std::unique_ptr<collision::ContactBackend> s
   if (solids_ && solids_->surface_count() != model_.surfaces.size()) {
     throw std::invalid_argument("Simulation: one SurfaceMaterial per collision surface expected");
   }
+  if (model_.evaporation.form == EvaporationForm::diffusion) {
+    diffusion_ = std::make_unique<DiffusionEvaporation>(model_, constants_);
+  } else if (model_.evaporation.heat_form == HeatForm::physical) {
+    throw std::invalid_argument(
+        "Simulation: the physical heat needs evaporation by diffusion (its air heat and latent "
+        "heat come from the vapour field)");
+  }
   // Abe's c near each surface, only when some surface sets its own (else the model's c for all).
   const auto sets_c = [](const SurfaceMaterial& m) { return m.tension_c >= 0.0; };
   if (std::any_of(model_.surfaces.begin(), model_.surfaces.end(), sets_c)) {
@@ -105,8 +112,9 @@ void Simulation::step() {
   find_neighbours();
   compute_forces(dt);          // density, pressure, Abe tension, a
   kick(0.5 * dt);
-  heat_and_evaporate(dt);      // eqs. (4)-(7), Step 6
+  heat_and_evaporate(dt);      // eqs. (4)-(7) and Step 6, or vapour diffusion (docs/model.md 5)
   time_ += dt;
+  physical_time_ += (diffusion_ ? model_.evaporation.time_scale : model_.heat.heat_time_scale) * dt;
   last_dt_ = dt;
   ++steps_;
   check_state();
@@ -139,6 +147,14 @@ void Simulation::save_state(StateWriter& out) const {
   // are made again by the first step after a restore (the lists are empty then), from the
   // same positions, so they need not be kept. Only with dfsph: a wcsph checkpoint is unchanged.
   if (model_.fluid.solver == PressureSolver::dfsph) out.value(dfsph_.counts());
+  out.value(physical_time_);
+  out.value(evaporated_mass_);
+  // Field by field: the struct's padding holds no defined bytes.
+  out.value(physical_heat_total_.from_air);
+  out.value(physical_heat_total_.from_solid);
+  out.value(physical_heat_total_.latent);
+  out.value(physical_heat_total_.conduction_steps);
+  if (diffusion_) diffusion_->save_state(out);
 }
 
 void Simulation::restore_state(StateReader& in) {
@@ -163,6 +179,13 @@ void Simulation::restore_state(StateReader& in) {
     // many particles: emptied, so that the next step_dfsph makes both again from these positions.
     neighbours_ = NeighbourLists{};
   }
+  in.value(physical_time_);
+  in.value(evaporated_mass_);
+  in.value(physical_heat_total_.from_air);
+  in.value(physical_heat_total_.from_solid);
+  in.value(physical_heat_total_.latent);
+  in.value(physical_heat_total_.conduction_steps);
+  if (diffusion_) diffusion_->restore_state(in, solids_.get());
   if (lists_valid_ && listed_position_.size() != particles_.size())
     in.fail("Verlet list positions for another number of particles");
   // The wide lists again, from the positions they were built at: NeighbourGrid::build is a
@@ -448,7 +471,7 @@ void Simulation::compute_forces(double dt) {
 }
 
 void Simulation::heat_and_evaporate(double dt) {
-  {
+  if (model_.evaporation.heat_form == HeatForm::paper) {
     StageTimer timer(profile_.heat);
     const HeatFlow flow = apply_hirayama_heat(model_.heat, model_.surfaces,
                                               constants_.neighbour_threshold, neighbours_, dt,
@@ -457,11 +480,35 @@ void Simulation::heat_and_evaporate(double dt) {
     heat_total_.from_solid += flow.from_solid;
     heat_total_.between_particles += flow.between_particles;
   }
+  if (diffusion_) {
+    if (diffusion_->solve_due(model_)) {
+      StageTimer timer(profile_.vapour);
+      diffusion_->solve(model_, constants_, solids_.get(), particles_);
+    }
+    StageTimer timer(profile_.evaporation);
+    const DiffusionEvaporation::Step out =
+        diffusion_->advance(model_, constants_, dt, neighbours_, particles_, erase_flags_, pass_scratch_);
+    evaporated_mass_ += out.mass.evaporated + out.mass.orphaned;
+    evaporated_ += out.mass.removed;
+    physical_heat_total_.from_air += out.heat.from_air;
+    physical_heat_total_.from_solid += out.heat.from_solid;
+    physical_heat_total_.latent += out.heat.latent;
+    if (out.mass.removed > 0) lists_valid_ = false;
+    return;
+  }
   StageTimer timer(profile_.evaporation);
   if (mark_evaporated(model_.heat, particles_, erase_flags_) > 0) {
+    // Every particle here has its seeded mass: only diffusion changes it.
+    for (std::size_t i = 0; i < particles_.size(); ++i) {
+      if (erase_flags_[i]) evaporated_mass_ += particles_.mass[i];
+    }
     evaporated_ += particles_.erase_if(erase_flags_);
     lists_valid_ = false;
   }
+}
+
+double Simulation::evaporation_rate() const {
+  return diffusion_ ? diffusion_->last_solve().total_flux : std::numeric_limits<double>::quiet_NaN();
 }
 
 void Simulation::check_state() const {

@@ -8,6 +8,7 @@
 #include "collision/contact.h"
 #include "engine/cohesion.h"
 #include "engine/dfsph.h"
+#include "engine/diffusion_evaporation.h"
 #include "engine/hirayama_heat.h"
 #include "engine/model.h"
 #include "engine/neighbour_grid.h"
@@ -25,9 +26,10 @@ struct StageProfile {
   double integrate = 0, contact = 0, neighbours = 0, density = 0, tension = 0, forces = 0,
          heat = 0, evaporation = 0;
   double pressure = 0;  // the DFSPH solves (fluid.solver: dfsph; WCSPH's pressure is in density)
+  double vapour = 0;  // solving the vapour field (EvaporationForm::diffusion)
   double total() const {
     return integrate + contact + neighbours + density + tension + forces + heat + evaporation +
-           pressure;
+           pressure + vapour;
   }
 };
 
@@ -69,6 +71,19 @@ class Simulation {
   const HeatFlow& heat_total() const { return heat_total_; }
   // m/s: a particle faster than this has blown up (check_state, remove_outside_domain).
   double speed_bound() const { return speed_bound_; }
+  // s: the time the state stands for, S t with evaporation by diffusion (EvaporationParams::
+  // time_scale), heat_time_scale t with the paper's threshold (its heat runs that much faster).
+  double physical_time() const { return physical_time_; }
+  // kg gone as vapour so far: every erased particle's mass (threshold), or the integrated flux
+  // plus what removed particles without a neighbour held (diffusion).
+  double evaporated_mass() const { return evaporated_mass_; }
+  // kg/s of physical time, the whole liquid's evaporation rate from the last solve of the
+  // vapour field (diffusion; NaN with the threshold, whose erasures have no rate).
+  double evaporation_rate() const;
+  // J over the run (HeatForm::physical): from the air, from the solids, latent heat taken.
+  const PhysicalHeatFlow& physical_heat_total() const { return physical_heat_total_; }
+  // The vapour field and its last solve (null unless EvaporationForm::diffusion).
+  const DiffusionEvaporation* diffusion() const { return diffusion_.get(); }
   const StageProfile& profile() const { return profile_; }
   // N/m, the surface tension the tension form amounts to (0: none), and the capillary limit on
   // the time step it sets, s (+inf: none) (engine/time_step.h).
@@ -130,6 +145,10 @@ class Simulation {
   std::size_t left_domain_ = 0;
   HeatFlow heat_total_;
   double speed_bound_ = 0.0;  // m/s, from the initial state and the model (constant)
+  PhysicalHeatFlow physical_heat_total_;
+  std::unique_ptr<DiffusionEvaporation> diffusion_;  // EvaporationForm::diffusion
+  double physical_time_ = 0.0;
+  double evaporated_mass_ = 0.0;
   StageProfile profile_;
 };
 

@@ -449,6 +449,15 @@ void check_domain(const Field& f, const Model& m) {
   }
 }
 
+// The physical heat takes its air and latent heat from the vapour field of the diffusion form.
+void check_evaporation(const Field& f, const Model& m) {
+  if (m.evaporation.heat_form == HeatForm::physical &&
+      m.evaporation.form != EvaporationForm::diffusion) {
+    f.fail("heat_form: physical needs evaporation_form: diffusion (its air and latent heat come "
+           "from the vapour field)");
+  }
+}
+
 // Double-quoted YAML scalar, so no name or path can be mistaken for a number, bool or null.
 std::string quoted(const std::string& s) {
   std::string q = "\"";
@@ -823,6 +832,8 @@ constexpr std::array<const char*, 2> kWallPressureNames{"mirror", "consistent"};
 constexpr std::array<const char*, 2> kPressureSolverNames{"wcsph", "dfsph"};
 constexpr std::array<const char*, 3> kTensionFormNames{"paper", "conservative", "physical"};
 constexpr std::array<const char*, 2> kNeighbourHeatRuleNames{"paper", "symmetric"};
+constexpr std::array<const char*, 2> kEvaporationFormNames{"threshold", "diffusion"};
+constexpr std::array<const char*, 2> kHeatFormNames{"paper", "physical"};
 constexpr std::array<const char*, 2> kCollisionBackendNames{"fcl", "bullet"};
 constexpr std::array<const char*, 2> kShapeNames{"sphere", "box"};
 constexpr std::array<const char*, 2> kUpAxisNames{"y", "z"};
@@ -910,6 +921,13 @@ const KeyTable<HeatParams>& air_keys() {
   static const KeyTable<HeatParams> table = {
       K::number("temperature", MEMBER(air_temperature), kTemperature, "degC",
                 "air temperature (t_a)"),
+      K::number("relative_humidity", MEMBER(relative_humidity), kUnit, "",
+                "`model.evaporation_form: diffusion`: the far air holds this fraction H of the "
+                "saturated vapour, c_∞ = H c_sat(t_a) (docs/model.md §5b); ignored otherwise"),
+      K::number("heat_transfer", MEMBER(air_heat_transfer), kNonNegative, "W/(m^2 K)",
+                "`model.heat_form: physical`: air-to-surface heat-transfer coefficient on each "
+                "particle's share of the surface; 0 = conduction through the still air around the "
+                "drop, solved on the vapour grid (docs/model.md §5c)"),
   };
   return table;
 }
@@ -984,6 +1002,30 @@ const KeyTable<Model>& model_keys() {
       K::choice("neighbour_heat_rule", MEMBER(heat.neighbour_rule), kNeighbourHeatRuleNames,
                 "`paper`: i gains from warmer j only, as published; `symmetric`: pairwise, "
                 "conserves heat"),
+      K::choice("evaporation_form", MEMBER(evaporation.form), kEvaporationFormNames,
+                "`threshold`: the paper's Step 6, a particle reaching `evaporation_temperature` is "
+                "erased; `diffusion` (beyond the paper): mass leaves the surface as vapour "
+                "diffusing into the air, from a quasi-steady vapour field solved on a grid "
+                "around the liquid and the solids (docs/model.md §5b)"),
+      K::choice("heat_form", MEMBER(evaporation.heat_form), kHeatFormNames,
+                "`paper`: Hirayama eqs. 4–7; `physical` (beyond the paper, needs "
+                "`evaporation_form: diffusion`): heat in joules, water's heat capacity and "
+                "conductivity, latent heat for the mass lost, the air and the solids' "
+                "`conductance` (docs/model.md §5c)"),
+      K::number("evaporation_time_scale", MEMBER(evaporation.time_scale), kPositive, "",
+                "`evaporation_form: diffusion`: S, mass and heat exchange run S times faster "
+                "than the flow; the state stands for the physical time S t (series.csv "
+                "`physical_time`; docs/model.md §5b says when S is small enough)"),
+      K::number("evaporation_removal_fraction", MEMBER(evaporation.removal_fraction),
+                Range{0.0, 1.0, true, true}, "",
+                "`evaporation_form: diffusion`: a particle whose mass falls below this fraction "
+                "of its seeded mass is removed and what it holds passes to its neighbours"),
+      K::number("vapour_cell_size", MEMBER(evaporation.vapour_cell_size), kNonNegative, "m",
+                "`evaporation_form: diffusion`: the vapour grid's cells near the liquid; 0 = "
+                "`fluid.particle_spacing`"),
+      K::whole("vapour_refresh_steps", MEMBER(evaporation.vapour_refresh_steps), 1,
+               "`evaporation_form: diffusion`: flow steps between two solves of the vapour "
+               "field"),
   };
   return table;
 }
@@ -1047,6 +1089,10 @@ const KeyTable<SurfaceMaterial>& material_keys() {
                 "when `model.tension_c_per_length` is set. Not together with `contact_angle_deg`")
           .written_when([](const SurfaceMaterial& m) { return m.tension_c >= 0.0; })
           .default_doc("not set"),
+      K::number("conductance", MEMBER(conductance), kNonNegative, "W/(m^2 K)",
+                "`model.heat_form: physical`: heat through the solid into the liquid on it, per "
+                "area of footprint and kelvin between `temperature` and the particle's; 0 = "
+                "insulating (docs/model.md §5c)"),
   };
   return table;
 }
@@ -1199,7 +1245,9 @@ const KeyTable<Scene>& scene_keys() {
       }),
       K::section("fluid", REF(model.fluid), fluid_keys()),
       K::section("air", REF(model.heat), air_keys()),
-      K::section("model", REF(model), model_keys()),
+      K::section("model", REF(model), model_keys()).checked([](const Field& f, const Scene& s) {
+        check_evaporation(f, s.model);
+      }),
       K::section("collision", REF(collision), collision_keys()),
       K::list("drops", REF(drops), drop_keys(), "one default sphere",
               "see below; `drops: []` means no drops at all"),

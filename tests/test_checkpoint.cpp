@@ -51,6 +51,10 @@ std::vector<Case> cases() {
       {"evaporating", {"model.heat_time_scale=3e4"}, "", 20, 150},
       // Leaving: the drop thrown at the edge of a small domain, particles removed as they go.
       {"leaving", {"drops.0.velocity=[0, 0.5, 0]", "domain.max=[0.045, 0.0012, 0.03]"}, "", 20, 150},
+      // Evaporating by diffusion with the physical heat: the vapour grid, its warm starts and
+      // the steps since its last solve come back (the resume falls between two solves).
+      {"diffusion", {"model.evaporation_form=diffusion", "model.heat_form=physical",
+                     "model.evaporation_time_scale=1e5", "model.vapour_refresh_steps=7"}, "", 30, 60},
       {"mesh_fcl", {"collision.backend=fcl"}, "tilted_mesh.yaml", 100, 100},
       {"open_surface", {}, "grooved.yaml", 100, 100},
       // DFSPH: the factors and the gradient cache are made again after the restore.

@@ -706,7 +706,7 @@ TEST(SceneMeshImport, MaterialOverrideErrorsNameTheMaterialAndField) {
        "scenes/x.yaml:4: surfaces[0].material_overrides.ptfe.conductivity_l: must be in [0, 1) 1/s, got 2"},
       {"surfaces:\n  - mesh: a.obj\n    material_overrides:\n      ptfe: 3\n",
        "scenes/x.yaml:4: surfaces[0].material_overrides.ptfe: expected a map of temperature, "
-       "conductivity_l, friction, restitution, tension_c, got \"3\""},
+       "conductivity_l, friction, restitution, tension_c, conductance, got \"3\""},
   };
   for (const auto& [yaml, expected] : cases) EXPECT_EQ(error_of(yaml), expected) << yaml;
 }
@@ -834,7 +834,7 @@ TEST(SceneContactAngle, ReadAndWrittenBackOnlyWhenSet) {
   EXPECT_EQ(s.surfaces[1].contact_angle_deg, 72.5);  // mesh surfaces take it too
   EXPECT_FALSE(s.surfaces[2].contact_angle_deg.has_value());
   const std::string yaml = to_yaml(s);
-  EXPECT_NE(yaml.find("\n    restitution: 0\n    contact_angle_deg: 72.5\n  - mesh:"),
+  EXPECT_NE(yaml.find("\n    conductance: 0\n    contact_angle_deg: 72.5\n  - mesh:"),
             std::string::npos)
       << yaml;
   const Scene t = parse_scene(yaml, "/elsewhere/y.yaml");

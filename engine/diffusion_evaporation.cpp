@@ -1,0 +1,191 @@
+#include "engine/diffusion_evaporation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "engine/vapour_properties.h"
+
+namespace droplet {
+
+namespace {
+
+// The grid's outer faces lie this many times the liquid's largest half-extent beyond its
+// centre. With the Robin condition the far field's error falls as (R / L)^2 (the monopole is
+// exact); tests/test_vapour_field.cpp measures it (docs/validation.md, "Vapour field").
+constexpr double kFarDistanceRatio = 6.0;
+// Cell width ratio beyond the core: coarse far away, where u ~ 1/r varies slowly.
+constexpr double kStretch = 1.2;
+
+}  // namespace
+
+DiffusionEvaporation::DiffusionEvaporation(const Model& model, const SphConstants& k)
+    : heat_(k, model.fluid.particle_spacing, model.fluid.rest_density),
+      removal_mass_(model.evaporation.removal_fraction * k.particle_mass) {}
+
+void DiffusionEvaporation::build_grid(const Model& model, const SphConstants& k,
+                                      const collision::ContactBackend* solids,
+                                      const Particles& p) {
+  const double dx = model.fluid.particle_spacing;
+  const double cell = model.evaporation.vapour_cell_size > 0.0 ? model.evaporation.vapour_cell_size : dx;
+  Vec3 lo = p.position[0], hi = p.position[0];
+  for (const Vec3& x : p.position) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+  const double extent = (hi - lo).maxCoeff();
+  // Room to move and spread before the grid has to be laid out again.
+  const double slack = k.kernel.support() + std::max(2.0 * cell, 0.25 * extent);
+  const Vec3 core_lo = lo - Vec3::Constant(slack), core_hi = hi + Vec3::Constant(slack);
+  VapourGridLayout layout;
+  layout.cell_size = cell;
+  layout.stretch = kStretch;
+  layout.far_distance = kFarDistanceRatio * 0.5 * (extent + dx);
+  layout.far_field = FarField::robin;
+  // A plate along a grid axis: its faces on the plate, so that no cell straddles it.
+  std::optional<GridPlane> plane;
+  for (int a = 0; a < 3 && !plane; ++a) {
+    bool along = true;
+    std::size_t contacts = 0;
+    double low = std::numeric_limits<double>::infinity(), high = -low;
+    for (std::size_t i = 0; i < p.size() && along; ++i) {
+      if (!p.in_contact[i] || p.wall_surface[i] < 0) continue;
+      along = std::abs(p.wall_normal[i][a]) >= 1.0 - 1e-9;
+      const double q = (p.position[i] - p.wall_distance[i] * p.wall_normal[i])[a];
+      low = std::min(low, q), high = std::max(high, q);
+      ++contacts;
+    }
+    if (along && contacts > 0 && high - low < 1e-3 * dx) plane = GridPlane{a, 0.5 * (low + high)};
+  }
+  built_ = GridBuild{core_lo, core_hi, layout, plane.has_value(), plane.value_or(GridPlane{})};
+  grid_.emplace(core_lo, core_hi, layout, solids, plane);
+  vapour_field_.clear();
+  heat_field_.clear();
+  ++info_.grid_builds;
+}
+
+void DiffusionEvaporation::solve(const Model& model, const SphConstants& k,
+                                 const collision::ContactBackend* solids, Particles& p) {
+  std::fill(p.vapour_flux.begin(), p.vapour_flux.end(), 0.0);
+  std::fill(p.air_heat.begin(), p.air_heat.end(), 0.0);
+  steps_since_solve_ = 0;
+  if (p.size() == 0) return;
+  Vec3 lo = p.position[0], hi = p.position[0];
+  for (const Vec3& x : p.position) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+  const Vec3 reach = Vec3::Constant(k.kernel.support());
+  if (!grid_ || !grid_->core_holds(lo - reach, hi + reach)) build_grid(model, k, solids, p);
+  // The far field's 1/r about the liquid's centre of mass, on the plate for a drop on one.
+  Vec3 centre = Vec3::Zero();
+  double mass = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) centre += p.mass[i] * p.position[i], mass += p.mass[i];
+  centre /= mass;
+  grid_->sample_particles(p, k.kernel, model.fluid.rest_density, centre);
+  const std::vector<GridInterface>& faces = grid_->interfaces();
+
+  const double t_air = model.heat.air_temperature;
+  const double c_far = model.heat.relative_humidity * water::saturation_concentration(t_air);
+  const double diffusivity = water::vapour_diffusivity(t_air);
+  surface_value_.resize(faces.size());
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    surface_value_[f] = water::saturation_concentration(faces[f].temperature) - c_far;
+  }
+  const GridSolve vapour = grid_->solve(surface_value_, vapour_field_);
+  info_.total_flux = 0.0;
+  for (std::size_t f = 0; f < faces.size(); ++f) {  // serial, in interface order
+    const double flux = diffusivity * vapour.flux[f];
+    p.vapour_flux[static_cast<std::size_t>(faces[f].particle)] += flux;
+    info_.total_flux += flux;
+  }
+  info_.iterations = vapour.iterations;
+  info_.air_cells = grid_->air_cells();
+  info_.interfaces = faces.size();
+  ++info_.solves;
+
+  info_.air_heat = 0.0;
+  if (model.evaporation.heat_form == HeatForm::physical && model.heat.air_heat_transfer <= 0.0) {
+    // Conduction through the same still air: T - T_air obeys the same equation.
+    for (std::size_t f = 0; f < faces.size(); ++f) surface_value_[f] = faces[f].temperature - t_air;
+    const GridSolve heat = grid_->solve(surface_value_, heat_field_);
+    const double conductivity = water::air_conductivity(t_air);
+    for (std::size_t f = 0; f < faces.size(); ++f) {
+      const double into_liquid = -conductivity * heat.flux[f];  // W
+      p.air_heat[static_cast<std::size_t>(faces[f].particle)] += into_liquid;
+      info_.air_heat += into_liquid;
+    }
+  }
+}
+
+void DiffusionEvaporation::save_state(StateWriter& out) const {
+  out.value(grid_.has_value());
+  for (int a = 0; a < 3; ++a) out.value(built_.core_lo[a]), out.value(built_.core_hi[a]);
+  // Field by field: padding holds no defined bytes.
+  out.value(built_.layout.cell_size);
+  out.value(built_.layout.stretch);
+  out.value(built_.layout.far_distance);
+  out.value(built_.layout.far_field);
+  out.value(built_.has_plane);
+  out.value(built_.plane.axis);
+  out.value(built_.plane.coordinate);
+  out.array(vapour_field_);
+  out.array(heat_field_);
+  out.value(steps_since_solve_);
+  out.value(info_.total_flux);
+  out.value(info_.air_heat);
+  out.value(info_.iterations);
+  out.value(info_.air_cells);
+  out.value(info_.interfaces);
+  out.value(info_.solves);
+  out.value(info_.grid_builds);
+}
+
+void DiffusionEvaporation::restore_state(StateReader& in, const collision::ContactBackend* solids) {
+  const bool has_grid = in.value<bool>();
+  for (int a = 0; a < 3; ++a) in.value(built_.core_lo[a]), in.value(built_.core_hi[a]);
+  in.value(built_.layout.cell_size);
+  in.value(built_.layout.stretch);
+  in.value(built_.layout.far_distance);
+  in.value(built_.layout.far_field);
+  in.value(built_.has_plane);
+  in.value(built_.plane.axis);
+  in.value(built_.plane.coordinate);
+  in.array(vapour_field_);
+  in.array(heat_field_);
+  in.value(steps_since_solve_);
+  in.value(info_.total_flux);
+  in.value(info_.air_heat);
+  in.value(info_.iterations);
+  in.value(info_.air_cells);
+  in.value(info_.interfaces);
+  in.value(info_.solves);
+  in.value(info_.grid_builds);
+  grid_.reset();
+  if (has_grid) {
+    // The same grid as the run had: its classification is a function of these and the solids;
+    // the liquid is sampled afresh at every solve.
+    grid_.emplace(built_.core_lo, built_.core_hi, built_.layout, solids,
+                  built_.has_plane ? std::optional<GridPlane>(built_.plane) : std::nullopt);
+    if (vapour_field_.size() != grid_->cell_count() ||
+        (!heat_field_.empty() && heat_field_.size() != grid_->cell_count())) {
+      in.fail("a vapour field of another size than its grid");
+    }
+  }
+}
+
+bool DiffusionEvaporation::solve_due(const Model& model) const {
+  return !grid_ || steps_since_solve_ >= model.evaporation.vapour_refresh_steps;
+}
+
+DiffusionEvaporation::Step DiffusionEvaporation::advance(const Model& model, const SphConstants& k,
+                                                         double dt, const NeighbourLists& nl,
+                                                         Particles& p,
+                                                         std::vector<std::uint8_t>& flags,
+                                                         std::vector<double>& scratch) {
+  Step out;
+  ++steps_since_solve_;
+  const double physical_dt = model.evaporation.time_scale * dt;
+  mass_loss(p, physical_dt, loss_);
+  if (model.evaporation.heat_form == HeatForm::physical) {
+    out.heat = heat_.apply(model, k, loss_, physical_dt, nl, p, scratch);
+  }
+  out.mass = apply_mass_loss(loss_, removal_mass_, k.kernel, nl, p, flags);
+  return out;
+}
+
+}  // namespace droplet

@@ -1,0 +1,91 @@
+// Evaporation by vapour diffusion in the step (EvaporationForm::diffusion, docs/model.md,
+// section 5b): the vapour grid around the liquid (engine/vapour_field.h), solved again every
+// EvaporationParams::vapour_refresh_steps steps, gives each surface particle its flux
+// (Particles::vapour_flux, kg/s) and, with the physical heat and no fixed coefficient, the heat
+// the still air conducts to it (Particles::air_heat, W); every step then takes S dt of mass
+// (engine/evaporation.h) and, with the physical heat, of heat (engine/physical_heat.h).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "collision/contact.h"
+#include "engine/evaporation.h"
+#include "engine/model.h"
+#include "engine/neighbour_grid.h"
+#include "engine/particles.h"
+#include "engine/physical_heat.h"
+#include "engine/sph.h"
+#include "engine/state_io.h"
+#include "engine/vapour_field.h"
+
+namespace droplet {
+
+// What the last solve of the vapour field found.
+struct VapourSolveInfo {
+  double total_flux = 0.0;      // kg/s, physical: the whole liquid's evaporation rate
+  double air_heat = 0.0;        // W into the liquid from the still air (0 without that solve)
+  int iterations = 0;           // of the vapour solve's CG
+  std::size_t air_cells = 0;    // unknowns of the grid
+  std::size_t interfaces = 0;   // liquid-air links
+  long solves = 0;              // so far
+  long grid_builds = 0;         // so far (the liquid left the grid's core)
+};
+
+class DiffusionEvaporation {
+ public:
+  DiffusionEvaporation(const Model& model, const SphConstants& k);
+
+  // Whether the vapour field is to be solved before this step's exchange: never solved yet, or
+  // EvaporationParams::vapour_refresh_steps steps since the last solve.
+  bool solve_due(const Model& model) const;
+  // Solves the vapour field (and the still air's heat) for the particles as they are now:
+  // writes vapour_flux and air_heat; lays the grid out again when the liquid left its core.
+  void solve(const Model& model, const SphConstants& k, const collision::ContactBackend* solids,
+             Particles& p);
+
+  // One flow step of dt (s): mass and (HeatForm::physical) heat over the physical time S dt,
+  // with the fluxes of the last solve. Removes particles that have fallen below the removal
+  // mass (their mass passed on); returns what moved.
+  struct Step {
+    MassExchange mass;
+    PhysicalHeatFlow heat;
+  };
+  Step advance(const Model& model, const SphConstants& k, double dt, const NeighbourLists& nl,
+               Particles& p, std::vector<std::uint8_t>& flags, std::vector<double>& scratch);
+
+  // The grid's layout, its warm starts and the step count since the last solve, for a
+  // checkpoint (Simulation::save_state): restored, the next solves give the same bits.
+  void save_state(StateWriter& out) const;
+  void restore_state(StateReader& in, const collision::ContactBackend* solids);
+
+  const VapourSolveInfo& last_solve() const { return info_; }
+  const VapourGrid* grid() const { return grid_ ? &*grid_ : nullptr; }
+  double removal_mass() const { return removal_mass_; }  // kg
+
+ private:
+  void build_grid(const Model& model, const SphConstants& k,
+                  const collision::ContactBackend* solids, const Particles& p);
+
+  // What the grid was built from (build_grid), so that a checkpoint can build it again.
+  struct GridBuild {
+    Vec3 core_lo = Vec3::Zero(), core_hi = Vec3::Zero();
+    VapourGridLayout layout;
+    bool has_plane = false;
+    GridPlane plane;
+  };
+
+  PhysicalHeat heat_;
+  GridBuild built_;
+  double removal_mass_;
+  std::optional<VapourGrid> grid_;
+  std::vector<double> vapour_field_;  // c - c_inf per cell, kg/m^3: the warm start
+  std::vector<double> heat_field_;    // T - T_air per cell, K
+  std::vector<double> surface_value_;
+  std::vector<double> loss_;
+  long steps_since_solve_ = 0;
+  VapourSolveInfo info_;
+};
+
+}  // namespace droplet

@@ -1,0 +1,358 @@
+// The vapour field on frozen shapes, apart from the flow: a sphere in free space (exact
+// 4 pi R D dc) and spherical caps on a plane (Popov 2005, exact total and profile), first as
+// exact level sets, then made of particles seeded on the lattice at several spacings.
+// Lines "vapour ..." are read by scripts/validate-vapour.sh (docs/validation.md); the DISABLED_
+// sweeps are the finer spacings that script runs (--gtest_also_run_disabled_tests).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <numbers>
+
+#include "collision/contact.h"
+#include "engine/evaporation_reference.h"
+#include "engine/vapour_field.h"
+#include "engine/vapour_properties.h"
+
+namespace droplet {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kRadius = 1e-3;  // m
+
+// Colour of an exact sphere: 1/2 on its surface, falling through it over two cells.
+auto sphere_colour(const Vec3& centre, double radius, double cell) {
+  return [=](const Vec3& x) { return 0.5 - ((x - centre).norm() - radius) / (4.0 * cell); };
+}
+auto uniform(double t) {
+  return [t](const Vec3&) { return t; };
+}
+
+GridSolve solve_unit(const VapourGrid& grid, std::vector<double>& field, double tolerance = 1e-10) {
+  const std::vector<double> one(grid.interfaces().size(), 1.0);
+  return grid.solve(one, field, tolerance);
+}
+
+// A level open plate at z = 0, 20 R square.
+std::unique_ptr<collision::ContactBackend> level_plate() {
+  std::vector<collision::TriangleMesh> plate{
+      collision::make_slope_plate(0, 20 * kRadius, 20 * kRadius, Vec3::Zero(), 1)};
+  return collision::make_fcl_backend(std::move(plate));
+}
+
+// A closed box whose top face is z = 0 (4 R deep, 20 R square), outward normals.
+std::unique_ptr<collision::ContactBackend> solid_block() {
+  collision::TriangleMesh box;
+  const double a = 10 * kRadius, d = 4 * kRadius;
+  for (int k = 0; k < 8; ++k) box.vertices.emplace_back(k & 1 ? a : -a, k & 2 ? a : -a, k & 4 ? 0.0 : -d);
+  const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& f : faces) {
+    box.triangles.emplace_back(f[0], f[1], f[2]);
+    box.triangles.emplace_back(f[0], f[2], f[3]);
+  }
+  std::vector<collision::TriangleMesh> meshes{box};
+  return collision::make_fcl_backend(std::move(meshes));
+}
+
+const char* far_name(FarField f) { return f == FarField::robin ? "robin" : "fixed"; }
+
+TEST(Reference, PopovTotalMeetsItsExactLimits) {
+  // A hemisphere on a plane is half of a sphere in free space: 2 pi a.
+  EXPECT_NEAR(reference::popov_cap_flux(1.0, kPi / 2), 2.0 * kPi, 1e-9);
+  // A flat disc (theta -> 0): 4 a, the flux of a disc of radius a on an insulating plane.
+  EXPECT_NEAR(reference::popov_cap_flux(1.0, 1e-6), 4.0, 1e-4);
+  // Hu & Larson fitted 0.27 theta^2 + 1.30 to the same problem below 90 degrees; computed
+  // here it stays within 2.3 % of Popov there (1.8 % high at 1 degree, 2.2 % low at 30).
+  for (double deg : {1.0, 10.0, 30.0, 45.0, 60.0, 90.0}) {
+    const double theta = deg * kPi / 180.0;
+    EXPECT_NEAR(reference::hu_larson_cap_flux(1.0, theta) / reference::popov_cap_flux(1.0, theta), 1.0, 0.025)
+        << deg;
+  }
+}
+
+TEST(Reference, PopovProfileIsUniformOnAHemisphereAndIntegratesToTheTotal) {
+  for (double r : {0.0, 0.3, 0.6, 0.9}) {
+    EXPECT_NEAR(reference::popov_local_flux(r, 1.0, kPi / 2), 1.0, 1e-6) << r;
+  }
+  // The profile over the surface of a 60 degree cap sums to Popov's total. Sphere radius
+  // Rs = a / sin(theta); area between r and r + dr: 2 pi r Rs / sqrt(Rs^2 - r^2) dr; r = a sin(u)
+  // takes the worst of the (1 - r^2/a^2)^-lambda end singularity away.
+  const double theta = kPi / 3, rs = 1.0 / std::sin(theta);
+  double total = 0.0;
+  const int n = 48;
+  for (int k = 0; k < n; ++k) {
+    const double u = (k + 0.5) * (kPi / 2) / n, r = std::sin(u), dr = std::cos(u) * (kPi / 2) / n;
+    total += reference::popov_local_flux(r, 1.0, theta) * 2 * kPi * r * rs / std::sqrt(rs * rs - r * r) * dr;
+  }
+  EXPECT_NEAR(total / reference::popov_cap_flux(1.0, theta), 1.0, 0.01);
+}
+
+TEST(Reference, StillAirWetBulbBalancesHeatAndLatentHeat) {
+  const double ts = reference::still_air_wet_bulb(35.0, 0.5);
+  EXPECT_LT(ts, 35.0);
+  const double heat = water::air_conductivity(35.0) * (35.0 - ts);
+  const double latent = water::latent_heat(ts) * water::vapour_diffusivity(35.0) *
+                        (water::saturation_concentration(ts) - 0.5 * water::saturation_concentration(35.0));
+  EXPECT_NEAR(heat / latent, 1.0, 1e-9);
+  // Saturated air: no evaporation, the drop stays at the air temperature.
+  EXPECT_NEAR(reference::still_air_wet_bulb(25.0, 1.0), 25.0, 1e-9);
+}
+
+TEST(VapourProperties, PublishedValuesAt25C) {
+  EXPECT_NEAR(water::saturation_pressure(25.0), 3169.0, 3.0);   // Pa (Buck; tables 3169.9)
+  EXPECT_NEAR(water::saturation_concentration(25.0), 0.02303, 5e-5);  // kg/m^3
+  EXPECT_NEAR(water::vapour_diffusivity(25.0), 2.50e-5, 0.01e-5);    // m^2/s
+  EXPECT_NEAR(water::latent_heat(25.0), 2.442e6, 0.002e6);          // J/kg (tables 2.442e6)
+  EXPECT_NEAR(water::air_conductivity(26.85), 0.0263, 1e-6);        // W/(m K) at 300 K
+}
+
+TEST(VapourField, OuterFluxEqualsInterfaceFluxAndTheWarmStartHolds) {
+  const double cell = kRadius / 5;
+  VapourGridLayout layout{cell, 1.2, 3 * kRadius, FarField::robin};
+  VapourGrid grid(Vec3::Constant(-1.5 * kRadius), Vec3::Constant(1.5 * kRadius), layout, nullptr, {});
+  grid.sample_functions(sphere_colour(Vec3::Zero(), kRadius, cell), uniform(20.0), Vec3::Zero());
+  std::vector<double> field;
+  const GridSolve s = solve_unit(grid, field);
+  EXPECT_GT(s.total, 0.0);
+  EXPECT_NEAR(s.far_total / s.total, 1.0, 1e-6);
+  const GridSolve again = solve_unit(grid, field);
+  EXPECT_LE(again.iterations, 2);
+  EXPECT_NEAR(again.total, s.total, 1e-8 * s.total);
+  // Linear in the surface value: twice the value, twice the flux.
+  std::vector<double> fresh;
+  const std::vector<double> two(grid.interfaces().size(), 2.0);
+  EXPECT_NEAR(grid.solve(two, fresh, 1e-10).total / s.total, 2.0, 1e-6);
+}
+
+// One exact sphere: its flux against 4 pi R, printed for the table.
+double sphere_ratio(int cells_per_radius, double far, FarField ff) {
+  const double cell = kRadius / cells_per_radius;
+  VapourGridLayout layout{cell, 1.2, far * kRadius, ff};
+  VapourGrid grid(Vec3::Constant(-1.3 * kRadius), Vec3::Constant(1.3 * kRadius), layout, nullptr, {});
+  grid.sample_functions(sphere_colour(Vec3::Zero(), kRadius, cell), uniform(20.0), Vec3::Zero());
+  std::vector<double> field;
+  const GridSolve s = solve_unit(grid, field, 1e-9);
+  const double ratio = s.total / reference::sphere_flux(kRadius);
+  std::cout << "vapour shape=sphere-exact cells_per_radius=" << cells_per_radius << " far=" << far
+            << " far_field=" << far_name(ff) << " cells=" << grid.cell_count() << " ratio=" << ratio
+            << " iterations=" << s.iterations << "\n";
+  return ratio;
+}
+
+TEST(VapourField, SphereInFreeSpaceConvergesAndTheRobinFarFieldHolds) {
+  const double coarse = sphere_ratio(5, 3.0, FarField::robin);
+  const double fine = sphere_ratio(10, 3.0, FarField::robin);
+  EXPECT_LT(std::abs(fine - 1.0), 0.6 * std::abs(coarse - 1.0));  // at least first order
+  EXPECT_LT(std::abs(fine - 1.0), 0.005);
+  // c = c_inf on faces 3 R out: the flux of a sphere inside a sphere of about that radius,
+  // R L / (L - R), a third more, where Robin is within 1 %.
+  const double fixed = sphere_ratio(5, 3.0, FarField::fixed);
+  EXPECT_GT(fixed, 1.25);
+  EXPECT_LT(std::abs(coarse - 1.0), 0.01);
+}
+
+TEST(VapourField, DISABLED_SphereSweep) {
+  for (int per_radius : {5, 10, 20})
+    for (double far : {3.0, 8.0})
+      for (FarField ff : {FarField::robin, FarField::fixed}) sphere_ratio(per_radius, far, ff);
+}
+
+// Flux per area of the cap's surface in rings of r / a, against Popov's J averaged over the
+// same rings (area element 2 pi r Rs / sqrt(Rs^2 - r^2) dr of the cap of contact radius a),
+// and the share of the total that leaves inside each ring's outer radius against Popov's.
+// Ring by ring the grid's flux scatters by +-10 % (each link's flux is placed where it meets
+// the surface, and the links of a ring a cell or two wide depend on how the staircase falls);
+// the cumulative share does not. Returns measured minus Popov's cumulative share per ring.
+// Printed: "vapour profile ...".
+std::vector<double> print_profile(const VapourGrid& grid, const GridSolve& s, double a, double theta,
+                                  const char* shape, int per_radius, int rings) {
+  const double rs = a / std::sin(theta);
+  std::vector<double> flux(static_cast<std::size_t>(rings) + 1, 0.0), difference;
+  for (std::size_t k = 0; k < grid.interfaces().size(); ++k) {
+    const Vec3& x = grid.interfaces()[k].point;
+    const int ring = std::min(rings, static_cast<int>(std::hypot(x.x(), x.y()) / a * rings));
+    flux[static_cast<std::size_t>(ring)] += s.flux[k];
+  }
+  const double total = reference::popov_cap_flux(a, theta);
+  double inside = 0.0, inside_popov = 0.0;
+  for (int ring = 0; ring < rings; ++ring) {
+    const double r0 = a * ring / rings, r1 = a * (ring + 1) / rings;
+    double area = 0.0, want = 0.0;
+    for (int q = 0; q < 16; ++q) {
+      const double r = r0 + (q + 0.5) * (r1 - r0) / 16, dr = (r1 - r0) / 16;
+      const double da = 2 * kPi * r * rs / std::sqrt(rs * rs - r * r) * dr;
+      area += da;
+      want += reference::popov_local_flux(r, a, theta) * da;
+    }
+    inside += flux[static_cast<std::size_t>(ring)] / s.total;
+    inside_popov += want / total;
+    const double mid = (ring + 0.5) / rings;
+    difference.push_back(inside - inside_popov);
+    std::cout << "vapour profile shape=" << shape << " theta=" << theta * 180 / kPi
+              << " cells_per_radius=" << per_radius << " r_over_a=" << mid
+              << " flux=" << flux[static_cast<std::size_t>(ring)] / area * a << " popov=" << want / area * a
+              << " deegan_shape=" << std::pow(1.0 - mid * mid, -reference::deegan_exponent(theta))
+              << " inside=" << inside << " inside_popov=" << inside_popov << "\n";
+  }
+  return difference;
+}
+
+// An exact cap of contact radius a and angle theta on the plane z = 0.
+double cap_ratio(double theta_deg, int cells_per_radius, const collision::ContactBackend* solids,
+                 const char* solid_name, std::vector<double>* profile = nullptr) {
+  const double theta = theta_deg * kPi / 180.0, a = kRadius;
+  const double rs = a / std::sin(theta), zc = -rs * std::cos(theta);
+  const double cell = a / cells_per_radius;
+  const double top = zc + rs, half = theta > kPi / 2 ? rs : a;
+  VapourGridLayout layout{cell, 1.2, 3 * std::max(half, top), FarField::robin};
+  VapourGrid grid(Vec3(-half - 2 * cell, -half - 2 * cell, -2 * cell), Vec3(half + 2 * cell, half + 2 * cell, top + 2 * cell),
+                  layout, solids, GridPlane{2, 0.0});
+  const auto sphere = sphere_colour(Vec3(0, 0, zc), rs, cell);
+  auto cap = [&](const Vec3& x) { return x.z() > 0.0 ? sphere(x) : 0.0; };  // above the plate only
+  grid.sample_functions(cap, uniform(20.0), Vec3::Zero());
+  std::vector<double> field;
+  const GridSolve s = solve_unit(grid, field, 1e-9);
+  const double ratio = s.total / reference::popov_cap_flux(a, theta);
+  std::cout << "vapour shape=cap-exact solid=" << solid_name << " theta=" << theta_deg
+            << " cells_per_radius=" << cells_per_radius << " cells=" << grid.cell_count()
+            << " solid_cells=" << grid.solid_cells() << " ratio=" << ratio << " iterations=" << s.iterations
+            << "\n";
+  if (profile) *profile = print_profile(grid, s, a, theta, "cap-exact", cells_per_radius, 5);
+  return ratio;
+}
+
+TEST(VapourField, HemisphereOnAnOpenPlateAndOnAClosedBlockIsHalfASphere) {
+  const auto plate = level_plate();
+  const auto block = solid_block();
+  EXPECT_NEAR(cap_ratio(90, 8, plate.get(), "open-plate"), 1.0, 0.01);
+  EXPECT_NEAR(cap_ratio(90, 8, block.get(), "closed-block"), 1.0, 0.01);
+}
+
+TEST(VapourField, CapsOnAPlateFollowPopov) {
+  const auto plate = level_plate();
+  for (double deg : {45.0, 120.0}) EXPECT_NEAR(cap_ratio(deg, 8, plate.get(), "open-plate"), 1.0, 0.03) << deg;
+  // Along the radius of a 60 degree cap: the share of the flux inside r / a = 0.2 ... 0.8
+  // within 0.02 of Popov's (the last ring's J grows without bound at the contact line).
+  std::vector<double> profile;
+  cap_ratio(60, 10, plate.get(), "open-plate", &profile);
+  for (std::size_t ring = 0; ring + 1 < profile.size(); ++ring) EXPECT_NEAR(profile[ring], 0.0, 0.02) << ring;
+}
+
+TEST(VapourField, DISABLED_CapSweep) {
+  const auto plate = level_plate();
+  for (double deg : {30.0, 60.0, 90.0, 120.0})
+    for (int per_radius : {5, 10, 20}) cap_ratio(deg, per_radius, plate.get(), "open-plate");
+}
+
+
+// Particles on the lattice (spacing dx, seeded mass): a ball of radius R in free space, or a cap
+// of angle theta on the plate z = 0 (sites (i, j, k + 1/2) dx, as seeding puts them over a
+// plate), with the wall fields the contact stage would give them.
+struct Lattice {
+  Particles p;
+  double dx;
+  CubicSplineKernel kernel;
+  explicit Lattice(double spacing) : dx(spacing), kernel(1.3 * spacing) {}
+  double mass() const { return 1000.0 * dx * dx * dx; }
+  double volume() const { return static_cast<double>(p.size()) * dx * dx * dx; }
+};
+
+Lattice particle_ball(double radius, double dx) {
+  Lattice l(dx);
+  const int m = static_cast<int>(radius / dx) + 1;
+  for (int k = -m; k <= m; ++k)
+    for (int j = -m; j <= m; ++j)
+      for (int i = -m; i <= m; ++i) {
+        const Vec3 x = dx * Vec3(i, j, k);
+        if (x.norm() <= radius) l.p.add(x, Vec3::Zero(), 20.0, l.mass());
+      }
+  return l;
+}
+
+Lattice particle_cap(double contact_radius, double theta, double dx) {
+  Lattice l(dx);
+  const double rs = contact_radius / std::sin(theta), zc = -rs * std::cos(theta);
+  const int m = static_cast<int>(rs / dx) + 1;
+  for (int k = 0; k <= 2 * m; ++k)
+    for (int j = -m; j <= m; ++j)
+      for (int i = -m; i <= m; ++i) {
+        const Vec3 x(i * dx, j * dx, (k + 0.5) * dx);
+        if ((x - Vec3(0, 0, zc)).norm() > rs) continue;
+        l.p.add(x, Vec3::Zero(), 20.0, l.mass());
+        const std::size_t n = l.p.size() - 1;
+        if (x.z() < l.kernel.support()) {
+          l.p.wall_surface[n] = 0;
+          l.p.wall_distance[n] = x.z();
+          l.p.wall_normal[n] = Vec3::UnitZ();
+        }
+      }
+  return l;
+}
+
+VapourGrid grid_around(const Lattice& l, double cell, const collision::ContactBackend* solids,
+                       std::optional<GridPlane> plane) {
+  Vec3 lo = l.p.position[0], hi = lo;
+  for (const Vec3& x : l.p.position) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+  const Vec3 margin = Vec3::Constant(l.kernel.support() + 2 * cell);
+  const double half = 0.5 * (hi - lo).maxCoeff();
+  VapourGridLayout layout{cell, 1.2, 3 * (half + l.dx), FarField::robin};
+  return VapourGrid(lo - margin, hi + margin, layout, solids, plane);
+}
+
+// The lattice ball's flux against 4 pi R_eq, R_eq the radius of its volume.
+double ball_ratio(int per_radius) {
+  const double dx = kRadius / per_radius;
+  const Lattice l = particle_ball(kRadius, dx);
+  VapourGrid grid = grid_around(l, dx, nullptr, {});
+  grid.sample_particles(l.p, l.kernel, 1000.0, Vec3::Zero());
+  std::vector<double> field;
+  const GridSolve s = solve_unit(grid, field, 1e-9);
+  const double r_eq = std::cbrt(3.0 * l.volume() / (4.0 * kPi));
+  const double ratio = s.total / reference::sphere_flux(r_eq);
+  // Every interface has its particle, the nearest to where the link meets the surface.
+  for (const GridInterface& f : grid.interfaces()) EXPECT_GE(f.particle, 0);
+  std::cout << "vapour shape=sphere-particles cells_per_radius=" << per_radius << " particles=" << l.p.size()
+            << " cells=" << grid.cell_count() << " ratio=" << ratio << " iterations=" << s.iterations << "\n";
+  return ratio;
+}
+
+TEST(VapourField, ParticleBallInFreeSpace) {
+  EXPECT_NEAR(ball_ratio(5), 1.0, 0.03);
+  EXPECT_NEAR(ball_ratio(8), 1.0, 0.02);
+}
+
+TEST(VapourField, DISABLED_ParticleBallSweep) {
+  for (int per_radius : {5, 10, 20}) ball_ratio(per_radius);
+}
+
+// The lattice cap's flux against Popov at the contact radius of its volume, and its flux
+// along the radius against Popov's profile (printed: "vapour profile ...").
+double particle_cap_ratio(double theta_deg, int per_radius, bool profile) {
+  const double theta = theta_deg * kPi / 180.0, dx = kRadius / per_radius;
+  const Lattice l = particle_cap(kRadius, theta, dx);
+  const auto plate = level_plate();
+  VapourGrid grid = grid_around(l, dx, plate.get(), GridPlane{2, 0.0});
+  grid.sample_particles(l.p, l.kernel, 1000.0, Vec3::Zero());
+  std::vector<double> field;
+  const GridSolve s = solve_unit(grid, field, 1e-9);
+  const double a = reference::cap_contact_radius(l.volume(), theta);
+  const double ratio = s.total / reference::popov_cap_flux(a, theta);
+  std::cout << "vapour shape=cap-particles theta=" << theta_deg << " cells_per_radius=" << per_radius
+            << " particles=" << l.p.size() << " cells=" << grid.cell_count() << " ratio=" << ratio
+            << " iterations=" << s.iterations << "\n";
+  if (profile && theta <= kPi / 2) print_profile(grid, s, a, theta, "cap-particles", per_radius, 5);
+  return ratio;
+}
+
+TEST(VapourField, ParticleCapsOnAPlateFollowPopov) {
+  EXPECT_NEAR(particle_cap_ratio(90, 6, false), 1.0, 0.03);
+  EXPECT_NEAR(particle_cap_ratio(60, 6, false), 1.0, 0.05);
+}
+
+TEST(VapourField, DISABLED_ParticleCapSweep) {
+  for (double deg : {30.0, 60.0, 90.0, 120.0})
+    for (int per_radius : {5, 10, 20}) particle_cap_ratio(deg, per_radius, true);
+}
+
+}  // namespace
+}  // namespace droplet
