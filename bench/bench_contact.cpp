@@ -128,7 +128,8 @@ void BM_Candidates(benchmark::State& state, Factory make, int m) {
   for (auto _ : state) {
     for (const Vec3& p : pts) {
       b.find_candidates(p, 2 * kSupport, c);
-      const SurfaceProbe probe = c.count < 0 ? b.probe(p, kSupport) : b.probe_candidates(p, kSupport, c);
+      const SurfaceProbe probe =
+          c.count < 0 ? b.probe(p, kSupport) : b.probe_candidates(p, kSupport, c);
       benchmark::DoNotOptimize(probe);
       overflowed += c.count < 0;
       listed += c.count < 0 ? 0 : c.count;
@@ -137,7 +138,8 @@ void BM_Candidates(benchmark::State& state, Factory make, int m) {
   const double queries = double(state.iterations()) * double(pts.size());
   state.SetItemsProcessed(std::int64_t(queries));
   state.counters["overflow"] = double(overflowed) / queries;
-  state.counters["listed"] = overflowed == std::int64_t(queries) ? 0.0 : double(listed) / (queries - double(overflowed));
+  state.counters["listed"] =
+      overflowed == std::int64_t(queries) ? 0.0 : double(listed) / (queries - double(overflowed));
   state.counters["triangles"] = double(mesh(m).triangles.size());
 }
 
@@ -147,7 +149,8 @@ void BM_Sweep(benchmark::State& state, Factory make, int m) {
   std::mt19937 rng(99);
   std::normal_distribution<double> gauss;
   std::vector<Vec3> ends;
-  for (const Vec3& p : pts) ends.push_back(p + 0.25 * kSupport * Vec3(gauss(rng), gauss(rng), gauss(rng)).normalized());
+  for (const Vec3& p : pts)
+    ends.push_back(p + 0.25 * kSupport * Vec3(gauss(rng), gauss(rng), gauss(rng)).normalized());
   std::int64_t crossed = 0;
   for (auto _ : state) {
     for (std::size_t i = 0; i < pts.size(); ++i) {
@@ -171,18 +174,22 @@ void BM_Build(benchmark::State& state, Factory make, int m) {
 }
 
 const int kRegistered = [] {
-  const std::pair<const char*, Factory> backends[] = {{"fcl", &make_fcl_backend}, {"bullet", &make_bullet_backend}};
+  const std::pair<const char*, Factory> backends[] = {{"fcl", &make_fcl_backend},
+                                                      {"bullet", &make_bullet_backend}};
   for (int m = 0; m < int(std::size(kMeshes)); ++m)
     for (const auto& [name, make] : backends) {
       const std::string suffix = std::string("/") + name + "/" + kMeshes[m].name;
-      benchmark::RegisterBenchmark(("probe" + suffix).c_str(), BM_Probe, make, m)->Unit(benchmark::kMicrosecond);
+      benchmark::RegisterBenchmark(("probe" + suffix).c_str(), BM_Probe, make, m)
+          ->Unit(benchmark::kMicrosecond);
       benchmark::RegisterBenchmark(("candidates" + suffix).c_str(), BM_Candidates, make, m)
           ->Unit(benchmark::kMicrosecond);
-      benchmark::RegisterBenchmark(("sweep" + suffix).c_str(), BM_Sweep, make, m)->Unit(benchmark::kMicrosecond);
+      benchmark::RegisterBenchmark(("sweep" + suffix).c_str(), BM_Sweep, make, m)
+          ->Unit(benchmark::kMicrosecond);
     }
   for (const int m : {2, kPlane500k})
     for (const auto& [name, make] : backends)
-      benchmark::RegisterBenchmark((std::string("build/") + name + "/" + kMeshes[m].name).c_str(), BM_Build, make, m)
+      benchmark::RegisterBenchmark((std::string("build/") + name + "/" + kMeshes[m].name).c_str(),
+                                   BM_Build, make, m)
           ->Unit(benchmark::kMillisecond)
           ->Iterations(2);
   return 0;

@@ -197,7 +197,8 @@ void erase(benchmark::State& state) {
   d.count(state);
 }
 
-#define DROPLET_PASS(f) BENCHMARK(f)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime()
+#define DROPLET_PASS(f) \
+  BENCHMARK(f)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseRealTime()
 DROPLET_PASS(neighbours)->Arg(1000000);
 DROPLET_PASS(verlet_build);
 DROPLET_PASS(verlet_filter);

@@ -21,7 +21,9 @@ std::string errno_text(int error) {
 // (an ofstream keeps only a failbit, and the reason is lost by the time it is looked at).
 class AtomicFile::Buffer : public std::streambuf {
  public:
-  explicit Buffer(int fd) : fd_(fd), data_(1 << 16) { setp(data_.data(), data_.data() + data_.size()); }
+  explicit Buffer(int fd) : fd_(fd), data_(1 << 16) {
+    setp(data_.data(), data_.data() + data_.size());
+  }
   ~Buffer() override {
     if (fd_ >= 0) ::close(fd_);
   }
@@ -97,8 +99,8 @@ void AtomicFile::commit() {
   if (std::rename(temporary_.c_str(), path_.c_str()) != 0) {
     const int error = errno;
     ::unlink(temporary_.c_str());
-    throw OutputError(path_.string() + ": cannot replace it with " + temporary_.filename().string() +
-                      ": " + errno_text(error));
+    throw OutputError(path_.string() + ": cannot replace it with " +
+                      temporary_.filename().string() + ": " + errno_text(error));
   }
 }
 

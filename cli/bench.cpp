@@ -43,8 +43,8 @@ std::string plate(double slope_deg, double length, double width, double x, doubl
                   const std::string& rotation_deg, double temperature, double conductivity_l) {
   return "  - slope_deg: " + num(slope_deg) + "\n    length: " + num(length) +
          "\n    width: " + num(width) + "\n    position: " + vec(x, y, z) +
-         "\n    rotation_deg: " + rotation_deg + "\n    temperature: " +
-         num(temperature) + "\n    conductivity_l: " + num(conductivity_l) + "\n";
+         "\n    rotation_deg: " + rotation_deg + "\n    temperature: " + num(temperature) +
+         "\n    conductivity_l: " + num(conductivity_l) + "\n";
 }
 
 std::string slope_yaml(long particles) {
@@ -55,7 +55,8 @@ std::string slope_yaml(long particles) {
   const double a = 30.0 * std::numbers::pi / 180.0;
   // A quarter of the plate up-slope from its centre, radius + dx/2 above it along the normal.
   const double up = 0.25 * length, lift = r + 0.5 * dx;
-  const double cx = -up * std::cos(a) + lift * std::sin(a), cz = up * std::sin(a) + lift * std::cos(a);
+  const double cx = -up * std::cos(a) + lift * std::sin(a),
+               cz = up * std::sin(a) + lift * std::cos(a);
   const double half = 0.5 * length + 2.0 * r + 0.01;  // a cube around plate and drop
   std::ostringstream y;
   y << "name: bench-slope\n"
@@ -124,8 +125,8 @@ std::string dambreak_yaml(long particles) {
   std::ostringstream y;
   y << "name: bench-dambreak\n"
     << "time: {end: 1.0, output_interval: 1.0}\n"
-    << "domain: {min: " << vec(-0.5 * lx, -0.5 * lx, -0.5 * lx) << ", max: "
-    << vec(1.5 * lx, 1.5 * lx, 1.5 * lx) << "}\n"
+    << "domain: {min: " << vec(-0.5 * lx, -0.5 * lx, -0.5 * lx)
+    << ", max: " << vec(1.5 * lx, 1.5 * lx, 1.5 * lx) << "}\n"
     << "fluid: {particle_spacing: " << num(dx) << "}\n"
     << "air: {temperature: 20.0}\n"
     << "model:\n"
@@ -144,10 +145,14 @@ std::string dambreak_yaml(long particles) {
     // normal +z becomes +-x (length vertical), about x by -+90 deg it becomes +-y (width
     // vertical). Floor (normal +z); walls at x = 0 (+x), x = lx (-x), y = 0 (+y), y = ly (-y).
     << plate(0.0, lx + 2 * over, ly + 2 * over, 0.5 * lx, 0.5 * ly, 0.0, vec(0, 0, 0), 20.0, 0.05)
-    << plate(0.0, lz + over, ly + 2 * over, 0.0, 0.5 * ly, 0.5 * (lz - over), vec(0, 90, 0), 20.0, 0.05)
-    << plate(0.0, lz + over, ly + 2 * over, lx, 0.5 * ly, 0.5 * (lz - over), vec(0, -90, 0), 20.0, 0.05)
-    << plate(0.0, lx + 2 * over, lz + over, 0.5 * lx, 0.0, 0.5 * (lz - over), vec(-90, 0, 0), 20.0, 0.05)
-    << plate(0.0, lx + 2 * over, lz + over, 0.5 * lx, ly, 0.5 * (lz - over), vec(90, 0, 0), 20.0, 0.05);
+    << plate(0.0, lz + over, ly + 2 * over, 0.0, 0.5 * ly, 0.5 * (lz - over), vec(0, 90, 0), 20.0,
+             0.05)
+    << plate(0.0, lz + over, ly + 2 * over, lx, 0.5 * ly, 0.5 * (lz - over), vec(0, -90, 0), 20.0,
+             0.05)
+    << plate(0.0, lx + 2 * over, lz + over, 0.5 * lx, 0.0, 0.5 * (lz - over), vec(-90, 0, 0), 20.0,
+             0.05)
+    << plate(0.0, lx + 2 * over, lz + over, 0.5 * lx, ly, 0.5 * (lz - over), vec(90, 0, 0), 20.0,
+             0.05);
   return y.str();
 }
 
@@ -182,9 +187,12 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 
 const char* scene_name(BenchScene s) {
   switch (s) {
-    case BenchScene::slope: return "slope";
-    case BenchScene::dambreak: return "dambreak";
-    case BenchScene::drop: return "drop";
+    case BenchScene::slope:
+      return "slope";
+    case BenchScene::dambreak:
+      return "dambreak";
+    case BenchScene::drop:
+      return "drop";
   }
   return "?";
 }
@@ -206,8 +214,8 @@ void print_text(const BenchResult& r, std::ostream& out) {
   out << std::setprecision(4) << "bench " << r.scene << ": " << r.particles << " particles ("
       << r.requested_particles << " asked), " << r.triangles << " triangles, " << r.threads
       << " threads, " << r.steps << " steps after " << r.warmup << " warm-up\n"
-      << "  wall " << r.wall_seconds << " s, " << r.wall_seconds / r.steps * 1e3
-      << " ms/step, " << r.particle_steps_per_second / 1e6 << " M particle-steps/s"
+      << "  wall " << r.wall_seconds << " s, " << r.wall_seconds / r.steps * 1e3 << " ms/step, "
+      << r.particle_steps_per_second / 1e6 << " M particle-steps/s"
       << " (set-up " << r.setup_seconds << " s, simulated " << r.simulated_seconds << " s, "
       << r.neighbour_builds << " neighbour builds)\n"
       << "  time step " << r.simulated_seconds / r.steps << " s on average, set by "
@@ -217,14 +225,14 @@ void print_text(const BenchResult& r, std::ostream& out) {
         << " divergence iterations per step";
   }
   out << "\n"
-      << "  stage seconds: neighbours " << s.neighbours << ", density " << s.density
-      << ", tension " << s.tension << ", forces " << s.forces << ", contact " << s.contact
-      << ", heat " << s.heat << ", evaporation " << s.evaporation << ", integrate "
-      << s.integrate << ", pressure " << s.pressure << ", output " << s.output << ", other "
-      << s.other << "\n"
+      << "  stage seconds: neighbours " << s.neighbours << ", density " << s.density << ", tension "
+      << s.tension << ", forces " << s.forces << ", contact " << s.contact << ", heat " << s.heat
+      << ", evaporation " << s.evaporation << ", integrate " << s.integrate << ", pressure "
+      << s.pressure << ", output " << s.output << ", other " << s.other << "\n"
       << "  peak memory " << static_cast<double>(r.peak_bytes) / 1048576.0 << " MiB above a "
-      << static_cast<double>(r.baseline_bytes) / 1048576.0 << " MiB baseline = "
-      << r.peak_bytes_per_particle << " bytes/particle (" << r.peak_method << ")\n";
+      << static_cast<double>(r.baseline_bytes) / 1048576.0
+      << " MiB baseline = " << r.peak_bytes_per_particle << " bytes/particle (" << r.peak_method
+      << ")\n";
   if (r.particles_end != r.particles) {
     out << "  note: " << r.particles - r.particles_end
         << " particles evaporated or left the domain during the run\n";
@@ -262,12 +270,11 @@ void print_json(const BenchResult& r, std::ostream& out) {
   j["peak_bytes"] = r.peak_bytes;
   j["peak_bytes_per_particle"] = r.peak_bytes_per_particle;
   j["peak_method"] = r.peak_method;
-  j["stage_seconds"] = {{"neighbours", s.neighbours}, {"density", s.density},
-                        {"tension", s.tension},       {"forces", s.forces},
-                        {"contact", s.contact},       {"heat", s.heat},
-                        {"evaporation", s.evaporation}, {"integrate", s.integrate},
-                        {"pressure", s.pressure},     {"output", s.output},
-                        {"other", s.other}};
+  j["stage_seconds"] = {
+      {"neighbours", s.neighbours},   {"density", s.density},     {"tension", s.tension},
+      {"forces", s.forces},           {"contact", s.contact},     {"heat", s.heat},
+      {"evaporation", s.evaporation}, {"integrate", s.integrate}, {"pressure", s.pressure},
+      {"output", s.output},           {"other", s.other}};
   out << j.dump() << "\n";
 }
 
@@ -275,9 +282,12 @@ void print_json(const BenchResult& r, std::ostream& out) {
 
 std::string bench_scene_yaml(BenchScene scene, long particles) {
   switch (scene) {
-    case BenchScene::slope: return slope_yaml(particles);
-    case BenchScene::dambreak: return dambreak_yaml(particles);
-    case BenchScene::drop: return drop_yaml(particles);
+    case BenchScene::slope:
+      return slope_yaml(particles);
+    case BenchScene::dambreak:
+      return dambreak_yaml(particles);
+    case BenchScene::drop:
+      return drop_yaml(particles);
   }
   return {};
 }
@@ -341,11 +351,12 @@ BenchResult run_bench(BenchScene scene, long particles, int threads, const Bench
   }
   r.time_step_limit = time_step_limit_name(static_cast<TimeStepLimit>(most));
   const DfsphCounts& solver_after = sim.solver_counts();
-  r.density_iterations = static_cast<double>(solver_after.density_iterations - solver_before.density_iterations) /
-                         std::max(1, r.steps);
-  r.divergence_iterations =
-      static_cast<double>(solver_after.divergence_iterations - solver_before.divergence_iterations) /
+  r.density_iterations =
+      static_cast<double>(solver_after.density_iterations - solver_before.density_iterations) /
       std::max(1, r.steps);
+  r.divergence_iterations = static_cast<double>(solver_after.divergence_iterations -
+                                                solver_before.divergence_iterations) /
+                            std::max(1, r.steps);
   const StageProfile& p1 = sim.profile();
   r.simulated_seconds = sim.time() - t0;
   r.particles_end = static_cast<long>(sim.particles().size());
@@ -379,29 +390,35 @@ BenchCommand::BenchCommand(CLI::App& app) {
       "bench",
       "Time standard scenes: particle-steps per second, seconds per stage, peak memory per "
       "particle (docs/performance.md)");
-  bench_->add_option("--particles", options_.particles,
-                     "Particle counts, run in sequence (e.g. 10000 50000 200000 1000000)")
+  bench_
+      ->add_option("--particles", options_.particles,
+                   "Particle counts, run in sequence (e.g. 10000 50000 200000 1000000)")
       ->check(CLI::Range(1L, 50000000L));
-  bench_->add_option("--threads", options_.threads,
-                     "OpenMP threads, one run each (0 = all, as OMP_NUM_THREADS)")
+  bench_
+      ->add_option("--threads", options_.threads,
+                   "OpenMP threads, one run each (0 = all, as OMP_NUM_THREADS)")
       ->check(CLI::Range(0, 1024));
   bench_->add_option("--steps", options_.steps, "Timed steps")->check(CLI::Range(1, 100000000));
   bench_->add_option("--warmup", options_.warmup, "Steps before timing starts")
       ->check(CLI::Range(0, 100000000));
-  bench_->add_option("--until", options_.until,
-                     "Run from t = 0 until this simulated time (s) instead of --warmup and --steps: "
-                     "the wall time to a solution")
+  bench_
+      ->add_option("--until", options_.until,
+                   "Run from t = 0 until this simulated time (s) instead of --warmup and --steps: "
+                   "the wall time to a solution")
       ->check(CLI::PositiveNumber);
-  bench_->add_option("--scene", scene_name_,
-                     "slope: full droplet model on a 30 deg plate; dambreak: plain water column "
-                     "in a tank; drop: the default 2 mm drop on a level plate, the spacing set by "
-                     "--particles (25000: 0.11 mm)")
+  bench_
+      ->add_option("--scene", scene_name_,
+                   "slope: full droplet model on a 30 deg plate; dambreak: plain water column "
+                   "in a tank; drop: the default 2 mm drop on a level plate, the spacing set by "
+                   "--particles (25000: 0.11 mm)")
       ->check(CLI::IsMember({"slope", "dambreak", "drop"}));
-  bench_->add_option("--plate-cells", options_.plate_cells,
-                     "Cells per side of each plate, 2 c^2 triangles (default 8: 128)")
+  bench_
+      ->add_option("--plate-cells", options_.plate_cells,
+                   "Cells per side of each plate, 2 c^2 triangles (default 8: 128)")
       ->check(CLI::Range(1, 2000));
-  bench_->add_option("--set", options_.sets,
-                     "Override a field of the bench scene: key=value, e.g. fluid.neighbour_skin=0.1")
+  bench_
+      ->add_option("--set", options_.sets,
+                   "Override a field of the bench scene: key=value, e.g. fluid.neighbour_skin=0.1")
       ->take_all();
   bench_->add_flag("--json", options_.json, "One JSON object per run (one line each)");
   bench_->add_flag("--print-scene", options_.print_scene,

@@ -36,10 +36,10 @@ struct BenchOptions {
   // (the time to solution: wall seconds to get there)
   double until = 0.0;
   BenchScene scene = BenchScene::slope;
-  int plate_cells = 8;                 // cells per side of each plate: 2 c^2 triangles
-  bool json = false;                   // one JSON object per run instead of text
-  bool print_scene = false;            // print the scene YAML of each particle count, run nothing
-  std::vector<std::string> sets;       // `--set key=value` overrides of the scene's fields
+  int plate_cells = 8;            // cells per side of each plate: 2 c^2 triangles
+  bool json = false;              // one JSON object per run instead of text
+  bool print_scene = false;       // print the scene YAML of each particle count, run nothing
+  std::vector<std::string> sets;  // `--set key=value` overrides of the scene's fields
 };
 
 // The scene of a benchmark run with about `particles` particles, as YAML that parse_scene
@@ -57,28 +57,28 @@ struct BenchStageSeconds {
 struct BenchResult {
   std::string scene;
   long requested_particles = 0;
-  long particles = 0;          // seeded
-  long particles_end = 0;      // after the timed steps (evaporated or left the domain: gone)
-  long triangles = 0;          // of all surfaces
+  long particles = 0;      // seeded
+  long particles_end = 0;  // after the timed steps (evaporated or left the domain: gone)
+  long triangles = 0;      // of all surfaces
   int threads = 0;
   int steps = 0, warmup = 0;
-  double until = 0;            // s, BenchOptions::until (0: fixed steps)
-  double wall_seconds = 0;     // the timed steps only
+  double until = 0;         // s, BenchOptions::until (0: fixed steps)
+  double wall_seconds = 0;  // the timed steps only
   double simulated_seconds = 0;
   double particle_steps_per_second = 0;
-  double setup_seconds = 0;    // building the scene (seeding, BVH, first force pass)
-  long neighbour_builds = 0;   // neighbour list builds in the timed steps (fluid.neighbour_skin)
+  double setup_seconds = 0;   // building the scene (seeding, BVH, first force pass)
+  long neighbour_builds = 0;  // neighbour list builds in the timed steps (fluid.neighbour_skin)
   BenchStageSeconds stages;
   // Time steps of the timed steps set by each limit (TimeStepLimit), and the one that set most.
   std::array<long, kTimeStepLimits> limit_steps{};
   std::string time_step_limit;
-  std::string solver;          // fluid.solver
+  std::string solver;  // fluid.solver
   // DFSPH iterations per timed step: constant-density and divergence solves (0 for WCSPH)
   double density_iterations = 0, divergence_iterations = 0;
-  long baseline_bytes = 0;     // resident set before the scene was built
-  long peak_bytes = 0;         // peak resident set during build and run, minus the baseline
+  long baseline_bytes = 0;  // resident set before the scene was built
+  long peak_bytes = 0;      // peak resident set during build and run, minus the baseline
   double peak_bytes_per_particle = 0;
-  std::string peak_method;     // how the peak was measured
+  std::string peak_method;  // how the peak was measured
 };
 
 // Builds the scene, runs warm-up then timed steps. Throws what build_scene and step() throw.

@@ -101,8 +101,7 @@ CalibrationTrial run_trial(const Scene& settling, double c, int samples) {
     t.outcome = CalibrationTrial::Outcome::blew_up;
     t.message = e.what();
   }
-  t.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  t.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   t.angle_deg = std::numeric_limits<double>::quiet_NaN();
   t.angle_se = std::numeric_limits<double>::quiet_NaN();
   if (t.outcome == CalibrationTrial::Outcome::blew_up) return t;
@@ -190,9 +189,9 @@ std::string tried_range(const std::vector<CalibrationTrial>& trials) {
   std::ostringstream o;
   o << "tried c = " << num(c_min) << " .. " << num(c_max) << " N";
   if (lowest) {
-    o << "; the angles measured ran from " << fixed(lowest->angle_deg, 1) << " deg (c = "
-      << num(lowest->c) << " N) to " << fixed(highest->angle_deg, 1) << " deg (c = "
-      << num(highest->c) << " N)";
+    o << "; the angles measured ran from " << fixed(lowest->angle_deg, 1)
+      << " deg (c = " << num(lowest->c) << " N) to " << fixed(highest->angle_deg, 1)
+      << " deg (c = " << num(highest->c) << " N)";
   } else {
     o << "; no trial gave a defined angle";
   }
@@ -309,8 +308,8 @@ CalibrationResult calibrate_contact_angle(const Scene& base, double target_deg, 
 
   log << "calibration: a " << num(result.drop_radius) << " m drop at dx "
       << num(result.particle_spacing) << " m on a level plate, " << num(result.settle_time)
-      << " s of settling per trial, angle averaged over the second half; target "
-      << num(target) << " +- " << num(options.tolerance_deg) << " deg\n";
+      << " s of settling per trial, angle averaged over the second half; target " << num(target)
+      << " +- " << num(options.tolerance_deg) << " deg\n";
   log.flush();
 
   const OneThread one_thread;
@@ -363,7 +362,8 @@ CalibrationResult calibrate_contact_angle(const Scene& base, double target_deg, 
       const CalibrationTrial& h = trials[hi];
       const double a = std::log(l.c), b = std::log(h.c);
       double x = 0.5 * (a + b);
-      if (l.outcome == CalibrationTrial::Outcome::ok && h.outcome == CalibrationTrial::Outcome::ok) {
+      if (l.outcome == CalibrationTrial::Outcome::ok &&
+          h.outcome == CalibrationTrial::Outcome::ok) {
         // The angle is close to linear in log c (docs/validation.md): interpolate, but keep to
         // the inner 70% of the bracket so that it shrinks by at least 15% every trial.
         const double f = (target - l.angle_deg) / (h.angle_deg - l.angle_deg);
@@ -373,15 +373,17 @@ CalibrationResult calibrate_contact_angle(const Scene& base, double target_deg, 
       // giving one. If the angle would have to change more than twice as fast as it does to
       // reach the target before that end, the target lies beyond what the model gives.
       const double reach = 2.0 * kDegPerEFold * (b - a);
-      if (l.outcome == CalibrationTrial::Outcome::ok && h.outcome != CalibrationTrial::Outcome::ok &&
-          target - l.angle_deg > reach) {
+      if (l.outcome == CalibrationTrial::Outcome::ok &&
+          h.outcome != CalibrationTrial::Outcome::ok && target - l.angle_deg > reach) {
         throw fail("the angle does not get near the target before the drop loses contact (c = " +
                    num(h.c) + " N)");
       }
-      if (h.outcome == CalibrationTrial::Outcome::ok && l.outcome != CalibrationTrial::Outcome::ok &&
-          h.angle_deg - target > reach) {
-        throw fail("the angle does not get near the target before the drop is too flat to fit a "
-                   "cap (c = " + num(l.c) + " N)");
+      if (h.outcome == CalibrationTrial::Outcome::ok &&
+          l.outcome != CalibrationTrial::Outcome::ok && h.angle_deg - target > reach) {
+        throw fail(
+            "the angle does not get near the target before the drop is too flat to fit a "
+            "cap (c = " +
+            num(l.c) + " N)");
       }
       const double next = round_significant(std::exp(x), 3);
       if (next <= l.c || next >= h.c || h.c / l.c < 1.02) {
@@ -400,8 +402,8 @@ CalibrationResult calibrate_contact_angle(const Scene& base, double target_deg, 
     if (!best || std::abs(t.angle_deg - target) < std::abs(best->angle_deg - target)) best = &t;
   }
   if (best && std::abs(best->angle_deg - target) <= options.accept_deg) {
-    log << "warning: not within " << num(options.tolerance_deg) << " deg after "
-        << trials.size() << " trials; taking the closest, " << fixed(best->angle_deg, 1)
+    log << "warning: not within " << num(options.tolerance_deg) << " deg after " << trials.size()
+        << " trials; taking the closest, " << fixed(best->angle_deg, 1)
         << " deg at c = " << num(best->c) << " N\n";
     return finish(*best);
   }
@@ -458,8 +460,8 @@ std::vector<CalibrationCache::Entry> CalibrationCache::read(std::string& warning
       entries.push_back(std::move(e));
     }
   } catch (const std::exception& e) {
-    warning = file_.string() + ": ignoring the calibration cache, it cannot be read (" +
-              e.what() + ")";
+    warning =
+        file_.string() + ": ignoring the calibration cache, it cannot be read (" + e.what() + ")";
     entries.clear();
   }
   return entries;
@@ -530,13 +532,13 @@ std::optional<double> scene_contact_angle(const Scene& scene) {
 namespace {
 
 std::string result_line(const CalibrationResult& r) {
-  return "model.tension_c: " + num(r.tension_c) + "  # gives " + num(r.target_deg) +
-         " deg for a " + num(r.drop_radius) + " m drop at dx " + num(r.particle_spacing) + " m";
+  return "model.tension_c: " + num(r.tension_c) + "  # gives " + num(r.target_deg) + " deg for a " +
+         num(r.drop_radius) + " m drop at dx " + num(r.particle_spacing) + " m";
 }
 
 CalibrationCache::Entry entry_of(const std::string& key, const CalibrationResult& r) {
-  return {key, r.target_deg, r.tension_c, r.angle_deg, r.angle_se, r.drop_radius,
-          r.particle_spacing};
+  return {key,        r.target_deg,  r.tension_c,       r.angle_deg,
+          r.angle_se, r.drop_radius, r.particle_spacing};
 }
 
 CalibrationResult result_of(const CalibrationCache::Entry& e, double settle_time) {
@@ -594,8 +596,8 @@ std::optional<CalibrationResult> resolve_calibration(Scene& scene, std::ostream&
     scene.model.tension.c = e->tension_c;
     scene.model.tension.c_per_length = 0.0;  // contact_angle_deg wins over both
     log << "contact angle " << num(target) << " deg: model.tension_c = " << num(e->tension_c)
-        << " N (calibrated before, measured " << fixed(e->angle_deg, 1)
-        << " deg; from the cache " << cache->path().string() << ")\n";
+        << " N (calibrated before, measured " << fixed(e->angle_deg, 1) << " deg; from the cache "
+        << cache->path().string() << ")\n";
     return result_of(*e, settling.time.end);
   }
   log << "calibrating c for " << num(target) << " deg (first run; "
@@ -645,8 +647,8 @@ int calibrate_command(const Scene& scene, std::optional<double> angle_deg, bool 
     if (cache) out << "calibration cache: " << cache->path().string() << "\n";
     const CalibrationResult r = calibrate_contact_angle(scene, target, out);
     out << "result: c = " << num(r.tension_c) << " N gives " << fixed(r.angle_deg, 1) << " +- "
-        << fixed(r.angle_se, 1) << " deg (target " << num(r.target_deg) << "), "
-        << r.trials.size() << " trials in " << fixed(r.wall_seconds, 1) << " s wall\n";
+        << fixed(r.angle_se, 1) << " deg (target " << num(r.target_deg) << "), " << r.trials.size()
+        << " trials in " << fixed(r.wall_seconds, 1) << " s wall\n";
     store(cache, key, r, out);
     out << result_line(r) << "\n";
     out << "(a scene with surfaces[i].contact_angle_deg: " << num(r.target_deg)

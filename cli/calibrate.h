@@ -29,10 +29,10 @@ struct CalibrationOptions {
   double tolerance_deg = 2.0;  // stop when |angle - target| < this
   double accept_deg = 5.0;     // trials used up: the best one is still accepted within this
   int max_trials = 8;          // settling runs in all, bracketing included
-  int max_expansions = 4;      // steps (x1.1 .. x3) to bracket the target: at most c0 / 81 .. c0 * 81
-  double c0 = 0.0;             // N, first c tried; 0 = 3e-5 N * (radius / 1 mm)^3
-  double settle_time = 0.0;    // s, simulated per trial; 0 = 1.2 s * sqrt(R / 1 mm * 9.81 / g)
-  int samples = 20;            // measurements over the second half of each trial
+  int max_expansions = 4;    // steps (x1.1 .. x3) to bracket the target: at most c0 / 81 .. c0 * 81
+  double c0 = 0.0;           // N, first c tried; 0 = 3e-5 N * (radius / 1 mm)^3
+  double settle_time = 0.0;  // s, simulated per trial; 0 = 1.2 s * sqrt(R / 1 mm * 9.81 / g)
+  int samples = 20;          // measurements over the second half of each trial
 };
 
 // One settling run.
@@ -43,7 +43,7 @@ struct CalibrationTrial {
     no_fit,        // touching, but too flat for a spherical-cap fit: c too small
     blew_up,       // SimulationError: taken as c too large
   };
-  double c = 0.0;                  // N
+  double c = 0.0;  // N
   Outcome outcome = Outcome::ok;
   double angle_deg = 0.0;          // median of the defined samples (NaN unless ok)
   double angle_se = 0.0;           // deg, naive standard error of that median (from the MAD)
@@ -51,17 +51,17 @@ struct CalibrationTrial {
   int samples = 0, defined = 0;    // measurements taken, with a defined angle
   std::size_t particles = 0;
   double wall_seconds = 0.0;
-  std::string message;             // the SimulationError, when it blew up
+  std::string message;  // the SimulationError, when it blew up
 };
 
 struct CalibrationResult {
-  double target_deg = 0.0;   // as asked, rounded to 0.1 deg
-  double tension_c = 0.0;    // N, the chosen c
-  double angle_deg = 0.0;    // measured with it
+  double target_deg = 0.0;  // as asked, rounded to 0.1 deg
+  double tension_c = 0.0;   // N, the chosen c
+  double angle_deg = 0.0;   // measured with it
   double angle_se = 0.0;
-  double drop_radius = 0.0;  // m, of the settling drop
-  double particle_spacing = 0.0;  // m
-  double settle_time = 0.0;  // s per trial
+  double drop_radius = 0.0;              // m, of the settling drop
+  double particle_spacing = 0.0;         // m
+  double settle_time = 0.0;              // s per trial
   std::vector<CalibrationTrial> trials;  // empty when it came from the cache
   bool from_cache = false;
   double wall_seconds = 0.0;
@@ -126,7 +126,7 @@ std::optional<CalibrationResult> resolve_calibration(scenes::Scene& scene, std::
 // `droplet calibrate`: the angle from --contact-angle (else the scene's contact_angle_deg),
 // the trials or the cached entry, and the result line. Returns the exit code: 0 done, 1 bad
 // input, 4 the target cannot be reached.
-int calibrate_command(const scenes::Scene& scene, std::optional<double> angle_deg,
-                      bool recalibrate, std::ostream& out, std::ostream& err);
+int calibrate_command(const scenes::Scene& scene, std::optional<double> angle_deg, bool recalibrate,
+                      std::ostream& out, std::ostream& err);
 
 }  // namespace droplet

@@ -37,7 +37,8 @@ std::string read_file(const std::filesystem::path& path) {
     throw CheckpointError(path.string() + ": is not a regular file");
   const std::uintmax_t size = std::filesystem::file_size(path, error);
   if (size > kMaxBytes)
-    throw CheckpointError(path.string() + ": is " + std::to_string(size) + " bytes, more than a checkpoint can be");
+    throw CheckpointError(path.string() + ": is " + std::to_string(size) +
+                          " bytes, more than a checkpoint can be");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw CheckpointError(path.string() + ": cannot open: " + std::strerror(errno));
   std::ostringstream text;
@@ -73,7 +74,8 @@ std::uint64_t surfaces_hash(const std::vector<collision::TriangleMesh>& surfaces
   return fnv.hash;
 }
 
-void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c, const Simulation& sim) {
+void write_checkpoint(const std::filesystem::path& path, const Checkpoint& c,
+                      const Simulation& sim) {
   AtomicFile file(path);
   std::ostream& out = file.stream();
   out.write(kMagic.data(), static_cast<std::streamsize>(kMagic.size()));
@@ -120,7 +122,8 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
       c.output.frame_files.emplace_back(time, r.text());
       char expected[32];
       std::snprintf(expected, sizeof expected, "frames/frame_%05d.vtp", static_cast<int>(i));
-      if (c.output.frame_files.back().second != expected) r.fail("a frame list that is not frames/frame_NNNNN.vtp in order");
+      if (c.output.frame_files.back().second != expected)
+        r.fail("a frame list that is not frames/frame_NNNNN.vtp in order");
     }
     c.output.series = r.text();
   } catch (const StateError& e) {

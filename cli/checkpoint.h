@@ -29,19 +29,19 @@ struct CheckpointError : std::runtime_error {
 
 // Where the run loop (cli/run.cpp) stands between two steps.
 struct RunLoopState {
-  long frame_index = 1;            // the next frame is due at frame_index * output_interval
-  bool last_step_written = true;   // the last step's state is a frame
+  long frame_index = 1;           // the next frame is due at frame_index * output_interval
+  bool last_step_written = true;  // the last step's state is a frame
   long steps_since_frame = 0;
-  long checkpoint_index = 1;       // the next checkpoint is due at checkpoint_index * interval
+  long checkpoint_index = 1;  // the next checkpoint is due at checkpoint_index * interval
 };
 
 struct Checkpoint {
-  std::string program;             // program_identity() of the program that wrote it
-  std::string scene_yaml;          // scenes::to_yaml of the scene as run (= OUTDIR/scene.yaml)
-  std::uint64_t surfaces_hash = 0; // surfaces_hash() of the surfaces as built
+  std::string program;              // program_identity() of the program that wrote it
+  std::string scene_yaml;           // scenes::to_yaml of the scene as run (= OUTDIR/scene.yaml)
+  std::uint64_t surfaces_hash = 0;  // surfaces_hash() of the surfaces as built
   RunLoopState loop;
   OutputState output;
-  std::string simulation;          // Simulation::save_state
+  std::string simulation;  // Simulation::save_state
 };
 
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";

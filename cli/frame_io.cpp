@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -39,7 +39,8 @@ std::string read_whole_file(const std::filesystem::path& path) {
   if (!std::filesystem::exists(status)) fail(path, "file not found");
   if (std::filesystem::is_directory(status)) fail(path, "is a folder, not a file");
   // A FIFO or a device would block the reader or never end.
-  if (!std::filesystem::is_regular_file(status)) fail(path, "is not a regular file (a FIFO, socket or device?)");
+  if (!std::filesystem::is_regular_file(status))
+    fail(path, "is not a regular file (a FIFO, socket or device?)");
   const std::uintmax_t size = std::filesystem::file_size(path, error);
   if (error) fail(path, "cannot read its size: " + error.message());
   if (size > kMaxFileBytes)
@@ -181,10 +182,11 @@ const Array& array(const std::filesystem::path& path, const std::map<std::string
 
 }  // namespace
 
-Particles read_frame(const std::filesystem::path& path) { return parse_frame(read_whole_file(path), path); }
+Particles read_frame(const std::filesystem::path& path) {
+  return parse_frame(read_whole_file(path), path);
+}
 
 Particles parse_frame(std::string_view text, const std::filesystem::path& path) {
-
   const std::size_t vtk = text.find("<VTKFile");
   if (vtk == std::string_view::npos) fail(path, "not a VTK XML file (no <VTKFile>)");
   std::string file_type;
@@ -255,7 +257,8 @@ std::vector<SeriesFrame> read_series_pvd(const std::filesystem::path& path) {
   return parse_series_pvd(read_whole_file(path), path);
 }
 
-std::vector<SeriesFrame> parse_series_pvd(std::string_view text, const std::filesystem::path& path) {
+std::vector<SeriesFrame> parse_series_pvd(std::string_view text,
+                                          const std::filesystem::path& path) {
   const std::size_t vtk = text.find("<VTKFile");
   if (vtk == std::string_view::npos) fail(path, "not a VTK XML file (no <VTKFile>)");
   std::string type;

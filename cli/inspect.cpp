@@ -29,7 +29,9 @@ std::string plural(std::size_t n, const std::string& one, const std::string& man
   return std::to_string(n) + " " + (n == 1 ? one : many);
 }
 
-std::string quoted_or_unnamed(const std::string& s) { return s.empty() ? "(unnamed)" : "\"" + s + "\""; }
+std::string quoted_or_unnamed(const std::string& s) {
+  return s.empty() ? "(unnamed)" : "\"" + s + "\"";
+}
 
 // Factor by which a mesh of largest extent `size` exceeds the domain before we warn: a drop
 // domain is a few cm, and a mm file read as m comes out 1000 times too large.
@@ -37,26 +39,28 @@ constexpr double kFarLargerFactor = 10.0;
 
 }  // namespace
 
-void print_mesh_report(const collision::MeshReport& r, std::ostream& out, const std::string& indent) {
+void print_mesh_report(const collision::MeshReport& r, std::ostream& out,
+                       const std::string& indent) {
   out << indent << "parts (assimp meshes): " << r.parts.size() << "\n";
   std::vector<std::string> materials;
   for (const collision::MeshPart& p : r.parts) {
-    out << indent << "  " << quoted_or_unnamed(p.name) << ", material " << quoted_or_unnamed(p.material)
-        << ": " << plural(p.triangles, "triangle", "triangles") << (p.selected ? "" : " (not selected)")
-        << "\n";
+    out << indent << "  " << quoted_or_unnamed(p.name) << ", material "
+        << quoted_or_unnamed(p.material) << ": " << plural(p.triangles, "triangle", "triangles")
+        << (p.selected ? "" : " (not selected)") << "\n";
     if (std::find(materials.begin(), materials.end(), p.material) == materials.end())
       materials.push_back(p.material);
   }
   out << indent << "materials: ";
-  for (std::size_t i = 0; i < materials.size(); ++i) out << (i ? ", " : "") << quoted_or_unnamed(materials[i]);
+  for (std::size_t i = 0; i < materials.size(); ++i)
+    out << (i ? ", " : "") << quoted_or_unnamed(materials[i]);
   out << "\n";
   out << indent << "triangles: " << r.triangles << " (dropped " << r.dropped
       << " without area), vertices: " << r.vertices << " (welded " << r.welded
       << " duplicates closer than " << number(r.weld_tolerance) << " m)\n";
   out << indent << "bounding box: " << vec_text(r.bounds_min) << " .. " << vec_text(r.bounds_max)
       << " m, size " << vec_text(r.bounds_max - r.bounds_min) << " m\n";
-  out << indent << "holes: " << r.holes << " boundary "
-      << (r.holes == 1 ? "loop" : "loops") << " (" << plural(r.boundary_edges, "boundary edge", "boundary edges")
+  out << indent << "holes: " << r.holes << " boundary " << (r.holes == 1 ? "loop" : "loops") << " ("
+      << plural(r.boundary_edges, "boundary edge", "boundary edges")
       << "; an open sheet has 1, its rim), non-manifold edges: " << r.non_manifold_edges
       << " (not repaired)\n";
 }
@@ -73,12 +77,15 @@ std::vector<std::string> surface_warnings(const Vec3& lo, const Vec3& hi, const 
                        " m): is the file in mm or cm? set units: mm (or scale)");
   }
   if (size < dx) {
-    warnings.push_back(label + " is only " + number(size) + " m across, less than one particle spacing (" +
-                       number(dx) + " m): a drop cannot sit on it; check units / scale");
+    warnings.push_back(label + " is only " + number(size) +
+                       " m across, less than one particle spacing (" + number(dx) +
+                       " m): a drop cannot sit on it; check units / scale");
   }
-  if ((hi.array() < model.domain_min.array()).any() || (lo.array() > model.domain_max.array()).any()) {
-    warnings.push_back(label + " lies entirely outside the domain " + vec_text(model.domain_min) + " .. " +
-                       vec_text(model.domain_max) + " m, where particles are removed: no drop can reach it");
+  if ((hi.array() < model.domain_min.array()).any() ||
+      (lo.array() > model.domain_max.array()).any()) {
+    warnings.push_back(label + " lies entirely outside the domain " + vec_text(model.domain_min) +
+                       " .. " + vec_text(model.domain_max) +
+                       " m, where particles are removed: no drop can reach it");
   }
   return warnings;
 }
@@ -90,12 +97,12 @@ void describe_surfaces(const BuiltScene& built, const scenes::Scene& scene, std:
     log << "surface " << i << " (" << mesh.name << "): " << mesh.triangles.size()
         << " triangles, bounds " << vec_text(lo) << " .. " << vec_text(hi) << " m\n";
     const std::size_t spec = i < built.surface_spec.size() ? built.surface_spec[i] : i;
-    if (spec < scene.surfaces.size() && scene.surfaces[spec].kind == scenes::SurfaceSpec::Kind::mesh &&
-        i < built.reports.size()) {
+    if (spec < scene.surfaces.size() &&
+        scene.surfaces[spec].kind == scenes::SurfaceSpec::Kind::mesh && i < built.reports.size()) {
       const collision::MeshReport& r = built.reports[i];
       log << "  cleaned: welded " << r.welded << " duplicate vertices, dropped " << r.dropped
-          << " triangles without area; " << plural(r.holes, "boundary loop", "boundary loops") << " ("
-          << plural(r.boundary_edges, "edge", "edges") << "), " << r.non_manifold_edges
+          << " triangles without area; " << plural(r.holes, "boundary loop", "boundary loops")
+          << " (" << plural(r.boundary_edges, "edge", "edges") << "), " << r.non_manifold_edges
           << " non-manifold edges\n";
       if (r.parts.size() > 1) {
         log << "  parts:";
@@ -108,7 +115,8 @@ void describe_surfaces(const BuiltScene& built, const scenes::Scene& scene, std:
       }
     }
     const std::string label = "surface " + std::to_string(i) + " (" + mesh.name + ")";
-    for (const std::string& w : surface_warnings(lo, hi, scene.model, label)) log << "warning: " << w << "\n";
+    for (const std::string& w : surface_warnings(lo, hi, scene.model, label))
+      log << "warning: " << w << "\n";
   }
 }
 
@@ -117,7 +125,8 @@ int inspect_command(const std::string& file, const std::string& units, const std
   const std::array<std::pair<const char*, double>, 4> scales = {
       {{"m", 1.0}, {"cm", 0.01}, {"mm", 0.001}, {"in", 0.0254}}};
   collision::MeshImportOptions options;
-  const auto unit = std::find_if(scales.begin(), scales.end(), [&](const auto& s) { return units == s.first; });
+  const auto unit =
+      std::find_if(scales.begin(), scales.end(), [&](const auto& s) { return units == s.first; });
   if (unit == scales.end()) {
     err << "error: --units: expected one of m | cm | mm | in, got \"" << units << "\"\n";
     return 1;

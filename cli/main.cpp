@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
+#include "cli/atomic_file.h"
 #include "cli/bench.h"
 #include "cli/calibrate.h"
 #include "cli/checkpoint.h"
 #include "cli/inspect.h"
-#include "cli/atomic_file.h"
 #include "cli/measure.h"
 #include "cli/output_folder.h"
 #include "cli/render_commands.h"
@@ -34,7 +34,8 @@ constexpr int kWriteFailed = 5;
 constexpr int kInterrupted = 130;  // 128 + SIGINT, as a shell reports a run stopped by Ctrl-C
 
 // The summary of a finished run, and where everything went.
-void print_done(const droplet::RunResult& r, const std::string& output_dir, const droplet::RunOptions& options) {
+void print_done(const droplet::RunResult& r, const std::string& output_dir,
+                const droplet::RunOptions& options) {
   using namespace droplet;
   const FrameSummary& f = r.final_frame;
   std::cout << "done: t = " << f.time << " s, " << r.steps << " steps, " << r.frames
@@ -46,11 +47,11 @@ void print_done(const droplet::RunResult& r, const std::string& output_dir, cons
   } else {
     std::cout << ", mean temperature " << f.temp_mean << " degC, centroid ["
               << f.centroid.transpose() << "] m\n"
-              << "final drop: contact angle " << f.drop.contact_angle_deg
-              << " deg (advancing " << f.drop.advancing_deg << ", receding "
-              << f.drop.receding_deg << " deg), base radius " << f.drop.base_radius
-              << " m, height " << f.drop.height << " m, wetted area " << f.drop.wetted_area
-              << " m^2, volume " << f.drop.volume << " m^3\n";
+              << "final drop: contact angle " << f.drop.contact_angle_deg << " deg (advancing "
+              << f.drop.advancing_deg << ", receding " << f.drop.receding_deg
+              << " deg), base radius " << f.drop.base_radius << " m, height " << f.drop.height
+              << " m, wetted area " << f.drop.wetted_area << " m^2, volume " << f.drop.volume
+              << " m^3\n";
   }
   std::cout << "time step set by:";
   for (std::size_t l = 0; l < kTimeStepLimits; ++l) {
@@ -75,8 +76,7 @@ void print_done(const droplet::RunResult& r, const std::string& output_dir, cons
             << r.profile.neighbours << ", density " << r.profile.density << ", tension "
             << r.profile.tension << ", forces " << r.profile.forces << ", heat " << r.profile.heat
             << ", integrate " << r.profile.integrate << ", pressure " << r.profile.pressure
-            << " (neighbour lists built "
-            << r.neighbour_builds << " times)\n"
+            << " (neighbour lists built " << r.neighbour_builds << " times)\n"
             << "output: " << output_dir << "/\n"
             << "  droplet.pvd          open in ParaView (particles over time + surfaces)\n"
             << "  frames/frame_*.vtp   particles: temperature, velocity, density, pressure,\n"
@@ -137,7 +137,8 @@ int run_command(const std::string& scene_file, std::string output_dir,
   scenes::Scene scene;
   try {
     const auto overrides = droplet::scenes::parse_overrides(sets);
-    scene = scene_file.empty() ? scenes::default_scene(overrides) : scenes::load_scene(scene_file, overrides);
+    scene = scene_file.empty() ? scenes::default_scene(overrides)
+                               : scenes::load_scene(scene_file, overrides);
   } catch (const scenes::SceneError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kBadInput;
@@ -145,7 +146,8 @@ int run_command(const std::string& scene_file, std::string output_dir,
   // One folder inside droplet-out/, whatever the name holds ("../x", "/", "..").
   if (output_dir.empty()) output_dir = "droplet-out/" + droplet::safe_path_component(scene.name);
   return with_exit_codes(output_dir, [&] {
-    std::cout << "scene: " << (scene_file.empty() ? "built-in default (" + scene.name + ")" : scene_file)
+    std::cout << "scene: "
+              << (scene_file.empty() ? "built-in default (" + scene.name + ")" : scene_file)
               << "\n";
     resolve_calibration(scene, std::cout);  // surfaces[i].contact_angle_deg: c from the cache
     RunOptions options;
@@ -189,9 +191,10 @@ int calibrate(const std::string& scene_file, const std::vector<std::string>& set
   using namespace droplet;
   try {
     const auto overrides = droplet::scenes::parse_overrides(sets);
-    const scenes::Scene scene =
-        scene_file.empty() ? scenes::default_scene(overrides) : scenes::load_scene(scene_file, overrides);
-    std::cout << "scene: " << (scene_file.empty() ? "built-in default (" + scene.name + ")" : scene_file)
+    const scenes::Scene scene = scene_file.empty() ? scenes::default_scene(overrides)
+                                                   : scenes::load_scene(scene_file, overrides);
+    std::cout << "scene: "
+              << (scene_file.empty() ? "built-in default (" + scene.name + ")" : scene_file)
               << "\n";
     return calibrate_command(scene, angle, recalibrate, std::cout, std::cerr);
   } catch (const std::exception& e) {  // SceneError, MeshError: the message names the file
@@ -247,7 +250,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   bool quiet = false, overwrite = false;
   std::size_t max_particles = 0;
-  CLI::App* run = app.add_subcommand("run", "Run a scene (the built-in sliding, evaporating drop without one)");
+  CLI::App* run =
+      app.add_subcommand("run", "Run a scene (the built-in sliding, evaporating drop without one)");
   // No CLI11 file check: load_scene names an unreadable file and exits with kBadInput.
   run->add_option("scene", scene_file, "Scene file (YAML); omit for the built-in default");
   run->add_option("-o,--output", output_dir, "Output folder (default: droplet-out/<scene name>)");
@@ -261,8 +265,9 @@ int main(int argc, char** argv) {
   run->add_option("--max-particles", max_particles,
                   "Run scenes that seed up to this many particles (default: as many as half the "
                   "machine's memory holds, about 2 kB each)");
-  run->add_flag("--overwrite", overwrite,
-                "Replace an earlier run in the output folder (all its frames, images, measures.csv, ...)");
+  run->add_flag(
+      "--overwrite", overwrite,
+      "Replace an earlier run in the output folder (all its frames, images, measures.csv, ...)");
   // `render`, `plot` and run's --images (cli/render_commands.cpp).
   droplet::RenderCommands render_commands(app, *run);
 
@@ -270,10 +275,13 @@ int main(int argc, char** argv) {
   std::vector<std::string> resume_sets;
   bool resume_quiet = false;
   std::size_t resume_max_particles = 0;
-  CLI::App* resume = app.add_subcommand(
-      "resume", "Go on with a stopped or finished run from OUTDIR/checkpoint.bin, bit for bit as if never stopped");
+  CLI::App* resume = app.add_subcommand("resume",
+                                        "Go on with a stopped or finished run from "
+                                        "OUTDIR/checkpoint.bin, bit for bit as if never stopped");
   resume->add_option("outdir", resume_dir, "Output folder of the run")->required();
-  resume->add_option("--set", resume_sets, "time.end=T: run on to a later end (nothing else may change)")
+  resume
+      ->add_option("--set", resume_sets,
+                   "time.end=T: run on to a later end (nothing else may change)")
       ->take_all();
   resume->add_flag("-q,--quiet", resume_quiet, "No progress bar");
   resume->add_option("--max-particles", resume_max_particles, "As for run");
@@ -284,7 +292,8 @@ int main(int argc, char** argv) {
   CLI::App* measure = app.add_subcommand(
       "measure", "Measure the drop again from a run's saved frames: OUTDIR/measures.csv");
   // No CLI11 existence check: measure_output names a missing folder and exits with kBadInput.
-  measure->add_option("outdir", measure_dir, "Output folder of a run (holds droplet.pvd, scene.yaml)")
+  measure
+      ->add_option("outdir", measure_dir, "Output folder of a run (holds droplet.pvd, scene.yaml)")
       ->required();
 
   std::string calibrate_scene;
@@ -294,21 +303,25 @@ int main(int argc, char** argv) {
   CLI::App* calibrate_app = app.add_subcommand(
       "calibrate",
       "Find the model.tension_c that gives a static contact angle on a level plate (cached)");
-  CLI::Option* angle_option = calibrate_app->add_option(
-      "--contact-angle", contact_angle,
-      "Contact angle to reach, deg in (0, 180); default: the scene's surfaces[i].contact_angle_deg");
+  CLI::Option* angle_option =
+      calibrate_app->add_option("--contact-angle", contact_angle,
+                                "Contact angle to reach, deg in (0, 180); default: the scene's "
+                                "surfaces[i].contact_angle_deg");
   calibrate_app->add_option("scene", calibrate_scene,
                             "Scene file whose first drop, fluid and model.* tension keys are used; "
                             "omit for the built-in default");
-  calibrate_app->add_option("--set", calibrate_sets, "Override a scene field: key=value")->take_all();
+  calibrate_app->add_option("--set", calibrate_sets, "Override a scene field: key=value")
+      ->take_all();
   calibrate_app->add_flag("--recalibrate", recalibrate, "Run the calibration even if it is cached");
 
   // droplet inspect MESH: what a mesh file holds and what its import cleans (cli/inspect.h).
   std::string inspect_file, inspect_units = "m", inspect_up_axis = "z";
-  CLI::App* inspect_app = app.add_subcommand(
-      "inspect", "Print a mesh file's parts, materials, triangles, bounding box, holes and non-manifold edges");
+  CLI::App* inspect_app = app.add_subcommand("inspect",
+                                             "Print a mesh file's parts, materials, triangles, "
+                                             "bounding box, holes and non-manifold edges");
   inspect_app->add_option("mesh", inspect_file, "Mesh file (OBJ, STL, PLY, glTF, ...)")->required();
-  inspect_app->add_option("--units", inspect_units, "The file's length unit: m | cm | mm | in (default m)");
+  inspect_app->add_option("--units", inspect_units,
+                          "The file's length unit: m | cm | mm | in (default m)");
   inspect_app->add_option("--up-axis", inspect_up_axis, "The file's up axis: y | z (default z)");
 
   droplet::BenchCommand bench_command(app);  // `droplet bench` (cli/bench.cpp)
@@ -325,15 +338,19 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (*inspect_app)
-    return droplet::inspect_command(inspect_file, inspect_units, inspect_up_axis, std::cout, std::cerr);
+    return droplet::inspect_command(inspect_file, inspect_units, inspect_up_axis, std::cout,
+                                    std::cerr);
   if (*measure) return measure_command(measure_dir);
   if (*resume) return resume_command(resume_dir, resume_sets, resume_quiet, resume_max_particles);
   if (const auto code = render_commands.dispatch()) return *code;
   if (*calibrate_app) {
-    return calibrate(calibrate_scene, calibrate_sets,
-                     angle_option->count() > 0 ? std::optional<double>(contact_angle) : std::nullopt,
-                     recalibrate);
+    return calibrate(
+        calibrate_scene, calibrate_sets,
+        angle_option->count() > 0 ? std::optional<double>(contact_angle) : std::nullopt,
+        recalibrate);
   }
-  if (run_threads >= 0) sets.push_back("threads=" + std::to_string(run_threads));  // after --set: it wins
-  return run_command(scene_file, output_dir, sets, quiet, overwrite, max_particles, render_commands);
+  if (run_threads >= 0)
+    sets.push_back("threads=" + std::to_string(run_threads));  // after --set: it wins
+  return run_command(scene_file, output_dir, sets, quiet, overwrite, max_particles,
+                     render_commands);
 }

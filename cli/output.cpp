@@ -60,15 +60,18 @@ const std::vector<Column<DropMeasures>>& drop_columns() {
        [](const D& d) { return number_or_nan(d.wetted_area); }},
       {"volume", "m³", "particles of the drop times dx³",
        [](const D& d) { return number_or_nan(d.volume); }},
-      {"footprint_radius", "m", "sqrt(area / π) of the footprint at the contact line (docs/model.md §9)",
+      {"footprint_radius", "m",
+       "sqrt(area / π) of the footprint at the contact line (docs/model.md §9)",
        [](const D& d) { return number_or_nan(d.footprint_radius); }},
       {"line_angle_deg", "deg", "contact angle at the contact line, all round it",
        [](const D& d) { return number_or_nan(d.line_angle_deg); }},
-      {"line_advancing_deg", "deg", "contact angle at the line, front (direction of motion or down-slope)",
+      {"line_advancing_deg", "deg",
+       "contact angle at the line, front (direction of motion or down-slope)",
        [](const D& d) { return number_or_nan(d.line_advancing_deg); }},
       {"line_receding_deg", "deg", "contact angle at the line, rear",
        [](const D& d) { return number_or_nan(d.line_receding_deg); }},
-      {"line_fit_rms", "m", "rms distance of the layers from the profile the line measures read (nan above 0.1 dx)",
+      {"line_fit_rms", "m",
+       "rms distance of the layers from the profile the line measures read (nan above 0.1 dx)",
        [](const D& d) { return number_or_nan(d.line_fit_rms); }},
   };
   return columns;
@@ -190,7 +193,8 @@ FrameSummary summarize(const Simulation& sim) {
       surface_temp_sum += p.temperature[i];
     }
   }
-  if (s.surface_particles > 0) s.temp_surface_mean = surface_temp_sum / static_cast<double>(s.surface_particles);
+  if (s.surface_particles > 0)
+    s.temp_surface_mean = surface_temp_sum / static_cast<double>(s.surface_particles);
   const double n = static_cast<double>(p.size());
   s.temp_mean /= n;
   s.centroid /= n;
@@ -265,11 +269,14 @@ void write_surfaces_vtp(const std::filesystem::path& path,
   out << "\n</DataArray>\n</CellData>\n<Points>\n"
       << "<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
   for (const auto& s : surfaces)
-    for (const Vec3& v : s.vertices) out << number(v.x()) << ' ' << number(v.y()) << ' ' << number(v.z()) << '\n';
-  out << "</DataArray>\n</Points>\n<Polys>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+    for (const Vec3& v : s.vertices)
+      out << number(v.x()) << ' ' << number(v.y()) << ' ' << number(v.z()) << '\n';
+  out << "</DataArray>\n</Points>\n<Polys>\n<DataArray type=\"Int64\" Name=\"connectivity\" "
+         "format=\"ascii\">\n";
   std::size_t base = 0;
   for (const auto& s : surfaces) {
-    for (const auto& t : s.triangles) out << base + t[0] << ' ' << base + t[1] << ' ' << base + t[2] << '\n';
+    for (const auto& t : s.triangles)
+      out << base + t[0] << ' ' << base + t[1] << ' ' << base + t[2] << '\n';
     base += s.vertices.size();
   }
   out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";

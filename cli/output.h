@@ -20,17 +20,17 @@ namespace droplet {
 // One row of series.csv. With no particle left, the means (temperatures, centroid, speed,
 // velocity) are NaN, written as `nan`; the counts and the kinetic energy are 0.
 struct FrameSummary {
-  double time = 0;               // s
+  double time = 0;  // s
   std::size_t particles = 0;
   std::size_t evaporated = 0;
   std::size_t left_domain = 0;
   double temp_mean = 0, temp_min = 0, temp_max = 0;  // degC
-  Vec3 centroid = Vec3::Zero();  // m
-  double speed_mean = 0;         // m/s, mean particle speed
-  Vec3 centroid_velocity = Vec3::Zero();  // m/s, mean particle velocity
-  std::size_t contact_particles = 0;  // touching a surface
-  std::size_t surface_particles = 0;  // N_i < N
-  double kinetic_energy = 0;     // J
+  Vec3 centroid = Vec3::Zero();                      // m
+  double speed_mean = 0;                             // m/s, mean particle speed
+  Vec3 centroid_velocity = Vec3::Zero();             // m/s, mean particle velocity
+  std::size_t contact_particles = 0;                 // touching a surface
+  std::size_t surface_particles = 0;                 // N_i < N
+  double kinetic_energy = 0;                         // J
   // Evaporation in physical time (docs/model.md §5b): the time the state stands for, the mass
   // gone as vapour, the rate of the last vapour solve (NaN without `evaporation_form:
   // diffusion`), and the mean temperature of the surface particles (N_i < N).

@@ -1,8 +1,8 @@
 #include "cli/render.h"
 
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -49,7 +49,9 @@ constexpr FieldInfo kFields[] = {
     {"id", "id"}};
 // clang-format on
 
-double finite_or_nan(double v) { return std::isfinite(v) ? v : std::numeric_limits<double>::quiet_NaN(); }
+double finite_or_nan(double v) {
+  return std::isfinite(v) ? v : std::numeric_limits<double>::quiet_NaN();
+}
 
 std::string frame_name(const char* prefix, int frame, const char* extension) {
   char text[64];
@@ -125,8 +127,8 @@ render::Camera camera_for(const ImageOptions& options, const Vec3& lo, const Vec
   // Padded by a few particle spacings: the spheres' own radius, and a little air around them.
   const Vec3 pad = Vec3::Constant(3.0 * spacing);
   const double aspect = static_cast<double>(options.width) / options.height;
-  render::Camera camera =
-      render::frame_box(lo - pad, hi + pad, render::default_view_direction(), options.fov_deg, aspect);
+  render::Camera camera = render::frame_box(lo - pad, hi + pad, render::default_view_direction(),
+                                            options.fov_deg, aspect);
   if (options.look_at) camera.look_at = *options.look_at;
   if (options.eye) {
     camera.eye = *options.eye;
@@ -256,21 +258,36 @@ std::vector<double> point_field(const Particles& p, const std::string& name) {
   std::vector<double> v(n);
   for (std::size_t i = 0; i < n; ++i) {
     double value = 0.0;
-    if (name == "temperature") value = p.temperature[i];
-    else if (name == "speed" || name == "velocity") value = p.velocity[i].norm();
-    else if (name == "velocity_x") value = p.velocity[i].x();
-    else if (name == "velocity_y") value = p.velocity[i].y();
-    else if (name == "velocity_z") value = p.velocity[i].z();
-    else if (name == "density") value = p.density[i];
-    else if (name == "pressure") value = p.pressure[i];
-    else if (name == "neighbour_count") value = p.neighbour_count[i];
-    else if (name == "wall_neighbours") value = p.wall_neighbours[i];
-    else if (name == "wall_distance") value = p.wall_distance[i];
-    else if (name == "wall_surface") value = p.wall_surface[i];
-    else if (name == "in_contact") value = p.in_contact[i];
-    else if (name == "tension") value = p.tension[i].norm();
-    else if (name == "drop_label") value = p.drop_label[i];
-    else if (name == "id") value = p.id[i];
+    if (name == "temperature")
+      value = p.temperature[i];
+    else if (name == "speed" || name == "velocity")
+      value = p.velocity[i].norm();
+    else if (name == "velocity_x")
+      value = p.velocity[i].x();
+    else if (name == "velocity_y")
+      value = p.velocity[i].y();
+    else if (name == "velocity_z")
+      value = p.velocity[i].z();
+    else if (name == "density")
+      value = p.density[i];
+    else if (name == "pressure")
+      value = p.pressure[i];
+    else if (name == "neighbour_count")
+      value = p.neighbour_count[i];
+    else if (name == "wall_neighbours")
+      value = p.wall_neighbours[i];
+    else if (name == "wall_distance")
+      value = p.wall_distance[i];
+    else if (name == "wall_surface")
+      value = p.wall_surface[i];
+    else if (name == "in_contact")
+      value = p.in_contact[i];
+    else if (name == "tension")
+      value = p.tension[i].norm();
+    else if (name == "drop_label")
+      value = p.drop_label[i];
+    else if (name == "id")
+      value = p.id[i];
     v[i] = finite_or_nan(value);
   }
   return v;
@@ -400,7 +417,8 @@ RenderReport render_output(const std::filesystem::path& dir, const RenderOptions
     remove_stale(dir / "povray", "frame_", ".pov");
     remove_stale(dir / "povray", "frame_", ".png");
   }
-  const std::optional<std::filesystem::path> povray = options.povray ? find_on_path("povray") : std::nullopt;
+  const std::optional<std::filesystem::path> povray =
+      options.povray ? find_on_path("povray") : std::nullopt;
 
   render::PictureSettings picture;
   picture.width = options.image.width;
@@ -450,12 +468,14 @@ RenderReport render_output(const std::filesystem::path& dir, const RenderOptions
           log.replace_extension(".log");
           // -D no display, +Q8 reflection and refraction without area lights or radiosity, no
           // anti-aliasing: a quick preview quality; edit the command for a final picture.
-          const int status = run_program(
-              {povray->string(), "-D", "+Q8", "-A", "+FN", "+W" + std::to_string(options.image.width),
-               "+H" + std::to_string(options.image.height), "+I" + pov.string(), "+O" + png.string()},
-              log);
-          if (status != 0) throw RenderError(pov.string() + ": povray failed (exit " +
-                                             std::to_string(status) + "); see " + log.string());
+          const int status = run_program({povray->string(), "-D", "+Q8", "-A", "+FN",
+                                          "+W" + std::to_string(options.image.width),
+                                          "+H" + std::to_string(options.image.height),
+                                          "+I" + pov.string(), "+O" + png.string()},
+                                         log);
+          if (status != 0)
+            throw RenderError(pov.string() + ": povray failed (exit " + std::to_string(status) +
+                              "); see " + log.string());
           std::filesystem::remove(log, error);
           report.written.push_back(png);
           report.povray_rendered = true;
@@ -498,9 +518,9 @@ RenderReport render_output(const std::filesystem::path& dir, const RenderOptions
     if (ffmpeg) {
       const std::filesystem::path log = dir / "movie.log";
       const int status =
-          run_program({ffmpeg->string(), "-y", "-loglevel", "error", "-framerate", format_number(fps),
-                       "-i", pattern, "-c:v", "libx264", "-pix_fmt", "yuv420p", "-vf",
-                       "pad=ceil(iw/2)*2:ceil(ih/2)*2", movie.string()},
+          run_program({ffmpeg->string(), "-y", "-loglevel", "error", "-framerate",
+                       format_number(fps), "-i", pattern, "-c:v", "libx264", "-pix_fmt", "yuv420p",
+                       "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", movie.string()},
                       log);
       if (status != 0)
         throw RenderError(movie.string() + ": ffmpeg failed (exit " + std::to_string(status) +
@@ -512,7 +532,8 @@ RenderReport render_output(const std::filesystem::path& dir, const RenderOptions
     } else {
       out << "ffmpeg is not installed, so no movie.mp4: install it (Debian: sudo apt-get install "
              "ffmpeg) and run this again, or join the images yourself:\n  ffmpeg -framerate "
-          << format_number(fps) << " -i " << pattern << " -pix_fmt yuv420p " << movie.string() << "\n";
+          << format_number(fps) << " -i " << pattern << " -pix_fmt yuv420p " << movie.string()
+          << "\n";
     }
   }
   return report;
@@ -590,7 +611,8 @@ std::vector<std::filesystem::path> plot_output(const std::filesystem::path& dir,
   particles.series.push_back(line("particles", time, t.column("particles"), 0));
   particles.series.push_back(line("evaporated", time, t.column("evaporated"), 1));
   render::PlotPanel volume{"Volume of the largest drop", "time (s)", "volume (mm^3)", {}};
-  volume.series.push_back(line("measured (engine/measure.h)", time, scaled(t.column("volume"), 1e9), 0));
+  volume.series.push_back(
+      line("measured (engine/measure.h)", time, scaled(t.column("volume"), 1e9), 0));
   std::error_code error;
   if (std::filesystem::exists(dir / "scene.yaml", error)) {
     try {  // particles x dx^3, all drops together: what the liquid's volume would be at rest
@@ -630,19 +652,25 @@ std::vector<std::filesystem::path> plot_output(const std::filesystem::path& dir,
     written.push_back(path);
   }
   out << "plotted " << t.rows.size() << " rows of " << (dir / "series.csv").string() << " to "
-      << (dir / "plots").string() << "/: particles_volume.png, temperature.png, "
+      << (dir / "plots").string()
+      << "/: particles_volume.png, temperature.png, "
          "contact_angles.png, speed.png\n";
   return written;
 }
 
 FrameImager::FrameImager(const scenes::Scene& scene, std::vector<collision::TriangleMesh> surfaces,
                          std::filesystem::path dir, ImageOptions options)
-    : surfaces_(std::move(surfaces)), dir_(std::move(dir)), options_(std::move(options)),
-      particle_spacing_(scene.model.fluid.particle_spacing), range_(options_.range) {
+    : surfaces_(std::move(surfaces)),
+      dir_(std::move(dir)),
+      options_(std::move(options)),
+      particle_spacing_(scene.model.fluid.particle_spacing),
+      range_(options_.range) {
   point_field_title(options_.color_by);  // an unknown field fails before the run starts
   if (!range_ && options_.color_by == "temperature") {
-    double lo = std::min(scene.model.heat.air_temperature, scene.model.heat.evaporation_temperature);
-    double hi = std::max(scene.model.heat.air_temperature, scene.model.heat.evaporation_temperature);
+    double lo =
+        std::min(scene.model.heat.air_temperature, scene.model.heat.evaporation_temperature);
+    double hi =
+        std::max(scene.model.heat.air_temperature, scene.model.heat.evaporation_temperature);
     for (const scenes::DropSpec& d : scene.drops) {
       lo = std::min(lo, d.temperature);
       hi = std::max(hi, d.temperature);

@@ -65,7 +65,7 @@ struct ImageOptions {
   // and look_at, when set, replaces the target.
   CameraMode camera_mode = CameraMode::follow;
   std::optional<render::Vec3> eye, look_at;
-  double fov_deg = 30.0;  // deg, vertical
+  double fov_deg = 30.0;                           // deg, vertical
   std::optional<std::pair<double, double>> range;  // colour bar; default: the data's
 };
 
@@ -78,10 +78,10 @@ struct RenderOptions {
 
 struct RenderReport {
   int frames = 0;
-  double value_min = 0, value_max = 0;  // the colour bar's range
-  std::vector<render::Camera> cameras;  // one per frame
+  double value_min = 0, value_max = 0;         // the colour bar's range
+  std::vector<render::Camera> cameras;         // one per frame
   std::vector<std::filesystem::path> written;  // every file, in order
-  std::vector<int> frames_without_water;  // no particles: no surfaces/water_NNNNN.ply
+  std::vector<int> frames_without_water;       // no particles: no surfaces/water_NNNNN.ply
   bool povray_rendered = false, movie_written = false;
 };
 

@@ -40,14 +40,17 @@ RenderCommands::RenderCommands(CLI::App& app, CLI::App& run) {
   render_->add_flag("--images", images_, "Pseudo-colour PNG per frame: images/frame_NNNNN.png");
   render_->add_flag("--surfaces", surfaces_,
                     "Water surface per frame (marching tetrahedra): surfaces/water_NNNNN.ply");
-  render_->add_flag("--povray", povray_,
-                    "POV-Ray scene per frame, povray/frame_NNNNN.pov, rendered when povray is installed");
+  render_->add_flag(
+      "--povray", povray_,
+      "POV-Ray scene per frame, povray/frame_NNNNN.pov, rendered when povray is installed");
   render_->add_flag("--movie", movie_, "Join the images into movie.mp4 (needs ffmpeg)");
-  render_->add_option("--frame-rate", frame_rate_,
-                      "With --movie: images per second (default: one per output interval, real "
-                      "time, at most 60)")
+  render_
+      ->add_option("--frame-rate", frame_rate_,
+                   "With --movie: images per second (default: one per output interval, real "
+                   "time, at most 60)")
       ->check(CLI::Range(0.1, 240.0));
-  render_->add_flag("--plots", plots_, "Also the plots of series.csv, as `droplet plot OUTDIR` makes them");
+  render_->add_flag("--plots", plots_,
+                    "Also the plots of series.csv, as `droplet plot OUTDIR` makes them");
   render_->add_option(
       "--color-by", color_by_,
       "Point field to colour by (default temperature; vector fields velocity, tension by "
@@ -57,11 +60,13 @@ RenderCommands::RenderCommands(CLI::App& app, CLI::App& run) {
       "--camera", eye_,
       "follow (default: each frame framed on the drops, distance smoothed over "
       "frames), fixed (one camera framing the whole run), or a position x,y,z in m");
-  render_->add_option("--look-at", look_at_, "Point looked at x,y,z in m (default: the drops' centre)");
+  render_->add_option("--look-at", look_at_,
+                      "Point looked at x,y,z in m (default: the drops' centre)");
   render_->add_option("--fov", fov_deg_, "Vertical field of view, deg (default 30)")
       ->check(CLI::Range(1.0, 170.0));
-  render_->add_option("--range", range_,
-                      "Colour bar LOW,HIGH in the field's unit (default: min and max over all frames)");
+  render_->add_option(
+      "--range", range_,
+      "Colour bar LOW,HIGH in the field's unit (default: min and max over all frames)");
 
   plot_ = app.add_subcommand("plot", "Plots of OUTDIR/series.csv: OUTDIR/plots/*.png");
   plot_->add_option("outdir", plot_dir_, "Output folder of a run (holds series.csv)")->required();

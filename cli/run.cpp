@@ -4,8 +4,8 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <cstdio>
 #include <csignal>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -66,8 +66,8 @@ class Progress {
 
 // Bounds on the work a scene asks for, checked before it is done: a run that would not end
 // (time.output_interval = 1e-300, fluid.sound_speed = 1e308) is refused, not left to hang.
-constexpr double kMaxFrames = 100000;          // frame_NNNNN.vtp has five digits
-constexpr double kMaxStepsPerFrame = 1e6;      // the default scene takes about 1000
+constexpr double kMaxFrames = 100000;      // frame_NNNNN.vtp has five digits
+constexpr double kMaxStepsPerFrame = 1e6;  // the default scene takes about 1000
 constexpr double kMaxSteps = 1e9;
 
 std::string source_of(const scenes::Scene& scene) {
@@ -80,8 +80,9 @@ void check_frame_count(const scenes::Scene& scene) {
   std::ostringstream text;
   text << source_of(scene) << ": time.output_interval = " << scene.time.output_interval
        << " s gives " << frames << " frames over time.end = " << scene.time.end << " s; at most "
-       << kMaxFrames << " frames are written; expected time.output_interval >= "
-       << scene.time.end / kMaxFrames << " s";
+       << kMaxFrames
+       << " frames are written; expected time.output_interval >= " << scene.time.end / kMaxFrames
+       << " s";
   throw scenes::SceneError(text.str());
 }
 
@@ -100,8 +101,8 @@ std::string describe_time_step(const Simulation& sim) {
       text << "fluid.sound_speed";
     } else {
       text << "fluid.sound_speed = 0: automatic, from |fluid.gravity| = " << m.fluid.gravity.norm()
-           << " m/s^2, model.tension_c = " << m.tension.c << " N, fluid.rest_density = "
-           << m.fluid.rest_density << " kg/m^3 and the drop size";
+           << " m/s^2, model.tension_c = " << m.tension.c
+           << " N, fluid.rest_density = " << m.fluid.rest_density << " kg/m^3 and the drop size";
     }
   };
   switch (choice.limit) {
@@ -121,7 +122,8 @@ std::string describe_time_step(const Simulation& sim) {
       sound();
       break;
     case TimeStepLimit::capillary:
-      text << "surface tension " << sim.surface_tension() << " N/m from model.tension_c = " << m.tension.c << " N";
+      text << "surface tension " << sim.surface_tension()
+           << " N/m from model.tension_c = " << m.tension.c << " N";
       break;
     case TimeStepLimit::maximum:
       text << "fluid.max_time_step = " << m.fluid.max_time_step << " s";
@@ -132,8 +134,8 @@ std::string describe_time_step(const Simulation& sim) {
 }
 
 void check_step_count(const scenes::Scene& scene, const Simulation& sim) {
-  const double dt = stable_time_step(sim.model(), sim.constants(), sim.particles(),
-                                     sim.capillary_time_step()).dt;
+  const double dt =
+      stable_time_step(sim.model(), sim.constants(), sim.particles(), sim.capillary_time_step()).dt;
   const double per_frame = std::min(scene.time.output_interval, scene.time.end) / dt;
   const double total = scene.time.end / dt;
   if (per_frame <= kMaxStepsPerFrame && total <= kMaxSteps) return;
@@ -177,7 +179,8 @@ class StopSignals {
   StopSignals& operator=(const StopSignals&) = delete;
 
  private:
-  struct sigaction old_int_ {}, old_term_ {};
+  struct sigaction old_int_ {
+  }, old_term_{};
 };
 
 // What run and resume share: from a built scene, an output and the loop's place to the end.
@@ -185,8 +188,14 @@ class RunLoop {
  public:
   RunLoop(const scenes::Scene& scene, BuiltScene& built, RunOutput& output, RunLoopState loop,
           const RunOptions& options, std::ostream& log)
-      : scene_(scene), built_(built), sim_(*built.simulation), output_(output), loop_(loop),
-        options_(options), log_(log), start_(std::chrono::steady_clock::now()) {
+      : scene_(scene),
+        built_(built),
+        sim_(*built.simulation),
+        output_(output),
+        loop_(loop),
+        options_(options),
+        log_(log),
+        start_(std::chrono::steady_clock::now()) {
     if (options.images) imager_.emplace(scene, built.surfaces, options.output_dir, *options.images);
   }
 
@@ -219,7 +228,8 @@ class RunLoop {
       loop_.last_step_written = false;
       if (++loop_.steps_since_frame > kMaxStepsPerFrame) {
         std::ostringstream text;
-        text << "the time step collapsed at t = " << sim_.time() << " s: " << loop_.steps_since_frame
+        text << "the time step collapsed at t = " << sim_.time()
+             << " s: " << loop_.steps_since_frame
              << " steps since the last frame (time.output_interval = " << time.output_interval
              << " s), the step now " << describe_time_step(sim_);
         throw SimulationError(text.str());
@@ -231,8 +241,10 @@ class RunLoop {
         loop_.steps_since_frame = 0;
         while (loop_.frame_index * time.output_interval <= sim_.time()) ++loop_.frame_index;
       }
-      if (time.checkpoint_interval > 0 && sim_.time() >= loop_.checkpoint_index * time.checkpoint_interval) {
-        while (loop_.checkpoint_index * time.checkpoint_interval <= sim_.time()) ++loop_.checkpoint_index;
+      if (time.checkpoint_interval > 0 &&
+          sim_.time() >= loop_.checkpoint_index * time.checkpoint_interval) {
+        while (loop_.checkpoint_index * time.checkpoint_interval <= sim_.time())
+          ++loop_.checkpoint_index;
         write_checkpoint_now();
       }
       if (g_stop_signal != 0) {
@@ -284,9 +296,10 @@ void describe_run(const scenes::Scene& scene, const BuiltScene& built, std::ostr
   const Simulation& sim = *built.simulation;
   describe_surfaces(built, scene, log);  // triangles, bounds, clean-up, warnings
   for (const std::string& warning : built.warnings) log << "warning: " << warning << "\n";
-  log << "particles: " << sim.particles().size() << ", spacing " << scene.model.fluid.particle_spacing
-      << " m, sound speed " << sim.constants().sound_speed << " m/s, neighbour threshold N = "
-      << sim.constants().neighbour_threshold << ", threads " << omp_get_max_threads() << "\n";
+  log << "particles: " << sim.particles().size() << ", spacing "
+      << scene.model.fluid.particle_spacing << " m, sound speed " << sim.constants().sound_speed
+      << " m/s, neighbour threshold N = " << sim.constants().neighbour_threshold << ", threads "
+      << omp_get_max_threads() << "\n";
   if (sim.surface_tension() > 0.0) {
     log << "tension: equivalent surface tension " << sim.surface_tension()
         << " N/m, capillary time-step limit " << sim.capillary_time_step() << " s\n";
@@ -305,8 +318,9 @@ std::string read_text_file(const std::filesystem::path& path) {
 Interrupted::Interrupted(int signal_number, double time, long steps)
     : std::runtime_error([&] {
         std::ostringstream text;
-        text << "stopped by " << (signal_number == SIGINT ? "SIGINT" : "SIGTERM") << " at t = " << time
-             << " s (step " << steps << ") after the step; checkpoint written";
+        text << "stopped by " << (signal_number == SIGINT ? "SIGINT" : "SIGTERM")
+             << " at t = " << time << " s (step " << steps
+             << ") after the step; checkpoint written";
         return text.str();
       }()),
       signal(signal_number) {}
@@ -348,16 +362,18 @@ RunResult resume_run(const std::vector<scenes::Override>& overrides, const RunOp
                           scene_file.string() + " -o NEW_FOLDER)");
   for (const scenes::Override& o : overrides)
     if (o.first != "time.end")
-      throw scenes::SceneError("--set " + o.first +
-                               ": resume changes only time.end (any other change would not continue "
-                               "the same run); start a new run for it");
+      throw scenes::SceneError(
+          "--set " + o.first +
+          ": resume changes only time.end (any other change would not continue "
+          "the same run); start a new run for it");
   scenes::Scene scene = scenes::parse_scene(checkpoint.scene_yaml, scene_file, overrides);
   if (scene.threads > 0) omp_set_num_threads(scene.threads);
   check_frame_count(scene);
 
   BuiltScene built = build_scene(scene, kSlopePlateCells, options.max_particles);
   if (surfaces_hash(built.surfaces) != checkpoint.surfaces_hash)
-    throw CheckpointError(file.string() + ": the surfaces built now differ from those of the run "
+    throw CheckpointError(file.string() +
+                          ": the surfaces built now differ from those of the run "
                           "(a mesh file changed since?); a resumed run needs the same ones");
   Simulation& sim = *built.simulation;
   try {

@@ -16,8 +16,8 @@ namespace droplet {
 
 struct RunOptions {
   std::filesystem::path output_dir;
-  bool progress = true;        // a progress line on stderr
-  bool overwrite = false;      // replace an earlier run in output_dir (else it is refused)
+  bool progress = true;           // a progress line on stderr
+  bool overwrite = false;         // replace an earlier run in output_dir (else it is refused)
   std::size_t max_particles = 0;  // refuse scenes seeding more (0: half the memory, cli/setup.h)
   std::optional<ImageOptions> images;  // a PNG of each frame as it is written (cli/render.h)
 };
@@ -25,14 +25,14 @@ struct RunOptions {
 struct RunResult {
   FrameSummary final_frame;
   long steps = 0;
-  long neighbour_builds = 0;   // times the neighbour lists were built (fluid.neighbour_skin)
+  long neighbour_builds = 0;  // times the neighbour lists were built (fluid.neighbour_skin)
   int frames = 0;
   double wall_seconds = 0;
   StageProfile profile;
   std::array<long, kTimeStepLimits> limit_counts{};  // steps set by each TimeStepLimit
-  DfsphCounts solver;          // the DFSPH solves (fluid.solver: dfsph)
-  int images = 0;              // PNGs written by RunOptions::images
-  double image_seconds = 0;    // wall time they took, s (included in wall_seconds)
+  DfsphCounts solver;                                // the DFSPH solves (fluid.solver: dfsph)
+  int images = 0;                                    // PNGs written by RunOptions::images
+  double image_seconds = 0;  // wall time they took, s (included in wall_seconds)
 };
 
 // SIGINT or SIGTERM stopped the run after a step; a checkpoint was written (exit code 130).

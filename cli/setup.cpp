@@ -28,8 +28,8 @@ collision::ImportedMesh import_surface(const scenes::SurfaceSpec& spec, int slop
   }
   collision::MeshImportOptions options;
   options.scale = spec.scale;
-  options.up_axis = spec.up_axis == scenes::SurfaceSpec::UpAxis::y ? collision::UpAxis::y
-                                                                   : collision::UpAxis::z;
+  options.up_axis =
+      spec.up_axis == scenes::SurfaceSpec::UpAxis::y ? collision::UpAxis::y : collision::UpAxis::z;
   options.parts = spec.parts;
   options.materials = spec.materials;
   collision::ImportedMesh imported = collision::import_mesh(spec.mesh, options);
@@ -72,7 +72,8 @@ collision::TriangleMesh material_subset(const collision::TriangleMesh& mesh,
 }
 
 // The report of a subset: its own edges and triangle counts, the import's clean-up counts.
-collision::MeshReport subset_report(const collision::TriangleMesh& subset, const collision::MeshReport& whole) {
+collision::MeshReport subset_report(const collision::TriangleMesh& subset,
+                                    const collision::MeshReport& whole) {
   collision::MeshReport r = collision::analyse_mesh(subset);
   r.welded = whole.welded;
   r.dropped = whole.dropped;
@@ -104,33 +105,39 @@ double estimated_particles(const scenes::Scene& scene) {
 std::size_t default_max_particles() {
   const double memory = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGESIZE));
   const double fit = 0.5 * memory / kBytesPerParticle;
-  return static_cast<std::size_t>(std::clamp(fit, 1e4, double(std::numeric_limits<std::int32_t>::max())));
+  return static_cast<std::size_t>(
+      std::clamp(fit, 1e4, double(std::numeric_limits<std::int32_t>::max())));
 }
 
 namespace {
 
 void check_particle_budget(const scenes::Scene& scene, std::size_t max_particles) {
-  const double limit = double(max_particles > 0 ? std::min<std::size_t>(max_particles, std::numeric_limits<std::int32_t>::max())
-                                                : default_max_particles());
+  const double limit =
+      double(max_particles > 0
+                 ? std::min<std::size_t>(max_particles, std::numeric_limits<std::int32_t>::max())
+                 : default_max_particles());
   const double count = estimated_particles(scene);
   if (count <= limit) return;
   std::ostringstream text;
   text.precision(3);
   text << (scene.source.empty() ? std::string("<default scene>") : scene.source.string())
-       << ": drops would seed about " << count << " particles at fluid.particle_spacing = "
-       << scene.model.fluid.particle_spacing << " m (";
+       << ": drops would seed about " << count
+       << " particles at fluid.particle_spacing = " << scene.model.fluid.particle_spacing << " m (";
   for (std::size_t i = 0; i < scene.drops.size(); ++i) {
     const scenes::DropSpec& d = scene.drops[i];
     text << (i ? ", " : "") << "drops[" << i << "].";
     if (d.shape == scenes::DropSpec::Shape::sphere) {
       text << "radius = " << d.radius << " m";
     } else {
-      text << "size = [" << d.box_size.x() << ", " << d.box_size.y() << ", " << d.box_size.z() << "] m";
+      text << "size = [" << d.box_size.x() << ", " << d.box_size.y() << ", " << d.box_size.z()
+           << "] m";
     }
   }
   text << "), about " << count * kBytesPerParticle / 1e9 << " GB; the limit is " << limit
-       << " particles (" << (max_particles > 0 ? "--max-particles" : "half of this machine's memory")
-       << (max_particles > 0 && max_particles > std::size_t(std::numeric_limits<std::int32_t>::max())
+       << " particles ("
+       << (max_particles > 0 ? "--max-particles" : "half of this machine's memory")
+       << (max_particles > 0 &&
+                   max_particles > std::size_t(std::numeric_limits<std::int32_t>::max())
                ? ", at most 2^31 - 1"
                : "")
        << "); expected a larger fluid.particle_spacing or smaller drops, or --max-particles N to "
@@ -179,8 +186,8 @@ std::vector<std::string> seeding_warnings(std::size_t drop, const SeedingCheck& 
                       "(its position, along the surface's normal)");
     }
     if (check.into[s] > 0) {
-      lines.push_back(where + std::to_string(check.into[s]) + " of " +
-                      std::to_string(check.sites) + " lattice sites left out: " + surface +
+      lines.push_back(where + std::to_string(check.into[s]) + " of " + std::to_string(check.sites) +
+                      " lattice sites left out: " + surface +
                       " cuts the drop (inside it or closer than dx/2); move the drop clear of it");
     }
   }
@@ -192,8 +199,8 @@ BuiltScene build_scene(const scenes::Scene& scene, int slope_cells, std::size_t 
   BuiltScene built;
   Model model = scene.model;  // model.surfaces: one per built surface (material overrides split)
   model.surfaces.clear();
-  auto add = [&](collision::TriangleMesh mesh, collision::MeshReport report, const SurfaceMaterial& material,
-                 std::size_t spec) {
+  auto add = [&](collision::TriangleMesh mesh, collision::MeshReport report,
+                 const SurfaceMaterial& material, std::size_t spec) {
     built.surfaces.push_back(std::move(mesh));
     built.reports.push_back(std::move(report));
     built.surface_spec.push_back(spec);
@@ -202,8 +209,9 @@ BuiltScene build_scene(const scenes::Scene& scene, int slope_cells, std::size_t 
   for (std::size_t i = 0; i < scene.surfaces.size(); ++i) {
     const scenes::SurfaceSpec& spec = scene.surfaces[i];
     // Mesh errors name the file; these add the scene and the field they came from.
-    const std::string where = (scene.source.empty() ? std::string("<default scene>") : scene.source.string()) +
-                              ": surfaces[" + std::to_string(i) + "].";
+    const std::string where =
+        (scene.source.empty() ? std::string("<default scene>") : scene.source.string()) +
+        ": surfaces[" + std::to_string(i) + "].";
     try {
       collision::ImportedMesh imported = import_surface(spec, slope_cells);
       // After the surface's own rotation and position (a slope's length, a far position).
@@ -227,9 +235,10 @@ BuiltScene build_scene(const scenes::Scene& scene, int slope_cells, std::size_t 
         if (std::find(names.begin(), names.end(), o.name) == names.end()) {
           std::string list;
           for (const std::string& n : names)
-            if (list.find("\"" + n + "\"") == std::string::npos) list += (list.empty() ? "\"" : ", \"") + n + "\"";
-          throw collision::MeshSelectionError(spec.mesh.string() + ": has no material named \"" + o.name +
-                                                  "\"; expected one of: " + list,
+            if (list.find("\"" + n + "\"") == std::string::npos)
+              list += (list.empty() ? "\"" : ", \"") + n + "\"";
+          throw collision::MeshSelectionError(spec.mesh.string() + ": has no material named \"" +
+                                                  o.name + "\"; expected one of: " + list,
                                               "material_overrides");
         }
         overridden.push_back(o.name);
@@ -238,18 +247,21 @@ BuiltScene build_scene(const scenes::Scene& scene, int slope_cells, std::size_t 
         return std::find(overridden.begin(), overridden.end(), m) != overridden.end();
       };
       collision::TriangleMesh rest = material_subset(
-          imported.mesh, [&](const std::string& m) { return !is_overridden(m); }, imported.mesh.name);
+          imported.mesh, [&](const std::string& m) { return !is_overridden(m); },
+          imported.mesh.name);
       if (!rest.triangles.empty()) {
         collision::MeshReport r = subset_report(rest, imported.report);
         add(std::move(rest), std::move(r), spec.material, i);
       }
       for (const auto& o : spec.material_overrides) {
         collision::TriangleMesh part = material_subset(
-            imported.mesh, [&](const std::string& m) { return m == o.name; }, imported.mesh.name + ":" + o.name);
+            imported.mesh, [&](const std::string& m) { return m == o.name; },
+            imported.mesh.name + ":" + o.name);
         if (part.triangles.empty()) {
-          throw collision::MeshSelectionError(spec.mesh.string() + ": material \"" + o.name +
-                                                  "\" has no triangles among the selected parts / materials",
-                                              "material_overrides");
+          throw collision::MeshSelectionError(
+              spec.mesh.string() + ": material \"" + o.name +
+                  "\" has no triangles among the selected parts / materials",
+              "material_overrides");
         }
         collision::MeshReport r = subset_report(part, imported.report);
         add(std::move(part), std::move(r), o.material, i);
@@ -277,8 +289,8 @@ BuiltScene build_scene(const scenes::Scene& scene, int slope_cells, std::size_t 
     std::size_t added = 0;
     // Seeded at least the contact radius clear of every surface.
     if (drop.shape == scenes::DropSpec::Shape::sphere) {
-      added = seed_sphere(drop.position, drop.radius, dx, drop.velocity, drop.temperature,
-                          mass, solids.get(), 0.5 * dx, particles);
+      added = seed_sphere(drop.position, drop.radius, dx, drop.velocity, drop.temperature, mass,
+                          solids.get(), 0.5 * dx, particles);
       largest = std::max(largest, 2.0 * drop.radius);
     } else {
       added = seed_box(drop.position, drop.box_size, dx, drop.velocity, drop.temperature, mass,

@@ -30,8 +30,8 @@ struct BuiltScene {
 // the drop); `behind` particles were seeded on the back side of an open surface (its normal
 // points away from them: under the plate instead of on it).
 struct SeedingCheck {
-  std::size_t sites = 0;       // lattice sites of the drop, with no surface
-  std::size_t seeded = 0;      // particles placed
+  std::size_t sites = 0;                  // lattice sites of the drop, with no surface
+  std::size_t seeded = 0;                 // particles placed
   std::vector<std::size_t> into, behind;  // per built surface
 };
 
@@ -72,7 +72,7 @@ BuiltScene build_scene(const scenes::Scene& scene, int slope_cells = kSlopePlate
 // A mesh error is a collision::MeshError naming the file (a MeshSelectionError for parts /
 // materials the file does not have).
 collision::ImportedMesh import_surface(const scenes::SurfaceSpec& spec,
-                                      int slope_cells = kSlopePlateCells);
+                                       int slope_cells = kSlopePlateCells);
 collision::TriangleMesh build_surface(const scenes::SurfaceSpec& spec,
                                       int slope_cells = kSlopePlateCells);
 

@@ -44,12 +44,12 @@ double bullet_scale(const TriangleMesh& mesh) {
 struct BulletSurface {
   std::unique_ptr<btTriangleIndexVertexArray> arrays;  // destroyed after the shape
   std::unique_ptr<btBvhTriangleMeshShape> shape;
-  const btOptimizedBvh* bvh = nullptr;  // the shape's tree, queried directly for leaf indices
+  const btOptimizedBvh* bvh = nullptr;       // the shape's tree, queried directly for leaf indices
   const btQuantizedBvhNode* root = nullptr;  // its nodes, walked directly by the nearest search
-  btVector3 quantized_origin, quantum;  // a quantized box corner q is at origin + q * quantum
-  std::vector<int> part_offset;  // first triangle of each part
-  double scale = 1;              // mesh coordinates -> shape coordinates
-  btVector3 box_min, box_max;    // the shape's bounds, in shape coordinates
+  btVector3 quantized_origin, quantum;       // a quantized box corner q is at origin + q * quantum
+  std::vector<int> part_offset;              // first triangle of each part
+  double scale = 1;                          // mesh coordinates -> shape coordinates
+  btVector3 box_min, box_max;                // the shape's bounds, in shape coordinates
 
   explicit BulletSurface(const TriangleMesh& mesh) {
     static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Eigen::Vector3i) == 3 * sizeof(int));
@@ -74,7 +74,8 @@ struct BulletSurface {
     }
     scale = bullet_scale(mesh);
     arrays->setScaling(btVector3(scale, scale, scale));
-    shape = std::make_unique<btBvhTriangleMeshShape>(arrays.get(), /*useQuantizedAabbCompression=*/true);
+    shape = std::make_unique<btBvhTriangleMeshShape>(arrays.get(),
+                                                     /*useQuantizedAabbCompression=*/true);
     // The default (stackless) walk records its longest walk in a global int of Bullet's, a data
     // race between threads querying at once; the recursive walk writes nothing shared and visits
     // the leaves in the same order.
@@ -114,7 +115,8 @@ class BulletBackend final : public ContactBackend {
     }
     // After every surface is in place: Bullet keeps pointers into the mesh arrays.
     bullet_.reserve(surfaces_.size());
-    for (const SurfaceGeometry& s : surfaces_) bullet_.push_back(std::make_unique<BulletSurface>(s.mesh));
+    for (const SurfaceGeometry& s : surfaces_)
+      bullet_.push_back(std::make_unique<BulletSurface>(s.mesh));
   }
 
   SurfaceProbe probe(const Vec3& point, double range) const override {
@@ -122,8 +124,9 @@ class BulletBackend final : public ContactBackend {
     if (!(range > 0)) return nearest.result();  // as FCL: nothing lies within such a range
     // Beyond the range or the nearest triangle so far, no triangle is one `offer` would keep.
     const double margin = kMargin * range;
-    for_each_within(point, [&] { return std::min(range, nearest.distance()) + margin; },
-                    [&](int surface, int triangle) { nearest.offer(surface, triangle); });
+    for_each_within(
+        point, [&] { return std::min(range, nearest.distance()) + margin; },
+        [&](int surface, int triangle) { nearest.offer(surface, triangle); });
     return nearest.result();
   }
 
@@ -137,12 +140,14 @@ class BulletBackend final : public ContactBackend {
   void find_candidates(const Vec3& point, double radius, TriangleCandidates& out) const override {
     out.count = 0;
     if (!(radius > 0)) return;  // as FCL: nothing lies within a radius that is not positive
-    for_each_within(point, [&] { return radius * (1 + kMargin); }, [&](int surface, int triangle) {
-      if (out.count < 0) return;
-      // Only the triangles the sphere itself touches, as FCL reports them.
-      const Vec3 closest = surfaces_[surface].closest_point(triangle, point).point;
-      if ((point - closest).norm() <= radius) detail::add_candidate(out, surface, triangle);
-    });
+    for_each_within(
+        point, [&] { return radius * (1 + kMargin); },
+        [&](int surface, int triangle) {
+          if (out.count < 0) return;
+          // Only the triangles the sphere itself touches, as FCL reports them.
+          const Vec3 closest = surfaces_[surface].closest_point(triangle, point).point;
+          if ((point - closest).norm() <= radius) detail::add_candidate(out, surface, triangle);
+        });
   }
 
   SurfaceProbe probe_candidates(const Vec3& point, double range,
@@ -171,15 +176,18 @@ class BulletBackend final : public ContactBackend {
  private:
   // As probe, and keeps in the overflowed list `out` the triangles nearest to `point`, looked
   // for out to `beyond` (>= range), with `anchor` moved to `point`.
-  SurfaceProbe probe_keeping(const Vec3& point, double range, double beyond, TriangleCandidates& out,
-                             Vec3& anchor) const {
+  SurfaceProbe probe_keeping(const Vec3& point, double range, double beyond,
+                             TriangleCandidates& out, Vec3& anchor) const {
     NearestTriangle nearest(surfaces_, point, range);
     detail::NearestFew few;
     if (range > 0) {
       // As probe, but out to the triangle after the ones kept, which holds the nearest too.
       const double margin = kMargin * range;
-      for_each_within(point, [&] { return std::min(beyond, few.next()) + margin; },
-                      [&](int surface, int triangle) { few.add(nearest.offer(surface, triangle), surface, triangle); });
+      for_each_within(
+          point, [&] { return std::min(beyond, few.next()) + margin; },
+          [&](int surface, int triangle) {
+            few.add(nearest.offer(surface, triangle), surface, triangle);
+          });
     }
     few.store(point, range > 0 ? beyond : 0, out, anchor);
     return nearest.result();
@@ -197,7 +205,8 @@ class BulletBackend final : public ContactBackend {
   void for_each_within(const Vec3& point, Limit&& limit, F&& f) const {
     for (std::size_t si = 0; si < bullet_.size(); ++si) {
       const BulletSurface& b = *bullet_[si];
-      const btVector3 p = (btVector3(point.x(), point.y(), point.z()) * b.scale - b.quantized_origin) / b.quantum;
+      const btVector3 p =
+          (btVector3(point.x(), point.y(), point.z()) * b.scale - b.quantized_origin) / b.quantum;
       auto limit2 = [&] {
         const double l = limit() * b.scale;
         return l * l;
@@ -211,8 +220,8 @@ class BulletBackend final : public ContactBackend {
   // sqrt(limit2()) of `point` (in quanta, see box_distance2), nearer child first so that a
   // shrinking limit shrinks early. The caller has checked the node's own box.
   template <typename Limit, typename Leaf>
-  static void walk_nearest(const BulletSurface& b, const btQuantizedBvhNode* node, const btVector3& point,
-                           Limit& limit2, Leaf& leaf) {
+  static void walk_nearest(const BulletSurface& b, const btQuantizedBvhNode* node,
+                           const btVector3& point, Limit& limit2, Leaf& leaf) {
     if (node->isLeafNode()) {
       leaf(node->getPartId(), node->getTriangleIndex());
       return;
@@ -220,7 +229,8 @@ class BulletBackend final : public ContactBackend {
     // Bullet's layout: the left child follows its parent, the right one follows the left subtree.
     const btQuantizedBvhNode* near = node + 1;
     const btQuantizedBvhNode* far = near->isLeafNode() ? near + 1 : near + near->getEscapeIndex();
-    double near_distance = box_distance2(b, *near, point), far_distance = box_distance2(b, *far, point);
+    double near_distance = box_distance2(b, *near, point),
+           far_distance = box_distance2(b, *far, point);
     if (far_distance < near_distance) {
       std::swap(near, far);
       std::swap(near_distance, far_distance);
@@ -232,7 +242,8 @@ class BulletBackend final : public ContactBackend {
 
   // The squared distance from a point to the box of `node`, in shape coordinates; `point` is
   // in quanta (BulletSurface::quantized_origin, quantum), as the box is.
-  static double box_distance2(const BulletSurface& b, const btQuantizedBvhNode& node, const btVector3& point) {
+  static double box_distance2(const BulletSurface& b, const btQuantizedBvhNode& node,
+                              const btVector3& point) {
     double sum = 0;
     for (int k = 0; k < 3; ++k) {
       const double lo = node.m_quantizedAabbMin[k], hi = node.m_quantizedAabbMax[k];
@@ -261,7 +272,7 @@ class BulletBackend final : public ContactBackend {
 
   std::vector<SurfaceGeometry> surfaces_;
   std::vector<std::unique_ptr<BulletSurface>> bullet_;  // one per surface
-  bool open_ = false;  // some surface is open
+  bool open_ = false;                                   // some surface is open
 };
 
 }  // namespace

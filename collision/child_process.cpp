@@ -36,13 +36,15 @@ std::string signal_name(int signal) {
 ChildOutcome run_in_child(const std::function<void(int fd)>& work, double timeout_seconds) {
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0)
-    throw std::runtime_error(std::string("cannot create a pipe for the importer: ") + std::strerror(errno));
+    throw std::runtime_error(std::string("cannot create a pipe for the importer: ") +
+                             std::strerror(errno));
   const pid_t pid = ::fork();
   if (pid < 0) {
     const int err = errno;
     ::close(fds[0]);
     ::close(fds[1]);
-    throw std::runtime_error(std::string("cannot start the importer process: ") + std::strerror(err));
+    throw std::runtime_error(std::string("cannot start the importer process: ") +
+                             std::strerror(err));
   }
   if (pid == 0) {
     ::close(fds[0]);
@@ -61,7 +63,8 @@ ChildOutcome run_in_child(const std::function<void(int fd)>& work, double timeou
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                            std::chrono::duration<double>(timeout_seconds));
   auto left_ms = [&] {
-    const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
+    const auto ms =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
     return ms > 0 ? static_cast<int>(std::min<long long>(ms, 1000)) : 0;
   };
   ChildOutcome out;

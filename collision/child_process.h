@@ -11,8 +11,8 @@ namespace droplet::collision {
 struct ChildOutcome {
   enum class End { exited, signalled, timed_out };
   End end = End::exited;
-  int code = 0;       // exit status (exited) or signal number (signalled)
-  std::string data;   // everything the child wrote to its pipe before it ended
+  int code = 0;      // exit status (exited) or signal number (signalled)
+  std::string data;  // everything the child wrote to its pipe before it ended
 };
 
 // Forks; the child calls work(fd) with the write end of a pipe and then _exit(0) (_exit(2)

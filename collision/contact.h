@@ -45,7 +45,7 @@ inline SurfaceProbe seen_from(const SurfaceProbe& probe, const Vec3& point, cons
 
 // Where a straight step first goes through an open surface (the swept test of the engine).
 struct SegmentCrossing {
-  int surface = -1;            // -1: the segment goes through no open surface
+  int surface = -1;  // -1: the segment goes through no open surface
   int triangle = -1;
   double fraction = 1;         // where along from -> to the crossing is, in (0, 1]
   Vec3 normal = Vec3::Zero();  // unit face normal of that triangle, towards `from`'s side

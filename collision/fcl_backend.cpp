@@ -1,5 +1,5 @@
-#include <algorithm>
 #include <fcl/fcl.h>
+#include <algorithm>
 #include <memory>
 #include <utility>
 
@@ -60,8 +60,9 @@ class FclBackend final : public ContactBackend {
     // One more than fits is enough to know the list overflowed; FCL stops there. It reports in
     // traversal order, so the first kCapacity are the ones a longer search would list first.
     for (std::size_t si = 0; si < bvhs_.size() && out.count >= 0; ++si)
-      for_each_triangle_near_in(si, point, radius, TriangleCandidates::kCapacity + 1 - out.count,
-                                [&](int surface, int triangle) { detail::add_candidate(out, surface, triangle); });
+      for_each_triangle_near_in(
+          si, point, radius, TriangleCandidates::kCapacity + 1 - out.count,
+          [&](int surface, int triangle) { detail::add_candidate(out, surface, triangle); });
   }
 
   SurfaceProbe probe_candidates(const Vec3& point, double range,
@@ -92,8 +93,8 @@ class FclBackend final : public ContactBackend {
  private:
   // As probe, and keeps in the overflowed list `out` the triangles nearest to `point`, looked
   // for out to `beyond` (>= range), with `anchor` moved to `point`.
-  SurfaceProbe probe_keeping(const Vec3& point, double range, double beyond, TriangleCandidates& out,
-                             Vec3& anchor) const {
+  SurfaceProbe probe_keeping(const Vec3& point, double range, double beyond,
+                             TriangleCandidates& out, Vec3& anchor) const {
     NearestTriangle nearest(surfaces_, point, range);
     detail::NearestFew few;
     // Every triangle FCL leaves out is farther than `beyond`.
@@ -108,14 +109,16 @@ class FclBackend final : public ContactBackend {
   // Calls f(surface, triangle) for every triangle FCL finds touching a sphere of `radius`
   // (at most `max_triangles` per surface).
   template <typename F>
-  void for_each_triangle_near(const Vec3& point, double radius, std::size_t max_triangles, F&& f) const {
-    for (std::size_t si = 0; si < bvhs_.size(); ++si) for_each_triangle_near_in(si, point, radius, max_triangles, f);
+  void for_each_triangle_near(const Vec3& point, double radius, std::size_t max_triangles,
+                              F&& f) const {
+    for (std::size_t si = 0; si < bvhs_.size(); ++si)
+      for_each_triangle_near_in(si, point, radius, max_triangles, f);
   }
 
   // The same on one surface.
   template <typename F>
-  void for_each_triangle_near_in(std::size_t si, const Vec3& point, double radius, std::size_t max_triangles,
-                                 F&& f) const {
+  void for_each_triangle_near_in(std::size_t si, const Vec3& point, double radius,
+                                 std::size_t max_triangles, F&& f) const {
     // FCL cannot build a sphere of no size, and nothing lies within a radius that is not positive.
     if (!(radius > 0)) return;
     const fcl::Sphered sphere(radius);
@@ -135,7 +138,7 @@ class FclBackend final : public ContactBackend {
 
   std::vector<SurfaceGeometry> surfaces_;
   std::vector<std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>>> bvhs_;  // one per surface
-  bool open_ = false;  // some surface is open
+  bool open_ = false;                                               // some surface is open
 };
 
 }  // namespace

@@ -2,21 +2,21 @@
 // assimp segfaults or aborts on some malformed files, and a user's file must never crash the
 // program. The child flattens the node hierarchy and sends the triangles back through a pipe;
 // this process checks what comes back and never holds any assimp state.
+#include <assimp/material.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <assimp/Importer.hpp>
-#include <assimp/material.h>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <bit>
 #include <limits>
-#include <unordered_map>
 #include <sstream>
 #include <string>
+#include <unordered_map>
 
 #include "collision/child_process.h"
 #include "collision/mesh_io_detail.h"
@@ -82,9 +82,9 @@ struct Decoder {
 
 // What the child read, flattened into one soup of world-space vertices.
 struct RawScene {
-  std::vector<std::string> part_names;      // per assimp mesh (aiScene::mMeshes order)
-  std::vector<std::string> material_names;  // per assimp mesh: its material's name
-  std::vector<Vec3> vertices;               // file units, node transforms applied
+  std::vector<std::string> part_names;                  // per assimp mesh (aiScene::mMeshes order)
+  std::vector<std::string> material_names;              // per assimp mesh: its material's name
+  std::vector<Vec3> vertices;                           // file units, node transforms applied
   std::vector<std::array<std::uint32_t, 4>> triangles;  // a, b, c, part
 };
 
@@ -109,7 +109,8 @@ struct Flattener {
       const aiVector3D& v = m.mVertices[i];
       const Vec3 w = (to_world * Vec3(v.x, v.y, v.z).homogeneous()).head<3>();
       if (!w.allFinite() && error.empty())
-        error = "node '" + std::string(node.mName.C_Str()) + "' moves a vertex to a non-finite coordinate";
+        error = "node '" + std::string(node.mName.C_Str()) +
+                "' moves a vertex to a non-finite coordinate";
       raw.vertices.push_back(w);
     }
     // A mirroring transform turns the winding, and with it the front side, inside out.
@@ -117,7 +118,8 @@ struct Flattener {
     for (unsigned f = 0; f < m.mNumFaces; ++f) {
       const aiFace& face = m.mFaces[f];
       if (face.mNumIndices != 3) continue;  // points and lines are not surfaces
-      const std::uint32_t a = base + face.mIndices[0], b = base + face.mIndices[1], c = base + face.mIndices[2];
+      const std::uint32_t a = base + face.mIndices[0], b = base + face.mIndices[1],
+                          c = base + face.mIndices[2];
       raw.triangles.push_back({a, mirrored ? c : b, mirrored ? b : c, part});
     }
   }
@@ -185,7 +187,8 @@ std::string import_in_child(const std::string& path) {
     e.put(v.z());
   }
   e.put(std::uint64_t(flat.raw.triangles.size()));
-  for (const auto& t : flat.raw.triangles) e.out.append(reinterpret_cast<const char*>(t.data()), 16);
+  for (const auto& t : flat.raw.triangles)
+    e.out.append(reinterpret_cast<const char*>(t.data()), 16);
   e.put(kEnd);
   return e.out;
 }
@@ -272,13 +275,14 @@ RawScene import_raw(const std::filesystem::path& path, double timeout_seconds) {
       fail(where, "the importer (assimp) did not finish within " + seconds.str() +
                       " s and was stopped; the file is malformed or far too large");
     case ChildOutcome::End::signalled:
-      fail(where, "the importer (assimp) crashed (" + signal_name(child.code) + ") reading " + where +
-                      "; the file is malformed or uses something assimp cannot read");
+      fail(where, "the importer (assimp) crashed (" + signal_name(child.code) + ") reading " +
+                      where + "; the file is malformed or uses something assimp cannot read");
     case ChildOutcome::End::exited:
       break;
   }
   if (child.code != 0)
-    fail(where, "the importer (assimp) exited with code " + std::to_string(child.code) + " reading it");
+    fail(where,
+         "the importer (assimp) exited with code " + std::to_string(child.code) + " reading it");
   return decode(where, child.data);
 }
 
@@ -303,7 +307,8 @@ class Welder {
       for (int dy = -1; dy <= 1; ++dy)
         for (int dz = -1; dz <= 1; ++dz) {
           if (dx == 0 && dy == 0 && dz == 0) continue;
-          if (const int found = find_in({k[0] + dx, k[1] + dy, k[2] + dz}, v); found >= 0) return found;
+          if (const int found = find_in({k[0] + dx, k[1] + dy, k[2] + dz}, v); found >= 0)
+            return found;
         }
     const int index = int(points_.size());
     points_.push_back(v);
@@ -379,7 +384,8 @@ MeshReport analyse_mesh(const TriangleMesh& mesh) {
   // Boundary loops: connected groups of boundary edges (union-find over their vertices).
   std::vector<int> parent(mesh.vertices.size(), -1);
   auto root = [&parent](int v) {
-    while (parent[std::size_t(v)] != v) v = parent[std::size_t(v)] = parent[std::size_t(parent[std::size_t(v)])];
+    while (parent[std::size_t(v)] != v)
+      v = parent[std::size_t(v)] = parent[std::size_t(parent[std::size_t(v)])];
     return v;
   };
   for (std::size_t i = 0; i < edges.size();) {
@@ -405,7 +411,8 @@ MeshReport analyse_mesh(const TriangleMesh& mesh) {
 
 namespace {
 
-ImportedMesh finish_import(RawScene raw, const std::string& where, const MeshImportOptions& options);
+ImportedMesh finish_import(RawScene raw, const std::string& where,
+                           const MeshImportOptions& options);
 
 }  // namespace
 
@@ -419,14 +426,16 @@ std::string detail::import_message_in_process(const std::filesystem::path& path)
 }
 
 ImportedMesh import_mesh(const std::filesystem::path& path, const MeshImportOptions& options) {
-  ImportedMesh out = finish_import(import_raw(path, options.timeout_seconds), path.string(), options);
+  ImportedMesh out =
+      finish_import(import_raw(path, options.timeout_seconds), path.string(), options);
   out.mesh.name = path.stem().string();
   return out;
 }
 
 namespace {
 
-ImportedMesh finish_import(RawScene raw, const std::string& where, const MeshImportOptions& options) {
+ImportedMesh finish_import(RawScene raw, const std::string& where,
+                           const MeshImportOptions& options) {
   if (!(options.scale > 0) || !std::isfinite(options.scale))
     fail(where, "the scale must be a positive finite number");
 
@@ -441,8 +450,8 @@ ImportedMesh finish_import(RawScene raw, const std::string& where, const MeshImp
         std::vector<std::string> unique;
         for (const std::string& h : have)
           if (std::find(unique.begin(), unique.end(), h) == unique.end()) unique.push_back(h);
-        throw MeshSelectionError(where + ": has no " + what + " named \"" + w + "\"; expected one of: " +
-                                     quoted_list(unique),
+        throw MeshSelectionError(where + ": has no " + what + " named \"" + w +
+                                     "\"; expected one of: " + quoted_list(unique),
                                  field);
       }
     }
@@ -454,7 +463,8 @@ ImportedMesh finish_import(RawScene raw, const std::string& where, const MeshImp
 
   // To metres and z up.
   Eigen::Matrix3d to_ours = options.scale * Eigen::Matrix3d::Identity();
-  if (options.up_axis == UpAxis::y) to_ours = options.scale * Eigen::Matrix3d{{1, 0, 0}, {0, 0, -1}, {0, 1, 0}};
+  if (options.up_axis == UpAxis::y)
+    to_ours = options.scale * Eigen::Matrix3d{{1, 0, 0}, {0, 0, -1}, {0, 1, 0}};
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   std::vector<bool> used(raw.vertices.size(), false);
   for (const auto& t : raw.triangles) {
@@ -478,7 +488,8 @@ ImportedMesh finish_import(RawScene raw, const std::string& where, const MeshImp
   // Cells of the tolerance must be countable in 62 bits for every vertex (the cast of a larger
   // cell index to an integer is undefined): a mesh far smaller than its distance from the
   // origin has nothing to weld within round-off, so it is welded exactly (found by fuzz_mesh).
-  const double reach = std::isfinite(lo.x()) ? std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff()) : 0.0;
+  const double reach =
+      std::isfinite(lo.x()) ? std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff()) : 0.0;
   if (!(reach / report.weld_tolerance < 0x1p62)) report.weld_tolerance = 0.0;
 
   // Weld the used vertices, then drop triangles without area.
@@ -499,7 +510,8 @@ ImportedMesh finish_import(RawScene raw, const std::string& where, const MeshImp
     const Vec3& a = points[std::size_t(ia)];
     const Vec3& b = points[std::size_t(ib)];
     const Vec3& c = points[std::size_t(ic)];
-    const double longest = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+    const double longest =
+        std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
     // Twice the area against the longest edge squared: zero-area and needle triangles whose
     // height is below round-off of the coordinates have no usable normal.
     if (ia == ib || ib == ic || ic == ia || !((b - a).cross(c - a).norm() > 1e-12 * longest)) {
@@ -520,8 +532,10 @@ ImportedMesh finish_import(RawScene raw, const std::string& where, const MeshImp
   }
   if (mesh.triangles.empty()) {
     std::string why = "contains no triangles";
-    if (report.dropped > 0) why += " (" + std::to_string(report.dropped) + " without area were dropped)";
-    if (!options.parts.empty() || !options.materials.empty()) why += " in the selected parts / materials";
+    if (report.dropped > 0)
+      why += " (" + std::to_string(report.dropped) + " without area were dropped)";
+    if (!options.parts.empty() || !options.materials.empty())
+      why += " in the selected parts / materials";
     fail(where, why);
   }
 

@@ -39,27 +39,38 @@ ClosestPoint closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3&
 const Vec3& SurfaceGeometry::pseudo_normal(int triangle, Feature feature) const {
   const Eigen::Vector3i& t = mesh.triangles[triangle];
   switch (feature) {
-    case Feature::vertex_a: return vertex_normals[t[0]];
-    case Feature::vertex_b: return vertex_normals[t[1]];
-    case Feature::vertex_c: return vertex_normals[t[2]];
-    case Feature::edge_ab: return edge_normals[triangle][0];
-    case Feature::edge_bc: return edge_normals[triangle][1];
-    case Feature::edge_ca: return edge_normals[triangle][2];
-    case Feature::face: break;
+    case Feature::vertex_a:
+      return vertex_normals[t[0]];
+    case Feature::vertex_b:
+      return vertex_normals[t[1]];
+    case Feature::vertex_c:
+      return vertex_normals[t[2]];
+    case Feature::edge_ab:
+      return edge_normals[triangle][0];
+    case Feature::edge_bc:
+      return edge_normals[triangle][1];
+    case Feature::edge_ca:
+      return edge_normals[triangle][2];
+    case Feature::face:
+      break;
   }
   return face_normals[triangle];
 }
 
 ClosestPoint SurfaceGeometry::closest_point(int triangle, const Vec3& p) const {
   const Eigen::Vector3i& t = mesh.triangles[triangle];
-  return closest_point_on_triangle(p, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
+  return closest_point_on_triangle(p, mesh.vertices[t[0]], mesh.vertices[t[1]],
+                                   mesh.vertices[t[2]]);
 }
 
 SurfaceGeometry make_surface_geometry(TriangleMesh mesh) {
-  const auto fail = [&](const std::string& what) { throw MeshError("surface '" + mesh.name + "': " + what); };
+  const auto fail = [&](const std::string& what) {
+    throw MeshError("surface '" + mesh.name + "': " + what);
+  };
   if (mesh.triangles.empty()) fail("has no triangles");
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
-    if (!mesh.vertices[i].allFinite()) fail("vertex " + std::to_string(i) + " has a non-finite coordinate");
+    if (!mesh.vertices[i].allFinite())
+      fail("vertex " + std::to_string(i) + " has a non-finite coordinate");
   const int vertex_count = int(mesh.vertices.size());
   for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
     const Eigen::Vector3i& t = mesh.triangles[i];
@@ -78,12 +89,14 @@ SurfaceGeometry make_surface_geometry(TriangleMesh mesh) {
   std::map<std::pair<int, int>, int> edge_faces;
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector3i& t = mesh.triangles[i];
-    const Vec3 cross = (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
+    const Vec3 cross = (mesh.vertices[t[1]] - mesh.vertices[t[0]])
+                           .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
     if (cross.norm() == 0) fail("triangle " + std::to_string(i) + " has zero area");
     const Vec3 normal = cross.normalized();
     s.face_normals[i] = normal;
     for (int k = 0; k < 3; ++k) {
-      edge_sums.try_emplace(std::minmax(t[k], t[(k + 1) % 3]), Vec3::Zero()).first->second += normal;
+      edge_sums.try_emplace(std::minmax(t[k], t[(k + 1) % 3]), Vec3::Zero()).first->second +=
+          normal;
       ++edge_faces[std::minmax(t[k], t[(k + 1) % 3])];
       const Vec3 e1 = (mesh.vertices[t[(k + 1) % 3]] - mesh.vertices[t[k]]).normalized();
       const Vec3 e2 = (mesh.vertices[t[(k + 2) % 3]] - mesh.vertices[t[k]]).normalized();
@@ -97,7 +110,8 @@ SurfaceGeometry make_surface_geometry(TriangleMesh mesh) {
       s.edge_normals[i][k] = edge_sums.at(std::minmax(t[k], t[(k + 1) % 3])).normalized();
   }
   for (Vec3& v : s.vertex_normals) v.normalize();
-  s.open = std::any_of(edge_faces.begin(), edge_faces.end(), [](const auto& e) { return e.second == 1; });
+  s.open = std::any_of(edge_faces.begin(), edge_faces.end(),
+                       [](const auto& e) { return e.second == 1; });
   s.mesh = std::move(mesh);
   return s;
 }
@@ -110,9 +124,9 @@ double NearestTriangle::offer(int surface, int triangle) {
   // Exact ties (a point nearest an edge shared by two triangles) go to the lower (surface,
   // triangle), so the answer does not depend on the order a broad phase reports them in: FCL
   // and Bullet then give the same bits.
-  const bool closer = distance < distance_ ||
-                      (distance == distance_ &&
-                       std::pair(surface, triangle) < std::pair(surface_, triangle_));
+  const bool closer =
+      distance < distance_ ||
+      (distance == distance_ && std::pair(surface, triangle) < std::pair(surface_, triangle_));
   if (distance <= range_ && closer) {
     distance_ = distance;
     surface_ = surface;
@@ -145,8 +159,8 @@ void FirstCrossing::offer(int surface, int triangle) {
   const Eigen::Vector3i& t = s.mesh.triangles[triangle];
   double fraction = 0;
   Vec3 normal;
-  if (!segment_crosses_triangle(from_, to_, s.mesh.vertices[t[0]], s.mesh.vertices[t[1]], s.mesh.vertices[t[2]],
-                                fraction, normal))
+  if (!segment_crosses_triangle(from_, to_, s.mesh.vertices[t[0]], s.mesh.vertices[t[1]],
+                                s.mesh.vertices[t[2]], fraction, normal))
     return;
   const bool first = fraction < best_.fraction || best_.surface < 0 ||
                      (fraction == best_.fraction &&

@@ -38,7 +38,8 @@ struct SurfaceGeometry {
   std::vector<std::array<Vec3, 3>> edge_normals;  // per triangle: edges ab, bc, ca
   std::vector<Vec3> vertex_normals;
   double scale = 0;  // bounding-box diagonal, for the "too close to define a direction" test
-  bool open = false; // some edge has only one triangle: a shell with no inside (SurfaceProbe::open)
+  bool open =
+      false;  // some edge has only one triangle: a shell with no inside (SurfaceProbe::open)
 
   const Vec3& pseudo_normal(int triangle, Feature feature) const;
   // The exact closest point of `p` on one triangle.
@@ -94,8 +95,12 @@ struct KeptTriangles {
   static int count(const TriangleCandidates& c) { return c.count < -1 ? -2 - c.count : -1; }
   static void set_count(TriangleCandidates& c, int n) { c.count = -2 - n; }
   // Bound k < kMax is that of kept triangle k; bound kMax is `others`.
-  static float bound(const TriangleCandidates& c, int k) { return std::bit_cast<float>(word(c, k)); }
-  static void set_bound(TriangleCandidates& c, int k, float d) { word(c, k) = std::bit_cast<std::int32_t>(d); }
+  static float bound(const TriangleCandidates& c, int k) {
+    return std::bit_cast<float>(word(c, k));
+  }
+  static void set_bound(TriangleCandidates& c, int k, float d) {
+    word(c, k) = std::bit_cast<std::int32_t>(d);
+  }
 
  private:
   static std::int32_t& word(TriangleCandidates& c, int k) {
@@ -150,15 +155,17 @@ class NearestFew {
 inline SurfaceProbe nearest_among(const std::vector<SurfaceGeometry>& surfaces, const Vec3& point,
                                   double range, const TriangleCandidates& candidates) {
   NearestTriangle nearest(surfaces, point, range);
-  for (int k = 0; k < candidates.count; ++k) nearest.offer(candidates.surface[k], candidates.triangle[k]);
+  for (int k = 0; k < candidates.count; ++k)
+    nearest.offer(candidates.surface[k], candidates.triangle[k]);
   return nearest.result();
 }
 
 // ContactBackend::probe_near for a backend whose probe_keeping(beyond) probes the tree out
 // to `beyond` and keeps the nearest triangles in `candidates` (NearestFew::store).
 template <typename ProbeKeeping>
-SurfaceProbe probe_near(const std::vector<SurfaceGeometry>& surfaces, const Vec3& point, double range,
-                        TriangleCandidates& candidates, const Vec3& anchor, ProbeKeeping&& probe_keeping) {
+SurfaceProbe probe_near(const std::vector<SurfaceGeometry>& surfaces, const Vec3& point,
+                        double range, TriangleCandidates& candidates, const Vec3& anchor,
+                        ProbeKeeping&& probe_keeping) {
   if (candidates.count >= 0) return nearest_among(surfaces, point, range, candidates);
   const int kept = KeptTriangles::count(candidates);
   if (kept >= 0) {
@@ -170,7 +177,9 @@ SurfaceProbe probe_near(const std::vector<SurfaceGeometry>& surfaces, const Vec3
     NearestTriangle nearest(surfaces, point, range);
     for (int k = 0; k < kept; ++k) {
       // Nearest first: this one and the rest are beyond the range or the nearest so far.
-      if (KeptTriangles::bound(candidates, k) - since > std::min(range, nearest.distance()) + margin) break;
+      if (KeptTriangles::bound(candidates, k) - since >
+          std::min(range, nearest.distance()) + margin)
+        break;
       nearest.offer(candidates.surface[k], candidates.triangle[k]);
     }
     // If no other triangle can be as near as the nearest kept one (or as the range, when none
@@ -211,7 +220,8 @@ inline SegmentCrossing first_crossing_among(const std::vector<SurfaceGeometry>& 
                                             const Vec3& from, const Vec3& to,
                                             const TriangleCandidates& candidates) {
   FirstCrossing first(surfaces, from, to);
-  for (int k = 0; k < candidates.count; ++k) first.offer(candidates.surface[k], candidates.triangle[k]);
+  for (int k = 0; k < candidates.count; ++k)
+    first.offer(candidates.surface[k], candidates.triangle[k]);
   return first.result();
 }
 

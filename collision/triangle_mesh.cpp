@@ -69,7 +69,8 @@ TriangleMesh make_slope_plate(double slope_deg, double length, double width, con
   if (cells < 1) throw MeshError("slope plate: cells must be at least 1");
   // Rotating the flat plate about +y by the slope angle maps +x to (cos a, 0, -sin a), so it
   // descends towards +x, and +z to (sin a, 0, cos a), the documented normal.
-  const Eigen::Matrix3d tilt = Eigen::AngleAxisd(radians(slope_deg), Vec3::UnitY()).toRotationMatrix();
+  const Eigen::Matrix3d tilt =
+      Eigen::AngleAxisd(radians(slope_deg), Vec3::UnitY()).toRotationMatrix();
   TriangleMesh mesh;
   mesh.name = "slope_plate";
   const int n = cells + 1;
@@ -100,9 +101,9 @@ TriangleMesh make_icosphere(double radius, int subdivisions, const Vec3& centre)
                             {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
   for (Vec3& v : unit) v.normalize();
   std::vector<Eigen::Vector3i> faces = {
-      {0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+      {0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
       {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-      {3, 8, 9},  {4, 9, 5},  {2, 4, 11},  {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+      {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
 
   for (int level = 0; level < subdivisions; ++level) {
     // Each edge is split once and its midpoint shared by both adjacent faces.
@@ -138,11 +139,10 @@ TriangleMesh make_icosphere(double radius, int subdivisions, const Vec3& centre)
 void transform_mesh(TriangleMesh& mesh, double scale, const Vec3& rotation_deg,
                     const Vec3& translation) {
   // Intrinsic x-y'-z'' rotations compose left to right: R = Rx * Ry * Rz.
-  const Eigen::Matrix3d rotation =
-      (Eigen::AngleAxisd(radians(rotation_deg.x()), Vec3::UnitX()) *
-       Eigen::AngleAxisd(radians(rotation_deg.y()), Vec3::UnitY()) *
-       Eigen::AngleAxisd(radians(rotation_deg.z()), Vec3::UnitZ()))
-          .toRotationMatrix();
+  const Eigen::Matrix3d rotation = (Eigen::AngleAxisd(radians(rotation_deg.x()), Vec3::UnitX()) *
+                                    Eigen::AngleAxisd(radians(rotation_deg.y()), Vec3::UnitY()) *
+                                    Eigen::AngleAxisd(radians(rotation_deg.z()), Vec3::UnitZ()))
+                                       .toRotationMatrix();
   for (Vec3& v : mesh.vertices) v = rotation * (scale * v) + translation;
   // A negative scale mirrors the mesh; turning the winding keeps the front side where it was.
   if (scale < 0)

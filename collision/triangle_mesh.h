@@ -16,8 +16,8 @@ using Vec3 = Eigen::Vector3d;
 // signed distance is positive (the side the fluid is meant to be on).
 struct TriangleMesh {
   std::string name;
-  std::vector<Vec3> vertices;                 // m
-  std::vector<Eigen::Vector3i> triangles;     // indices into vertices
+  std::vector<Vec3> vertices;              // m
+  std::vector<Eigen::Vector3i> triangles;  // indices into vertices
 
   // Where each triangle came from, for imported meshes (all empty for generated ones):
   // part[t] indexes part_names and material_names, which have one entry per assimp mesh of
@@ -69,7 +69,7 @@ enum class UpAxis { y, z };
 
 // How to read a mesh file.
 struct MeshImportOptions {
-  double scale = 1.0;                  // metres per file unit (0.001 for a file in mm)
+  double scale = 1.0;  // metres per file unit (0.001 for a file in mm)
   UpAxis up_axis = UpAxis::z;
   std::vector<std::string> parts = {};      // assimp mesh names to keep; empty = all
   std::vector<std::string> materials = {};  // material names to keep; empty = all

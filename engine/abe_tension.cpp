@@ -10,11 +10,12 @@
 namespace droplet {
 
 void compute_abe_tension(const TensionParams& params, int neighbour_threshold,
-                         const NeighbourLists& nl, Particles& p, std::span<const double> surface_c) {
+                         const NeighbourLists& nl, Particles& p,
+                         std::span<const double> surface_c) {
   const auto n = static_cast<std::int64_t>(p.size());
   // No tension anywhere (c = 0, as in the plain dam break): the same zeros without the pair sums.
   const bool any_c = params.c != 0.0 || std::any_of(surface_c.begin(), surface_c.end(),
-                                                     [](double c) { return c != 0.0; });
+                                                    [](double c) { return c != 0.0; });
   if (!any_c) {
     std::fill(p.tension.begin(), p.tension.end(), Vec3::Zero());
     return;

@@ -14,7 +14,9 @@ constexpr int kSubsteps = 32;  // quadrature points per table interval
 }  // namespace
 
 PairCohesion::PairCohesion(double support, double particle_spacing, int neighbour_threshold)
-    : support_(support), inv_support_(1.0 / support), table_step_(support / kTableSize),
+    : support_(support),
+      inv_support_(1.0 / support),
+      table_step_(support / kTableSize),
       wall_table_(kTableSize + 1, 0.0) {
   // The pull on the top particle of a flat lattice: its neighbours on its own layer and below.
   const int m = static_cast<int>(std::ceil(support / particle_spacing));

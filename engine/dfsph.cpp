@@ -35,7 +35,8 @@ template <std::size_t K, class Term>
 std::array<double, K> fixed_sums(std::size_t n, Term term) {
   const std::size_t blocks = (n + kSumBlock - 1) / kSumBlock;
   std::vector<std::array<double, K>> partial(blocks);
-#pragma omp parallel for schedule(static) if (static_cast<std::int64_t>(n) >= kLightLoopParallelMin)
+#pragma omp parallel for schedule(static) if (static_cast <std::int64_t>(n) >= \
+                                              kLightLoopParallelMin)
   for (std::int64_t b = 0; b < static_cast<std::int64_t>(blocks); ++b) {
     const std::size_t begin = static_cast<std::size_t>(b) * kSumBlock;
     const std::size_t end = std::min(n, begin + kSumBlock);
@@ -74,9 +75,13 @@ struct PairKernel {
 struct PairKernel4 {
   __m256d inv_h, sigma_inv_h, h2, zero, one, two, three, three_quarters;
   [[gnu::target("avx2")]] explicit PairKernel4(const PairKernel& k)
-      : inv_h(_mm256_set1_pd(k.inv_h)), sigma_inv_h(_mm256_set1_pd(k.sigma_inv_h)),
-        h2(_mm256_set1_pd(k.h2)), zero(_mm256_setzero_pd()), one(_mm256_set1_pd(1.0)),
-        two(_mm256_set1_pd(2.0)), three(_mm256_set1_pd(3.0)),
+      : inv_h(_mm256_set1_pd(k.inv_h)),
+        sigma_inv_h(_mm256_set1_pd(k.sigma_inv_h)),
+        h2(_mm256_set1_pd(k.h2)),
+        zero(_mm256_setzero_pd()),
+        one(_mm256_set1_pd(1.0)),
+        two(_mm256_set1_pd(2.0)),
+        three(_mm256_set1_pd(3.0)),
         three_quarters(_mm256_set1_pd(0.75)) {}
 
   [[gnu::target("avx2"), gnu::always_inline]] inline __m256d gradient_over_r(__m256d r2) const {
@@ -85,8 +90,9 @@ struct PairKernel4 {
     const __m256d t = _mm256_max_pd(_mm256_sub_pd(two, q), zero);
     const __m256d s = _mm256_max_pd(_mm256_sub_pd(one, q), zero);
     return _mm256_div_pd(
-        _mm256_mul_pd(sigma_inv_h, _mm256_sub_pd(_mm256_mul_pd(_mm256_mul_pd(three, s), s),
-                                                 _mm256_mul_pd(_mm256_mul_pd(three_quarters, t), t))),
+        _mm256_mul_pd(sigma_inv_h,
+                      _mm256_sub_pd(_mm256_mul_pd(_mm256_mul_pd(three, s), s),
+                                    _mm256_mul_pd(_mm256_mul_pd(three_quarters, t), t))),
         r);
   }
 };
@@ -94,8 +100,8 @@ struct PairKernel4 {
 // x, y, z of particles j[0..3] (Vec3 arrays as doubles; a masked load, so the double after the
 // third is not read) into three vectors, one coordinate each (as engine/sph.cpp).
 [[gnu::target("avx2"), gnu::always_inline]] inline void gather3(const double* base,
-                                                               const std::uint32_t* j, __m256d& x,
-                                                               __m256d& y, __m256d& z) {
+                                                                const std::uint32_t* j, __m256d& x,
+                                                                __m256d& y, __m256d& z) {
   const __m256i first_three = _mm256_setr_epi64x(-1, -1, -1, 0);
   const __m256d a = _mm256_maskload_pd(base + 3 * std::size_t{j[0]}, first_three);
   const __m256d b = _mm256_maskload_pd(base + 3 * std::size_t{j[1]}, first_three);
@@ -182,7 +188,7 @@ RateSums rate_baseline(const Pass& f, std::size_t i) {
 
 // Four cached g's (the last group of a list padded with zeros, which add nothing).
 [[gnu::target("avx2"), gnu::always_inline]] inline __m256d cached4(const float* cache,
-                                                                 std::size_t s, std::size_t n) {
+                                                                   std::size_t s, std::size_t n) {
   if (s + 4 <= n) return _mm256_cvtps_pd(_mm_loadu_ps(cache + s));
   alignas(16) float g[4];
   for (std::size_t l = 0; l < 4; ++l) g[l] = s + l < n ? cache[s + l] : 0.0f;
@@ -197,8 +203,10 @@ template <bool kFactors>
   const std::span<const std::uint32_t> list = f.nl.of(i);
   float* const cache = f.gradient + f.nl.offset[i];
   const PairKernel4 k(f.kernel);
-  const __m256d x_i = _mm256_set1_pd(xi[0]), y_i = _mm256_set1_pd(xi[1]), z_i = _mm256_set1_pd(xi[2]);
-  const __m256d u_i = _mm256_set1_pd(vi[0]), v_i = _mm256_set1_pd(vi[1]), w_i = _mm256_set1_pd(vi[2]);
+  const __m256d x_i = _mm256_set1_pd(xi[0]), y_i = _mm256_set1_pd(xi[1]),
+                z_i = _mm256_set1_pd(xi[2]);
+  const __m256d u_i = _mm256_set1_pd(vi[0]), v_i = _mm256_set1_pd(vi[1]),
+                w_i = _mm256_set1_pd(vi[2]);
   __m256d d = k.zero, sx = k.zero, sy = k.zero, sz = k.zero, q = k.zero;
   const std::size_t n = list.size();
   // dx.. are x_i - x_j, du.. are v_i - v_j (zero in padding lanes); s the first entry.
@@ -265,12 +273,13 @@ Vec3 pressure_baseline(const Pass& f, const double* pi, std::size_t i) {
   const std::span<const std::uint32_t> list = f.nl.of(i);
   const float* const cache = f.gradient + f.nl.offset[i];
   const __m256d zero = _mm256_setzero_pd();
-  const __m256d x_i = _mm256_set1_pd(xi[0]), y_i = _mm256_set1_pd(xi[1]), z_i = _mm256_set1_pd(xi[2]);
+  const __m256d x_i = _mm256_set1_pd(xi[0]), y_i = _mm256_set1_pd(xi[1]),
+                z_i = _mm256_set1_pd(xi[2]);
   const __m256d pi_i = _mm256_set1_pd(pi[i]);
   __m256d ax = zero, ay = zero, az = zero;
   const std::size_t n = list.size();
   auto pairs = [&](std::size_t s, __m256d dx, __m256d dy, __m256d dz, __m256d pi_j)
-                   __attribute__((always_inline, target("avx2"))) {
+      __attribute__((always_inline, target("avx2"))) {
     const __m256d scalar = _mm256_mul_pd(cached4(cache, s, n), _mm256_add_pd(pi_i, pi_j));
     ax = _mm256_add_pd(ax, _mm256_mul_pd(scalar, dx));
     ay = _mm256_add_pd(ay, _mm256_mul_pd(scalar, dy));
@@ -297,7 +306,9 @@ Vec3 pressure_baseline(const Pass& f, const double* pi, std::size_t i) {
 }  // namespace
 
 DfsphSolver::DfsphSolver(const Model& model, const SphConstants& k, PairCode code)
-    : model_(model), k_(k), code_(code),
+    : model_(model),
+      k_(k),
+      code_(code),
       wall_factor_(model.fluid.wall_pressure == WallPressure::consistent ? 1.0 : 2.0),
       divergence_minimum_(0.6 * lattice_neighbour_count(model.fluid.smoothing_ratio)) {}
 
@@ -316,8 +327,8 @@ void DfsphSolver::rates(const NeighbourLists& nl, const Particles& p, const Vec3
     factor_.resize(n);
     gradient_.resize(nl.total());
   }
-  const Pass pass{nl, p, PairKernel(k_.kernel), packed_xyz(p.position), field->data(),
-                  gradient_.data()};
+  const Pass pass{
+      nl, p, PairKernel(k_.kernel), packed_xyz(p.position), field->data(), gradient_.data()};
   const bool avx2 = code_ == PairCode::avx2;
   const double m = k_.particle_mass;
   const double f = wall_factor_;
@@ -344,8 +355,7 @@ void DfsphSolver::rates(const NeighbourLists& nl, const Particles& p, const Vec3
 void DfsphSolver::accelerations(const NeighbourLists& nl, const Particles& p) {
   const std::size_t n = p.size();
   trial_.resize(n);
-  const Pass pass{nl, p, PairKernel(k_.kernel), packed_xyz(p.position), nullptr,
-                  gradient_.data()};
+  const Pass pass{nl, p, PairKernel(k_.kernel), packed_xyz(p.position), nullptr, gradient_.data()};
   const bool avx2 = code_ == PairCode::avx2;
   const double m = k_.particle_mass;
   const double f = wall_factor_;
@@ -359,8 +369,8 @@ void DfsphSolver::accelerations(const NeighbourLists& nl, const Particles& p) {
 }
 
 double DfsphSolver::positive_mean(const std::vector<double>& r) {
-  const std::array<double, 1> sum =
-      fixed_sums<1>(r.size(), [&](std::size_t i) { return std::array<double, 1>{std::max(r[i], 0.0)}; });
+  const std::array<double, 1> sum = fixed_sums<1>(
+      r.size(), [&](std::size_t i) { return std::array<double, 1>{std::max(r[i], 0.0)}; });
   return r.empty() ? 0.0 : sum[0] / static_cast<double>(r.size());
 }
 
@@ -386,8 +396,8 @@ std::vector<double> DfsphSolver::density_change(const NeighbourLists& nl, const 
 // changes by D(a(pi)) / gain per unit step along pi. `left_out` (may be null) marks particles
 // whose residual is held at 0.
 int DfsphSolver::solve(const NeighbourLists& nl, Particles& p, double dt, double gain,
-                       double error_scale, const std::vector<std::uint8_t>* left_out,
-                       int minimum, double& error) {
+                       double error_scale, const std::vector<std::uint8_t>* left_out, int minimum,
+                       double& error) {
   const std::size_t n = p.size();
   const auto count = static_cast<std::int64_t>(n);
   stiffness_.resize(n);
@@ -462,8 +472,8 @@ int DfsphSolver::correct_density(const NeighbourLists& nl, Particles& p, double 
     residual_[i] = p.density[i] + dt * rate_[i] - rho0;
   }
   double error = 0.0;
-  const int iterations = solve(nl, p, dt, 1.0 / (dt * dt), 1.0 / rho0, nullptr,
-                               kDensityMinimumIterations, error);
+  const int iterations =
+      solve(nl, p, dt, 1.0 / (dt * dt), 1.0 / rho0, nullptr, kDensityMinimumIterations, error);
   // p = rho^2 sum pi: the pressure of the step (Pa).
 #pragma omp parallel for schedule(static) if (count >= kLightLoopParallelMin)
   for (std::int64_t ii = 0; ii < count; ++ii) {
@@ -492,8 +502,8 @@ int DfsphSolver::correct_divergence(const NeighbourLists& nl, Particles& p, doub
     residual_[i] = left_out_[i] ? 0.0 : rate_[i];
   }
   double error = 0.0;
-  const int iterations = solve(nl, p, dt, 1.0 / dt, dt / rho0, &left_out_,
-                               kDivergenceMinimumIterations, error);
+  const int iterations =
+      solve(nl, p, dt, 1.0 / dt, dt / rho0, &left_out_, kDivergenceMinimumIterations, error);
   // Its pressure adds to the constant-density solve's: both change the velocity by dt a(pi)
   // within the step, and at rest they share the load of gravity (at a short step the divergence
   // solve carries half of it), so `pressure` is the pressure of both solves (Pa).

@@ -94,18 +94,20 @@ class DfsphSolver {
   const Model& model_;
   const SphConstants& k_;
   PairCode code_;
-  double wall_factor_;          // f
-  double divergence_minimum_;   // neighbours (wall share counted) to take part in the divergence solve
-  std::vector<double> factor_;    // beta_i, 1 / (kg/m^4)^2
-  std::vector<float> gradient_;   // g_ij = W'(r) / r of each list entry, 1/m^5, at the factors' positions
-  std::vector<double> rate_;      // D_i(v), kg/m^3/s
-  std::vector<double> residual_;  // r_i, kg/m^3 (density) or kg/m^3/s (divergence)
-  std::vector<double> stiffness_; // pi_i of this iteration's direction, p / rho^2
-  std::vector<double> change_;    // the residual's change per unit step, on the active particles
-  std::vector<Vec3> trial_;       // a(stiffness_), m/s^2
-  std::vector<double> total_;     // sum of the steps' pi_i over a solve
+  double wall_factor_;  // f
+  double
+      divergence_minimum_;  // neighbours (wall share counted) to take part in the divergence solve
+  std::vector<double> factor_;  // beta_i, 1 / (kg/m^4)^2
+  std::vector<float>
+      gradient_;  // g_ij = W'(r) / r of each list entry, 1/m^5, at the factors' positions
+  std::vector<double> rate_;       // D_i(v), kg/m^3/s
+  std::vector<double> residual_;   // r_i, kg/m^3 (density) or kg/m^3/s (divergence)
+  std::vector<double> stiffness_;  // pi_i of this iteration's direction, p / rho^2
+  std::vector<double> change_;     // the residual's change per unit step, on the active particles
+  std::vector<Vec3> trial_;        // a(stiffness_), m/s^2
+  std::vector<double> total_;      // sum of the steps' pi_i over a solve
   std::vector<std::uint8_t> left_out_;  // divergence solve: a neighbourhood too thin
-  std::vector<Vec3> last_trial_;   // the last step's direction: a, pi, residual change
+  std::vector<Vec3> last_trial_;        // the last step's direction: a, pi, residual change
   std::vector<double> last_stiffness_;
   std::vector<double> last_change_;
   DfsphCounts counts_;

@@ -24,10 +24,10 @@ DiffusionEvaporation::DiffusionEvaporation(const Model& model, const SphConstant
       removal_mass_(model.evaporation.removal_fraction * k.particle_mass) {}
 
 void DiffusionEvaporation::build_grid(const Model& model, const SphConstants& k,
-                                      const collision::ContactBackend* solids,
-                                      const Particles& p) {
+                                      const collision::ContactBackend* solids, const Particles& p) {
   const double dx = model.fluid.particle_spacing;
-  const double cell = model.evaporation.vapour_cell_size > 0.0 ? model.evaporation.vapour_cell_size : dx;
+  const double cell =
+      model.evaporation.vapour_cell_size > 0.0 ? model.evaporation.vapour_cell_size : dx;
   Vec3 lo = p.position[0], hi = p.position[0];
   for (const Vec3& x : p.position) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
   const double extent = (hi - lo).maxCoeff();

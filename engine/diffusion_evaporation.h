@@ -24,13 +24,13 @@ namespace droplet {
 
 // What the last solve of the vapour field found.
 struct VapourSolveInfo {
-  double total_flux = 0.0;      // kg/s, physical: the whole liquid's evaporation rate
-  double air_heat = 0.0;        // W into the liquid from the still air (0 without that solve)
-  int iterations = 0;           // of the vapour solve's CG
-  std::size_t air_cells = 0;    // unknowns of the grid
-  std::size_t interfaces = 0;   // liquid-air links
-  long solves = 0;              // so far
-  long grid_builds = 0;         // so far (the liquid left the grid's core)
+  double total_flux = 0.0;     // kg/s, physical: the whole liquid's evaporation rate
+  double air_heat = 0.0;       // W into the liquid from the still air (0 without that solve)
+  int iterations = 0;          // of the vapour solve's CG
+  std::size_t air_cells = 0;   // unknowns of the grid
+  std::size_t interfaces = 0;  // liquid-air links
+  long solves = 0;             // so far
+  long grid_builds = 0;        // so far (the liquid left the grid's core)
 };
 
 class DiffusionEvaporation {

@@ -29,8 +29,8 @@ void mass_loss(const Particles& p, double physical_dt, std::vector<double>& loss
 // `removal_mass` (kg) and gives what it holds to its neighbours within the kernel support
 // that stay, in proportion to W(r_ij); the last of them gets the remainder, so that nothing is
 // lost to rounding of the shares. Its vapour flux (kg/s) and air heat (W) pass on the same way,
-// so the totals stay until the next solve; temperature and velocity mix by mass (heat and momentum kept). Serial
-// in index order: the same bits for any thread count. `flags` is scratch.
+// so the totals stay until the next solve; temperature and velocity mix by mass (heat and momentum
+// kept). Serial in index order: the same bits for any thread count. `flags` is scratch.
 MassExchange apply_mass_loss(const std::vector<double>& loss, double removal_mass,
                              const CubicSplineKernel& kernel, const NeighbourLists& nl,
                              Particles& p, std::vector<std::uint8_t>& flags);

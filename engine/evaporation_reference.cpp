@@ -32,7 +32,8 @@ double sphere_flux(double radius) { return 4.0 * kPi * radius; }
 double popov_cap_flux(double contact_radius, double theta) {
   auto integrand = [theta](double t) {
     if (t == 0.0) return (kPi - theta) / kPi;  // the limit: 2 / (2 pi t) * (pi - theta) t
-    return (1.0 + std::cosh(2.0 * theta * t)) / std::sinh(2.0 * kPi * t) * std::tanh((kPi - theta) * t);
+    return (1.0 + std::cosh(2.0 * theta * t)) / std::sinh(2.0 * kPi * t) *
+           std::tanh((kPi - theta) * t);
   };
   const double f = std::sin(theta) / (1.0 + std::cos(theta)) +
                    4.0 * simpson(integrand, 0.0, popov_cutoff(theta, 2.0), 20000);
@@ -63,7 +64,9 @@ double popov_local_flux(double r, double contact_radius, double theta) {
   // with alpha for theta <= pi/2).
   const double target = r / a;
   double lo = 0.0, hi = 1.0;
-  auto radius_at = [theta](double alpha) { return std::sinh(alpha) / (std::cosh(alpha) + std::cos(theta)); };
+  auto radius_at = [theta](double alpha) {
+    return std::sinh(alpha) / (std::cosh(alpha) + std::cos(theta));
+  };
   while (radius_at(hi) < target) hi *= 2.0;
   for (int i = 0; i < 200; ++i) {
     const double mid = 0.5 * (lo + hi);
@@ -76,7 +79,8 @@ double popov_local_flux(double r, double contact_radius, double theta) {
   };
   const double integral = simpson(integrand, 0.0, popov_cutoff(theta, 1.0), 600);
   return (0.5 * std::sin(theta) +
-          std::numbers::sqrt2 * std::pow(std::cosh(alpha) + std::cos(theta), 1.5) * integral) / a;
+          std::numbers::sqrt2 * std::pow(std::cosh(alpha) + std::cos(theta), 1.5) * integral) /
+         a;
 }
 
 double deegan_exponent(double theta) { return (kPi - 2.0 * theta) / (2.0 * kPi - 2.0 * theta); }

@@ -28,7 +28,8 @@ double hu_larson_cap_flux(double contact_radius, double theta);
 // function P by Mehler's integral. J = 1/a everywhere at theta = pi/2 (a hemisphere).
 double popov_local_flux(double r, double contact_radius, double theta);
 
-// Deegan et al. (1997)'s exponent of J ~ (1 - r^2/a^2)^(-lambda): (pi - 2 theta) / (2 pi - 2 theta).
+// Deegan et al. (1997)'s exponent of J ~ (1 - r^2/a^2)^(-lambda): (pi - 2 theta) / (2 pi - 2
+// theta).
 double deegan_exponent(double theta);
 
 // The conical function P_{-1/2 + i t}(cosh(alpha)) by Mehler's integral

@@ -16,8 +16,8 @@ class CubicSplineKernel {
       : h_(h), inv_h_(1.0 / h), sigma_(1.0 / (std::numbers::pi * h * h * h)) {}
 
   double h() const { return h_; }
-  double inv_h() const { return inv_h_; }   // 1 / h, as value() and derivative() use it
-  double sigma() const { return sigma_; }   // 1 / (pi h^3), the 3D normalisation
+  double inv_h() const { return inv_h_; }  // 1 / h, as value() and derivative() use it
+  double sigma() const { return sigma_; }  // 1 / (pi h^3), the 3D normalisation
   double support() const { return 2.0 * h_; }
 
   // W(r), 1/m^3; 0 from r = 2h on.

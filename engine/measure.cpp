@@ -262,7 +262,7 @@ class LayerField {
   }
 
   bool empty() const { return xy_.empty(); }
-  double reach() const { return reach_; }  // m, the farthest particle from the centre
+  double reach() const { return reach_; }   // m, the farthest particle from the centre
   double support() const { return cell_; }  // m, 2h
 
   // Number density sum_j W2(|q - x_j|) (1/m^2) and the kernel-weighted mean height there.
@@ -553,8 +553,10 @@ MeridianFit best_meridian(const std::vector<Eigen::Vector2d>& q,
     starts.push_back(s);
   }
   if (q.size() >= 6) {
-    const Arc lower = fit_arc({q.begin(), q.begin() + static_cast<std::ptrdiff_t>((q.size() + 1) / 2)});
-    if (std::isfinite(lower.angle) && lower.contact_radius > 0.0) starts.push_back(start_from(lower));
+    const Arc lower =
+        fit_arc({q.begin(), q.begin() + static_cast<std::ptrdiff_t>((q.size() + 1) / 2)});
+    if (std::isfinite(lower.angle) && lower.contact_radius > 0.0)
+      starts.push_back(start_from(lower));
   }
   for (Eigen::Vector4d s : starts) {
     if (free < 4) s(3) = 0.0;
@@ -591,9 +593,9 @@ LineMeasures measure_line(const Particles& p, const std::vector<std::size_t>& dr
   // The layers read: those whose middle lies in the lower line_fit_fraction of the drop's
   // height (its top particle's height + dx/2), at most line_max_layers.
   const double drop_height = top + 0.5 * dx;
-  const int layers = std::clamp(
-      static_cast<int>(std::floor(settings.line_fit_fraction * drop_height / dx + 0.5)), 1,
-      std::max(1, settings.line_max_layers));
+  const int layers =
+      std::clamp(static_cast<int>(std::floor(settings.line_fit_fraction * drop_height / dx + 0.5)),
+                 1, std::max(1, settings.line_max_layers));
   std::vector<std::vector<Eigen::Vector2d>> xy(static_cast<std::size_t>(layers));
   std::vector<std::vector<double>> zs(static_cast<std::size_t>(layers));
   for (std::size_t i : drop) {
@@ -621,8 +623,9 @@ LineMeasures measure_line(const Particles& p, const std::vector<std::size_t>& dr
   // section's area rather than single lattice facets.
   double outer = 0.0;
   for (const LayerField& f : fields) outer = std::max(outer, f.reach());
-  const int rays = std::max(
-      settings.line_rays, 8 * static_cast<int>(std::ceil(4.0 * std::numbers::pi * outer / dx / 8.0)));
+  const int rays =
+      std::max(settings.line_rays,
+               8 * static_cast<int>(std::ceil(4.0 * std::numbers::pi * outer / dx / 8.0)));
   const double dphi = 2.0 * std::numbers::pi / rays;
   // edges[j][k]: the edge of layer k on ray j, from the solid up to the first layer it misses.
   std::vector<std::vector<EdgePoint>> edges(static_cast<std::size_t>(rays));
@@ -715,7 +718,8 @@ LineMeasures measure_line(const Particles& p, const std::vector<std::size_t>& dr
       perimeter += std::hypot(r, dr) * 2.0 * std::numbers::pi / samples;
     }
     const double equivalent = std::sqrt(r2 / rays);
-    if (equivalent > 0.0) perimeter_ratio = std::max(1.0, perimeter / (2.0 * std::numbers::pi * equivalent));
+    if (equivalent > 0.0)
+      perimeter_ratio = std::max(1.0, perimeter / (2.0 * std::numbers::pi * equivalent));
   }
   const double theta_eq = rim.params(1);
   out.angle_deg = degrees(std::atan2(std::sin(theta_eq), std::cos(theta_eq) * perimeter_ratio));

@@ -137,12 +137,12 @@ struct MeasureSettings {
   double contact_window_scale = 1.0;  // their reach in drop half-widths, if more
   double still_speed = 1.0e-5;        // m/s; below it a drop on a level surface has no direction
   // At the contact line (see above):
-  double line_smoothing = 1.3;     // dx; h of the in-plane kernel that finds each layer's edge
-  int line_rays = 48;              // least number of rays from the footprint centre
-  double line_fit_fraction = 0.85; // the layers in this lower part of the drop's height,
-  int line_max_layers = 24;        // at most this many
-  double line_sector_deg = 60.0;   // half-width of the front (rear) window of rays, degrees
-  double line_fit_tolerance = 0.1; // dx; largest rms distance of the layers from the profile
+  double line_smoothing = 1.3;      // dx; h of the in-plane kernel that finds each layer's edge
+  int line_rays = 48;               // least number of rays from the footprint centre
+  double line_fit_fraction = 0.85;  // the layers in this lower part of the drop's height,
+  int line_max_layers = 24;         // at most this many
+  double line_sector_deg = 60.0;    // half-width of the front (rear) window of rays, degrees
+  double line_fit_tolerance = 0.1;  // dx; largest rms distance of the layers from the profile
 };
 
 // The settings a simulation's model and constants imply.

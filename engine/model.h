@@ -30,16 +30,16 @@ enum class PressureSolver {
 
 // Smoothed-particle hydrodynamics after Monaghan (1992), weakly compressible.
 struct FluidParams {
-  double rest_density = 1000.0;        // kg/m^3, rho_0
-  double particle_spacing = 3.3e-4;    // m, dx: lattice spacing the drops are seeded with
-  double smoothing_ratio = 1.3;        // h / dx; the cubic-spline kernel reaches 2h
-  double sound_speed = 0.0;            // m/s, c_0 of the Tait equation; 0 = automatic (docs/model.md)
-  double tait_gamma = 7.0;             // exponent of the Tait equation of state
-  double viscosity_alpha = 0.2;        // Monaghan artificial viscosity alpha (dimensionless)
-  double kinematic_viscosity = 1.0e-6; // m^2/s, laminar viscosity (Morris 1997); water 1e-6
-  double cfl = 0.25;                   // Courant number of the adaptive time step
-  double max_time_step = 1.0e-3;       // s, upper bound of the adaptive time step
-  Vec3 gravity{0.0, 0.0, -9.81};       // m/s^2
+  double rest_density = 1000.0;      // kg/m^3, rho_0
+  double particle_spacing = 3.3e-4;  // m, dx: lattice spacing the drops are seeded with
+  double smoothing_ratio = 1.3;      // h / dx; the cubic-spline kernel reaches 2h
+  double sound_speed = 0.0;          // m/s, c_0 of the Tait equation; 0 = automatic (docs/model.md)
+  double tait_gamma = 7.0;           // exponent of the Tait equation of state
+  double viscosity_alpha = 0.2;      // Monaghan artificial viscosity alpha (dimensionless)
+  double kinematic_viscosity = 1.0e-6;  // m^2/s, laminar viscosity (Morris 1997); water 1e-6
+  double cfl = 0.25;                    // Courant number of the adaptive time step
+  double max_time_step = 1.0e-3;        // s, upper bound of the adaptive time step
+  Vec3 gravity{0.0, 0.0, -9.81};        // m/s^2
   // s, beyond the paper: gravity grows linearly from 0 to full over this time, so a drop seeded
   // as a sphere sinks into its shape instead of slumping and splashing (docs/model.md, 1);
   // 0 = full gravity from the start.
@@ -59,7 +59,7 @@ struct FluidParams {
   // DFSPH only: the mean density excess left after a step, as a fraction of rho0, and the
   // same for the divergence (per step); each solve stops once below it.
   double density_tolerance = 1.0e-3;
-  int max_solver_iterations = 100;     // DFSPH only: iterations per solve at most
+  int max_solver_iterations = 100;  // DFSPH only: iterations per solve at most
   bool operator==(const FluidParams&) const = default;
 };
 
@@ -74,8 +74,8 @@ enum class TensionForm {
 // Abe et al. interfacial tension, eq. (1): F_i = (c / N_i) * unit direction into the drop.
 struct TensionParams {
   TensionForm form = TensionForm::paper;
-  double c = 8.0e-5;                   // N, the paper's c
-  int neighbour_threshold = 0;         // the paper's N; 0 = 0.75 * full lattice neighbour count
+  double c = 8.0e-5;            // N, the paper's c
+  int neighbour_threshold = 0;  // the paper's N; 0 = 0.75 * full lattice neighbour count
   // false = the paper's force as written; true subtracts each drop's mean tension, without
   // which a drop propels itself (docs/model.md, section 3).
   bool remove_net_force = false;
@@ -112,7 +112,7 @@ struct TensionParams {
 
 // Sato et al. dynamic contact angle drag, eq. (2): R_i = k_r |v_i . f_i| (-v_i).
 struct DragParams {
-  double k_r = 0.0;                    // N, per particle that feels tension (the paper)
+  double k_r = 0.0;  // N, per particle that feels tension (the paper)
   // Beyond the paper: drag per unit length of contact line, N/m, on the particles of the
   // contact line only (touching the solid and exposed); each gets contact_line_k * dx, so the
   // total does not change with the particle spacing (docs/model.md, section 4).
@@ -130,7 +130,7 @@ struct DragParams {
   // pinning * dx dt / (2 m) per update and stops there, never reverses. So a line does not move
   // until the liquid pulls it harder than that, advancing or receding (docs/model.md, section 4).
   double pinning = 0.0;
-  double velocity_epsilon = 1.0e-3;    // m/s, regularises the unit velocity near v = 0
+  double velocity_epsilon = 1.0e-3;  // m/s, regularises the unit velocity near v = 0
   bool operator==(const DragParams&) const = default;
 };
 
@@ -142,10 +142,10 @@ enum class NeighbourHeatRule {
 
 // Hirayama et al. heat transfer and evaporation, eqs. (4)-(7).
 struct HeatParams {
-  double conductivity_k = 0.601;         // 1/s, the paper's k (thermal conductivity of water)
-  double air_temperature = 30.0;         // degC, t_a
-  double evaporation_temperature = 29.0; // degC, a particle reaching it is erased
-  double heat_time_scale = 1.0;          // multiplies dt in eqs. (4)-(6); 1 = the paper
+  double conductivity_k = 0.601;          // 1/s, the paper's k (thermal conductivity of water)
+  double air_temperature = 30.0;          // degC, t_a
+  double evaporation_temperature = 29.0;  // degC, a particle reaching it is erased
+  double heat_time_scale = 1.0;           // multiplies dt in eqs. (4)-(6); 1 = the paper
   NeighbourHeatRule neighbour_rule = NeighbourHeatRule::paper_one_sided;
   // Beyond the paper (EvaporationParams): the air's humidity H, 0-1, so that the far air holds
   // H c_sat(t_a) of vapour; and, with HeatForm::physical, the air-to-surface heat-transfer
@@ -185,10 +185,10 @@ struct EvaporationParams {
 
 // What a solid surface is made of.
 struct SurfaceMaterial {
-  double temperature = 20.0;     // degC, t_s
-  double conductivity_l = 0.1;   // 1/s, the paper's l (0 < l < 1)
-  double friction = 0.0;         // 1/s, rate at which touching particles lose tangential speed
-  double restitution = 0.0;      // fraction of the normal velocity kept on impact
+  double temperature = 20.0;    // degC, t_s
+  double conductivity_l = 0.1;  // 1/s, the paper's l (0 < l < 1)
+  double friction = 0.0;        // 1/s, rate at which touching particles lose tangential speed
+  double restitution = 0.0;     // fraction of the normal velocity kept on impact
   // N, beyond the paper: Abe's c for the particles within reach of this surface (wall_surface),
   // so each surface has a wettability of its own; < 0 = the model's c (docs/model.md, 3).
   double tension_c = -1.0;
@@ -207,9 +207,9 @@ struct Model {
   DragParams drag;
   HeatParams heat;
   EvaporationParams evaporation;
-  std::vector<SurfaceMaterial> surfaces;   // one per collision surface, same order
-  Vec3 domain_min{-0.05, -0.05, -0.05};    // m; particles leaving the box are removed
-  Vec3 domain_max{0.05, 0.05, 0.05};       // m
+  std::vector<SurfaceMaterial> surfaces;          // one per collision surface, same order
+  Vec3 domain_min{-0.05, -0.05, -0.05};           // m; particles leaving the box are removed
+  Vec3 domain_max{0.05, 0.05, 0.05};              // m
   bool operator==(const Model&) const = default;  // every field, bit for bit
 };
 

@@ -84,7 +84,8 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
   }
 
   auto cell_coord = [&](const Vec3& x, int a) {
-    return std::min<std::int64_t>(static_cast<std::int64_t>((x[a] - lo[a]) * inv_cell), dims[a] - 1);
+    return std::min<std::int64_t>(static_cast<std::int64_t>((x[a] - lo[a]) * inv_cell),
+                                  dims[a] - 1);
   };
 
   // Counting sort by cell: stable, so each cell lists its particles by ascending index.
@@ -97,7 +98,8 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
     cell_of_[i] = c;
     ++cell_start_[c + 1];
   }
-  for (std::size_t c = 0; c < static_cast<std::size_t>(cells); ++c) cell_start_[c + 1] += cell_start_[c];
+  for (std::size_t c = 0; c < static_cast<std::size_t>(cells); ++c)
+    cell_start_[c + 1] += cell_start_[c];
   sorted_.resize(n);
   sorted_position_.resize(n);
   {
@@ -134,8 +136,10 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
       return cell < c[a] ? below[a] : cell > c[a] ? above[a] : 0.0;
     };
     const std::uint32_t self = static_cast<std::uint32_t>(i);
-    for (std::int64_t z = std::max<std::int64_t>(c[2] - 1, 0); z <= std::min(c[2] + 1, dims[2] - 1); ++z)
-      for (std::int64_t y = std::max<std::int64_t>(c[1] - 1, 0); y <= std::min(c[1] + 1, dims[1] - 1); ++y) {
+    for (std::int64_t z = std::max<std::int64_t>(c[2] - 1, 0); z <= std::min(c[2] + 1, dims[2] - 1);
+         ++z)
+      for (std::int64_t y = std::max<std::int64_t>(c[1] - 1, 0);
+           y <= std::min(c[1] + 1, dims[1] - 1); ++y) {
         const double row_gap2 = gap2(2, z) + gap2(1, y);
         if (row_gap2 >= 1.0) continue;
         // The three cells along x are consecutive, so one run of slots covers them.
@@ -159,7 +163,8 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
         for (std::uint32_t s = begin; s < stop; ++s) {
           const std::uint32_t j = sorted_[s];
           *write = j;
-          write += static_cast<int>(j != self) & static_cast<int>((sorted_position_[s] - xi).squaredNorm() < r2);
+          write += static_cast<int>(j != self) &
+                   static_cast<int>((sorted_position_[s] - xi).squaredNorm() < r2);
         }
         used = static_cast<std::size_t>(write - buf.data());
       }
@@ -181,11 +186,14 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
           const std::uint32_t here = cell_start_[cell + 1] - cell_start_[cell];
           if (here == 0) continue;
           std::uint64_t around = 0;
-          for (std::int64_t zz = std::max<std::int64_t>(z - 1, 0); zz <= std::min(z + 1, dims[2] - 1); ++zz)
-            for (std::int64_t yy = std::max<std::int64_t>(y - 1, 0); yy <= std::min(y + 1, dims[1] - 1); ++yy) {
+          for (std::int64_t zz = std::max<std::int64_t>(z - 1, 0);
+               zz <= std::min(z + 1, dims[2] - 1); ++zz)
+            for (std::int64_t yy = std::max<std::int64_t>(y - 1, 0);
+                 yy <= std::min(y + 1, dims[1] - 1); ++yy) {
               const auto row = static_cast<std::size_t>((zz * dims[1] + yy) * dims[0]);
-              around += cell_start_[row + static_cast<std::size_t>(std::min(x + 1, dims[0] - 1)) + 1] -
-                        cell_start_[row + static_cast<std::size_t>(std::max<std::int64_t>(x - 1, 0))];
+              around +=
+                  cell_start_[row + static_cast<std::size_t>(std::min(x + 1, dims[0] - 1)) + 1] -
+                  cell_start_[row + static_cast<std::size_t>(std::max<std::int64_t>(x - 1, 0))];
             }
           slots += std::uint64_t{here} * around;
         }
@@ -196,41 +204,43 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
 
   // One pass: each thread lists the neighbours of its own block of consecutive particles into
   // its own block of the lists; each list is the same whatever the thread count.
-  fill_in_blocks(n, out, [&](std::vector<std::uint32_t>& found, std::size_t begin, std::size_t end) {
-    const double share = static_cast<double>(end - begin) / static_cast<double>(n);
-    const auto room = static_cast<std::size_t>(static_cast<double>(expected) * share);
-    if (found.size() < room) found.resize(room);
-    std::size_t used = 0;
-    for (std::size_t i = begin; i < end; ++i) {
-      const std::size_t before = used;
-      visit(i, found, used);
-      out.offset[i + 1] = static_cast<std::uint32_t>(used - before);
-    }
-    found.resize(used);  // keeps its capacity for the next build
-  });
+  fill_in_blocks(
+      n, out, [&](std::vector<std::uint32_t>& found, std::size_t begin, std::size_t end) {
+        const double share = static_cast<double>(end - begin) / static_cast<double>(n);
+        const auto room = static_cast<std::size_t>(static_cast<double>(expected) * share);
+        if (found.size() < room) found.resize(room);
+        std::size_t used = 0;
+        for (std::size_t i = begin; i < end; ++i) {
+          const std::size_t before = used;
+          visit(i, found, used);
+          out.offset[i + 1] = static_cast<std::uint32_t>(used - before);
+        }
+        found.resize(used);  // keeps its capacity for the next build
+      });
 }
 
 void filter_neighbours(const NeighbourLists& wide, std::span<const Vec3> positions, double radius,
                        NeighbourLists& out) {
   const double r2 = radius * radius;
-  fill_in_blocks(positions.size(), out, [&](std::vector<std::uint32_t>& kept, std::size_t begin,
-                                            std::size_t end) {
-    // Never more than the wide lists of the block hold.
-    const std::size_t most = end > begin ? wide.offset[end] - wide.offset[begin] : 0;
-    if (kept.size() < most) kept.resize(most);
-    std::uint32_t* write = kept.data();
-    for (std::size_t i = begin; i < end; ++i) {
-      const Vec3 xi = positions[i];
-      const std::uint32_t* const before = write;
-      // Branch-free, as in the build: most pairs are kept, but which ones is not predictable.
-      for (const std::uint32_t j : wide.of(i)) {
-        *write = j;
-        write += static_cast<int>((positions[j] - xi).squaredNorm() < r2);
-      }
-      out.offset[i + 1] = static_cast<std::uint32_t>(write - before);
-    }
-    kept.resize(static_cast<std::size_t>(write - kept.data()));  // keeps its capacity
-  });
+  fill_in_blocks(
+      positions.size(), out,
+      [&](std::vector<std::uint32_t>& kept, std::size_t begin, std::size_t end) {
+        // Never more than the wide lists of the block hold.
+        const std::size_t most = end > begin ? wide.offset[end] - wide.offset[begin] : 0;
+        if (kept.size() < most) kept.resize(most);
+        std::uint32_t* write = kept.data();
+        for (std::size_t i = begin; i < end; ++i) {
+          const Vec3 xi = positions[i];
+          const std::uint32_t* const before = write;
+          // Branch-free, as in the build: most pairs are kept, but which ones is not predictable.
+          for (const std::uint32_t j : wide.of(i)) {
+            *write = j;
+            write += static_cast<int>((positions[j] - xi).squaredNorm() < r2);
+          }
+          out.offset[i + 1] = static_cast<std::uint32_t>(write - before);
+        }
+        kept.resize(static_cast<std::size_t>(write - kept.data()));  // keeps its capacity
+      });
 }
 
 void brute_force_neighbours(std::span<const Vec3> positions, double radius, NeighbourLists& out) {

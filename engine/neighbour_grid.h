@@ -19,9 +19,9 @@ namespace droplet {
 // first[b] .. first[b + 1] - 1), so that no thread has to copy its lists into one array: that
 // copy held the lists twice over at the memory peak of a step.
 struct NeighbourLists {
-  std::vector<std::uint32_t> offset;              // size n + 1
+  std::vector<std::uint32_t> offset;  // size n + 1
   std::vector<std::vector<std::uint32_t>> blocks;
-  std::vector<std::size_t> first;                 // size blocks + 1
+  std::vector<std::size_t> first;  // size blocks + 1
 
   std::span<const std::uint32_t> of(std::size_t i) const {
     std::size_t b = 0;
@@ -44,11 +44,11 @@ class NeighbourGrid {
   void build(std::span<const Vec3> positions, double radius, NeighbourLists& out);
 
  private:
-  std::vector<std::uint32_t> cell_of_;      // cell index of each particle
-  std::vector<std::uint32_t> cell_start_;   // first sorted slot of each cell, size cells + 1
-  std::vector<std::uint32_t> sorted_;       // particle indices sorted by cell
-  std::vector<Vec3> sorted_position_;       // their positions, in the same order
-  std::vector<std::uint32_t> fill_;          // next free slot of each cell while sorting
+  std::vector<std::uint32_t> cell_of_;     // cell index of each particle
+  std::vector<std::uint32_t> cell_start_;  // first sorted slot of each cell, size cells + 1
+  std::vector<std::uint32_t> sorted_;      // particle indices sorted by cell
+  std::vector<Vec3> sorted_position_;      // their positions, in the same order
+  std::vector<std::uint32_t> fill_;        // next free slot of each cell while sorting
 };
 
 // The pairs of `wide` closer than `radius` (m, strictly less), each list in the order of

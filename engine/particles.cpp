@@ -76,7 +76,8 @@ void Particles::restore(StateReader& in) {
   for_each_field(*this, [&](auto& field) { in.array(field); });
   in.value(next_id);
   bool same_length = true;
-  for_each_field(*this, [&](const auto& field) { same_length = same_length && field.size() == size(); });
+  for_each_field(*this,
+                 [&](const auto& field) { same_length = same_length && field.size() == size(); });
   if (!same_length) in.fail("particle arrays of different lengths");
 }
 

@@ -106,7 +106,8 @@ PhysicalHeatFlow PhysicalHeat::apply(const Model& model, const SphConstants& k,
   for (std::int64_t ii = 0; ii < count; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     const double t = p.temperature[i];
-    const double q_air = (h_air > 0.0 ? h_air * area[i] * (t_air - t) : p.air_heat[i]) * physical_dt;
+    const double q_air =
+        (h_air > 0.0 ? h_air * area[i] * (t_air - t) : p.air_heat[i]) * physical_dt;
     const double q_latent = water::latent_heat(t) * loss[i];
     const double staying = p.mass[i] - loss[i];
     air[i] = q_air;
@@ -127,14 +128,16 @@ PhysicalHeatFlow PhysicalHeat::apply(const Model& model, const SphConstants& k,
     for (std::uint32_t j : nl.of(i)) {
       const double r = (p.position[i] - p.position[j]).norm();
       const double vj = p.mass[j] / p.density[j];
-      const double w = r > 0.0 ? 2.0 * k_water * vi * vj * (-k.kernel.derivative(r) * r) / (r * r + eta2) : 0.0;
+      const double w =
+          r > 0.0 ? 2.0 * k_water * vi * vj * (-k.kernel.derivative(r) * r) / (r * r + eta2) : 0.0;
       weight[e++] = w;
       sum += w;
     }
     row[i] = sum;
     largest = std::max(largest, sum / (p.mass[i] * c));
   }
-  const int substeps = std::max(1, static_cast<int>(std::ceil(largest * physical_dt / kConductionStepFraction)));
+  const int substeps =
+      std::max(1, static_cast<int>(std::ceil(largest * physical_dt / kConductionStepFraction)));
   const double sub_dt = physical_dt / substeps;
   flow.conduction_steps = substeps;
   for (int s = 0; s < substeps; ++s) {

@@ -56,8 +56,8 @@ class PhysicalHeat {
                          double physical_dt, const NeighbourLists& nl, Particles& p,
                          std::vector<double>& scratch) const;
 
-  double surface_normalisation() const { return surface_sum_; }   // S_C
-  double contact_normalisation() const { return contact_sum_; }   // S_G
+  double surface_normalisation() const { return surface_sum_; }  // S_C
+  double contact_normalisation() const { return contact_sum_; }  // S_G
 
  private:
   double rest_density_;

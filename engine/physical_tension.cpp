@@ -14,7 +14,9 @@ constexpr double kSurfaceFraction = 0.2;
 
 PhysicalTension::PhysicalTension(const CubicSplineKernel& kernel, const WallBoundary& wall,
                                  double particle_spacing)
-    : kernel_(kernel), wall_(wall), dx_(particle_spacing),
+    : kernel_(kernel),
+      wall_(wall),
+      dx_(particle_spacing),
       volume_(particle_spacing * particle_spacing * particle_spacing) {
   // |g| of each layer of a flat half lattice (sites z <= 0), top layer first.
   const double support = kernel_.support();

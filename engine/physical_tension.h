@@ -39,7 +39,8 @@ namespace droplet {
 
 class PhysicalTension {
  public:
-  PhysicalTension(const CubicSplineKernel& kernel, const WallBoundary& wall, double particle_spacing);
+  PhysicalTension(const CubicSplineKernel& kernel, const WallBoundary& wall,
+                  double particle_spacing);
 
   // |g| of the layers of a flat half lattice, top first (1/m), and the normalisation D.
   const std::vector<double>& lattice_layers() const { return layers_; }

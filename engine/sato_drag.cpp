@@ -23,8 +23,7 @@ bool in_pinning_band(double particle_spacing, int neighbour_threshold, const Par
          p.neighbour_count[i] + p.wall_neighbours[i] < neighbour_threshold;
 }
 
-double pin_line_velocity(const Vec3& wall_normal, const Vec3& tension, double max_change,
-                         Vec3& v) {
+double pin_line_velocity(const Vec3& wall_normal, const Vec3& tension, double max_change, Vec3& v) {
   const Vec3 across = tension - tension.dot(wall_normal) * wall_normal;  // towards the drop
   const double length = across.norm();
   if (max_change <= 0.0 || length <= 1e-3 * tension.norm()) return 0.0;
@@ -66,7 +65,8 @@ void spread_contact_line_friction(const DragParams& params, const CubicSplineKer
     const auto j = static_cast<std::size_t>(jj);
     double line_length = scratch[j] * self_weight;  // m of contact line this particle stands for
     for (std::uint32_t i : nl.of(j)) {
-      if (scratch[i] > 0.0) line_length += scratch[i] * kernel.value((p.position[i] - p.position[j]).norm());
+      if (scratch[i] > 0.0)
+        line_length += scratch[i] * kernel.value((p.position[i] - p.position[j]).norm());
     }
     p.line_friction[j] = params.contact_line_friction * line_length;
   }
@@ -82,7 +82,7 @@ void apply_sato_drag(const DragParams& params, double particle_spacing, int neig
   // that force times dt / m_i in this update.
   const double pin_impulse = params.pinning * particle_spacing * particle_spacing /
                              (kPinningBandHeight * particle_spacing) * dt;  // N s
-  const double line_k = params.contact_line_k * particle_spacing;  // N per line particle
+  const double line_k = params.contact_line_k * particle_spacing;           // N per line particle
   const double eps2 = params.velocity_epsilon * params.velocity_epsilon;
   const auto n = static_cast<std::int64_t>(p.size());
 #pragma omp parallel for schedule(static) if (n >= kLightLoopParallelMin)
@@ -96,7 +96,7 @@ void apply_sato_drag(const DragParams& params, double particle_spacing, int neig
       const double u = v.norm();
       if (u > 0.0) {
         double u_new = u * std::exp(-dt * gamma);  // the linear friction
-        const bool pulled = f > 0.0;                 // Sato's term needs a tension direction
+        const bool pulled = f > 0.0;               // Sato's term needs a tension direction
         if (pulled) {
           const double k = params.k_r + (on_contact_line(neighbour_threshold, p, i) ? line_k : 0.0);
           const double decel = k * std::abs(v.dot(p.tension[i])) / (u * f) / mass;  // A
@@ -115,7 +115,8 @@ void apply_sato_drag(const DragParams& params, double particle_spacing, int neig
     if (f > 0.0) {
       const double speed_reg = std::sqrt(v.squaredNorm() + eps2);
       const double cos_angle = std::abs(v.dot(p.tension[i])) / (speed_reg * f);
-      const double k = params.k_r + (on_contact_line(neighbour_threshold, p, i) ? line_k : 0.0);  // N
+      const double k =
+          params.k_r + (on_contact_line(neighbour_threshold, p, i) ? line_k : 0.0);  // N
       gamma += k * cos_angle / (mass * speed_reg);
     }
     if (gamma > 0.0) v /= 1.0 + dt * gamma;

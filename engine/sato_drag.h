@@ -65,8 +65,7 @@ bool in_pinning_band(double particle_spacing, int neighbour_threshold, const Par
 // The pinning update of one band particle: the component of v along the in-plane part of
 // `tension` (in the plane normal to `wall_normal`) moves towards 0 by at most max_change (m/s)
 // and never past it. Returns the change made (m/s).
-double pin_line_velocity(const Vec3& wall_normal, const Vec3& tension, double max_change,
-                         Vec3& v);
+double pin_line_velocity(const Vec3& wall_normal, const Vec3& tension, double max_change, Vec3& v);
 
 // Writes line_friction (kg/s) from the contact line; reads position, velocity, tension,
 // in_contact, neighbour_count, wall_neighbours. `scratch` is reused storage. Called after the

@@ -20,7 +20,8 @@ bool clear_of_solids(const Vec3& x, const collision::ContactBackend* solids, dou
 int sites_per_axis(double extent, double spacing, const char* what) {
   const double sites = std::floor(extent / spacing);
   if (!(sites >= 0.0 && sites <= double(1 << 20)))
-    throw std::invalid_argument(std::string(what) + " / spacing = " + std::to_string(extent / spacing) +
+    throw std::invalid_argument(std::string(what) +
+                                " / spacing = " + std::to_string(extent / spacing) +
                                 " lattice sites per axis; expected at most 2^20");
   return static_cast<int>(sites);
 }

@@ -46,7 +46,8 @@ Model with_tension_in_newtons(Model model) {
 double physical_speed_bound(const Model& model, const Particles& initial) {
   double start2 = 0.0;
   for (const Vec3& v : initial.velocity) start2 = std::max(start2, v.squaredNorm());
-  const double fall2 = 2.0 * model.fluid.gravity.norm() * (model.domain_max - model.domain_min).norm();
+  const double fall2 =
+      2.0 * model.fluid.gravity.norm() * (model.domain_max - model.domain_min).norm();
   constexpr double kWaterTensionPerDensity = 0.0728 / 1000.0;  // m^3/s^2
   const double capillary2 = 12.0 * kWaterTensionPerDensity / model.fluid.particle_spacing;
   return 5.0 * std::sqrt(start2 + fall2 + capillary2);
@@ -105,14 +106,14 @@ void Simulation::step() {
   const double dt = choice.dt;
   last_limit_ = choice.limit;
   ++limit_counts_[static_cast<std::size_t>(choice.limit)];
-  kick(0.5 * dt);              // v += a dt/2, Sato drag over dt/2
-  drift(dt);                   // x += v dt
-  resolve_contacts(dt);        // surfaces: distance, push-out, contact flags
+  kick(0.5 * dt);        // v += a dt/2, Sato drag over dt/2
+  drift(dt);             // x += v dt
+  resolve_contacts(dt);  // surfaces: distance, push-out, contact flags
   remove_outside_domain();
   find_neighbours();
-  compute_forces(dt);          // density, pressure, Abe tension, a
+  compute_forces(dt);  // density, pressure, Abe tension, a
   kick(0.5 * dt);
-  heat_and_evaporate(dt);      // eqs. (4)-(7) and Step 6, or vapour diffusion (docs/model.md 5)
+  heat_and_evaporate(dt);  // eqs. (4)-(7) and Step 6, or vapour diffusion (docs/model.md 5)
   time_ += dt;
   physical_time_ += (diffusion_ ? model_.evaporation.time_scale : model_.heat.heat_time_scale) * dt;
   last_dt_ = dt;
@@ -122,13 +123,13 @@ void Simulation::step() {
 
 // What outlives a step. Every Particles array (Particles::save goes through the one list of
 // fields); the clock and counters; the heat totals; the Verlet lists' build positions and
-// whether they still stand; the time-step limit counters. Not saved, because every step makes them before it reads them:
-// neighbours_ (filtered from the wide lists in find_neighbours), net_tension_, the scratch
-// buffers, previous_position_ (drift), erase_flags_, grid_; nor what the constructor derives
-// from the model and the seeded drops (constants_, cohesion_, surface_tension_c_, speed_bound_,
-// surface_tension_, capillary_dt_),
-// nor profile_ (wall-clock times). A new member that a later step reads goes here and in
-// restore_state, in the same order; tests/test_checkpoint.cpp fails on one left out.
+// whether they still stand; the time-step limit counters. Not saved, because every step makes them
+// before it reads them: neighbours_ (filtered from the wide lists in find_neighbours),
+// net_tension_, the scratch buffers, previous_position_ (drift), erase_flags_, grid_; nor what the
+// constructor derives from the model and the seeded drops (constants_, cohesion_,
+// surface_tension_c_, speed_bound_, surface_tension_, capillary_dt_), nor profile_ (wall-clock
+// times). A new member that a later step reads goes here and in restore_state, in the same order;
+// tests/test_checkpoint.cpp fails on one left out.
 void Simulation::save_state(StateWriter& out) const {
   particles_.save(out);
   out.value(time_);
@@ -194,9 +195,11 @@ void Simulation::restore_state(StateReader& in) {
   // Not counted in neighbour_builds_: the run being resumed counted them.
   if (lists_valid_ && model_.fluid.neighbour_skin > 0.0) {
     const double support = constants_.kernel.support();
-    grid_.build(listed_position_, support + model_.fluid.neighbour_skin * support, wide_neighbours_);
+    grid_.build(listed_position_, support + model_.fluid.neighbour_skin * support,
+                wide_neighbours_);
   }
-  if (solids_ && solids_->surface_count() != model_.surfaces.size()) in.fail("another set of surfaces");
+  if (solids_ && solids_->surface_count() != model_.surfaces.size())
+    in.fail("another set of surfaces");
 }
 
 // One DFSPH step (engine/dfsph.h): symplectic Euler, the pressure solved for twice.
@@ -212,7 +215,7 @@ void Simulation::step_dfsph() {
   const double dt = choice.dt;
   last_limit_ = choice.limit;
   ++limit_counts_[static_cast<std::size_t>(choice.limit)];
-  kick(dt, false);             // v += a dt with the forces other than pressure
+  kick(dt, false);  // v += a dt with the forces other than pressure
   {
     StageTimer timer(profile_.pressure);
     dfsph_.correct_density(neighbours_, particles_, dt);  // so that the density after is rho0
@@ -222,11 +225,11 @@ void Simulation::step_dfsph() {
     StageTimer timer(profile_.integrate);
     apply_drag(dt, DragUpdate::exact);
   }
-  drift(dt);                   // x += v dt
+  drift(dt);  // x += v dt
   resolve_contacts(dt);
   remove_outside_domain();
   find_neighbours();
-  compute_forces(dt);          // density, factors, divergence solve, tension, a (no pressure)
+  compute_forces(dt);  // density, factors, divergence solve, tension, a (no pressure)
   heat_and_evaporate(dt);
   time_ += dt;
   last_dt_ = dt;
@@ -286,7 +289,8 @@ void Simulation::resolve_contacts(double dt) {
     const collision::TriangleCandidates& c = p.probe_candidates[i];
     const bool cached = c.count >= 0 && (from - p.probe_anchor[i]).norm() <= reach &&
                         (to - p.probe_anchor[i]).norm() <= reach;
-    return cached ? solids_->first_crossing_candidates(from, to, c) : solids_->first_crossing(from, to);
+    return cached ? solids_->first_crossing_candidates(from, to, c)
+                  : solids_->first_crossing(from, to);
   };
   const auto n = static_cast<std::int64_t>(p.size());
 #pragma omp parallel for schedule(dynamic, 64)
@@ -303,7 +307,8 @@ void Simulation::resolve_contacts(double dt) {
         // Back along the step to the contact radius from the crossed plane (or to where it
         // started, if that was closer), and no normal velocity into it.
         const double start_height = hit.fraction * (from - p.position[i]).dot(hit.normal);
-        const double keep = start_height > radius ? hit.fraction * (1.0 - radius / start_height) : 0.0;
+        const double keep =
+            start_height > radius ? hit.fraction * (1.0 - radius / start_height) : 0.0;
         p.position[i] = from + keep * (p.position[i] - from);
         const double vn = p.velocity[i].dot(hit.normal);
         const double e = model_.surfaces[static_cast<std::size_t>(hit.surface)].restitution;
@@ -438,7 +443,8 @@ void Simulation::compute_forces(double dt) {
   const bool dfsph = model_.fluid.solver == PressureSolver::dfsph;
   {
     StageTimer timer(profile_.density);
-    compute_density(model_, constants_, neighbours_, particles_, pass_scratch_, pair_code(), !dfsph);
+    compute_density(model_, constants_, neighbours_, particles_, pass_scratch_, pair_code(),
+                    !dfsph);
   }
   if (dfsph) {
     StageTimer timer(profile_.pressure);
@@ -450,11 +456,10 @@ void Simulation::compute_forces(double dt) {
     if (model_.tension.form == TensionForm::physical) {
       physical_.compute(model_.tension.surface_tension, contact_cos_, neighbours_, particles_);
     } else if (model_.tension.form == TensionForm::conservative) {
-      cohesion_.compute(model_.tension, neighbours_, particles_, surface_tension_c_,
-                        pass_scratch_);
+      cohesion_.compute(model_.tension, neighbours_, particles_, surface_tension_c_, pass_scratch_);
     } else {
-      compute_abe_tension(model_.tension, constants_.neighbour_threshold, neighbours_,
-                          particles_, surface_tension_c_);
+      compute_abe_tension(model_.tension, constants_.neighbour_threshold, neighbours_, particles_,
+                          surface_tension_c_);
     }
     const int drops = label_drops(neighbours_, particles_);
     net_tension_ = net_tension_per_drop(model_.tension, drops, particles_);
@@ -473,9 +478,9 @@ void Simulation::compute_forces(double dt) {
 void Simulation::heat_and_evaporate(double dt) {
   if (model_.evaporation.heat_form == HeatForm::paper) {
     StageTimer timer(profile_.heat);
-    const HeatFlow flow = apply_hirayama_heat(model_.heat, model_.surfaces,
-                                              constants_.neighbour_threshold, neighbours_, dt,
-                                              particles_, pass_scratch_);
+    const HeatFlow flow =
+        apply_hirayama_heat(model_.heat, model_.surfaces, constants_.neighbour_threshold,
+                            neighbours_, dt, particles_, pass_scratch_);
     heat_total_.from_air += flow.from_air;
     heat_total_.from_solid += flow.from_solid;
     heat_total_.between_particles += flow.between_particles;
@@ -486,8 +491,8 @@ void Simulation::heat_and_evaporate(double dt) {
       diffusion_->solve(model_, constants_, solids_.get(), particles_);
     }
     StageTimer timer(profile_.evaporation);
-    const DiffusionEvaporation::Step out =
-        diffusion_->advance(model_, constants_, dt, neighbours_, particles_, erase_flags_, pass_scratch_);
+    const DiffusionEvaporation::Step out = diffusion_->advance(
+        model_, constants_, dt, neighbours_, particles_, erase_flags_, pass_scratch_);
     evaporated_mass_ += out.mass.evaporated + out.mass.orphaned;
     evaporated_ += out.mass.removed;
     physical_heat_total_.from_air += out.heat.from_air;
@@ -508,7 +513,8 @@ void Simulation::heat_and_evaporate(double dt) {
 }
 
 double Simulation::evaporation_rate() const {
-  return diffusion_ ? diffusion_->last_solve().total_flux : std::numeric_limits<double>::quiet_NaN();
+  return diffusion_ ? diffusion_->last_solve().total_flux
+                    : std::numeric_limits<double>::quiet_NaN();
 }
 
 void Simulation::check_state() const {

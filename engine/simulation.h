@@ -16,17 +16,17 @@
 #include "engine/physical_tension.h"
 #include "engine/sato_drag.h"
 #include "engine/sph.h"
-#include "engine/time_step.h"
 #include "engine/state_io.h"
+#include "engine/time_step.h"
 
 namespace droplet {
 
 // Wall-clock seconds spent in each stage of step(), summed over all steps.
 struct StageProfile {
-  double integrate = 0, contact = 0, neighbours = 0, density = 0, tension = 0, forces = 0,
-         heat = 0, evaporation = 0;
+  double integrate = 0, contact = 0, neighbours = 0, density = 0, tension = 0, forces = 0, heat = 0,
+         evaporation = 0;
   double pressure = 0;  // the DFSPH solves (fluid.solver: dfsph; WCSPH's pressure is in density)
-  double vapour = 0;  // solving the vapour field (EvaporationForm::diffusion)
+  double vapour = 0;    // solving the vapour field (EvaporationForm::diffusion)
   double total() const {
     return integrate + contact + neighbours + density + tension + forces + heat + evaporation +
            pressure + vapour;
@@ -62,12 +62,12 @@ class Simulation {
   // How many times the neighbour lists were built (once per step without a skin).
   long neighbour_builds() const { return neighbour_builds_; }
   const collision::ContactBackend* solids() const { return solids_.get(); }
-  double time() const { return time_; }                  // s
-  double last_time_step() const { return last_dt_; }     // s
+  double time() const { return time_; }               // s
+  double last_time_step() const { return last_dt_; }  // s
   long steps() const { return steps_; }
   std::size_t initial_count() const { return initial_count_; }
-  std::size_t evaporated() const { return evaporated_; }   // erased by Step 6
-  std::size_t left_domain() const { return left_domain_; } // removed outside the domain box
+  std::size_t evaporated() const { return evaporated_; }    // erased by Step 6
+  std::size_t left_domain() const { return left_domain_; }  // removed outside the domain box
   const HeatFlow& heat_total() const { return heat_total_; }
   // m/s: a particle faster than this has blown up (check_state, remove_outside_domain).
   double speed_bound() const { return speed_bound_; }
@@ -111,10 +111,10 @@ class Simulation {
 
   Model model_;
   SphConstants constants_;
-  PairCohesion cohesion_;  // TensionParams::form = conservative
-  PhysicalTension physical_;  // TensionParams::form = physical
+  PairCohesion cohesion_;            // TensionParams::form = conservative
+  PhysicalTension physical_;         // TensionParams::form = physical
   std::vector<double> contact_cos_;  // cos(theta_e) per surface, physical form
-  DfsphSolver dfsph_;      // FluidParams::solver = dfsph
+  DfsphSolver dfsph_;                // FluidParams::solver = dfsph
   std::unique_ptr<collision::ContactBackend> solids_;
   Particles particles_;
   NeighbourGrid grid_;

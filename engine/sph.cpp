@@ -157,7 +157,8 @@ struct DensityPass {
 
   // Density, pressure, N_i and the wall share of i from its kernel sum over its neighbours
   // (each term weighted by m_j / particle_mass).
-  [[gnu::always_inline]] inline void finish(std::size_t i, double w_sum, std::size_t neighbours) const {
+  [[gnu::always_inline]] inline void finish(std::size_t i, double w_sum,
+                                            std::size_t neighbours) const {
     double rho = k.particle_mass * (mass_scale[i] * w0 + w_sum);
     const double d = p.wall_distance[i];
     const bool near_wall = p.wall_surface[i] >= 0 && d < k.kernel.support();
@@ -216,7 +217,8 @@ struct ForcePass {
     for (std::size_t begin = 0; begin < list.size(); begin += kPairBlock) {
       const std::size_t count = std::min(kPairBlock, list.size() - begin);
       const std::size_t padded = (count + kLanes - 1) / kLanes * kLanes;
-      double dx[kPairBlock], dy[kPairBlock], dz[kPairBlock], dvx[kPairBlock], dvy[kPairBlock], dvz[kPairBlock];
+      double dx[kPairBlock], dy[kPairBlock], dz[kPairBlock], dvx[kPairBlock], dvy[kPairBlock],
+          dvz[kPairBlock];
       double rho_j[kPairBlock], pressure_term_j[kPairBlock], inv_density_j[kPairBlock];
       double scale_j[kPairBlock];
       for (std::size_t s = 0; s < count; ++s) {
@@ -243,7 +245,8 @@ struct ForcePass {
           // below carries a factor x_ij or r^2, and r is taken positive to keep them finite.
           const double r = std::sqrt(r2 > 0.0 ? r2 : eta2);
           const double rho_sum = rhoi + rho_j[s];
-          // One division for the three quotients of a pair: 1/r, 1/(r^2 + eta^2), 1/(rho_i + rho_j).
+          // One division for the three quotients of a pair: 1/r, 1/(r^2 + eta^2), 1/(rho_i +
+          // rho_j).
           const double r2eta = r2 + eta2;
           const double inv_all = 1.0 / (r * r2eta * rho_sum);
           const double inv_r2eta_rho = inv_all * r;
@@ -277,27 +280,35 @@ struct ForcePass {
     if (p.wall_surface[i] >= 0 && d < k.kernel.support()) {
       a += wall_pressure_factor * pi_term * rho0 * k.wall.density_gradient(d) * p.wall_normal[i];
     }
-    if (p.tension[i].squaredNorm() > 0.0) a += (p.tension[i] - net_tension[p.drop_label[i]]) / p.mass[i];
+    if (p.tension[i].squaredNorm() > 0.0)
+      a += (p.tension[i] - net_tension[p.drop_label[i]]) / p.mass[i];
     p.acceleration[i] = a;
   }
 };
 
 // One particle of each pass, in each instruction set.
 template <bool kScaled>
-void density_baseline(const DensityPass& pass, std::size_t i) { pass.particle<kScaled>(i); }
+void density_baseline(const DensityPass& pass, std::size_t i) {
+  pass.particle<kScaled>(i);
+}
 template <bool kScaled>
-void forces_baseline(const ForcePass& pass, std::size_t i) { pass.particle<kScaled>(i); }
+void forces_baseline(const ForcePass& pass, std::size_t i) {
+  pass.particle<kScaled>(i);
+}
 
 // x, y, z of particles j[0..3] (Vec3 arrays as doubles; a masked load, so the double after
 // the third is not read) into three vectors, one coordinate each.
-[[gnu::target("avx2"), gnu::always_inline]] inline void gather_coordinates(
-    const double* base, const std::uint32_t* j, __m256d& x, __m256d& y, __m256d& z) {
+[[gnu::target("avx2"), gnu::always_inline]] inline void gather_coordinates(const double* base,
+                                                                           const std::uint32_t* j,
+                                                                           __m256d& x, __m256d& y,
+                                                                           __m256d& z) {
   const __m256i first_three = _mm256_setr_epi64x(-1, -1, -1, 0);
   const __m256d a = _mm256_maskload_pd(base + 3 * std::size_t{j[0]}, first_three);
   const __m256d b = _mm256_maskload_pd(base + 3 * std::size_t{j[1]}, first_three);
   const __m256d c = _mm256_maskload_pd(base + 3 * std::size_t{j[2]}, first_three);
   const __m256d d = _mm256_maskload_pd(base + 3 * std::size_t{j[3]}, first_three);
-  const __m256d ab_even = _mm256_unpacklo_pd(a, b), ab_odd = _mm256_unpackhi_pd(a, b);  // x x z z, y y 0 0
+  const __m256d ab_even = _mm256_unpacklo_pd(a, b),
+                ab_odd = _mm256_unpackhi_pd(a, b);  // x x z z, y y 0 0
   const __m256d cd_even = _mm256_unpacklo_pd(c, d), cd_odd = _mm256_unpackhi_pd(c, d);
   x = _mm256_permute2f128_pd(ab_even, cd_even, 0x20);
   y = _mm256_permute2f128_pd(ab_odd, cd_odd, 0x20);
@@ -322,7 +333,8 @@ template <bool kScaled>
   const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), two = _mm256_set1_pd(2.0);
   const __m256d quarter = _mm256_set1_pd(0.25), inv_h = _mm256_set1_pd(kernel.inv_h());
   const __m256d sigma = _mm256_set1_pd(kernel.sigma());
-  const __m256d x_i = _mm256_set1_pd(xi[0]), y_i = _mm256_set1_pd(xi[1]), z_i = _mm256_set1_pd(xi[2]);
+  const __m256d x_i = _mm256_set1_pd(xi[0]), y_i = _mm256_set1_pd(xi[1]),
+                z_i = _mm256_set1_pd(xi[2]);
   __m256d w = zero;
   // m_j / particle_mass times CubicSplineKernel::value: sigma (t^3 / 4 - s^3), t = (2 - q)+,
   // s = (1 - q)+.
@@ -330,8 +342,9 @@ template <bool kScaled>
     const __m256d q = _mm256_mul_pd(_mm256_sqrt_pd(r2), inv_h);
     const __m256d t = _mm256_max_pd(_mm256_sub_pd(two, q), zero);
     const __m256d s = _mm256_max_pd(_mm256_sub_pd(one, q), zero);
-    const __m256d value = _mm256_mul_pd(sigma, _mm256_sub_pd(_mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(quarter, t), t), t),
-                                                             _mm256_mul_pd(_mm256_mul_pd(s, s), s)));
+    const __m256d value = _mm256_mul_pd(
+        sigma, _mm256_sub_pd(_mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(quarter, t), t), t),
+                             _mm256_mul_pd(_mm256_mul_pd(s, s), s)));
     if constexpr (kScaled) {
       w = _mm256_add_pd(w, _mm256_mul_pd(scale, value));
     } else {
@@ -345,10 +358,13 @@ template <bool kScaled>
     const std::uint32_t* j = list.data() + s;
     __m256d xj, yj, zj;
     gather_coordinates(pass.position, j, xj, yj, zj);
-    const __m256d dx = _mm256_sub_pd(x_i, xj), dy = _mm256_sub_pd(y_i, yj), dz = _mm256_sub_pd(z_i, zj);
-    const __m256d r2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz));
+    const __m256d dx = _mm256_sub_pd(x_i, xj), dy = _mm256_sub_pd(y_i, yj),
+                  dz = _mm256_sub_pd(z_i, zj);
+    const __m256d r2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
+                                     _mm256_mul_pd(dz, dz));
     if constexpr (kScaled) {
-      add_kernel(r2, _mm256_setr_pd(mass_scale[j[0]], mass_scale[j[1]], mass_scale[j[2]], mass_scale[j[3]]));
+      add_kernel(r2, _mm256_setr_pd(mass_scale[j[0]], mass_scale[j[1]], mass_scale[j[2]],
+                                    mass_scale[j[3]]));
     } else {
       add_kernel(r2, one);
     }
@@ -391,16 +407,19 @@ template <bool kScaled>
   const __m256d viscosity = _mm256_set1_pd(f.viscosity_scale);
   const __m256d rho_i = _mm256_set1_pd(rhoi), pi_term = _mm256_set1_pd(f.pressure_term[i]);
   const __m256d inv_rho_i = _mm256_set1_pd(f.inv_density[i]);
-  const __m256d x_i = _mm256_set1_pd(xi[0]), y_i = _mm256_set1_pd(xi[1]), z_i = _mm256_set1_pd(xi[2]);
-  const __m256d vx_i = _mm256_set1_pd(vi[0]), vy_i = _mm256_set1_pd(vi[1]), vz_i = _mm256_set1_pd(vi[2]);
+  const __m256d x_i = _mm256_set1_pd(xi[0]), y_i = _mm256_set1_pd(xi[1]),
+                z_i = _mm256_set1_pd(xi[2]);
+  const __m256d vx_i = _mm256_set1_pd(vi[0]), vy_i = _mm256_set1_pd(vi[1]),
+                vz_i = _mm256_set1_pd(vi[2]);
   __m256d px = zero, py = zero, pz = zero, lx = zero, ly = zero, lz = zero;
 
   auto pairs = [&](__m256d dx, __m256d dy, __m256d dz, __m256d dvx, __m256d dvy, __m256d dvz,
                    __m256d rho_j, __m256d pressure_term_j, __m256d inv_density_j, __m256d scale_j)
-                   __attribute__((always_inline, target("avx2"))) {
+      __attribute__((always_inline, target("avx2"))) {
     const __m256d r2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
                                      _mm256_mul_pd(dz, dz));
-    const __m256d r = _mm256_sqrt_pd(_mm256_blendv_pd(eta2, r2, _mm256_cmp_pd(r2, zero, _CMP_GT_OQ)));
+    const __m256d r =
+        _mm256_sqrt_pd(_mm256_blendv_pd(eta2, r2, _mm256_cmp_pd(r2, zero, _CMP_GT_OQ)));
     const __m256d rho_sum = _mm256_add_pd(rho_i, rho_j);
     const __m256d r2eta = _mm256_add_pd(r2, eta2);
     const __m256d inv_all = _mm256_div_pd(one, _mm256_mul_pd(_mm256_mul_pd(r, r2eta), rho_sum));
@@ -445,9 +464,12 @@ template <bool kScaled>
     pairs(_mm256_sub_pd(x_i, xj), _mm256_sub_pd(y_i, yj), _mm256_sub_pd(z_i, zj),
           _mm256_sub_pd(vx_i, vxj), _mm256_sub_pd(vy_i, vyj), _mm256_sub_pd(vz_i, vzj),
           _mm256_setr_pd(density[j[0]], density[j[1]], density[j[2]], density[j[3]]),
-          _mm256_setr_pd(f.pressure_term[j[0]], f.pressure_term[j[1]], f.pressure_term[j[2]], f.pressure_term[j[3]]),
-          _mm256_setr_pd(f.inv_density[j[0]], f.inv_density[j[1]], f.inv_density[j[2]], f.inv_density[j[3]]),
-          kScaled ? _mm256_setr_pd(f.mass_scale[j[0]], f.mass_scale[j[1]], f.mass_scale[j[2]], f.mass_scale[j[3]])
+          _mm256_setr_pd(f.pressure_term[j[0]], f.pressure_term[j[1]], f.pressure_term[j[2]],
+                         f.pressure_term[j[3]]),
+          _mm256_setr_pd(f.inv_density[j[0]], f.inv_density[j[1]], f.inv_density[j[2]],
+                         f.inv_density[j[3]]),
+          kScaled ? _mm256_setr_pd(f.mass_scale[j[0]], f.mass_scale[j[1]], f.mass_scale[j[2]],
+                                   f.mass_scale[j[3]])
                   : one);
   }
   if (s < n) {  // the last one to three pairs, padded as in ForcePass::particle
@@ -479,7 +501,8 @@ template <bool kScaled>
 PairCode pair_code() {
   static const PairCode code = [] {
     const char* baseline = std::getenv("DROPLET_BASELINE_X86");
-    if (baseline != nullptr && *baseline != '\0' && std::string(baseline) != "0") return PairCode::baseline;
+    if (baseline != nullptr && *baseline != '\0' && std::string(baseline) != "0")
+      return PairCode::baseline;
     return __builtin_cpu_supports("avx2") ? PairCode::avx2 : PairCode::baseline;
   }();
   return code;
@@ -492,8 +515,9 @@ void compute_density(const Model& model, const SphConstants& k, const NeighbourL
   const bool scaled = fill_mass_scale(k, p, scratch.data());
   DensityPass pass{model, k, nl, p, scratch.data()};
   pass.equation_of_state = equation_of_state;
-  const auto one = code == PairCode::avx2 ? (scaled ? density_avx2<true> : density_avx2<false>)
-                                          : (scaled ? density_baseline<true> : density_baseline<false>);
+  const auto one = code == PairCode::avx2
+                       ? (scaled ? density_avx2<true> : density_avx2<false>)
+                       : (scaled ? density_baseline<true> : density_baseline<false>);
   const auto n = static_cast<std::int64_t>(p.size());
 #pragma omp parallel for schedule(static)
   for (std::int64_t ii = 0; ii < n; ++ii) one(pass, static_cast<std::size_t>(ii));
@@ -516,10 +540,12 @@ void compute_fluid_forces(const Model& model, const SphConstants& k, const Neigh
     inv_density[i] = 1.0 / p.density[i];
     pressure_term[i] = with_pressure ? p.pressure[i] * inv_density[i] * inv_density[i] : 0.0;
   }
-  const ForcePass pass{model, k, nl, net_tension, p, pressure_term, inv_density, mass_scale,
-                       gravity_scale * model.fluid.gravity};
-  const auto one = code == PairCode::avx2 ? (scaled ? forces_avx2<true> : forces_avx2<false>)
-                                          : (scaled ? forces_baseline<true> : forces_baseline<false>);
+  const ForcePass pass{model,       k,          nl,
+                       net_tension, p,          pressure_term,
+                       inv_density, mass_scale, gravity_scale * model.fluid.gravity};
+  const auto one = code == PairCode::avx2
+                       ? (scaled ? forces_avx2<true> : forces_avx2<false>)
+                       : (scaled ? forces_baseline<true> : forces_baseline<false>);
 #pragma omp parallel for schedule(static)
   for (std::int64_t ii = 0; ii < n; ++ii) one(pass, static_cast<std::size_t>(ii));
 }

@@ -24,11 +24,11 @@ struct SphConstants {
   // The passes sum mass / particle_mass per pair, exactly 1 while a particle has its seeded
   // mass, so they give the bits of a single mass then.
   double particle_mass;
-  double sound_speed;         // m/s, c_0
-  double tait_stiffness;      // Pa, B = rho_0 c_0^2 / gamma
-  int neighbour_threshold;    // the paper's N, resolved
-  double contact_distance;    // m, a particle closer than this to a surface touches it (dx)
-  double contact_radius;      // m, particles are kept at least this far from a surface (dx/2)
+  double sound_speed;       // m/s, c_0
+  double tait_stiffness;    // Pa, B = rho_0 c_0^2 / gamma
+  int neighbour_threshold;  // the paper's N, resolved
+  double contact_distance;  // m, a particle closer than this to a surface touches it (dx)
+  double contact_radius;    // m, particles are kept at least this far from a surface (dx/2)
 
   SphConstants(const Model& model, double largest_drop_size);
 };

@@ -82,9 +82,11 @@ class StateReader {
     if (size != sizeof(T))
       fail("an array of elements of " + std::to_string(size) + " bytes where this program has " +
            std::to_string(sizeof(T)));
-    if (count > (in_.size() - at_) / sizeof(T)) fail("an array of " + std::to_string(count) + " elements");
+    if (count > (in_.size() - at_) / sizeof(T))
+      fail("an array of " + std::to_string(count) + " elements");
     values.resize(count);
-    if (count > 0) std::memcpy(static_cast<void*>(values.data()), in_.data() + at_, count * sizeof(T));
+    if (count > 0)
+      std::memcpy(static_cast<void*>(values.data()), in_.data() + at_, count * sizeof(T));
     at_ += count * sizeof(T);
   }
   std::string text() {

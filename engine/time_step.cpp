@@ -93,12 +93,18 @@ double cohesion_surface_tension(double c, double spacing, double support,
 
 const char* time_step_limit_name(TimeStepLimit limit) {
   switch (limit) {
-    case TimeStepLimit::sound: return "sound";
-    case TimeStepLimit::flow: return "flow";
-    case TimeStepLimit::force: return "force";
-    case TimeStepLimit::viscous: return "viscous";
-    case TimeStepLimit::capillary: return "capillary";
-    case TimeStepLimit::maximum: return "maximum";
+    case TimeStepLimit::sound:
+      return "sound";
+    case TimeStepLimit::flow:
+      return "flow";
+    case TimeStepLimit::force:
+      return "force";
+    case TimeStepLimit::viscous:
+      return "viscous";
+    case TimeStepLimit::capillary:
+      return "capillary";
+    case TimeStepLimit::maximum:
+      return "maximum";
   }
   return "?";
 }
@@ -114,7 +120,8 @@ double equivalent_surface_tension(const Model& model, const SphConstants& k,
     case TensionForm::conservative:
       return cohesion_surface_tension(c, model.fluid.particle_spacing, k.kernel.support(),
                                       cohesion);
-    case TensionForm::physical: return model.tension.surface_tension;
+    case TensionForm::physical:
+      return model.tension.surface_tension;
   }
   return 0.0;
 }
@@ -129,8 +136,9 @@ TimeStepChoice stable_time_step(const Model& model, const SphConstants& k, const
                                 double capillary_dt) {
   double v_max = 0.0, a_max = 0.0;
   const auto n = static_cast<std::int64_t>(p.size());
-#pragma omp parallel for reduction(max : v_max, a_max) schedule(static) \
-    if (n >= kLightLoopParallelMin)
+#pragma omp parallel for reduction(max             \
+                                   : v_max, a_max) \
+    schedule(static) if (n >= kLightLoopParallelMin)
   for (std::int64_t i = 0; i < n; ++i) {
     v_max = std::max(v_max, p.velocity[static_cast<std::size_t>(i)].norm());
     a_max = std::max(a_max, p.acceleration[static_cast<std::size_t>(i)].norm());
@@ -140,9 +148,10 @@ TimeStepChoice stable_time_step(const Model& model, const SphConstants& k, const
   // The first of the smallest wins, in this order (ties keep the earlier name).
   const double inf = std::numeric_limits<double>::infinity();
   // WCSPH: sound crosses h in 1 / cfl steps; DFSPH has no sound speed, the flow itself does.
-  TimeStepChoice choice = f.solver == PressureSolver::dfsph
-                              ? TimeStepChoice{v_max > 0.0 ? f.cfl * h / v_max : inf, TimeStepLimit::flow}
-                              : TimeStepChoice{f.cfl * h / (k.sound_speed + v_max), TimeStepLimit::sound};
+  TimeStepChoice choice =
+      f.solver == PressureSolver::dfsph
+          ? TimeStepChoice{v_max > 0.0 ? f.cfl * h / v_max : inf, TimeStepLimit::flow}
+          : TimeStepChoice{f.cfl * h / (k.sound_speed + v_max), TimeStepLimit::sound};
   auto limit = [&](double dt, TimeStepLimit which) {
     if (dt < choice.dt) choice = {dt, which};
   };

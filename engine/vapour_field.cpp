@@ -30,7 +30,9 @@ constexpr std::uint8_t kBlockedBit[3] = {1, 2, 4};
 struct VapourGrid::Solver {
   using Matrix = Eigen::SparseMatrix<double>;
   Matrix matrix;
-  Eigen::ConjugateGradient<Matrix, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<double>> cg;
+  Eigen::ConjugateGradient<Matrix, Eigen::Lower | Eigen::Upper,
+                           Eigen::DiagonalPreconditioner<double>>
+      cg;
   // Per unknown: what one unit of every interface value adds to its row (filled per solve).
   std::vector<std::uint32_t> unknown_cell;  // the cell of each unknown
 };
@@ -53,7 +55,8 @@ VapourGrid::VapourGrid(const Vec3& core_lo, const Vec3& core_hi, const VapourGri
     if (plane && plane->axis == a) {
       origin = plane->coordinate - std::ceil((plane->coordinate - core_lo[a]) / h) * h;
     }
-    const auto cells = static_cast<std::size_t>(std::max(1.0, std::ceil((core_hi[a] - origin) / h)));
+    const auto cells =
+        static_cast<std::size_t>(std::max(1.0, std::ceil((core_hi[a] - origin) / h)));
     std::vector<double> below, core, above;
     for (std::size_t i = 0; i <= cells; ++i) core.push_back(origin + static_cast<double>(i) * h);
     // Beyond it, cells growing by `stretch` until the far distance is reached.
@@ -78,7 +81,8 @@ VapourGrid::VapourGrid(const Vec3& core_lo, const Vec3& core_hi, const VapourGri
     f.insert(f.end(), above.begin(), above.end());
     n_[a] = f.size() - 1;
   }
-  if (cell_count() >= (std::size_t{1} << 31)) throw std::invalid_argument("VapourGrid: too many cells");
+  if (cell_count() >= (std::size_t{1} << 31))
+    throw std::invalid_argument("VapourGrid: too many cells");
   solid_.assign(cell_count(), 0);
   blocked_.assign(cell_count(), 0);
   liquid_.assign(cell_count(), 0);
@@ -99,8 +103,12 @@ Vec3 VapourGrid::cell_centre(std::size_t cell) const {
           0.5 * (face_[2][k] + face_[2][k + 1])};
 }
 
-Vec3 VapourGrid::lower_corner() const { return {face_[0].front(), face_[1].front(), face_[2].front()}; }
-Vec3 VapourGrid::upper_corner() const { return {face_[0].back(), face_[1].back(), face_[2].back()}; }
+Vec3 VapourGrid::lower_corner() const {
+  return {face_[0].front(), face_[1].front(), face_[2].front()};
+}
+Vec3 VapourGrid::upper_corner() const {
+  return {face_[0].back(), face_[1].back(), face_[2].back()};
+}
 
 std::size_t VapourGrid::solid_cells() const {
   return static_cast<std::size_t>(std::count(solid_.begin(), solid_.end(), std::uint8_t{1}));
@@ -185,7 +193,8 @@ void VapourGrid::sample_particles(const Particles& p, const CubicSplineKernel& k
   // cells within the support on its side of that wall (the tangent plane at its nearest
   // point q, normal n): the liquid does not reach through a thin plate. Serial, in particle
   // order: the same sums whatever the threads.
-  auto splat = [&](const Vec3& x, double volume, double t, bool walled, const Vec3& q, const Vec3& normal) {
+  auto splat = [&](const Vec3& x, double volume, double t, bool walled, const Vec3& q,
+                   const Vec3& normal) {
     std::size_t lo[3], hi[3];
     for (int a = 0; a < 3; ++a) {
       const double first = std::ceil((x[a] - support - origin[a]) / h - 0.5);
@@ -219,7 +228,8 @@ void VapourGrid::sample_particles(const Particles& p, const CubicSplineKernel& k
     const Vec3 q = walled ? Vec3(p.position[i] - d * p.wall_normal[i]) : Vec3::Zero();
     splat(p.position[i], volume, p.temperature[i], walled, q, p.wall_normal[i]);
     if (walled) {
-      splat(p.position[i] - 2.0 * d * p.wall_normal[i], volume, p.temperature[i], true, q, p.wall_normal[i]);
+      splat(p.position[i] - 2.0 * d * p.wall_normal[i], volume, p.temperature[i], true, q,
+            p.wall_normal[i]);
     }
   }
   for (std::size_t c = 0; c < n; ++c) {
@@ -360,7 +370,8 @@ void VapourGrid::finish_sample(const std::vector<double>& colour,
     entries.emplace_back(static_cast<int>(row), static_cast<int>(row), diagonal);
   }
   Solver& s = *solver_;
-  s.matrix.resize(static_cast<Eigen::Index>(unknown_count_), static_cast<Eigen::Index>(unknown_count_));
+  s.matrix.resize(static_cast<Eigen::Index>(unknown_count_),
+                  static_cast<Eigen::Index>(unknown_count_));
   s.matrix.setFromTriplets(entries.begin(), entries.end());
   s.cg.compute(s.matrix);
 
@@ -377,15 +388,18 @@ void VapourGrid::finish_sample(const std::vector<double>& colour,
   };
   std::vector<std::uint32_t> start(nb[0] * nb[1] * nb[2] + 1, 0), sorted(p->size());
   auto bin_index = [&](long i, long j, long k) {
-    return static_cast<std::size_t>(i) + nb[0] * (static_cast<std::size_t>(j) + nb[1] * static_cast<std::size_t>(k));
+    return static_cast<std::size_t>(i) +
+           nb[0] * (static_cast<std::size_t>(j) + nb[1] * static_cast<std::size_t>(k));
   };
-  for (const Vec3& x : p->position) ++start[bin_index(bin_of(x, 0), bin_of(x, 1), bin_of(x, 2)) + 1];
+  for (const Vec3& x : p->position)
+    ++start[bin_index(bin_of(x, 0), bin_of(x, 1), bin_of(x, 2)) + 1];
   for (std::size_t b = 1; b < start.size(); ++b) start[b] += start[b - 1];
   {
     std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
     for (std::size_t i = 0; i < p->size(); ++i) {
       const Vec3& x = p->position[i];
-      sorted[fill[bin_index(bin_of(x, 0), bin_of(x, 1), bin_of(x, 2))]++] = static_cast<std::uint32_t>(i);
+      sorted[fill[bin_index(bin_of(x, 0), bin_of(x, 1), bin_of(x, 2))]++] =
+          static_cast<std::uint32_t>(i);
     }
   }
   const auto count = static_cast<std::int64_t>(interfaces_.size());
@@ -399,7 +413,8 @@ void VapourGrid::finish_sample(const std::vector<double>& colour,
     // around it; ties go to the lower index, whatever the order the bins are visited in.
     for (long k = std::max(bk - 1, 0L); k <= std::min(bk + 1, static_cast<long>(nb[2]) - 1); ++k)
       for (long j = std::max(bj - 1, 0L); j <= std::min(bj + 1, static_cast<long>(nb[1]) - 1); ++j)
-        for (long i = std::max(bi - 1, 0L); i <= std::min(bi + 1, static_cast<long>(nb[0]) - 1); ++i) {
+        for (long i = std::max(bi - 1, 0L); i <= std::min(bi + 1, static_cast<long>(nb[0]) - 1);
+             ++i) {
           const std::size_t b = bin_index(i, j, k);
           for (std::uint32_t slot = start[b]; slot < start[b + 1]; ++slot) {
             const std::uint32_t q = sorted[slot];
@@ -431,7 +446,8 @@ GridSolve VapourGrid::solve(std::span<const double> surface_value, std::vector<d
     rhs[unknown_[f.air_cell]] += f.conductance * surface_value[k];
   }
   Eigen::VectorXd guess(static_cast<Eigen::Index>(unknown_count_));
-  for (std::size_t row = 0; row < unknown_count_; ++row) guess[static_cast<Eigen::Index>(row)] = field[s.unknown_cell[row]];
+  for (std::size_t row = 0; row < unknown_count_; ++row)
+    guess[static_cast<Eigen::Index>(row)] = field[s.unknown_cell[row]];
   // The CG object is logically const: tolerance and the solution do not change the operator.
   auto& cg = const_cast<Solver&>(s).cg;
   cg.setTolerance(tolerance);

@@ -58,12 +58,12 @@ struct GridPlane {
 
 // One link from an air cell to a liquid cell: where vapour (or heat) crosses the surface.
 struct GridInterface {
-  std::uint32_t air_cell = 0;     // cell indices (VapourGrid::cell_index)
+  std::uint32_t air_cell = 0;  // cell indices (VapourGrid::cell_index)
   std::uint32_t liquid_cell = 0;
-  double conductance = 0.0;       // m, A / (theta d): flux = D conductance (u_s - u_air)
-  Vec3 point = Vec3::Zero();      // m, where the link meets C = 1/2
-  double temperature = 0.0;       // degC, of the liquid there (colour-weighted, liquid cell)
-  std::int32_t particle = -1;     // the particle nearest to `point` (-1: sampled from functions)
+  double conductance = 0.0;    // m, A / (theta d): flux = D conductance (u_s - u_air)
+  Vec3 point = Vec3::Zero();   // m, where the link meets C = 1/2
+  double temperature = 0.0;    // degC, of the liquid there (colour-weighted, liquid cell)
+  std::int32_t particle = -1;  // the particle nearest to `point` (-1: sampled from functions)
 };
 
 // One solve: fluxes in units of u times metres (multiply by D for kg/s).
@@ -129,7 +129,7 @@ class VapourGrid {
 
   VapourGridLayout layout_;
   std::size_t n_[3] = {0, 0, 0};
-  std::vector<double> face_[3];      // m, n + 1 face coordinates per axis
+  std::vector<double> face_[3];            // m, n + 1 face coordinates per axis
   std::size_t core_first_[3] = {0, 0, 0};  // the core's cells per axis: [first, last)
   std::size_t core_last_[3] = {0, 0, 0};
   std::vector<std::uint8_t> solid_;  // 1: inside a solid (or cut off from the air)
@@ -140,7 +140,8 @@ class VapourGrid {
   std::size_t unknown_count_ = 0;
   std::size_t liquid_count_ = 0;
   std::vector<GridInterface> interfaces_;
-  std::vector<double> far_conductance_;  // per unknown: A (r.n / r^2) / (1 + delta r.n / r^2) summed
+  std::vector<double>
+      far_conductance_;  // per unknown: A (r.n / r^2) / (1 + delta r.n / r^2) summed
   std::unique_ptr<Solver> solver_;
 };
 

@@ -6,9 +6,9 @@
 
 namespace droplet::water {
 
-constexpr double kMolarMass = 0.018015;        // kg/mol, H2O
-constexpr double kGasConstant = 8.314462618;   // J/(mol K)
-constexpr double kZeroCelsius = 273.15;        // K
+constexpr double kMolarMass = 0.018015;       // kg/mol, H2O
+constexpr double kGasConstant = 8.314462618;  // J/(mol K)
+constexpr double kZeroCelsius = 273.15;       // K
 // Liquid water at 300 K (Incropera & DeWitt, Fundamentals of Heat and Mass Transfer, 6th ed.,
 // Table A.6): specific heat and thermal conductivity, held constant; from 275 to 325 K the
 // table's values differ from them by less than 1 % and 7 %.
@@ -38,7 +38,8 @@ inline double vapour_diffusivity(double t_c) {
 inline double latent_heat(double t_c) { return 2.501e6 - 2370.0 * t_c; }
 
 // W/(m K), thermal conductivity of dry air at 1 atm: linear through Incropera & DeWitt's
-// Table A.4 values at 250, 300 and 350 K (22.3, 26.3, 30.0 mW/(m K); the fit is within 1 % of them).
+// Table A.4 values at 250, 300 and 350 K (22.3, 26.3, 30.0 mW/(m K); the fit is within 1 % of
+// them).
 inline double air_conductivity(double t_c) {
   return 0.0263 + 7.7e-5 * (t_c + kZeroCelsius - 300.0);
 }

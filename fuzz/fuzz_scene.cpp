@@ -18,7 +18,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::vector<std::string> sets;
   for (std::size_t at = split; at != std::string::npos && at < input.size();) {
     const std::size_t next = input.find('\x01', at + 1);
-    sets.push_back(input.substr(at + 1, next == std::string::npos ? std::string::npos : next - at - 1));
+    sets.push_back(
+        input.substr(at + 1, next == std::string::npos ? std::string::npos : next - at - 1));
     at = next;
   }
   using namespace droplet::scenes;

@@ -16,7 +16,8 @@ int main(int argc, char** argv) {
   for (int i = 2; i < argc; ++i) {
     const std::filesystem::path mesh = argv[i];
     const std::string message = droplet::collision::detail::import_message_in_process(mesh);
-    std::ofstream out(std::filesystem::path(argv[1]) / (mesh.filename().string() + ".msg"), std::ios::binary);
+    std::ofstream out(std::filesystem::path(argv[1]) / (mesh.filename().string() + ".msg"),
+                      std::ios::binary);
     out << '\0' << message;
     if (!out) return 1;
   }

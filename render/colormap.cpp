@@ -10,10 +10,10 @@ namespace droplet::render {
 
 namespace {
 
-constexpr Rgb kRdYlBuReversed[11] = {
-    {49, 54, 149},   {69, 117, 180},  {116, 173, 209}, {171, 217, 233},
-    {224, 243, 248}, {255, 255, 191}, {254, 224, 144}, {253, 174, 97},
-    {244, 109, 67},  {215, 48, 39},   {165, 0, 38}};
+constexpr Rgb kRdYlBuReversed[11] = {{49, 54, 149},   {69, 117, 180},  {116, 173, 209},
+                                     {171, 217, 233}, {224, 243, 248}, {255, 255, 191},
+                                     {254, 224, 144}, {253, 174, 97},  {244, 109, 67},
+                                     {215, 48, 39},   {165, 0, 38}};
 
 constexpr Rgb kInk{30, 30, 30};
 
@@ -29,9 +29,7 @@ Rgb colour_map(double s) {
   return {mix(a.r, b.r), mix(a.g, b.g), mix(a.b, b.b)};
 }
 
-Rgb colour_of(double value, double lo, double hi) {
-  return colour_map((value - lo) / (hi - lo));
-}
+Rgb colour_of(double value, double lo, double hi) { return colour_map((value - lo) / (hi - lo)); }
 
 void usable_range(double& lo, double& hi) {
   if (!std::isfinite(lo) || !std::isfinite(hi)) {
@@ -52,7 +50,10 @@ std::vector<double> nice_ticks(double lo, double hi, int count) {
   const double rough = (hi - lo) / count;
   const double power = std::pow(10.0, std::floor(std::log10(rough)));
   const double fraction = rough / power;
-  const double step = (fraction < 1.5 ? 1.0 : fraction < 3.5 ? 2.0 : fraction < 7.5 ? 5.0 : 10.0) *
+  const double step = (fraction < 1.5   ? 1.0
+                       : fraction < 3.5 ? 2.0
+                       : fraction < 7.5 ? 5.0
+                                        : 10.0) *
                       power;
   for (double k = std::ceil(lo / step - 1e-9); k * step <= hi + 1e-9 * step; k += 1.0) {
     ticks.push_back(std::abs(k) < 1e-9 ? 0.0 : k * step);
@@ -66,7 +67,8 @@ std::string tick_label(double value, double step) {
   if (magnitude >= 1e6 || (magnitude > 0 && magnitude < 1e-3)) {
     std::snprintf(text, sizeof text, "%.3g", value);
   } else {
-    const int decimals = step > 0 ? std::clamp(static_cast<int>(-std::floor(std::log10(step) + 1e-9)), 0, 6) : 2;
+    const int decimals =
+        step > 0 ? std::clamp(static_cast<int>(-std::floor(std::log10(step) + 1e-9)), 0, 6) : 2;
     std::snprintf(text, sizeof text, "%.*f", decimals, value);
   }
   return text;

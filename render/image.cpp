@@ -14,7 +14,8 @@
 namespace droplet::render {
 
 Image::Image(int width_px, int height_px, Rgb fill)
-    : width(width_px), height(height_px),
+    : width(width_px),
+      height(height_px),
       rgb(static_cast<std::size_t>(std::max(width_px, 0)) * std::max(height_px, 0) * 3) {
   for (std::size_t i = 0; i < rgb.size(); i += 3) {
     rgb[i] = fill.r;
@@ -72,8 +73,8 @@ void write_png(const std::filesystem::path& path, const Image& image) {
                                       nullptr) != 0;
   if (ok) {
     bytes.resize(size);
-    ok = png_image_write_to_memory(&png, bytes.data(), &size, 0, image.rgb.data(),
-                                   image.width * 3, nullptr) != 0;
+    ok = png_image_write_to_memory(&png, bytes.data(), &size, 0, image.rgb.data(), image.width * 3,
+                                   nullptr) != 0;
   }
   if (!ok) {
     const std::string message = png.message;
@@ -90,7 +91,8 @@ void write_file_whole(const std::filesystem::path& path, std::string_view bytes)
     throw ImageError(path.string() + ": " + what + ": " + std::strerror(error));
   };
   const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw ImageError(path.string() + ": cannot open for writing: " + std::strerror(errno));
+  if (fd < 0)
+    throw ImageError(path.string() + ": cannot open for writing: " + std::strerror(errno));
   std::size_t at = 0;
   while (at < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + at, bytes.size() - at);

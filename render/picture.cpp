@@ -29,7 +29,8 @@ Image draw_particles(const PictureSettings& settings, std::span<const Vec3> posi
   fill_gradient(image, kSkyTop, kSkyBottom);
   const View view(settings.camera, settings.width, settings.height);
   Canvas canvas(view, image);
-  for (const collision::TriangleMesh& mesh : surfaces) canvas.draw_mesh(mesh, kSolid, settings.checker_m);
+  for (const collision::TriangleMesh& mesh : surfaces)
+    canvas.draw_mesh(mesh, kSolid, settings.checker_m);
 
   double lo = settings.value_min, hi = settings.value_max;
   usable_range(lo, hi);

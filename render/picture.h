@@ -17,9 +17,9 @@ struct PictureSettings {
   Camera camera;
   double value_min = 0.0, value_max = 1.0;  // colour bar range (fixed over a run)
   std::string value_title = "temperature (degC)";
-  double time = 0.0;               // s, written in the corner
-  double particle_radius = 1.65e-4;// m, half the particle spacing: touching spheres
-  double checker_m = 1e-3;         // m, the checker on solid surfaces (1 mm); 0: plain
+  double time = 0.0;                 // s, written in the corner
+  double particle_radius = 1.65e-4;  // m, half the particle spacing: touching spheres
+  double checker_m = 1e-3;           // m, the checker on solid surfaces (1 mm); 0: plain
 };
 
 // NaN values are drawn in kNoValue grey. positions and values have the same length.

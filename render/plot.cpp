@@ -26,13 +26,15 @@ struct Range {
 }  // namespace
 
 Rgb series_colour(int index) {
-  constexpr Rgb kTableau[10] = {{31, 119, 180}, {214, 39, 40},  {44, 160, 44},  {255, 127, 14},
+  constexpr Rgb kTableau[10] = {{31, 119, 180},  {214, 39, 40}, {44, 160, 44},   {255, 127, 14},
                                 {148, 103, 189}, {140, 86, 75}, {227, 119, 194}, {127, 127, 127},
-                                {188, 189, 34}, {23, 190, 207}};
+                                {188, 189, 34},  {23, 190, 207}};
   return kTableau[((index % 10) + 10) % 10];
 }
 
-int plot_text_scale(int width, int height) { return std::max(1, std::min(width, 2 * height) / 500); }
+int plot_text_scale(int width, int height) {
+  return std::max(1, std::min(width, 2 * height) / 500);
+}
 
 void draw_plot(Image& image, int x0, int y0, int x1, int y1, const PlotPanel& panel,
                int text_scale) {
@@ -91,8 +93,8 @@ void draw_plot(Image& image, int x0, int y0, int x1, int y1, const PlotPanel& pa
   // Axes.
   image.fill_rect(left, bottom, right, bottom + 1, kInk);
   image.fill_rect(left, top, left + 1, bottom, kInk);
-  draw_text(image, (left + right - text_width(panel.x_title, scale)) / 2,
-            bottom + 8 * scale + th, panel.x_title, scale, kInk);
+  draw_text(image, (left + right - text_width(panel.x_title, scale)) / 2, bottom + 8 * scale + th,
+            panel.x_title, scale, kInk);
   draw_text_vertical(image, std::max(x0 + 2, left - 10 * scale - widest - th),
                      (top + bottom + text_width(panel.y_title, scale)) / 2, panel.y_title, scale,
                      kInk);
@@ -112,8 +114,8 @@ void draw_plot(Image& image, int x0, int y0, int x1, int y1, const PlotPanel& pa
         draw_line(area, px(s.x[i]) - left, py(s.y[i]) - top, px(s.x[i + 1]) - left,
                   py(s.y[i + 1]) - top, 2.0 * scale, s.colour);
       } else if (!previous) {  // an isolated point between gaps: a dot
-        draw_line(area, px(s.x[i]) - left, py(s.y[i]) - top, px(s.x[i]) - left,
-                  py(s.y[i]) - top, 4.0 * scale, s.colour);
+        draw_line(area, px(s.x[i]) - left, py(s.y[i]) - top, px(s.x[i]) - left, py(s.y[i]) - top,
+                  4.0 * scale, s.colour);
       }
     }
   }

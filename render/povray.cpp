@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 #include <limits>
 #include <numbers>
+#include <sstream>
 #include <string>
 
 #include "render/image.h"
@@ -62,12 +62,14 @@ void write_povray_scene(const std::filesystem::path& path, const PovrayFrame& fr
   floor_z -= 0.002;
 
   char comment[96];
-  std::snprintf(comment, sizeof comment, "// droplet frame, t = %.6g s; units mm, y up\n", frame.time);
+  std::snprintf(comment, sizeof comment, "// droplet frame, t = %.6g s; units mm, y up\n",
+                frame.time);
   out << comment << "#version 3.7;\n"
       << "global_settings { assumed_gamma 1.0 max_trace_level 20 }\n"
       << "camera {\n  perspective\n  location " << pov_vector(c.eye) << "\n  sky "
       << pov_vector(c.up, 1.0) << "\n  right x*" << aspect << "\n  angle " << fov_h
-      << "\n  look_at " << pov_vector(c.look_at) << "\n}\n"
+      << "\n  look_at " << pov_vector(c.look_at)
+      << "\n}\n"
       // A key light above and behind the camera's left, and a dimmer fill from the right.
       << "light_source { " << pov_vector(c.eye + 2.0 * distance * Vec3(-0.4, -0.3, 1.0))
       << " color rgb <1,1,1> }\n"
@@ -81,7 +83,8 @@ void write_povray_scene(const std::filesystem::path& path, const PovrayFrame& fr
   for (const auto& mesh : surfaces) {
     if (mesh.triangles.empty()) continue;
     write_mesh2(out, mesh, nullptr);
-    out << "  texture { pigment { color rgb <0.62,0.64,0.66> } finish { diffuse 0.75 specular 0.15 } }\n"
+    out << "  texture { pigment { color rgb <0.62,0.64,0.66> } finish { diffuse 0.75 specular 0.15 "
+           "} }\n"
         << "}\n";
   }
   if (!water.mesh.triangles.empty()) {

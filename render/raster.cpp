@@ -62,14 +62,14 @@ Vec3 View::to_camera(const Vec3& world) const {
 }
 
 Canvas::Canvas(const View& view, Image& image)
-    : view_(view), image_(image),
+    : view_(view),
+      image_(image),
       depth_(static_cast<std::size_t>(image.width) * image.height,
              std::numeric_limits<float>::infinity()) {}
 
 bool Canvas::covered(int x, int y) const {
-  return image_.contains(x, y) &&
-         depth_[static_cast<std::size_t>(y) * image_.width + x] <
-             std::numeric_limits<float>::infinity();
+  return image_.contains(x, y) && depth_[static_cast<std::size_t>(y) * image_.width + x] <
+                                      std::numeric_limits<float>::infinity();
 }
 
 void Canvas::draw_mesh(const collision::TriangleMesh& mesh, Rgb colour, double checker_m) {
@@ -143,8 +143,8 @@ void Canvas::fill_triangle(const Vec3& a, const Vec3& b, const Vec3& c, const Ve
       d = z;
       Rgb out = lit;
       if (checker_m > 0.0) {
-        const Vec3 p = (wa * inv_z[0] * world[0] + wb * inv_z[1] * world[1] +
-                        wc * inv_z[2] * world[2]) / iz;
+        const Vec3 p =
+            (wa * inv_z[0] * world[0] + wb * inv_z[1] * world[1] + wc * inv_z[2] * world[2]) / iz;
         const long u = static_cast<long>(std::floor(p[u_axis] / checker_m));
         const long v = static_cast<long>(std::floor(p[v_axis] / checker_m));
         if ((u + v) % 2 != 0) out = lit_dark;

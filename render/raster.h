@@ -16,10 +16,10 @@ using Vec3 = Eigen::Vector3d;
 
 // Where the picture is taken from. up need not be orthogonal to look_at - eye.
 struct Camera {
-  Vec3 eye{0.0, -0.02, 0.01};  // m
-  Vec3 look_at{0.0, 0.0, 0.0}; // m
+  Vec3 eye{0.0, -0.02, 0.01};   // m
+  Vec3 look_at{0.0, 0.0, 0.0};  // m
   Vec3 up{0.0, 0.0, 1.0};
-  double fov_deg = 30.0;       // deg, vertical field of view
+  double fov_deg = 30.0;  // deg, vertical field of view
 };
 
 // The direction auto-framed cameras look from (from the target towards the eye): the side of a

@@ -5,10 +5,10 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
-#include <sstream>
 #include <functional>
 #include <map>
 #include <numbers>
+#include <sstream>
 #include <unordered_map>
 
 #include "render/image.h"
@@ -59,9 +59,9 @@ WaterSurface extract(const Grid& grid, double level, std::vector<double>& slope)
   // surface; normals averaged from the triangles are not, as marching tetrahedra makes slivers.
   auto gradient = [&](int i, int j, int k) {
     auto at = [&](int a, int b, int c) {
-      return static_cast<double>(grid.phi[grid.index(std::clamp(a, 0, grid.nx - 1),
-                                                     std::clamp(b, 0, grid.ny - 1),
-                                                     std::clamp(c, 0, grid.nz - 1))]);
+      return static_cast<double>(
+          grid.phi[grid.index(std::clamp(a, 0, grid.nx - 1), std::clamp(b, 0, grid.ny - 1),
+                              std::clamp(c, 0, grid.nz - 1))]);
     };
     return Vec3(at(i + 1, j, k) - at(i - 1, j, k), at(i, j + 1, k) - at(i, j - 1, k),
                 at(i, j, k + 1) - at(i, j, k - 1));
@@ -71,7 +71,8 @@ WaterSurface extract(const Grid& grid, double level, std::vector<double>& slope)
   auto vertex_on = [&](std::size_t low_node, int step_bits, const Eigen::Vector3i& a,
                        const Eigen::Vector3i& b, double phi_a, double phi_b) {
     const std::uint64_t key = static_cast<std::uint64_t>(low_node) * 8 + step_bits;
-    const auto [it, added] = edge_vertex.try_emplace(key, static_cast<int>(out.mesh.vertices.size()));
+    const auto [it, added] =
+        edge_vertex.try_emplace(key, static_cast<int>(out.mesh.vertices.size()));
     if (added) {
       const double t = std::clamp((level - phi_a) / (phi_b - phi_a), 0.0, 1.0);
       const Vec3 xa = grid.node(a.x(), a.y(), a.z()), xb = grid.node(b.x(), b.y(), b.z());
@@ -111,7 +112,8 @@ WaterSurface extract(const Grid& grid, double level, std::vector<double>& slope)
           if (n_in == 0 || n_out == 0) continue;
           auto cut = [&](int a, int b) {  // vertex on the edge between corners a and b
             const int low = (a & b) == a ? a : b, high = low == a ? b : a;
-            return vertex_on(node[low], high ^ low, corner_index(a), corner_index(b), phi[a], phi[b]);
+            return vertex_on(node[low], high ^ low, corner_index(a), corner_index(b), phi[a],
+                             phi[b]);
           };
           auto mid = [&](int a, int b) -> Vec3 { return 0.5 * (corner(a) + corner(b)); };
           // Orientation from the edge midpoints (never degenerate), so that every triangle faces

@@ -46,9 +46,9 @@ struct SurfaceSettings {
 
 // Vertex normals (unit, outward) alongside the mesh, for smooth shading in POV-Ray.
 struct WaterSurface {
-  collision::TriangleMesh mesh;      // counter-clockwise seen from outside (the air)
-  std::vector<Vec3> normals;         // one per vertex
-  double iso_level = 0.0;            // the level of phi used
+  collision::TriangleMesh mesh;  // counter-clockwise seen from outside (the air)
+  std::vector<Vec3> normals;     // one per vertex
+  double iso_level = 0.0;        // the level of phi used
 };
 
 // The surface around `positions` (m); empty when there are no particles.

@@ -195,7 +195,8 @@ std::string printable(const std::string& text) {
   for (const char c : text) {
     if ((static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t') || c == 0x7f) {
       char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+      std::snprintf(buf, sizeof buf, "\\x%02x",
+                    static_cast<unsigned>(static_cast<unsigned char>(c)));
       out += buf;
     } else {
       out += c;
@@ -204,7 +205,9 @@ std::string printable(const std::string& text) {
   return out;
 }
 
-[[noreturn]] void throw_scene_error(const std::string& message) { throw SceneError(printable(message)); }
+[[noreturn]] void throw_scene_error(const std::string& message) {
+  throw SceneError(printable(message));
+}
 
 [[noreturn]] void fail_at(const Context& ctx, const Path& path, int line, const std::string& what) {
   if (const std::string* key = ctx.override_for(path)) {
@@ -453,8 +456,9 @@ void check_domain(const Field& f, const Model& m) {
 void check_evaporation(const Field& f, const Model& m) {
   if (m.evaporation.heat_form == HeatForm::physical &&
       m.evaporation.form != EvaporationForm::diffusion) {
-    f.fail("heat_form: physical needs evaporation_form: diffusion (its air and latent heat come "
-           "from the vapour field)");
+    f.fail(
+        "heat_form: physical needs evaporation_form: diffusion (its air and latent heat come "
+        "from the vapour field)");
   }
 }
 
@@ -1498,7 +1502,7 @@ Scene parse_scene(const std::string& yaml_text, const std::filesystem::path& sou
     root = YAML::Load(yaml_text);
   } catch (const YAML::ParserException& e) {
     throw_scene_error(ctx.source + ":" + std::to_string(e.mark.line + 1) +
-                     ": YAML syntax error: " + e.msg);
+                      ": YAML syntax error: " + e.msg);
   } catch (const YAML::Exception& e) {
     throw_scene_error(ctx.source + ": YAML error: " + e.msg);
   }
@@ -1510,8 +1514,8 @@ Scene parse_scene(const std::string& yaml_text, const std::filesystem::path& sou
   }
   if (!root.IsMap()) {
     throw_scene_error(ctx.source + ":" + std::to_string(line_of(root, 1)) +
-                     ": expected a YAML map of scene fields (name, time, domain, ...), got " +
-                     describe(root));
+                      ": expected a YAML map of scene fields (name, time, domain, ...), got " +
+                      describe(root));
   }
   try {
     for (const Override& o : overrides) apply_override(root, o, ctx);
@@ -1532,13 +1536,15 @@ Scene load_scene(const std::filesystem::path& path, const std::vector<Override>&
   }
   // A FIFO or a device would block the reader or never end.
   if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
-    throw_scene_error(path.string() + ": cannot read scene file (not a regular file: a FIFO, socket or device?)");
+    throw_scene_error(path.string() +
+                      ": cannot read scene file (not a regular file: a FIFO, socket or device?)");
   }
   // A scene lists drops and surfaces (meshes are files of their own): 4 MiB is far more than
   // any needs, and keeps the YAML tree (about 70 bytes per byte of text) within reason.
   constexpr std::uintmax_t kMaxSceneBytes = std::uintmax_t(4) << 20;
   if (std::filesystem::exists(status) && std::filesystem::file_size(path, ec) > kMaxSceneBytes) {
-    throw_scene_error(path.string() + ": scene file is " + std::to_string(std::filesystem::file_size(path, ec)) +
+    throw_scene_error(path.string() + ": scene file is " +
+                      std::to_string(std::filesystem::file_size(path, ec)) +
                       " bytes, more than the 4 MiB a scene file can be");
   }
   std::ifstream in(path, std::ios::binary);

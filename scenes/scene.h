@@ -17,11 +17,11 @@ namespace droplet::scenes {
 struct DropSpec {
   enum class Shape { sphere, box };
   Shape shape = Shape::sphere;
-  Vec3 position{0.0, 0.0, 0.0};   // m, sphere centre or box centre
-  double radius = 2.0e-3;         // m, sphere only
-  Vec3 box_size{0.0, 0.0, 0.0};   // m, box only (full edge lengths)
-  Vec3 velocity{0.0, 0.0, 0.0};   // m/s, initial
-  double temperature = 20.0;      // degC, initial particle temperature
+  Vec3 position{0.0, 0.0, 0.0};  // m, sphere centre or box centre
+  double radius = 2.0e-3;        // m, sphere only
+  Vec3 box_size{0.0, 0.0, 0.0};  // m, box only (full edge lengths)
+  Vec3 velocity{0.0, 0.0, 0.0};  // m/s, initial
+  double temperature = 20.0;     // degC, initial particle temperature
   bool operator==(const DropSpec&) const = default;
 };
 
@@ -29,19 +29,19 @@ struct DropSpec {
 struct SurfaceSpec {
   enum class Kind { mesh, slope };
   Kind kind = Kind::slope;
-  std::filesystem::path mesh;      // mesh file (resolved against the scene file's folder)
-  double slope_deg = 30.0;         // deg, slope only
-  double length = 0.06;            // m, slope only: extent down the slope
-  double width = 0.03;             // m, slope only: extent across the slope
-  double scale = 1.0;              // metres per file unit, mesh only: `scale`, or `units`
-                                   // (m 1, cm 0.01, mm 0.001, in 0.0254)
+  std::filesystem::path mesh;  // mesh file (resolved against the scene file's folder)
+  double slope_deg = 30.0;     // deg, slope only
+  double length = 0.06;        // m, slope only: extent down the slope
+  double width = 0.03;         // m, slope only: extent across the slope
+  double scale = 1.0;          // metres per file unit, mesh only: `scale`, or `units`
+                               // (m 1, cm 0.01, mm 0.001, in 0.0254)
   enum class UpAxis { y, z };
-  UpAxis up_axis = UpAxis::z;      // mesh only: the file's up; y is turned to our z first
+  UpAxis up_axis = UpAxis::z;          // mesh only: the file's up; y is turned to our z first
   std::vector<std::string> parts;      // mesh only: assimp mesh names to use; empty = all
   std::vector<std::string> materials;  // mesh only: material names to use; empty = all
-  Vec3 position{0.0, 0.0, 0.0};    // m, translation (slope: centre of the plate)
-  Vec3 rotation_deg{0.0, 0.0, 0.0};// deg, about x, y, z
-  SurfaceMaterial material;        // temperature, conductivity_l, friction, restitution
+  Vec3 position{0.0, 0.0, 0.0};        // m, translation (slope: centre of the plate)
+  Vec3 rotation_deg{0.0, 0.0, 0.0};    // deg, about x, y, z
+  SurfaceMaterial material;            // temperature, conductivity_l, friction, restitution
   // Mesh only: materials of the file (by name) with surface parameters of their own; each
   // starts as a copy of `material`. At load the file is split into one collision surface for
   // the triangles of the other materials plus one per entry here (cli/setup.h).
@@ -69,8 +69,8 @@ struct CollisionSpec {
 };
 
 struct TimeSpec {
-  double end = 4.0;                // s, simulated time to stop at
-  double output_interval = 0.05;   // s, simulated time between output frames
+  double end = 4.0;               // s, simulated time to stop at
+  double output_interval = 0.05;  // s, simulated time between output frames
   // s, simulated time between checkpoints (OUTDIR/checkpoint.bin, `droplet resume`); 0 = only
   // at the end and on Ctrl-C / SIGTERM. Five frames of the default scene, about 10 s of its wall
   // time: a killed run loses little, and writing one (about 700 bytes a particle) costs little.
@@ -80,14 +80,14 @@ struct TimeSpec {
 
 struct Scene {
   std::string name = "scene";
-  Model model;                     // model.surfaces is filled from surfaces[i].material
+  Model model;  // model.surfaces is filled from surfaces[i].material
   std::vector<DropSpec> drops;
   std::vector<SurfaceSpec> surfaces;
   CollisionSpec collision;
   TimeSpec time;
-  int threads = 0;                 // 0 = all hardware threads
-  bool stop_when_evaporated = true;// end the run early once no particle is left
-  std::filesystem::path source;    // file it was read from ("" for the built-in default)
+  int threads = 0;                   // 0 = all hardware threads
+  bool stop_when_evaporated = true;  // end the run early once no particle is left
+  std::filesystem::path source;      // file it was read from ("" for the built-in default)
   // Every field, `source` too (a test that compares a scene read back clears it first).
   bool operator==(const Scene&) const = default;
 };

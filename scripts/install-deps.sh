@@ -5,6 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   python3  # scripts/mutate.py (mutation testing, docs/testing.md)
+  clang-format  # scripts/check-format.sh (CI checks the layout against .clang-format)
   libeigen3-dev libfcl-dev libbullet-dev libassimp-dev
   libyaml-cpp-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev  # JSON: `droplet bench --json` and its test

@@ -58,7 +58,8 @@ struct Result {
 
 inline std::ostream& operator<<(std::ostream& os, const Result& r) {
   return os << "command: " << r.command << "\nexit code: " << r.exit_code << "\n--- stdout ---\n"
-            << r.out << "--- stderr ---\n" << r.err;
+            << r.out << "--- stderr ---\n"
+            << r.err;
 }
 
 class CliTest : public ::testing::Test {
@@ -69,8 +70,8 @@ class CliTest : public ::testing::Test {
     // nothing here. An explicit setting in the environment wins.
     setenv("OMP_WAIT_POLICY", "passive", 0);
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("droplet-test-" + std::string(info->test_suite_name()) + "." +
-                                        info->name() + "-" + std::to_string(getpid()));
+    dir_ = fs::temp_directory_path() / ("droplet-test-" + std::string(info->test_suite_name()) +
+                                        "." + info->name() + "-" + std::to_string(getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -93,8 +94,8 @@ class CliTest : public ::testing::Test {
       r.command += ' ';
       r.command += shell_quote(a);
     }
-    const int status =
-        std::system((r.command + " >" + shell_quote(out.string()) + " 2>" + shell_quote(err.string())).c_str());
+    const int status = std::system(
+        (r.command + " >" + shell_quote(out.string()) + " 2>" + shell_quote(err.string())).c_str());
     if (status != -1 && WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
     r.out = read_text(out);
     r.err = read_text(err);

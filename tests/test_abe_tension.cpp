@@ -65,7 +65,8 @@ TEST(AbeTension, ZeroAtExactlyNNeighboursAndCOverNAlongTheUnitVectorsBelow) {
   const double dx = 1e-3;
   cloud.p.add(Vec3::Zero(), Vec3::Zero(), 20.0, kAnyMass);
   // Four neighbours of particle 0 at different distances, all on one side.
-  const std::vector<Vec3> around = {Vec3(1, 0, 0), Vec3(0, 2, 0), Vec3(0, 0, 0.5), Vec3(1.2, 1.2, 0)};
+  const std::vector<Vec3> around = {Vec3(1, 0, 0), Vec3(0, 2, 0), Vec3(0, 0, 0.5),
+                                    Vec3(1.2, 1.2, 0)};
   for (const Vec3& x : around) cloud.p.add(dx * x, Vec3::Zero(), 20.0, kAnyMass);
   cloud.connect(2.6 * dx);
   ASSERT_EQ(cloud.p.neighbour_count[0], 4);
@@ -98,7 +99,8 @@ TEST(AbeTension, NetForceOfEachDropIsRemoved) {
   cloud.add_lattice_ball(Vec3::Zero(), 3, dx);
   // A second, lopsided drop far away: its raw net tension is not zero.
   cloud.add_lattice_ball(Vec3(0.1, 0, 0), 3, dx);
-  for (int k = 0; k < 6; ++k) cloud.p.add(Vec3(0.1 + 4 * dx, k * dx * 0.5, 0), Vec3::Zero(), 20.0, kAnyMass);
+  for (int k = 0; k < 6; ++k)
+    cloud.p.add(Vec3(0.1 + 4 * dx, k * dx * 0.5, 0), Vec3::Zero(), 20.0, kAnyMass);
   cloud.connect(2.6 * dx);
   TensionParams params;
   params.c = 1e-4;
@@ -145,14 +147,15 @@ TEST(AbeTension, DropLabelsFollowTheLowestIndexOfEachDrop) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     Cloud cloud;
-    for (int i = 0; i < 3000; ++i) cloud.p.add(Vec3(u(rng), u(rng), u(rng)), Vec3::Zero(), 20.0, kAnyMass);
+    for (int i = 0; i < 3000; ++i)
+      cloud.p.add(Vec3(u(rng), u(rng), u(rng)), Vec3::Zero(), 20.0, kAnyMass);
     cloud.connect(0.06);
     const int drops = label_drops(cloud.nl, cloud.p);
     const std::vector<int> want = labels_by_walking(cloud.nl, cloud.p.size());
     EXPECT_EQ(cloud.p.drop_label, want) << "seed " << seed;
     EXPECT_EQ(drops, *std::max_element(want.begin(), want.end()) + 1);
-    EXPECT_GT(drops, 50);                                   // many drops
-    EXPECT_LT(drops, static_cast<int>(cloud.p.size()) / 2); // and some of them large
+    EXPECT_GT(drops, 50);                                    // many drops
+    EXPECT_LT(drops, static_cast<int>(cloud.p.size()) / 2);  // and some of them large
   }
 }
 
@@ -177,7 +180,8 @@ TEST(AbeTension, ParticlesNearASurfaceUseItsC) {
   compute_abe_tension(params, 60, cloud.nl, cloud.p);
   const std::vector<Vec3> plain = cloud.p.tension;
   for (std::size_t i = 0; i < cloud.p.size(); ++i) {
-    cloud.p.wall_surface[i] = cloud.p.position[i].z() < 0 ? 1 : -1;  // the lower half "near" surface 1
+    cloud.p.wall_surface[i] =
+        cloud.p.position[i].z() < 0 ? 1 : -1;  // the lower half "near" surface 1
   }
   const std::vector<double> surface_c = {5e-5, 3e-4};
   compute_abe_tension(params, 60, cloud.nl, cloud.p, surface_c);

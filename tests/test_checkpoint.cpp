@@ -45,16 +45,25 @@ std::vector<Case> cases() {
       {"conservative",
        {"model.tension_form=conservative", "fluid.wall_pressure=consistent",
         "model.tension_wall_adhesion=0.3", "model.tension_c=7e-4"}},
-      {"contact_line", {"model.drag_contact_line_friction=0.5", "model.drag_pinning=0.01",
-                        "model.drag_contact_line_kr=1e-4"}},
+      {"contact_line",
+       {"model.drag_contact_line_friction=0.5", "model.drag_pinning=0.01",
+        "model.drag_contact_line_kr=1e-4"}},
       // Evaporating: particles are erased during the steps (the lists are made again).
       {"evaporating", {"model.heat_time_scale=3e4"}, "", 20, 150},
       // Leaving: the drop thrown at the edge of a small domain, particles removed as they go.
-      {"leaving", {"drops.0.velocity=[0, 0.5, 0]", "domain.max=[0.045, 0.0012, 0.03]"}, "", 20, 150},
+      {"leaving",
+       {"drops.0.velocity=[0, 0.5, 0]", "domain.max=[0.045, 0.0012, 0.03]"},
+       "",
+       20,
+       150},
       // Evaporating by diffusion with the physical heat: the vapour grid, its warm starts and
       // the steps since its last solve come back (the resume falls between two solves).
-      {"diffusion", {"model.evaporation_form=diffusion", "model.heat_form=physical",
-                     "model.evaporation_time_scale=1e5", "model.vapour_refresh_steps=7"}, "", 30, 60},
+      {"diffusion",
+       {"model.evaporation_form=diffusion", "model.heat_form=physical",
+        "model.evaporation_time_scale=1e5", "model.vapour_refresh_steps=7"},
+       "",
+       30,
+       60},
       {"mesh_fcl", {"collision.backend=fcl"}, "tilted_mesh.yaml", 100, 100},
       {"open_surface", {}, "grooved.yaml", 100, 100},
       // DFSPH: the factors and the gradient cache are made again after the restore.
@@ -116,7 +125,9 @@ TEST_P(Resume, RestoredSimulationStepsOnToTheSameBits) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, Resume, ::testing::ValuesIn(cases()),
-                         [](const ::testing::TestParamInfo<Case>& param) { return param.param.name; });
+                         [](const ::testing::TestParamInfo<Case>& param) {
+                           return param.param.name;
+                         });
 
 // The comparison above sees one bit: the same two simulations, one velocity changed by the
 // smallest step a double has, part ways.
@@ -136,7 +147,8 @@ TEST(ResumeCheck, DamagedOrForeignStateIsAnErrorNotGarbage) {
   BuiltScene a = build_scene(scene);
   const std::string saved = state_of(*a.simulation);
   // Cut short anywhere: an error naming what.
-  for (const std::size_t length : {std::size_t{0}, std::size_t{5}, saved.size() / 2, saved.size() - 1}) {
+  for (const std::size_t length :
+       {std::size_t{0}, std::size_t{5}, saved.size() / 2, saved.size() - 1}) {
     BuiltScene b = build_scene(scene);
     StateReader in(std::string_view(saved).substr(0, length), "cp");
     EXPECT_THROW(b.simulation->restore_state(in), StateError) << length;
@@ -150,14 +162,16 @@ TEST(ResumeCheck, DamagedOrForeignStateIsAnErrorNotGarbage) {
     b.simulation->restore_state(in);
     ADD_FAILURE() << "no error";
   } catch (const StateError& e) {
-    EXPECT_NE(std::string(e.what()).find("cp: an array of elements of 25 bytes where this program has 24"),
+    EXPECT_NE(std::string(e.what()).find(
+                  "cp: an array of elements of 25 bytes where this program has 24"),
               std::string::npos)
         << e.what();
   }
 }
 
 TEST(ResumeCheck, CheckpointFileReadsBackWhatWasWritten) {
-  const fs::path dir = fs::temp_directory_path() / ("droplet-test-checkpoint-" + std::to_string(getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("droplet-test-checkpoint-" + std::to_string(getpid()));
   fs::create_directories(dir);
   const scenes::Scene scene = scene_of(cases()[0]);
   BuiltScene a = build_scene(scene);

@@ -25,8 +25,8 @@
 #include <vector>
 
 #include "cli/calibrate.h"
-#include "scenes/scene.h"
 #include "collision/triangle_mesh.h"
+#include "scenes/scene.h"
 #include "tests/cli_process.h"
 
 namespace {
@@ -37,7 +37,8 @@ using droplet::collision::Vec3;
 using namespace droplet::cli_test;
 
 // The short run of the built-in default scene used by several tests: 0.02 s, 3 frames.
-const std::vector<std::string> kShort = {"--set", "time.end=0.02", "--set", "time.output_interval=0.01"};
+const std::vector<std::string> kShort = {"--set", "time.end=0.02", "--set",
+                                         "time.output_interval=0.01"};
 
 class Cli : public CliTest {
  protected:
@@ -59,7 +60,9 @@ struct Series {
       if (header[i] == name) return static_cast<int>(i);
     return -1;
   }
-  double at(std::size_t row, const std::string& name) const { return rows.at(row).at(column(name)); }
+  double at(std::size_t row, const std::string& name) const {
+    return rows.at(row).at(column(name));
+  }
 };
 
 std::vector<std::string> split(const std::string& line, char sep) {
@@ -74,9 +77,11 @@ std::vector<std::string> split(const std::string& line, char sep) {
 // The columns every run must fill with finite numbers, at every frame.
 bool always_defined(const std::string& column) {
   static const std::vector<std::string> columns = {
-      "time",       "particles",  "evaporated", "left_domain", "temp_mean",         "temp_min",
-      "temp_max",   "centroid_x", "centroid_y", "centroid_z",  "speed_mean",        "velocity_x",
-      "velocity_y", "velocity_z", "contact_particles", "surface_particles", "kinetic_energy"};
+      "time",          "particles",  "evaporated",        "left_domain",
+      "temp_mean",     "temp_min",   "temp_max",          "centroid_x",
+      "centroid_y",    "centroid_z", "speed_mean",        "velocity_x",
+      "velocity_y",    "velocity_z", "contact_particles", "surface_particles",
+      "kinetic_energy"};
   return std::find(columns.begin(), columns.end(), column) != columns.end();
 }
 
@@ -105,7 +110,8 @@ void read_series(const fs::path& path, Series& s) {
                         s.header[i].starts_with("velocity_") || s.header[i] == "speed_mean";
       const bool undefined = cells[i] == "nan" && (!always_defined(s.header[i]) || (none && mean));
       ASSERT_TRUE(!cells[i].empty() && *end == '\0' && (std::isfinite(v) || undefined))
-          << path << ":" << line_no << ": " << s.header[i] << " = '" << cells[i] << "' is not a finite number";
+          << path << ":" << line_no << ": " << s.header[i] << " = '" << cells[i]
+          << "' is not a finite number";
       row.push_back(v);
     }
     s.rows.push_back(std::move(row));
@@ -123,8 +129,10 @@ struct PvdEntry {
 std::vector<PvdEntry> read_pvd(const fs::path& path) {
   const std::string text = read_text(path);
   std::vector<PvdEntry> entries;
-  const std::regex dataset(R"re(<DataSet\s+timestep="([^"]*)"\s+part="([^"]*)"\s+file="([^"]*)"\s*/>)re");
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), dataset); it != std::sregex_iterator(); ++it) {
+  const std::regex dataset(
+      R"re(<DataSet\s+timestep="([^"]*)"\s+part="([^"]*)"\s+file="([^"]*)"\s*/>)re");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), dataset);
+       it != std::sregex_iterator(); ++it) {
     entries.push_back({std::stod((*it)[1]), std::stoi((*it)[2]), (*it)[3]});
   }
   return entries;
@@ -137,7 +145,7 @@ struct DataArray {
 };
 
 struct Vtp {
-  long points = -1;                           // NumberOfPoints of the (single) piece
+  long points = -1;  // NumberOfPoints of the (single) piece
   std::map<std::string, DataArray> point_data;
   std::vector<Vec3> positions;
 };
@@ -171,7 +179,8 @@ void read_arrays(const fs::path& path, const std::string& text, const std::strin
     while (body >> token) {
       char* stop = nullptr;
       const double v = std::strtod(token.c_str(), &stop);
-      ASSERT_TRUE(*stop == '\0' && std::isfinite(v)) << path << ": array " << a.name << " holds '" << token << "'";
+      ASSERT_TRUE(*stop == '\0' && std::isfinite(v))
+          << path << ": array " << a.name << " holds '" << token << "'";
       a.values.push_back(v);
     }
     arrays.push_back(std::move(a));
@@ -200,7 +209,8 @@ void read_vtp(const fs::path& path, Vtp& v) {
   std::vector<DataArray> arrays;
   read_arrays(path, text, "<PointData", "</PointData>", arrays);
   for (DataArray& a : arrays) {
-    EXPECT_EQ(a.values.size(), static_cast<std::size_t>(v.points * a.components)) << path << ": " << a.name;
+    EXPECT_EQ(a.values.size(), static_cast<std::size_t>(v.points * a.components))
+        << path << ": " << a.name;
     v.point_data[a.name] = std::move(a);
   }
   std::vector<DataArray> points;
@@ -209,7 +219,8 @@ void read_vtp(const fs::path& path, Vtp& v) {
   ASSERT_EQ(points[0].components, 3) << path;
   ASSERT_EQ(points[0].values.size(), static_cast<std::size_t>(3 * v.points)) << path;
   for (long i = 0; i < v.points; ++i)
-    v.positions.emplace_back(points[0].values[3 * i], points[0].values[3 * i + 1], points[0].values[3 * i + 2]);
+    v.positions.emplace_back(points[0].values[3 * i], points[0].values[3 * i + 1],
+                             points[0].values[3 * i + 2]);
 }
 
 // What a finished run must have written into `out`, checked file against file: the .pvd
@@ -225,8 +236,8 @@ void check_run_output(const fs::path& out, RunFiles& files) {
 
   ASSERT_NO_FATAL_FAILURE(read_series(out / "series.csv", files.series));
   const Series& s = files.series;
-  for (const char* column : {"time", "particles", "evaporated", "left_domain", "temp_mean", "centroid_x",
-                             "centroid_y", "centroid_z", "speed_mean"})
+  for (const char* column : {"time", "particles", "evaporated", "left_domain", "temp_mean",
+                             "centroid_x", "centroid_y", "centroid_z", "speed_mean"})
     ASSERT_GE(s.column(column), 0) << "series.csv has no column " << column;
   ASSERT_GE(s.rows.size(), 2u);
   const double initial = s.at(0, "particles");
@@ -236,14 +247,16 @@ void check_run_output(const fs::path& out, RunFiles& files) {
       EXPECT_GT(s.at(i, "time"), s.at(i - 1, "time")) << "row " << i;
     }
     // Every particle is still there, has evaporated or has left the domain.
-    EXPECT_EQ(s.at(i, "particles") + s.at(i, "evaporated") + s.at(i, "left_domain"), initial) << "row " << i;
+    EXPECT_EQ(s.at(i, "particles") + s.at(i, "evaporated") + s.at(i, "left_domain"), initial)
+        << "row " << i;
   }
   EXPECT_EQ(s.at(0, "time"), 0.0);
 
   const std::vector<PvdEntry> pvd = read_pvd(out / "droplet.pvd");
   std::vector<PvdEntry> particle_frames;
   for (const PvdEntry& e : pvd) {
-    EXPECT_TRUE(fs::is_regular_file(out / e.file)) << "droplet.pvd names " << e.file << ", which is missing";
+    EXPECT_TRUE(fs::is_regular_file(out / e.file))
+        << "droplet.pvd names " << e.file << ", which is missing";
     if (e.part == 0) particle_frames.push_back(e);
   }
   ASSERT_EQ(particle_frames.size(), s.rows.size()) << "one .vtp frame per series.csv row";
@@ -325,7 +338,8 @@ TEST_F(Cli, WrittenSceneReRunsToAnIdenticalSeries) {
   EXPECT_EQ(read_text(second / "series.csv"), series);
   // The frames, too, and the scene written back is the one read (to_yaml is a fixed point).
   for (const auto& entry : fs::directory_iterator(first / "frames"))
-    EXPECT_EQ(read_text(second / "frames" / entry.path().filename()), read_text(entry.path())) << entry.path();
+    EXPECT_EQ(read_text(second / "frames" / entry.path().filename()), read_text(entry.path()))
+        << entry.path();
   EXPECT_EQ(read_text(second / "scene.yaml"), read_text(first / "scene.yaml"));
 }
 
@@ -333,7 +347,8 @@ TEST_F(Cli, WrittenSceneReRunsToAnIdenticalSeries) {
 
 TEST_F(Cli, TiltedMeshSceneSlidesDownhillAndStaysOnThePlate) {
   const fs::path out = dir_ / "out";
-  const Result r = run({(kSource / "scenes" / "tilted_mesh.yaml").string(), "-q", "-o", out.string()});
+  const Result r =
+      run({(kSource / "scenes" / "tilted_mesh.yaml").string(), "-q", "-o", out.string()});
   ASSERT_EQ(r.exit_code, 0) << r;
   // ../meshes/tilted_plate.obj is found relative to the scene file, not the working folder.
   EXPECT_NE(r.out.find("surface 0 (tilted_plate): 36 triangles"), std::string::npos) << r;
@@ -394,7 +409,8 @@ TEST_F(Cli, MisspeltFieldNamesFileLineAndField) {
   write_text(nested, "name: typo\n\nmodel: { tension_cc: 1 }\n");
   r = run({nested.string(), "-q", "-o", (dir_ / "out").string()});
   EXPECT_EQ(r.exit_code, 1) << r;
-  EXPECT_NE(r.err.find(nested.string() + ":3: model.tension_cc: unknown field"), std::string::npos) << r;
+  EXPECT_NE(r.err.find(nested.string() + ":3: model.tension_cc: unknown field"), std::string::npos)
+      << r;
   EXPECT_NE(r.err.find("did you mean tension_c?"), std::string::npos) << r;
   EXPECT_FALSE(fs::exists(dir_ / "out")) << "no output for a scene that was not run";
 }
@@ -425,7 +441,8 @@ TEST_F(Cli, NegativeRadiusIsAnErrorNamingTheField) {
 
 TEST_F(Cli, NanIsAnError) {
   for (const char* value : {"nan", ".nan", "NaN", ".inf"}) {
-    const Result r = run({"-q", "-o", (dir_ / "out").string(), "--set", std::string("model.tension_c=") + value});
+    const Result r = run(
+        {"-q", "-o", (dir_ / "out").string(), "--set", std::string("model.tension_c=") + value});
     EXPECT_EQ(r.exit_code, 1) << r;
     EXPECT_NE(r.err.find("model.tension_c"), std::string::npos) << r;
   }
@@ -462,7 +479,8 @@ TEST_F(Cli, VersionAndAMisspeltCommandAreAnswered) {
   r = droplet({"rnu", "scenes/slope.yaml"});
   EXPECT_EQ(r.exit_code, 2) << r;
   EXPECT_NE(r.err.find("no command 'rnu'; did you mean 'run'?"), std::string::npos) << r;
-  for (const char* command : {"run,", "resume,", "default-scene,", "measure,", "calibrate,", "bench"})
+  for (const char* command :
+       {"run,", "resume,", "default-scene,", "measure,", "calibrate,", "bench"})
     EXPECT_NE(r.err.find(command), std::string::npos) << command << "\n" << r;
   r = droplet({"xyzzyplugh"});  // nothing close: no suggestion, the list of commands
   EXPECT_EQ(r.exit_code, 2) << r;
@@ -511,7 +529,8 @@ TEST_F(Cli, DropSeededBehindOrIntoASurfaceIsWarnedOf) {
   };
   Result r = tilted("45", {"--set", "surfaces.0.slope_deg=45"});
   ASSERT_EQ(r.exit_code, 0) << r;
-  const std::regex all_behind(R"(warning: drops\[0\]: (\d+) of (\d+) particles start behind surfaces\[0\])");
+  const std::regex all_behind(
+      R"(warning: drops\[0\]: (\d+) of (\d+) particles start behind surfaces\[0\])");
   std::smatch m;
   ASSERT_TRUE(std::regex_search(r.out, m, all_behind)) << r;
   EXPECT_EQ(m[1], m[2]) << "every particle behind the plate";
@@ -522,7 +541,9 @@ TEST_F(Cli, DropSeededBehindOrIntoASurfaceIsWarnedOf) {
   EXPECT_LT(std::stoi(m[1]), std::stoi(m[2])) << "some behind, some in front";
   EXPECT_GT(std::stoi(m[1]), 0);
   EXPECT_TRUE(std::regex_search(
-      r.out, std::regex(R"(warning: drops\[0\]: \d+ of \d+ lattice sites left out: surfaces\[0\] cuts the drop)")))
+      r.out,
+      std::regex(
+          R"(warning: drops\[0\]: \d+ of \d+ lattice sites left out: surfaces\[0\] cuts the drop)")))
       << r;
 
   r = tilted("30", {});  // the default: placed on its plate
@@ -553,8 +574,8 @@ TEST_F(Cli, DropSeededBehindOrIntoASurfaceIsWarnedOf) {
 
 TEST_F(Cli, BlowUpExitsWithCode3) {
   // 100 m/s is beyond 10 x the sound speed (2.8 m/s), the engine's limit for a sane state.
-  const Result r = run({"-q", "-o", (dir_ / "out").string(), "--set", "drops.0.velocity=[100, 0, 0]",
-                        "--set", "time.end=0.01"});
+  const Result r = run({"-q", "-o", (dir_ / "out").string(), "--set",
+                        "drops.0.velocity=[100, 0, 0]", "--set", "time.end=0.01"});
   EXPECT_EQ(r.exit_code, 3) << r;
   EXPECT_NE(r.err.find("simulation blew up"), std::string::npos) << r;
 }
@@ -576,11 +597,17 @@ TEST_F(Cli, DefaultScenePrintsScenesSlopeYaml) {
 TEST_F(Cli, CommittedMeshesLoad) {
   const fs::path scene = dir_ / "meshes.yaml";
   const std::string m = (kSource / "meshes").string();
-  write_text(scene, "drops: []\n"
-                    "surfaces:\n"
-                    "  - { mesh: \"" + m + "/tilted_plate.obj\" }\n"
-                    "  - { mesh: \"" + m + "/level_plate.stl\", scale: 0.001 }\n"
-                    "  - { mesh: \"" + m + "/bowl.ply\" }\n");
+  write_text(scene,
+             "drops: []\n"
+             "surfaces:\n"
+             "  - { mesh: \"" +
+                 m +
+                 "/tilted_plate.obj\" }\n"
+                 "  - { mesh: \"" +
+                 m +
+                 "/level_plate.stl\", scale: 0.001 }\n"
+                 "  - { mesh: \"" +
+                 m + "/bowl.ply\" }\n");
   const Result r = run({scene.string(), "-q", "-o", (dir_ / "out").string()});
   ASSERT_EQ(r.exit_code, 0) << r;
   EXPECT_NE(r.out.find("surface 0 (tilted_plate): 36 triangles"), std::string::npos) << r;
@@ -599,8 +626,10 @@ TEST_F(Cli, CommittedMeshesFaceTheDrop) {
   const double a = 20.0 * std::numbers::pi / 180.0;
 
   TriangleMesh plate = droplet::collision::load_mesh(kSource / "meshes" / "tilted_plate.obj");
-  EXPECT_TRUE(plate.bounds_min().isApprox(Vec3(-0.03 * std::cos(a), -0.015, -0.03 * std::sin(a)), 1e-6));
-  EXPECT_TRUE(plate.bounds_max().isApprox(Vec3(0.03 * std::cos(a), 0.015, 0.03 * std::sin(a)), 1e-6));
+  EXPECT_TRUE(
+      plate.bounds_min().isApprox(Vec3(-0.03 * std::cos(a), -0.015, -0.03 * std::sin(a)), 1e-6));
+  EXPECT_TRUE(
+      plate.bounds_max().isApprox(Vec3(0.03 * std::cos(a), 0.015, 0.03 * std::sin(a)), 1e-6));
   for (const auto& t : plate.triangles)
     EXPECT_GT(normal(plate, t).dot(Vec3(std::sin(a), 0.0, std::cos(a))), 1.0 - 1e-9);
 
@@ -641,7 +670,8 @@ std::vector<std::string> read_lines(const fs::path& path) {
 // files write shortest round-trip numbers), including where a measure is `nan`.
 TEST_F(Cli, MeasureFromFramesEqualsSeriesBitForBit) {
   const fs::path out = dir_ / "out";
-  const Result r = run({"-q", "-o", out.string(), "--set", "time.end=0.03", "--set", "time.output_interval=0.01"});
+  const Result r = run(
+      {"-q", "-o", out.string(), "--set", "time.end=0.03", "--set", "time.output_interval=0.01"});
   ASSERT_EQ(r.exit_code, 0) << r;
   EXPECT_NE(r.out.find("final drop: contact angle "), std::string::npos) << r;
   EXPECT_NE(r.out.find(" m^2, volume "), std::string::npos) << r;
@@ -655,9 +685,10 @@ TEST_F(Cli, MeasureFromFramesEqualsSeriesBitForBit) {
   const std::vector<std::string> series = read_lines(out / "series.csv");
   ASSERT_FALSE(measures.empty()) << "measures.csv is empty";
   ASSERT_FALSE(series.empty());
-  EXPECT_EQ(measures[0], "time,particles,contact_angle_deg,base_radius,height,advancing_deg,"
-                         "receding_deg,wetted_area,volume,footprint_radius,line_angle_deg,"
-                         "line_advancing_deg,line_receding_deg,line_fit_rms");
+  EXPECT_EQ(measures[0],
+            "time,particles,contact_angle_deg,base_radius,height,advancing_deg,"
+            "receding_deg,wetted_area,volume,footprint_radius,line_angle_deg,"
+            "line_advancing_deg,line_receding_deg,line_fit_rms");
   // One row per frame: 0, 0.01, 0.02, 0.03 s, as in series.csv and droplet.pvd.
   ASSERT_EQ(measures.size(), 5u);
   ASSERT_EQ(measures.size(), series.size());
@@ -665,10 +696,13 @@ TEST_F(Cli, MeasureFromFramesEqualsSeriesBitForBit) {
   for (const PvdEntry& e : read_pvd(out / "droplet.pvd")) frames += e.part == 0;
   EXPECT_EQ(frames, measures.size() - 1);
 
-  const std::vector<std::string> m_header = split(measures[0], ','), s_header = split(series[0], ',');
+  const std::vector<std::string> m_header = split(measures[0], ','),
+                                 s_header = split(series[0], ',');
   for (std::size_t row = 1; row < measures.size(); ++row) {
-    const std::vector<std::string> m_cells = split(measures[row], ','), s_cells = split(series[row], ',');
-    ASSERT_EQ(m_cells.size(), m_header.size()) << "measures.csv row " << row << ": " << measures[row];
+    const std::vector<std::string> m_cells = split(measures[row], ','),
+                                   s_cells = split(series[row], ',');
+    ASSERT_EQ(m_cells.size(), m_header.size())
+        << "measures.csv row " << row << ": " << measures[row];
     for (std::size_t c = 0; c < m_header.size(); ++c) {
       const auto it = std::find(s_header.begin(), s_header.end(), m_header[c]);
       ASSERT_NE(it, s_header.end()) << "series.csv has no column " << m_header[c];
@@ -718,14 +752,17 @@ TEST_F(Cli, MeasureMissingFolderOrPvdNamesThePath) {
   EXPECT_EQ(m.exit_code, 2) << m;  // the folder is required: a usage error
 }
 
-// ----- g. droplet calibrate: c for a contact angle, and the cache a scene's contact_angle_deg uses -----
+// ----- g. droplet calibrate: c for a contact angle, and the cache a scene's contact_angle_deg uses
+// -----
 
 // A coarse drop, cheap enough for CI (tests/data/calibrate-level.yaml, which
 // scripts/validate-calibration-spread.sh runs too): 1 mm at dx 0.25 mm (257 particles) on a level
 // 3 cm plate, with the threshold ramp (docs/validation.md: with it the angle rises steadily with
 // c up to about 150 deg). The run is as long as the calibration's settling time for a 1 mm drop
 // (1.2 s).
-std::string coarse_level_drop() { return read_text(fs::path(DROPLET_SOURCE_DIR) / "tests/data/calibrate-level.yaml"); }
+std::string coarse_level_drop() {
+  return read_text(fs::path(DROPLET_SOURCE_DIR) / "tests/data/calibrate-level.yaml");
+}
 
 // Each test gets a fresh, empty cache folder: XDG_CACHE_HOME in dir_, for the children too.
 class CliCalibrate : public Cli {
@@ -769,26 +806,31 @@ TEST_F(CliCalibrate, CalibrateThenCacheThenRunReachesTheAngle) {
   const Result first = droplet({"calibrate", "--contact-angle", "90", scene.string()});
   ASSERT_EQ(first.exit_code, 0) << first;
   EXPECT_NE(first.out.find("trial 1: c = "), std::string::npos) << first;
-  const std::regex trial_line(R"(trial \d+: c = \S+ N: angle \d+\.\d \+- \d+\.\d deg, \d+\.\d contact particles, \d+\.\d s wall)");
+  const std::regex trial_line(
+      R"(trial \d+: c = \S+ N: angle \d+\.\d \+- \d+\.\d deg, \d+\.\d contact particles, \d+\.\d s wall)");
   EXPECT_TRUE(std::regex_search(first.out, trial_line)) << first;
   const std::string c = result_c(first.out, "90");
   ASSERT_FALSE(c.empty()) << first;
   EXPECT_GT(std::stod(c), 0.0) << first;
   EXPECT_LT(std::stod(c), 1e-3) << first;
-  EXPECT_NE(first.out.find("stored in the calibration cache " + cache_file().string()), std::string::npos)
+  EXPECT_NE(first.out.find("stored in the calibration cache " + cache_file().string()),
+            std::string::npos)
       << first;
   ASSERT_TRUE(fs::is_regular_file(cache_file())) << first;
   EXPECT_TRUE(first.err.empty()) << first;
 
   const Result second = droplet({"calibrate", "--contact-angle", "90", scene.string()});
   ASSERT_EQ(second.exit_code, 0) << second;
-  EXPECT_NE(second.out.find("used the cached calibration from " + cache_file().string()), std::string::npos)
+  EXPECT_NE(second.out.find("used the cached calibration from " + cache_file().string()),
+            std::string::npos)
       << second;
-  EXPECT_EQ(second.out.find("trial "), std::string::npos) << "no settling run the second time\n" << second;
+  EXPECT_EQ(second.out.find("trial "), std::string::npos) << "no settling run the second time\n"
+                                                          << second;
   EXPECT_EQ(result_c(second.out, "90"), c) << second;
 
   const fs::path out = dir_ / "out";
-  const Result r = run({scene.string(), "-q", "-o", out.string(), "--set", "surfaces.0.contact_angle_deg=90"});
+  const Result r =
+      run({scene.string(), "-q", "-o", out.string(), "--set", "surfaces.0.contact_angle_deg=90"});
   ASSERT_EQ(r.exit_code, 0) << r;
   EXPECT_NE(r.out.find("from the cache " + cache_file().string()), std::string::npos) << r;
   EXPECT_EQ(r.out.find("calibrating"), std::string::npos) << r;
@@ -835,9 +877,12 @@ TEST_F(CliCalibrate, BadAngleOrSceneIsBadInput) {
   r = droplet({"calibrate", "--contact-angle", "wet"});
   EXPECT_EQ(r.exit_code, 2) << r;  // not a number: a usage error
   // Disagreeing angles stop a run before anything is simulated or calibrated.
-  r = run({"-q", "-o", (dir_ / "out").string(), "--set", "surfaces=[{contact_angle_deg: 90}, {contact_angle_deg: 60}]"});
+  r = run({"-q", "-o", (dir_ / "out").string(), "--set",
+           "surfaces=[{contact_angle_deg: 90}, {contact_angle_deg: 60}]"});
   EXPECT_EQ(r.exit_code, 1) << r;
-  EXPECT_NE(r.err.find("different contact angles per surface are not supported yet"), std::string::npos) << r;
+  EXPECT_NE(r.err.find("different contact angles per surface are not supported yet"),
+            std::string::npos)
+      << r;
   EXPECT_FALSE(fs::exists(cache_file()));
 }
 
@@ -859,7 +904,8 @@ TEST_F(CliCalibrate, PhysicalFormCalibratesNothing) {
 // with a warning, and where it lives.
 TEST_F(CliCalibrate, CacheStoresFindsAndSurvivesABrokenFile) {
   std::string why;
-  const std::optional<droplet::CalibrationCache> cache = droplet::CalibrationCache::open_default(why);
+  const std::optional<droplet::CalibrationCache> cache =
+      droplet::CalibrationCache::open_default(why);
   ASSERT_TRUE(cache.has_value()) << why;
   EXPECT_EQ(cache->path(), cache_file());
 
@@ -867,7 +913,8 @@ TEST_F(CliCalibrate, CacheStoresFindsAndSurvivesABrokenFile) {
   std::string warning;
   EXPECT_FALSE(c.find("a", warning).has_value());  // no file yet: nothing, quietly
   EXPECT_TRUE(warning.empty()) << warning;
-  const std::string key_a = "calibration_method: 1\ntarget_deg: 90.0\nname: \"x: y\"\n  indented: [1, 2]\n";
+  const std::string key_a =
+      "calibration_method: 1\ntarget_deg: 90.0\nname: \"x: y\"\n  indented: [1, 2]\n";
   c.store({key_a, 90.0, 3.7e-5, 90.6885334165, 0.417, 1e-3, 2.5e-4});
   c.store({"b\n", 60.0, 1.2e-5, 61.0, 0.5, 1e-3, 2e-4});
   c.store({key_a, 90.0, 3.8e-5, 89.9, 0.3, 1e-3, 2.5e-4});  // replaces the first
@@ -887,7 +934,8 @@ TEST_F(CliCalibrate, CacheStoresFindsAndSurvivesABrokenFile) {
   write_text(cache_file(), "entries: [ {key: 1, tension_c: [\n");
   warning.clear();
   EXPECT_FALSE(c.find(key_a, warning).has_value());
-  EXPECT_NE(warning.find(cache_file().string() + ": ignoring the calibration cache"), std::string::npos)
+  EXPECT_NE(warning.find(cache_file().string() + ": ignoring the calibration cache"),
+            std::string::npos)
       << warning;
   c.store({key_a, 90.0, 3.7e-5, 90.0, 0.4, 1e-3, 2.5e-4});  // a broken file is replaced
   warning.clear();
@@ -915,10 +963,14 @@ TEST_F(CliCalibrate, CacheStoresFindsAndSurvivesABrokenFile) {
 // The settling scene and its key: built from what decides the angle, and nothing else.
 TEST(Calibration, SettlingSceneKeepsWhatMattersAndTheKeyIgnoresC) {
   using namespace droplet;
-  const scenes::Scene base = scenes::parse_scene(
-      coarse_level_drop() + "collision: { backend: bullet }\n", "x.yaml",
-      {{"model.tension_c", "5e-5"}, {"fluid.gravity", "[1, 0, -5]"}, {"air.temperature", "40"},
-       {"model.drag_kr", "1e-6"}, {"surfaces.0.friction", "2"}, {"surfaces.0.contact_angle_deg", "70"}});
+  const scenes::Scene base =
+      scenes::parse_scene(coarse_level_drop() + "collision: { backend: bullet }\n", "x.yaml",
+                          {{"model.tension_c", "5e-5"},
+                           {"fluid.gravity", "[1, 0, -5]"},
+                           {"air.temperature", "40"},
+                           {"model.drag_kr", "1e-6"},
+                           {"surfaces.0.friction", "2"},
+                           {"surfaces.0.contact_angle_deg", "70"}});
   const scenes::Scene s = settling_scene(base);
   EXPECT_EQ(s.threads, 1);
   EXPECT_NEAR(s.time.end, 1.2 * std::sqrt(9.81 / std::sqrt(26.0)), 5e-3);  // sqrt(R / g), 3 digits

@@ -43,8 +43,8 @@ class CliBench : public CliTest {
   }
 };
 
-const char* kStages[] = {"neighbours", "density", "tension", "forces", "contact",
-                         "heat", "evaporation", "integrate", "output", "other"};
+const char* kStages[] = {"neighbours", "density",     "tension",   "forces", "contact",
+                         "heat",       "evaporation", "integrate", "output", "other"};
 
 void check_run(const json& run, const std::string& scene, int threads, int steps) {
   SCOPED_TRACE(run.dump());
@@ -61,7 +61,8 @@ void check_run(const json& run, const std::string& scene, int threads, int steps
   // particle-steps per second is particles x steps / wall while nothing is erased.
   EXPECT_EQ(run.at("particles_end"), run.at("particles"));
   EXPECT_NEAR(run.at("particle_steps_per_second").get<double>() * wall,
-              run.at("particles").get<double>() * steps, 1e-6 * run.at("particles").get<double>() * steps);
+              run.at("particles").get<double>() * steps,
+              1e-6 * run.at("particles").get<double>() * steps);
   const json& stages = run.at("stage_seconds");
   double sum = 0.0;
   for (const char* stage : kStages) {
@@ -90,8 +91,8 @@ void check_run(const json& run, const std::string& scene, int threads, int steps
 }
 
 TEST_F(CliBench, SlopeJsonHasEveryFieldForEachParticleCount) {
-  const Result r = bench({"--particles", "300", "600", "--steps", "3", "--warmup", "1",
-                          "--threads", "1", "--json"});
+  const Result r = bench(
+      {"--particles", "300", "600", "--steps", "3", "--warmup", "1", "--threads", "1", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r;
   const std::vector<json> runs = lines(r.out);
   ASSERT_EQ(runs.size(), 2u) << r;
@@ -103,14 +104,14 @@ TEST_F(CliBench, SlopeJsonHasEveryFieldForEachParticleCount) {
 }
 
 TEST_F(CliBench, DambreakRunsWithTwoThreadCountsAndFinerPlates) {
-  const Result r = bench({"--scene", "dambreak", "--particles", "250", "--steps", "3",
-                          "--threads", "1", "2", "--plate-cells", "4", "--json"});
+  const Result r = bench({"--scene", "dambreak", "--particles", "250", "--steps", "3", "--threads",
+                          "1", "2", "--plate-cells", "4", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r;
   const std::vector<json> runs = lines(r.out);
   ASSERT_EQ(runs.size(), 2u) << r;
   check_run(runs[0], "dambreak", 1, 3);
   check_run(runs[1], "dambreak", 2, 3);
-  EXPECT_EQ(runs[0].at("particles").get<long>(), 250);  // 5 x 5 x 10 sites
+  EXPECT_EQ(runs[0].at("particles").get<long>(), 250);            // 5 x 5 x 10 sites
   EXPECT_EQ(runs[0].at("triangles").get<long>(), 5 * 2 * 4 * 4);  // floor and four walls
   // Without tension or heat, those stages have nothing to add, but the sums still match.
   EXPECT_EQ(runs[0].at("particles"), runs[1].at("particles"));
@@ -140,9 +141,11 @@ TEST_F(CliBench, SetChangesTheSceneAndTheListBuildsAreCounted) {
   ASSERT_EQ(b.size(), 1u) << verlet;
   EXPECT_LT(b[0].at("neighbour_builds").get<long>(), 6);
   // A bad override names the field and what is expected.
-  const Result bad = bench({"--particles", "300", "--steps", "1", "--set", "fluid.neighbour_skin=2"});
+  const Result bad =
+      bench({"--particles", "300", "--steps", "1", "--set", "fluid.neighbour_skin=2"});
   EXPECT_EQ(bad.exit_code, 1) << bad;
-  EXPECT_NE(bad.err.find("fluid.neighbour_skin: must be in [0, 1], got 2"), std::string::npos) << bad;
+  EXPECT_NE(bad.err.find("fluid.neighbour_skin: must be in [0, 1], got 2"), std::string::npos)
+      << bad;
   const Result malformed = bench({"--particles", "300", "--steps", "1", "--set", "fluid.cfl"});
   EXPECT_EQ(malformed.exit_code, 1) << malformed;
   EXPECT_NE(malformed.err.find("expected key=value"), std::string::npos) << malformed;
@@ -150,9 +153,8 @@ TEST_F(CliBench, SetChangesTheSceneAndTheListBuildsAreCounted) {
 
 TEST_F(CliBench, BadArgumentsFailWithAMessage) {
   const std::vector<std::vector<std::string>> bad = {
-      {"--particles", "0"},      {"--particles", "-5"},   {"--particles", "ten"},
-      {"--steps", "0"},          {"--threads", "-1"},     {"--scene", "teapot"},
-      {"--plate-cells", "0"},    {"--warmup", "-2"},
+      {"--particles", "0"}, {"--particles", "-5"}, {"--particles", "ten"}, {"--steps", "0"},
+      {"--threads", "-1"},  {"--scene", "teapot"}, {"--plate-cells", "0"}, {"--warmup", "-2"},
   };
   for (const auto& args : bad) {
     const Result r = bench(args);

@@ -35,7 +35,8 @@ TEST_F(CliGuards, TooManyParticlesIsRefusedBeforeAllocatingNamingTheOverride) {
   // 3.4e10 particles: allocated 2.5 GB for 50 s before std::bad_alloc.
   const Result r = run({"fluid.particle_spacing=1e-6"});
   EXPECT_EQ(r.exit_code, 1) << r;
-  EXPECT_TRUE(has(r, "drops would seed about 3.36e+10 particles at fluid.particle_spacing = 1e-06 m"))
+  EXPECT_TRUE(
+      has(r, "drops would seed about 3.36e+10 particles at fluid.particle_spacing = 1e-06 m"))
       << r;
   EXPECT_TRUE(has(r, "--max-particles")) << r;
   // The override lowers the limit too: the default drop seeds 925.
@@ -57,28 +58,33 @@ TEST_F(CliGuards, HugeRadiusIsRefusedWithoutUndefinedBehaviour) {
 TEST_F(CliGuards, TooManyFramesIsRefused) {
   const Result r = run({"time.output_interval=1e-300"});
   EXPECT_EQ(r.exit_code, 1) << r;
-  EXPECT_TRUE(has(r, "time.output_interval = 1e-300 s gives 4e+300 frames over time.end = 4 s; "
-                     "at most 100000 frames are written; expected time.output_interval >= 4e-05 s"))
+  EXPECT_TRUE(has(r,
+                  "time.output_interval = 1e-300 s gives 4e+300 frames over time.end = 4 s; "
+                  "at most 100000 frames are written; expected time.output_interval >= 4e-05 s"))
       << r;
 }
 
 TEST_F(CliGuards, TimeStepsThatWouldNeverEndAreRefusedNamingTheLimit) {
   Result r = run({"fluid.sound_speed=1e308"});
   EXPECT_EQ(r.exit_code, 1) << r;
-  EXPECT_TRUE(has(r, "set by the sound limit (c0 = 1e+308 m/s, fluid.sound_speed; fluid.cfl = 0.25)")) << r;
+  EXPECT_TRUE(
+      has(r, "set by the sound limit (c0 = 1e+308 m/s, fluid.sound_speed; fluid.cfl = 0.25)"))
+      << r;
 
   r = run({"fluid.kinematic_viscosity=1e3"});
   EXPECT_EQ(r.exit_code, 1) << r;
   EXPECT_TRUE(has(r, "set by the viscous limit (fluid.kinematic_viscosity = 1000 m^2/s")) << r;
-  EXPECT_TRUE(has(r, "so one frame (time.output_interval = 0.05 s) takes 2.17343e+09 steps, more "
-                     "than 1e+06"))
+  EXPECT_TRUE(has(r,
+                  "so one frame (time.output_interval = 0.05 s) takes 2.17343e+09 steps, more "
+                  "than 1e+06"))
       << r;
 
   // Gravity and density out of all reason make the automatic sound speed infinite.
   for (const std::string set : {"fluid.gravity=[0, 0, 1e308]", "fluid.rest_density=1e-308"}) {
     r = run({set});
     EXPECT_EQ(r.exit_code, 1) << set << "\n" << r;
-    EXPECT_TRUE(has(r, "c0 = inf m/s, fluid.sound_speed = 0: automatic, from |fluid.gravity|")) << r;
+    EXPECT_TRUE(has(r, "c0 = inf m/s, fluid.sound_speed = 0: automatic, from |fluid.gravity|"))
+        << r;
   }
 }
 
@@ -104,8 +110,9 @@ TEST_F(CliGuards, MeasureOfAFrameThatIsAFifoIsRefused) {
 TEST_F(CliGuards, IndexTooLargeNamesTheKeyNotStoul) {
   const Result r = run({"surfaces.99999999999999999999.slope_deg=3"});
   EXPECT_EQ(r.exit_code, 1) << r;
-  EXPECT_EQ(r.err, "error: --set surfaces.99999999999999999999.slope_deg: there is no "
-                   "surfaces[99999999999999999999] (the scene has 1)\n")
+  EXPECT_EQ(r.err,
+            "error: --set surfaces.99999999999999999999.slope_deg: there is no "
+            "surfaces[99999999999999999999] (the scene has 1)\n")
       << r;
 }
 
@@ -122,8 +129,10 @@ TEST_F(CliGuards, NulInANameDoesNotCutTheMessage) {
 TEST_F(CliGuards, HugeSlopePlateIsRefusedNamingTheRange) {
   const Result r = run({"surfaces.0.length=1e30"});
   EXPECT_EQ(r.exit_code, 1) << r;
-  EXPECT_TRUE(has(r, "<default scene>: surfaces[0]: the plate of length, width, position: vertex 0 "
-                     "is at (")) << r;
+  EXPECT_TRUE(has(r,
+                  "<default scene>: surfaces[0]: the plate of length, width, position: vertex 0 "
+                  "is at ("))
+      << r;
   EXPECT_TRUE(has(r, "beyond +-1000000 m")) << r;
 }
 

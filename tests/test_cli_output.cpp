@@ -88,7 +88,7 @@ TEST_F(CliOutput, SecondRunIsRefusedAndTouchesNothing) {
   const Result again = run(out, {"--set", "time.end=0.01"});
   EXPECT_EQ(again.exit_code, 1) << again;
   EXPECT_NE(again.err.find(out.string() + ": holds an earlier run (droplet.pvd, series.csv, "
-                                           "scene.yaml, surfaces.vtp, checkpoint.bin, frames)"),
+                                          "scene.yaml, surfaces.vtp, checkpoint.bin, frames)"),
             std::string::npos)
       << again;
   EXPECT_NE(again.err.find("--overwrite"), std::string::npos) << again;
@@ -125,10 +125,10 @@ TEST_F(CliOutput, SceneNameStaysInsideDropletOut) {
     const fs::path cwd = dir_ / "cwd";
     fs::create_directories(cwd);
     // Run from cwd, where droplet-out/ is made.
-    const std::string command = "cd " + shell_quote(cwd.string()) + " && " +
-                                shell_quote(kBinary.string()) + " run -q --set " +
-                                shell_quote("name=\"" + name + "\"") +
-                                " --set time.end=0.005 --set time.output_interval=0.005 >/dev/null 2>&1";
+    const std::string command =
+        "cd " + shell_quote(cwd.string()) + " && " + shell_quote(kBinary.string()) +
+        " run -q --set " + shell_quote("name=\"" + name + "\"") +
+        " --set time.end=0.005 --set time.output_interval=0.005 >/dev/null 2>&1";
     ASSERT_EQ(std::system(command.c_str()), 0) << name;
     std::vector<fs::path> made;
     for (const auto& entry : fs::directory_iterator(dir_)) made.push_back(entry.path().filename());

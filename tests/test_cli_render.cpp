@@ -32,8 +32,9 @@ namespace fs = std::filesystem;
 using namespace droplet::cli_test;
 
 // The default scene for 0.02 s with frames every 0.01 s: 3 frames in about a second.
-const std::vector<std::string> kTiny = {"run", "-q", "--set", "time.end=0.02", "--set",
-                                        "time.output_interval=0.01", "--set", "threads=1"};
+const std::vector<std::string> kTiny = {"run",           "-q",       "--set",
+                                        "time.end=0.02", "--set",    "time.output_interval=0.01",
+                                        "--set",         "threads=1"};
 
 class CliRender : public CliTest {
  protected:
@@ -95,8 +96,8 @@ TEST_F(CliRender, ColourBarRangeIsTheDataRangeOverAllFrames) {
 
 TEST_F(CliRender, PovraySurfacesSizeAndColourByAreHonoured) {
   const fs::path run = tiny_run();
-  const Result r = droplet({"render", run.string(), "--povray", "--surfaces", "--size", "96x64",
-                            "--color-by", "speed"});
+  const Result r = droplet(
+      {"render", run.string(), "--povray", "--surfaces", "--size", "96x64", "--color-by", "speed"});
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_TRUE(fs::exists(run / "povray" / "frame_00002.pov"));
   EXPECT_NE(read_text(run / "povray" / "frame_00000.pov").find("ior 1.33"), std::string::npos);
@@ -109,7 +110,8 @@ TEST_F(CliRender, PovraySurfacesSizeAndColourByAreHonoured) {
   }
   const Result movie = droplet({"render", run.string(), "--movie", "--size", "96x64"});
   ASSERT_EQ(movie.exit_code, 0) << movie.out << movie.err;
-  EXPECT_TRUE(fs::exists(run / "movie.mp4") || movie.out.find("ffmpeg is not installed") != std::string::npos)
+  EXPECT_TRUE(fs::exists(run / "movie.mp4") ||
+              movie.out.find("ffmpeg is not installed") != std::string::npos)
       << movie.out;
 }
 
@@ -117,7 +119,8 @@ TEST_F(CliRender, PlotWritesFourPlotsOfTheRequestedSize) {
   const fs::path run = tiny_run();
   const Result r = droplet({"plot", run.string(), "--size", "800x500"});
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
-  for (const char* name : {"particles_volume.png", "temperature.png", "contact_angles.png", "speed.png"}) {
+  for (const char* name :
+       {"particles_volume.png", "temperature.png", "contact_angles.png", "speed.png"}) {
     const droplet::render::Image png = droplet::render::read_png(run / "plots" / name);
     EXPECT_EQ(png.width, 800) << name;
     EXPECT_EQ(png.height, 500) << name;
@@ -127,13 +130,14 @@ TEST_F(CliRender, PlotWritesFourPlotsOfTheRequestedSize) {
 // The README's one render command: images, surfaces, POV-Ray scenes and the plots together.
 TEST_F(CliRender, OneRenderCommandWritesEverythingWithPlots) {
   const fs::path run = tiny_run();
-  const Result r = droplet({"render", run.string(), "--images", "--surfaces", "--povray", "--plots",
-                            "--size", "96x64"});
+  const Result r = droplet(
+      {"render", run.string(), "--images", "--surfaces", "--povray", "--plots", "--size", "96x64"});
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_EQ(droplet::render::read_png(run / "images" / "frame_00002.png").width, 96);
   EXPECT_TRUE(fs::exists(run / "surfaces" / "water_00002.ply"));
   EXPECT_TRUE(fs::exists(run / "povray" / "frame_00002.pov"));
-  for (const char* name : {"particles_volume.png", "temperature.png", "contact_angles.png", "speed.png"}) {
+  for (const char* name :
+       {"particles_volume.png", "temperature.png", "contact_angles.png", "speed.png"}) {
     EXPECT_EQ(droplet::render::read_png(run / "plots" / name).width, 1280) << name;
   }
 }
@@ -345,7 +349,8 @@ TEST_F(CliRender, MovieFrameRateIsAnOption) {
   const Result r =
       droplet({"render", run.string(), "--movie", "--size", "96x64", "--frame-rate", "12"});
   ASSERT_EQ(r.exit_code, 0) << r;
-  const bool made = r.out.find("  movie.mp4               12 images per second") != std::string::npos;
+  const bool made =
+      r.out.find("  movie.mp4               12 images per second") != std::string::npos;
   const bool told = r.out.find("ffmpeg -framerate 12 -i ") != std::string::npos;
   EXPECT_TRUE(made || told) << r;
   const Result bad = droplet({"render", run.string(), "--movie", "--frame-rate", "0"});

@@ -23,9 +23,15 @@ namespace fs = std::filesystem;
 using namespace droplet::cli_test;
 
 // 0.03 s of the default scene at a coarse spacing: 4 frames, a checkpoint every 0.004 s.
-const std::vector<std::string> kScene = {"-q", "--set", "fluid.particle_spacing=4e-4", "--set",
-                                         "time.end=0.03", "--set", "time.output_interval=0.01",
-                                         "--set", "time.checkpoint_interval=0.004"};
+const std::vector<std::string> kScene = {"-q",
+                                         "--set",
+                                         "fluid.particle_spacing=4e-4",
+                                         "--set",
+                                         "time.end=0.03",
+                                         "--set",
+                                         "time.output_interval=0.01",
+                                         "--set",
+                                         "time.checkpoint_interval=0.004"};
 
 class CliResume : public CliTest {
  protected:
@@ -37,7 +43,8 @@ class CliResume : public CliTest {
   }
 
   // Starts `droplet run` on its own, sends `signal` once `file` exists, returns the wait status.
-  int run_and_signal(const fs::path& out, int signal, const fs::path& file, std::vector<std::string> extra = {}) {
+  int run_and_signal(const fs::path& out, int signal, const fs::path& file,
+                     std::vector<std::string> extra = {}) {
     std::vector<std::string> args = {kBinary.string(), "run", "-o", out.string()};
     args.insert(args.end(), kScene.begin(), kScene.end());
     args.insert(args.end(), extra.begin(), extra.end());
@@ -70,8 +77,10 @@ class CliResume : public CliTest {
     EXPECT_EQ(read_text(b / "droplet.pvd"), read_text(a / "droplet.pvd"));
     EXPECT_EQ(read_text(b / "scene.yaml"), read_text(a / "scene.yaml"));
     std::vector<std::string> frames_a, frames_b;
-    for (const auto& e : fs::directory_iterator(a / "frames")) frames_a.push_back(e.path().filename());
-    for (const auto& e : fs::directory_iterator(b / "frames")) frames_b.push_back(e.path().filename());
+    for (const auto& e : fs::directory_iterator(a / "frames"))
+      frames_a.push_back(e.path().filename());
+    for (const auto& e : fs::directory_iterator(b / "frames"))
+      frames_b.push_back(e.path().filename());
     std::sort(frames_a.begin(), frames_a.end());
     std::sort(frames_b.begin(), frames_b.end());
     ASSERT_EQ(frames_b, frames_a);
@@ -144,7 +153,8 @@ TEST_F(CliResume, MismatchesAreRefusedSayingWhy) {
 
   Result r = droplet({"resume", out.string(), "--set", "model.tension_c=1e-4"});
   EXPECT_EQ(r.exit_code, 1) << r;
-  EXPECT_NE(r.err.find("--set model.tension_c: resume changes only time.end"), std::string::npos) << r;
+  EXPECT_NE(r.err.find("--set model.tension_c: resume changes only time.end"), std::string::npos)
+      << r;
 
   r = droplet({"resume", out.string(), "--set", "time.end=0.001"});
   EXPECT_EQ(r.exit_code, 1) << r;

@@ -3,9 +3,9 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <numbers>
-#include <limits>
 #include <random>
 #include <string>
 #include <thread>
@@ -21,7 +21,9 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-double angle_between(const Vec3& a, const Vec3& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
+double angle_between(const Vec3& a, const Vec3& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
 
 Vec3 random_direction(std::mt19937& rng) {
   std::normal_distribution<double> gauss;
@@ -37,7 +39,8 @@ TriangleMesh flipped(TriangleMesh mesh) {
 TriangleMesh make_cube(double h) {
   TriangleMesh cube;
   cube.name = "cube";
-  for (int i = 0; i < 8; ++i) cube.vertices.emplace_back(i & 1 ? h : -h, i & 2 ? h : -h, i & 4 ? h : -h);
+  for (int i = 0; i < 8; ++i)
+    cube.vertices.emplace_back(i & 1 ? h : -h, i & 2 ? h : -h, i & 4 ? h : -h);
   cube.triangles = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
                     {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
   return cube;
@@ -48,19 +51,23 @@ TriangleMesh make_cube(double h) {
 TriangleMesh make_tetrahedron(double size) {
   TriangleMesh tet;
   tet.name = "tetrahedron";
-  tet.vertices = {size * Vec3(1, 1, 1), size * Vec3(1, -1, -1), size * Vec3(-1, 1, -1), size * Vec3(-1, -1, 1)};
+  tet.vertices = {size * Vec3(1, 1, 1), size * Vec3(1, -1, -1), size * Vec3(-1, 1, -1),
+                  size * Vec3(-1, -1, 1)};
   tet.triangles = {{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}};
   return tet;
 }
 
 Vec3 face_normal(const TriangleMesh& m, int t) {
   const Eigen::Vector3i& f = m.triangles[t];
-  return (m.vertices[f[1]] - m.vertices[f[0]]).cross(m.vertices[f[2]] - m.vertices[f[0]]).normalized();
+  return (m.vertices[f[1]] - m.vertices[f[0]])
+      .cross(m.vertices[f[2]] - m.vertices[f[0]])
+      .normalized();
 }
 
 double signed_volume(const TriangleMesh& m) {
   double v = 0;
-  for (const Eigen::Vector3i& f : m.triangles) v += m.vertices[f[0]].dot(m.vertices[f[1]].cross(m.vertices[f[2]])) / 6;
+  for (const Eigen::Vector3i& f : m.triangles)
+    v += m.vertices[f[0]].dot(m.vertices[f[1]].cross(m.vertices[f[2]])) / 6;
   return v;
 }
 
@@ -74,7 +81,8 @@ TEST(CollisionMesh, SlopePlateGeometry) {
   EXPECT_EQ(plate.vertices.size(), 36u);
   EXPECT_EQ(plate.triangles.size(), 50u);
   const Vec3 normal(std::sin(a), 0, std::cos(a));
-  for (int t = 0; t < int(plate.triangles.size()); ++t) EXPECT_LT((face_normal(plate, t) - normal).norm(), 1e-12);
+  for (int t = 0; t < int(plate.triangles.size()); ++t)
+    EXPECT_LT((face_normal(plate, t) - normal).norm(), 1e-12);
   for (const Vec3& v : plate.vertices) EXPECT_NEAR((v - centre).dot(normal), 0, 1e-15);
   // Descends towards +x: the down-slope end is lower by length * sin(a).
   EXPECT_NEAR(plate.bounds_max().z() - plate.bounds_min().z(), 0.2 * std::sin(a), 1e-15);
@@ -143,9 +151,9 @@ TEST_P(CollisionPlane, MatchesAnalyticPlane) {
   std::uniform_real_distribution<double> u(-0.5, 0.5);
   std::vector<Vec3> spots;  // plate coordinates, including cell vertices and edges
   for (int i = 0; i < 40; ++i) spots.emplace_back(0.9 * length * u(rng), 0.9 * width * u(rng), 0);
-  spots.emplace_back(0, 0, 0);                    // a vertex shared by six triangles
-  spots.emplace_back(length / 8, width / 4, 0);   // on a diagonal edge
-  spots.emplace_back(length / 8, 0, 0);           // on a cell edge
+  spots.emplace_back(0, 0, 0);                   // a vertex shared by six triangles
+  spots.emplace_back(length / 8, width / 4, 0);  // on a diagonal edge
+  spots.emplace_back(length / 8, 0, 0);          // on a cell edge
 
   for (const Vec3& spot : spots) {
     for (double h : {1.5e-3, 1e-6, 0.0, -1e-6, -1e-3}) {
@@ -175,12 +183,12 @@ TEST_P(CollisionPlane, BeyondTheEdgeMeasuresToTheBoundary) {
   };
   const double x = length / 2, y = width / 2;
   const std::vector<Case> cases = {
-      {{x + 3e-4, 0.01, 4e-4}, {x, 0.01, 0}},       // past the down-slope edge, above
-      {{x + 3e-4, 0.01, -4e-4}, {x, 0.01, 0}},      // past it, below
-      {{-x - 5e-4, -0.02, 1e-4}, {-x, -0.02, 0}},   // past the up-slope edge
-      {{0.03, y + 1e-3, -2e-4}, {0.03, y, 0}},      // past a side edge, below
-      {{x + 3e-4, y + 4e-4, 5e-4}, {x, y, 0}},      // past a corner, above
-      {{-x - 3e-4, -y - 4e-4, -5e-4}, {-x, -y, 0}}, // past a corner, below
+      {{x + 3e-4, 0.01, 4e-4}, {x, 0.01, 0}},        // past the down-slope edge, above
+      {{x + 3e-4, 0.01, -4e-4}, {x, 0.01, 0}},       // past it, below
+      {{-x - 5e-4, -0.02, 1e-4}, {-x, -0.02, 0}},    // past the up-slope edge
+      {{0.03, y + 1e-3, -2e-4}, {0.03, y, 0}},       // past a side edge, below
+      {{x + 3e-4, y + 4e-4, 5e-4}, {x, y, 0}},       // past a corner, above
+      {{-x - 3e-4, -y - 4e-4, -5e-4}, {-x, -y, 0}},  // past a corner, below
   };
   for (const Case& c : cases) {
     const Vec3 p = centre + tilt * c.spot;
@@ -242,7 +250,8 @@ TEST(CollisionSphere, MatchesSphereWithinFacetError) {
     }
     // Outside, moving along the normal keeps the angle to the radius below theta; inside it
     // grows as the point nears the centre (the offset across the radius stays below R sin theta).
-    const double tolerance = rp >= r ? err.theta : std::asin(std::min(1.0, r * std::sin(err.theta) / rp));
+    const double tolerance =
+        rp >= r ? err.theta : std::asin(std::min(1.0, r * std::sin(err.theta) / rp));
     EXPECT_LE(angle_between(probe.normal, dir), tolerance + 1e-9) << "r = " << rp;
     EXPECT_NEAR(probe.normal.norm(), 1, 1e-12);
   }
@@ -255,7 +264,8 @@ TEST(CollisionSphere, SignAtVerticesAndEdges) {
   const auto outward = make_fcl_backend({mesh});
   const auto inward = make_fcl_backend({flipped(mesh)});  // front side is the inside
   std::vector<Vec3> features = mesh.vertices;
-  for (const Eigen::Vector3i& t : mesh.triangles) features.push_back((mesh.vertices[t[0]] + mesh.vertices[t[1]]) / 2);
+  for (const Eigen::Vector3i& t : mesh.triangles)
+    features.push_back((mesh.vertices[t[0]] + mesh.vertices[t[1]]) / 2);
   for (const Vec3& f : features) {
     const Vec3 radial = (f - centre).normalized();
     const SurfaceProbe out = outward->probe(f + eps * radial, range);
@@ -263,7 +273,8 @@ TEST(CollisionSphere, SignAtVerticesAndEdges) {
     EXPECT_NEAR(out.signed_distance, eps, 1e-3 * eps);  // the feature itself is nearest
     EXPECT_LT(in.signed_distance, 0);
     EXPECT_LT(angle_between(out.normal, radial), 3 * kPi / 180);
-    EXPECT_NEAR(inward->probe(f + eps * radial, range).signed_distance, -out.signed_distance, 1e-15);
+    EXPECT_NEAR(inward->probe(f + eps * radial, range).signed_distance, -out.signed_distance,
+                1e-15);
     EXPECT_GT(inward->probe(f - eps * radial, range).signed_distance, 0);
     // Normals point to the front side, which for the flipped mesh is towards the centre.
     EXPECT_LT((inward->probe(f + eps * radial, range).normal + out.normal).norm(), 1e-9);
@@ -396,7 +407,8 @@ TEST(CollisionThreads, ConcurrentProbesMatchSerial) {
   std::vector<std::thread> threads;
   for (unsigned t = 0; t < n_threads; ++t)
     threads.emplace_back([&, t] {
-      for (std::size_t i = t; i < points.size(); i += n_threads) parallel[i] = backend->probe(points[i], range);
+      for (std::size_t i = t; i < points.size(); i += n_threads)
+        parallel[i] = backend->probe(points[i], range);
     });
   for (std::thread& th : threads) th.join();
 
@@ -439,7 +451,9 @@ TriangleMesh make_grooved_plate(double w, unsigned seed) {
   for (double x0 = -w / 2 + 1.7e-3; x0 < w / 2 - 1e-3; x0 += groove_pitch)
     for (double dx : {-groove_width / 2, 0.0, groove_width / 2}) xs.push_back(x0 + dx);
   std::sort(xs.begin(), xs.end());
-  xs.erase(std::unique(xs.begin(), xs.end(), [](double a, double b) { return std::abs(a - b) < 2e-5; }), xs.end());
+  xs.erase(
+      std::unique(xs.begin(), xs.end(), [](double a, double b) { return std::abs(a - b) < 2e-5; }),
+      xs.end());
   const int ny = 40;
   const auto groove = [&](double x) {
     for (double x0 = -w / 2 + 1.7e-3; x0 < w / 2 - 1e-3; x0 += groove_pitch) {
@@ -453,7 +467,8 @@ TriangleMesh make_grooved_plate(double w, unsigned seed) {
   for (double x : xs)
     for (int j = 0; j <= ny; ++j) {
       const double y = -w / 2 + w * j / ny;
-      const double z = 4e-4 * std::sin(2 * kPi * x / 5e-3) * std::cos(2 * kPi * y / 7e-3) + groove(x) + jitter(rng);
+      const double z = 4e-4 * std::sin(2 * kPi * x / 5e-3) * std::cos(2 * kPi * y / 7e-3) +
+                       groove(x) + jitter(rng);
       m.vertices.emplace_back(x, y, z);
     }
   const auto at = [&](int i, int j) { return i * (ny + 1) + j; };
@@ -482,32 +497,40 @@ std::vector<ComparisonCase> comparison_cases() {
   std::vector<ComparisonCase> cases;
   for (double slope : {0.0, 30.0, 60.0})
     cases.push_back({"plate" + std::to_string(int(slope)),
-                     {make_slope_plate(slope, 0.08, 0.03, Vec3(0.01, -0.005, 0.002), 8)}, 1.7e-4});
+                     {make_slope_plate(slope, 0.08, 0.03, Vec3(0.01, -0.005, 0.002), 8)},
+                     1.7e-4});
   cases.push_back({"icosphere", {make_icosphere(1e-3, 4, Vec3(0.01, -0.004, 0.002))}, 4e-5});
-  cases.push_back({"icosphere_inward", {flipped(make_icosphere(2e-3, 3, Vec3(-0.01, 0.004, 0.0)))}, 1e-4});
+  cases.push_back(
+      {"icosphere_inward", {flipped(make_icosphere(2e-3, 3, Vec3(-0.01, 0.004, 0.0)))}, 1e-4});
   cases.push_back({"grooved", {make_grooved_plate(0.02, 99)}, 1.65e-4});
-  std::vector<TriangleMesh> several = {make_slope_plate(0, 0.01, 0.01, Vec3::Zero(), 8),
-                                       flipped(make_slope_plate(0, 0.01, 0.01, Vec3(0, 0, 6e-4), 8)),
-                                       make_icosphere(1e-3, 3, Vec3(0.002, 0, 1e-3)),
-                                       make_cube(1e-3)};
+  std::vector<TriangleMesh> several = {
+      make_slope_plate(0, 0.01, 0.01, Vec3::Zero(), 8),
+      flipped(make_slope_plate(0, 0.01, 0.01, Vec3(0, 0, 6e-4), 8)),
+      make_icosphere(1e-3, 3, Vec3(0.002, 0, 1e-3)), make_cube(1e-3)};
   cases.push_back({"several", several, 1.65e-4});
   // The committed meshes of the example scenes, in metres: a closed CAD part with fillets and
   // sharp lip edges, and an open sheet with scratches and grooves narrower than a spacing.
   MeshImportOptions mm;
   mm.scale = 0.001;
-  cases.push_back({"cad_part_stl", {load_mesh(std::string(DROPLET_SOURCE_DIR) + "/meshes/cad_part.stl", mm)}, 1.65e-4});
-  cases.push_back({"grooved_plate_obj", {load_mesh(std::string(DROPLET_SOURCE_DIR) + "/meshes/grooved_plate.obj", mm)}, 1.65e-4});
+  cases.push_back({"cad_part_stl",
+                   {load_mesh(std::string(DROPLET_SOURCE_DIR) + "/meshes/cad_part.stl", mm)},
+                   1.65e-4});
+  cases.push_back({"grooved_plate_obj",
+                   {load_mesh(std::string(DROPLET_SOURCE_DIR) + "/meshes/grooved_plate.obj", mm)},
+                   1.65e-4});
   return cases;
 }
 
 // Points outside, touching and penetrating: a random spot on a random triangle, moved along a
 // random direction near that triangle's normal by a signed distance of up to +-3 radius.
-std::vector<Vec3> points_near(const std::vector<TriangleMesh>& surfaces, double radius, int n, unsigned seed) {
+std::vector<Vec3> points_near(const std::vector<TriangleMesh>& surfaces, double radius, int n,
+                              unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0, 1);
   std::vector<Vec3> points;
   for (int i = 0; i < n; ++i) {
-    const TriangleMesh& m = surfaces[std::size_t(u(rng) * double(surfaces.size())) % surfaces.size()];
+    const TriangleMesh& m =
+        surfaces[std::size_t(u(rng) * double(surfaces.size())) % surfaces.size()];
     const int t = int(u(rng) * double(m.triangles.size())) % int(m.triangles.size());
     double b1 = u(rng), b2 = u(rng);
     if (b1 + b2 > 1) b1 = 1 - b1, b2 = 1 - b2;
@@ -517,13 +540,19 @@ std::vector<Vec3> points_near(const std::vector<TriangleMesh>& surfaces, double 
     Vec3 dir = (face_normal(m, t) + 0.7 * random_direction(rng)).normalized();
     double h = 0;
     switch (i % 4) {
-      case 0: h = radius * (1 + 2 * u(rng)); break;  // outside, up to 3 radius
-      case 1:                                        // touching: at radius (1 +- 1e-6) from it
+      case 0:
+        h = radius * (1 + 2 * u(rng));
+        break;  // outside, up to 3 radius
+      case 1:   // touching: at radius (1 +- 1e-6) from it
         h = radius * (1 + 1e-6 * (2 * u(rng) - 1));
         dir = face_normal(m, t);
         break;
-      case 2: h = radius * (2 * u(rng) - 1); break;    // penetrating, either side
-      default: h = -radius * (1 + 2 * u(rng)); break;  // behind the surface
+      case 2:
+        h = radius * (2 * u(rng) - 1);
+        break;  // penetrating, either side
+      default:
+        h = -radius * (1 + 2 * u(rng));
+        break;  // behind the surface
     }
     points.push_back(spot + h * dir);
   }
@@ -709,7 +738,8 @@ TEST(ClosestPoint, EveryVoronoiRegionOfATriangle) {
       {Vec3(1, 4, 0.2), c, Feature::vertex_c},
       {Vec3(1.5, -2, 0.9), Vec3(1.5, 0, 0), Feature::edge_ab},
       {Vec3(3 + 0.8, 1 + 0.8, -0.5), Vec3(3, 1, 0), Feature::edge_bc},
-      {Vec3(0.5 - 0.9, 1.5 + 0.3, 0.6), Vec3(0.5, 1.5, 0), Feature::edge_ca},  // ca outward: (-3, 1)/sqrt 10
+      {Vec3(0.5 - 0.9, 1.5 + 0.3, 0.6), Vec3(0.5, 1.5, 0),
+       Feature::edge_ca},  // ca outward: (-3, 1)/sqrt 10
       {Vec3(1.2, 0.7, -2.5), Vec3(1.2, 0.7, 0), Feature::face},
   };
   for (const Case& k : cases) {
@@ -740,8 +770,8 @@ TEST(CollisionCrossing, SegmentThroughAPlateAndItsSeams) {
   // the plate or stay on one side do not cross; a cube (closed) is never swept.
   const auto backend = make_bullet_backend({make_slope_plate(0, 0.08, 0.08, Vec3::Zero(), 8)});
   ASSERT_TRUE(backend->has_open_surfaces());
-  std::vector<Vec3> spots = {Vec3(0, 0, 0), Vec3(0.01, 0, 0), Vec3(0.01, 0.01, 0), Vec3(0.005, 0.005, 0),
-                             Vec3(0.015, 0.005, 0), Vec3(-0.03, 0.02, 0)};
+  std::vector<Vec3> spots = {Vec3(0, 0, 0),         Vec3(0.01, 0, 0),      Vec3(0.01, 0.01, 0),
+                             Vec3(0.005, 0.005, 0), Vec3(0.015, 0.005, 0), Vec3(-0.03, 0.02, 0)};
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-0.039, 0.039);
   for (int i = 0; i < 200; ++i) spots.emplace_back(u(rng), u(rng), 0);
@@ -838,7 +868,8 @@ TEST_P(CollisionEachBackend, MatchesSphereWithinFacetError) {
     ASSERT_EQ(probe.surface, 0) << "r = " << rp;
     EXPECT_GE(probe.signed_distance, rp - r - 1e-15);
     EXPECT_LE(probe.signed_distance, rp - r + err.depth + 1e-15);
-    const double tolerance = rp >= r ? err.theta : std::asin(std::min(1.0, r * std::sin(err.theta) / rp));
+    const double tolerance =
+        rp >= r ? err.theta : std::asin(std::min(1.0, r * std::sin(err.theta) / rp));
     EXPECT_LE(angle_between(probe.normal, dir), tolerance + 1e-9) << "r = " << rp;
   }
 }
@@ -950,7 +981,8 @@ TEST_P(CollisionEachBackend, ProbeNearHasTheBitsOfTheProbe) {
     const auto nearest_of_all = [&](const Vec3& p, double range) {
       detail::NearestTriangle nearest(geometry, p, range);
       for (std::size_t s = 0; s < geometry.size(); ++s)
-        for (std::size_t t = 0; t < geometry[s].mesh.triangles.size(); ++t) nearest.offer(int(s), int(t));
+        for (std::size_t t = 0; t < geometry[s].mesh.triangles.size(); ++t)
+          nearest.offer(int(s), int(t));
       return nearest.result();
     };
     const double range = 3 * c.radius, skin = range;
@@ -987,7 +1019,9 @@ TEST_P(CollisionEachBackend, ProbeNearHasTheBitsOfTheProbe) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, CollisionEachBackend, testing::ValuesIn(kBackends),
-                         [](const testing::TestParamInfo<NamedFactory>& p) { return std::string(p.param.name); });
+                         [](const testing::TestParamInfo<NamedFactory>& p) {
+                           return std::string(p.param.name);
+                         });
 
 }  // namespace
 }  // namespace droplet::collision

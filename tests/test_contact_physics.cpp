@@ -4,13 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
-#include <vector>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "cli/setup.h"
 #include "scenes/scene.h"
@@ -33,17 +33,21 @@ std::string under_plate_scene(const Vec3& centre, const Vec3& velocity, double g
   s << "name: test\n"
        "time: { end: 1, output_interval: 0.1 }\n"
        "domain: { min: [-0.03, -0.03, -0.03], max: [0.03, 0.03, 0.03] }\n"
-       "fluid: { particle_spacing: " << kSpacing << ", gravity: [0, 0, " << gravity_z << "]" << extra_fluid
+       "fluid: { particle_spacing: "
+    << kSpacing << ", gravity: [0, 0, " << gravity_z << "]" << extra_fluid
     << " }\n"
        "model: { tension_c: 1.0e-5, remove_net_tension: true, evaporation_temperature: 100 }\n"
        "drops:\n"
-       "  - { radius: " << radius << ", position: ";
+       "  - { radius: "
+    << radius << ", position: ";
   vec(centre);
   s << ", velocity: ";
   vec(velocity);
   s << ", temperature: 20 }\n"
        "surfaces:\n"
-       "  - { slope_deg: 0, length: " << plate << ", width: " << plate << " }\n"
+       "  - { slope_deg: 0, length: "
+    << plate << ", width: " << plate
+    << " }\n"
        "air: { temperature: 20 }\n";
   return s.str();
 }
@@ -64,8 +68,8 @@ TEST(ContactOpenSurface, DropUnderAPlateIsHeldBelowIt) {
   // Gravity up presses the drop against the underside of the plate. One-sided contact would
   // count every particle within 2h below the plate as inside and put it on top.
   const double lift = kRadius + 0.5 * kSpacing;
-  BuiltScene built = build_scene(scenes::parse_scene(
-      under_plate_scene(Vec3(0, 0, -lift), Vec3::Zero(), 9.81), "under.yaml"));
+  BuiltScene built = build_scene(
+      scenes::parse_scene(under_plate_scene(Vec3(0, 0, -lift), Vec3::Zero(), 9.81), "under.yaml"));
   Simulation& sim = *built.simulation;
   const std::size_t count = sim.particles().size();
   ASSERT_GT(count, 300u);
@@ -73,7 +77,8 @@ TEST(ContactOpenSurface, DropUnderAPlateIsHeldBelowIt) {
   EXPECT_LE(highest_z(sim.particles()), -0.5 * kSpacing * (1 - 1e-9));
   while (sim.time() < 0.03) {
     sim.step();
-    ASSERT_LT(highest_z(sim.particles()), 0.0) << "a particle went through the plate at t = " << sim.time();
+    ASSERT_LT(highest_z(sim.particles()), 0.0)
+        << "a particle went through the plate at t = " << sim.time();
   }
   EXPECT_EQ(sim.particles().size(), count);
   // Pushed away downward, not pulled through: the drop hangs under the plate, flattened by the
@@ -118,9 +123,10 @@ TEST_P(ContactThinShell, DropsFiredAtAnOpenPlateNeverGoThrough) {
   const double radius = 6e-4, gap = 4e-4;  // the drop's surface starts 0.4 mm from the plate
   const Vec3 direction(std::sin(a), 0, -shot.side * std::cos(a));
   const Vec3 centre = -(radius + gap) / std::cos(a) * direction;  // aimed at the plate's centre
-  BuiltScene built = build_scene(scenes::parse_scene(
-      under_plate_scene(centre, shot.speed * direction, 0.0, radius, ", sound_speed: 0.5, cfl: 1", 0.02),
-      "shot.yaml"));
+  BuiltScene built =
+      build_scene(scenes::parse_scene(under_plate_scene(centre, shot.speed * direction, 0.0, radius,
+                                                        ", sound_speed: 0.5, cfl: 1", 0.02),
+                                      "shot.yaml"));
   Simulation& sim = *built.simulation;
   const Particles& p = sim.particles();
   const std::size_t count = p.size();
@@ -135,9 +141,11 @@ TEST_P(ContactThinShell, DropsFiredAtAnOpenPlateNeverGoThrough) {
       longest_step = std::max(longest_step, (p.position[i] - before[i]).norm());
       // Over the plate (it spans +-10 mm; nothing gets near its rim in this time) no particle
       // is on the far side or on the plate itself.
-      ASSERT_GT(shot.side * p.position[i].z(), 0.0) << "particle " << p.id[i] << " at t = " << sim.time();
+      ASSERT_GT(shot.side * p.position[i].z(), 0.0)
+          << "particle " << p.id[i] << " at t = " << sim.time();
       // and the two-sided distance (re-probed) is positive
-      const auto probe = collision::seen_from(sim.solids()->probe(p.position[i], 1.0), p.position[i], p.position[i]);
+      const auto probe = collision::seen_from(sim.solids()->probe(p.position[i], 1.0),
+                                              p.position[i], p.position[i]);
       ASSERT_GT(probe.signed_distance, 0.0);
       ASSERT_GT(shot.side * probe.normal.z(), 0.0);
     }
@@ -150,13 +158,14 @@ TEST_P(ContactThinShell, DropsFiredAtAnOpenPlateNeverGoThrough) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shots, ContactThinShell,
-                         testing::Values(Shot{0, 2.0, 1}, Shot{30, 2.0, 1}, Shot{60, 2.0, 1}, Shot{0, 1.0, 1},
-                                         Shot{30, 3.0, 1}, Shot{0, 2.0, -1}, Shot{45, 2.0, -1}),
+                         testing::Values(Shot{0, 2.0, 1}, Shot{30, 2.0, 1}, Shot{60, 2.0, 1},
+                                         Shot{0, 1.0, 1}, Shot{30, 3.0, 1}, Shot{0, 2.0, -1},
+                                         Shot{45, 2.0, -1}),
                          [](const testing::TestParamInfo<Shot>& shot_info) {
                            const Shot& s = shot_info.param;
                            return std::string(s.side > 0 ? "front" : "back") + "_" +
-                                  std::to_string(int(s.angle_deg)) + "deg_" + std::to_string(int(10 * s.speed)) +
-                                  "dm_s";
+                                  std::to_string(int(s.angle_deg)) + "deg_" +
+                                  std::to_string(int(10 * s.speed)) + "dm_s";
                          });
 
 // ---------------------------------------------------------------------------------------------
@@ -170,7 +179,8 @@ struct RunRecord {
 };
 
 RunRecord cad_part_run(scenes::CollisionBackend backend, double end) {
-  scenes::Scene scene = scenes::load_scene(std::string(DROPLET_SOURCE_DIR) + "/scenes/cad_part.yaml", {{"threads", "1"}});
+  scenes::Scene scene = scenes::load_scene(
+      std::string(DROPLET_SOURCE_DIR) + "/scenes/cad_part.yaml", {{"threads", "1"}});
   scene.collision.backend = backend;
   BuiltScene built = build_scene(scene);
   Simulation& sim = *built.simulation;
@@ -186,8 +196,8 @@ RunRecord cad_part_run(scenes::CollisionBackend backend, double end) {
     r.contact_counts.push_back(contacts);
   }
   for (std::size_t i = 0; i < p.size(); ++i)
-    r.state.insert(r.state.end(), {p.position[i].x(), p.position[i].y(), p.position[i].z(), p.velocity[i].x(),
-                                   p.velocity[i].y(), p.velocity[i].z()});
+    r.state.insert(r.state.end(), {p.position[i].x(), p.position[i].y(), p.position[i].z(),
+                                   p.velocity[i].x(), p.velocity[i].y(), p.velocity[i].z()});
   return r;
 }
 
@@ -213,8 +223,8 @@ class ContactHardGeometry : public testing::TestWithParam<HardScene> {};
 
 TEST_P(ContactHardGeometry, NothingInsideTheSolidOrFasterThanItCouldFall) {
   const HardScene hs = GetParam();
-  const scenes::Scene scene = scenes::load_scene(std::string(DROPLET_SOURCE_DIR) + "/scenes/" + hs.file,
-                                                 {{"threads", "1"}});
+  const scenes::Scene scene = scenes::load_scene(
+      std::string(DROPLET_SOURCE_DIR) + "/scenes/" + hs.file, {{"threads", "1"}});
   BuiltScene built = build_scene(scene);
   Simulation& sim = *built.simulation;
   const Particles& p = sim.particles();
@@ -225,7 +235,8 @@ TEST_P(ContactHardGeometry, NothingInsideTheSolidOrFasterThanItCouldFall) {
   const double g = scene.model.fluid.gravity.norm();
   double start_energy = 0;  // J/kg, the highest v^2/2 + g z of any particle
   for (std::size_t i = 0; i < p.size(); ++i)
-    start_energy = std::max(start_energy, 0.5 * p.velocity[i].squaredNorm() + g * (p.position[i].z() - scene.model.domain_min.z()));
+    start_energy = std::max(start_energy, 0.5 * p.velocity[i].squaredNorm() +
+                                              g * (p.position[i].z() - scene.model.domain_min.z()));
   const double speed_bound = 2.0 * std::sqrt(2.0 * start_energy);
   // The side of the open surfaces each particle starts on (all front).
   double fastest = 0, closest = std::numeric_limits<double>::infinity();
@@ -243,12 +254,15 @@ TEST_P(ContactHardGeometry, NothingInsideTheSolidOrFasterThanItCouldFall) {
       ASSERT_GT(probe.signed_distance, 0.0) << "particle " << p.id[i] << " at t = " << sim.time();
       closest = std::min(closest, probe.signed_distance);
       fastest = std::max(fastest, p.velocity[i].norm());
-      ASSERT_LT(p.velocity[i].norm(), speed_bound) << "particle " << p.id[i] << " at t = " << sim.time();
+      ASSERT_LT(p.velocity[i].norm(), speed_bound)
+          << "particle " << p.id[i] << " at t = " << sim.time();
     }
   }
-  std::printf("%s: fastest %.3f m/s (bound %.3f), closest to the solid %.3g dx, evaporated %zu of %zu by %.3f s\n",
-              hs.file, fastest, speed_bound, closest / scene.model.fluid.particle_spacing, sim.evaporated(), initial,
-              sim.time());
+  std::printf(
+      "%s: fastest %.3f m/s (bound %.3f), closest to the solid %.3g dx, evaporated %zu of %zu by "
+      "%.3f s\n",
+      hs.file, fastest, speed_bound, closest / scene.model.fluid.particle_spacing, sim.evaporated(),
+      initial, sim.time());
   // They evaporated on the mesh: every particle, none having left the domain (fallen off).
   EXPECT_EQ(sim.evaporated(), initial);
   EXPECT_EQ(sim.left_domain(), 0u);

@@ -42,7 +42,9 @@ Particles moving_ball(const Model& model, double mass) {
   return p;
 }
 
-bool same_bits(const void* a, const void* b, std::size_t bytes) { return std::memcmp(a, b, bytes) == 0; }
+bool same_bits(const void* a, const void* b, std::size_t bytes) {
+  return std::memcmp(a, b, bytes) == 0;
+}
 
 // pi_i (only) on one particle changes the density change of that particle by exactly
 // -pi_i / beta_i: the factor is the diagonal of the map pi -> D(a(pi)), wall term included,
@@ -139,7 +141,8 @@ TEST(DfsphPasses, ConstantDensitySolveMeetsItsTolerance) {
     for (std::size_t i = 0; i < p.size(); ++i)
       excess += std::max(0.0, p.density[i] + dt * after[i] - model.fluid.rest_density);
     const double mean = excess / p.size() / model.fluid.rest_density;
-    EXPECT_GT(excess_before / p.size() / model.fluid.rest_density, 4 * tolerance) << "nothing to solve";
+    EXPECT_GT(excess_before / p.size() / model.fluid.rest_density, 4 * tolerance)
+        << "nothing to solve";
     EXPECT_LE(mean, tolerance * (1.0 + 1e-9)) << "tolerance " << tolerance;
     EXPECT_NEAR(mean, solver.counts().density_error, 1e-9 * tolerance);
     EXPECT_EQ(solver.counts().unconverged, 0);
@@ -153,18 +156,27 @@ std::string tank_scene(const std::string& solver) {
   return "name: tank\n"
          "time: { end: 0.3, output_interval: 0.1 }\n"
          "domain: { min: [-0.02, -0.02, -0.02], max: [0.04, 0.04, 0.04] }\n"
-         "fluid: { particle_spacing: 0.001, solver: " + solver + " }\n"
-         "model: { tension_c: 0.0, drag_kr: 0.0, conductivity_k: 0.0, evaporation_temperature: 100 }\n"
+         "fluid: { particle_spacing: 0.001, solver: " +
+         solver +
+         " }\n"
+         "model: { tension_c: 0.0, drag_kr: 0.0, conductivity_k: 0.0, evaporation_temperature: 100 "
+         "}\n"
          "air: { temperature: 20 }\n"
          "collision: { backend: bullet }\n"
          "drops:\n"
-         "  - { shape: box, position: [0.005, 0.005, 0.005], size: [0.0105, 0.0105, 0.0105], temperature: 20 }\n"
+         "  - { shape: box, position: [0.005, 0.005, 0.005], size: [0.0105, 0.0105, 0.0105], "
+         "temperature: 20 }\n"
          "surfaces:\n"
-         "  - { slope_deg: 0, length: 0.018, width: 0.018, position: [0.005, 0.005, -0.000001], conductivity_l: 0 }\n"
-         "  - { slope_deg: 0, length: 0.02, width: 0.018, position: [-0.000001, 0.005, 0.008], rotation_deg: [0, 90, 0], conductivity_l: 0 }\n"
-         "  - { slope_deg: 0, length: 0.02, width: 0.018, position: [0.010001, 0.005, 0.008], rotation_deg: [0, -90, 0], conductivity_l: 0 }\n"
-         "  - { slope_deg: 0, length: 0.018, width: 0.02, position: [0.005, -0.000001, 0.008], rotation_deg: [-90, 0, 0], conductivity_l: 0 }\n"
-         "  - { slope_deg: 0, length: 0.018, width: 0.02, position: [0.005, 0.010001, 0.008], rotation_deg: [90, 0, 0], conductivity_l: 0 }\n";
+         "  - { slope_deg: 0, length: 0.018, width: 0.018, position: [0.005, 0.005, -0.000001], "
+         "conductivity_l: 0 }\n"
+         "  - { slope_deg: 0, length: 0.02, width: 0.018, position: [-0.000001, 0.005, 0.008], "
+         "rotation_deg: [0, 90, 0], conductivity_l: 0 }\n"
+         "  - { slope_deg: 0, length: 0.02, width: 0.018, position: [0.010001, 0.005, 0.008], "
+         "rotation_deg: [0, -90, 0], conductivity_l: 0 }\n"
+         "  - { slope_deg: 0, length: 0.018, width: 0.02, position: [0.005, -0.000001, 0.008], "
+         "rotation_deg: [-90, 0, 0], conductivity_l: 0 }\n"
+         "  - { slope_deg: 0, length: 0.018, width: 0.02, position: [0.005, 0.010001, 0.008], "
+         "rotation_deg: [90, 0, 0], conductivity_l: 0 }\n";
 }
 
 TEST(DfsphPhysics, WaterInATankIsHydrostatic) {
@@ -214,7 +226,8 @@ TEST(DfsphPhysics, WaterInATankIsHydrostatic) {
   EXPECT_GT(height, 0.95 * start_height);
 }
 
-std::vector<double> state_after(int threads, int steps, const std::map<std::string, std::string>& set) {
+std::vector<double> state_after(int threads, int steps,
+                                const std::map<std::string, std::string>& set) {
   omp_set_num_threads(threads);
   const std::string yaml =
       "name: det\n"

@@ -29,29 +29,39 @@ std::string diffusion_scene(double time_scale, const std::string& heat_form, dou
   const double lift = kRadius + 0.5 * kSpacing;
   return "name: test\n"
          "threads: 1\n"
-         "time: { end: " + std::to_string(end_time) + ", output_interval: 0.1 }\n"
+         "time: { end: " +
+         std::to_string(end_time) +
+         ", output_interval: 0.1 }\n"
          "domain: { min: [-0.02, -0.02, -0.01], max: [0.02, 0.02, 0.02] }\n"
-         "fluid: { particle_spacing: " + std::to_string(kSpacing) + " }\n"
+         "fluid: { particle_spacing: " +
+         std::to_string(kSpacing) +
+         " }\n"
          "model: { tension_c: 1.0e-5, tension_threshold_ramp: 15, remove_net_tension: true,\n"
          "         evaporation_temperature: 100, evaporation_form: diffusion,\n"
-         "         heat_form: " + heat_form + ", evaporation_time_scale: " +
-         std::to_string(time_scale) + " }\n"
-         "air: { temperature: " + std::to_string(kAir) + ", relative_humidity: " +
-         std::to_string(kHumidity) + " }\n"
+         "         heat_form: " +
+         heat_form + ", evaporation_time_scale: " + std::to_string(time_scale) +
+         " }\n"
+         "air: { temperature: " +
+         std::to_string(kAir) + ", relative_humidity: " + std::to_string(kHumidity) +
+         " }\n"
          "drops:\n"
-         "  - { radius: " + std::to_string(kRadius) + ", position: [0, 0, " +
-         std::to_string(lift) + "], temperature: " + std::to_string(kAir) + " }\n"
+         "  - { radius: " +
+         std::to_string(kRadius) + ", position: [0, 0, " + std::to_string(lift) +
+         "], temperature: " + std::to_string(kAir) +
+         " }\n"
          "surfaces:\n"
-         "  - { slope_deg: 0, length: 0.03, width: 0.03, temperature: " + std::to_string(kAir) +
-         " }\n";
+         "  - { slope_deg: 0, length: 0.03, width: 0.03, temperature: " +
+         std::to_string(kAir) + " }\n";
 }
 
 BuiltScene build(double time_scale, const std::string& heat_form, double end_time) {
-  return build_scene(scenes::parse_scene(diffusion_scene(time_scale, heat_form, end_time), "evaporating.yaml"));
+  return build_scene(
+      scenes::parse_scene(diffusion_scene(time_scale, heat_form, end_time), "evaporating.yaml"));
 }
 
-double liquid_mass(const Particles& p) { return std::accumulate(p.mass.begin(), p.mass.end(), 0.0); }
-
+double liquid_mass(const Particles& p) {
+  return std::accumulate(p.mass.begin(), p.mass.end(), 0.0);
+}
 
 // A sphere of radius R touching a plane the vapour does not enter evaporates as half of the
 // pair of touching spheres it makes with its mirror image: 4 pi R ln 2 D (c_s - c_inf)
@@ -61,11 +71,14 @@ TEST(DiffusionEvaporation, ASphereRestingOnAPlateEvaporatesAtFourPiRLnTwo) {
   Simulation& sim = *built.simulation;
   sim.step();
   const double dc = (1.0 - kHumidity) * water::saturation_concentration(kAir);
-  const double r_eq = std::cbrt(3.0 * liquid_mass(sim.particles()) / (1000.0 * 4.0 * std::numbers::pi));
-  const double want = 4.0 * std::numbers::pi * r_eq * std::log(2.0) * water::vapour_diffusivity(kAir) * dc;
-  // 10 %: a lattice ball at R/5 in free space is within 3 % of 4 pi R (tests/test_vapour_field.cpp);
-  // the neck where sphere and plate meet, a cell or two wide at this spacing, carries the rest
-  // of the budget (the flux there is small, the exact solution's field vanishes at the contact).
+  const double r_eq =
+      std::cbrt(3.0 * liquid_mass(sim.particles()) / (1000.0 * 4.0 * std::numbers::pi));
+  const double want =
+      4.0 * std::numbers::pi * r_eq * std::log(2.0) * water::vapour_diffusivity(kAir) * dc;
+  // 10 %: a lattice ball at R/5 in free space is within 3 % of 4 pi R
+  // (tests/test_vapour_field.cpp); the neck where sphere and plate meet, a cell or two wide at this
+  // spacing, carries the rest of the budget (the flux there is small, the exact solution's field
+  // vanishes at the contact).
   std::cout << "vapour-sim sphere-on-plate ratio=" << sim.evaporation_rate() / want << "\n";
   EXPECT_NEAR(sim.evaporation_rate() / want, 1.0, 0.10)
       << "rate " << sim.evaporation_rate() << " kg/s, 4 pi R ln 2 D dc " << want << " kg/s";
@@ -81,8 +94,8 @@ TEST(DiffusionEvaporation, TheLiquidsMassFollowsTheIntegratedFlux) {
   const std::size_t start_count = sim.particles().size();
   for (int s = 0; s < 60; ++s) sim.step();
   const double left = liquid_mass(sim.particles());
-  std::cout << "vapour-sim mass removed=" << sim.evaporated() << " of " << start_count << " error="
-            << (left + sim.evaporated_mass() - start_mass) / start_mass << "\n";
+  std::cout << "vapour-sim mass removed=" << sim.evaporated() << " of " << start_count
+            << " error=" << (left + sim.evaporated_mass() - start_mass) / start_mass << "\n";
   EXPECT_GT(sim.evaporated(), start_count / 20) << "too few particles removed to test anything";
   EXPECT_LT(left, start_mass);
   // Every kilogram is in a particle or gone as vapour: rounding only.
@@ -109,7 +122,8 @@ TEST(DiffusionEvaporation, PhysicalHeatSettlesAtTheStillAirWetBulb) {
   }
   ASSERT_GT(count, 0);
   surface /= count;
-  std::cout << "vapour-sim wet-bulb surface=" << surface << " still_air=" << reference::still_air_wet_bulb(kAir, kHumidity)
+  std::cout << "vapour-sim wet-bulb surface=" << surface
+            << " still_air=" << reference::still_air_wet_bulb(kAir, kHumidity)
             << " physical_time=" << sim.physical_time() << " mass_left=" << liquid_mass(p) << "\n";
   // 1 K, the tolerance.
   EXPECT_NEAR(surface, reference::still_air_wet_bulb(kAir, kHumidity), 1.0)
@@ -124,7 +138,8 @@ TEST(DiffusionEvaporation, PhysicalHeatNeedsTheDiffusionForm) {
     scenes::parse_scene(yaml, "bad.yaml");
     FAIL() << "accepted heat_form: physical with evaporation_form: threshold";
   } catch (const std::exception& e) {
-    EXPECT_NE(std::string(e.what()).find("evaporation_form: diffusion"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("evaporation_form: diffusion"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -12,7 +12,7 @@
 namespace droplet {
 namespace {
 
-constexpr double kDx = 1e-4;                  // m
+constexpr double kDx = 1e-4;                        // m
 constexpr double kMass = 1000.0 * kDx * kDx * kDx;  // kg, seeded
 
 struct Block {
@@ -122,7 +122,8 @@ TEST(MassLoss, ALoneParticleBelowTheLimitIsOrphaned) {
 // Two removed neighbours pass their mass to the ones that stay, never to each other.
 TEST(MassLoss, RemovedParticlesDoNotReceive) {
   Block b;
-  for (int x = 0; x < 4; ++x) b.p.add(kDx * Vec3(x, 0, 0), Vec3::Zero(), 20.0, x < 2 ? 0.4 * kMass : kMass);
+  for (int x = 0; x < 4; ++x)
+    b.p.add(kDx * Vec3(x, 0, 0), Vec3::Zero(), 20.0, x < 2 ? 0.4 * kMass : kMass);
   b.lists();
   std::vector<double> loss(4, 0.0);
   std::vector<std::uint8_t> flags;

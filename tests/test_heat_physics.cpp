@@ -29,13 +29,13 @@ namespace {
 // the plate). The bullet backend gives the same contacts as fcl (test_simulation.cpp) and is
 // about 15x faster at this size.
 struct HeatCase {
-  double air = 20.0;               // t_a
-  double drop = 20.0;              // initial t_i
-  double plate = 20.0;             // t_s
-  double l = 0.1;                  // conductivity_l of the plate
+  double air = 20.0;    // t_a
+  double drop = 20.0;   // initial t_i
+  double plate = 20.0;  // t_s
+  double l = 0.1;       // conductivity_l of the plate
   double evaporation = 30.0;
-  double time_scale = 1000.0;      // heat_time_scale
-  const char* rule = "paper";      // neighbour_heat_rule
+  double time_scale = 1000.0;  // heat_time_scale
+  const char* rule = "paper";  // neighbour_heat_rule
 };
 
 std::string num(double x) {
@@ -50,17 +50,23 @@ std::string heat_scene(const HeatCase& c) {
          "time: { end: 1.0, output_interval: 0.01 }\n"
          "domain: { min: [-0.01, -0.01, -0.005], max: [0.01, 0.01, 0.01] }\n"
          "fluid: { particle_spacing: 2.0e-4 }\n"
-         "air: { temperature: " + num(c.air) + " }\n"
+         "air: { temperature: " +
+         num(c.air) +
+         " }\n"
          "model: { tension_c: 4.0e-5, remove_net_tension: true,\n"
-         "         evaporation_temperature: " + num(c.evaporation) + ",\n"
-         "         heat_time_scale: " + num(c.time_scale) + ", neighbour_heat_rule: " + c.rule +
+         "         evaporation_temperature: " +
+         num(c.evaporation) +
+         ",\n"
+         "         heat_time_scale: " +
+         num(c.time_scale) + ", neighbour_heat_rule: " + c.rule +
          " }\n"
          "collision: { backend: bullet }\n"
-         "drops: [ { radius: 1.0e-3, position: [0, 0, 1.1e-3], temperature: " + num(c.drop) +
+         "drops: [ { radius: 1.0e-3, position: [0, 0, 1.1e-3], temperature: " +
+         num(c.drop) +
          " } ]\n"
          "surfaces:\n"
-         "  - { slope_deg: 0, length: 0.01, width: 0.01, temperature: " + num(c.plate) +
-         ", conductivity_l: " + num(c.l) + " }\n";
+         "  - { slope_deg: 0, length: 0.01, width: 0.01, temperature: " +
+         num(c.plate) + ", conductivity_l: " + num(c.l) + " }\n";
 }
 
 BuiltScene build(const HeatCase& c) {
@@ -99,10 +105,10 @@ double sum_abs(const std::vector<double>& x) {
 // --- a. Heat bookkeeping -------------------------------------------------------------------
 
 struct Balance {
-  double change = 0.0;      // sum of t_i at the end minus at the start (degC x particles)
-  HeatFlow total;           // Simulation::heat_total()
-  double bound = 0.0;       // rounding bound of change - (air + solid + between), see below
-  double between_bound = 0.0; // rounding bound of the symmetric rule's between_particles
+  double change = 0.0;         // sum of t_i at the end minus at the start (degC x particles)
+  HeatFlow total;              // Simulation::heat_total()
+  double bound = 0.0;          // rounding bound of change - (air + solid + between), see below
+  double between_bound = 0.0;  // rounding bound of the symmetric rule's between_particles
   long steps = 0;
   std::size_t particles = 0;
 };
@@ -232,10 +238,10 @@ TEST(HeatPhysics, PaperRuleCreatesHeatBetweenParticles) {
 
 struct Evaporated {
   std::uint32_t id;
-  double air_count;   // N_i + wall share before the step
-  bool in_contact;    // before the step
-  double temperature; // before the step
-  double height;      // z before the step (the plate is at z = 0)
+  double air_count;    // N_i + wall share before the step
+  bool in_contact;     // before the step
+  double temperature;  // before the step
+  double height;       // z before the step (the plate is at z = 0)
 };
 
 // Settles the drop, then steps until at least `k` particles have evaporated (or `max_time`)
@@ -251,8 +257,8 @@ std::vector<Evaporated> first_evaporated(const HeatCase& c, std::size_t k, doubl
     const Particles& p = sim.particles();
     std::map<std::uint32_t, Evaporated> before;
     for (std::size_t i = 0; i < p.size(); ++i) {
-      before[p.id[i]] = {p.id[i], p.neighbour_count[i] + p.wall_neighbours[i],
-                         p.in_contact[i] != 0, p.temperature[i], p.position[i].z()};
+      before[p.id[i]] = {p.id[i], p.neighbour_count[i] + p.wall_neighbours[i], p.in_contact[i] != 0,
+                         p.temperature[i], p.position[i].z()};
     }
     sim.step();
     EXPECT_EQ(sim.left_domain(), 0u);

@@ -100,7 +100,8 @@ TEST(HirayamaHeat, HeatFlowsOnlyFromWarmerToColder) {
 
 TEST(HirayamaHeat, SymmetricRuleConservesHeatBetweenParticles) {
   HeatFixture f;
-  for (int i = 0; i < 40; ++i) f.p.add(Vec3(i % 4, (i / 4) % 4, i / 16), Vec3::Zero(), 10.0 + i, kAnyMass);
+  for (int i = 0; i < 40; ++i)
+    f.p.add(Vec3(i % 4, (i / 4) % 4, i / 16), Vec3::Zero(), 10.0 + i, kAnyMass);
   f.connect(1.8);
   HeatParams params;
   params.neighbour_rule = NeighbourHeatRule::symmetric;
@@ -132,8 +133,8 @@ TEST(HirayamaHeat, AirHeatsOnlyExposedParticles) {
 // area factor counting the wall share too (docs/model.md, section 5).
 TEST(HirayamaHeat, AirHeatIsZeroAtExactlyNAndKOverNaBelow) {
   HeatFixture f;
-  f.p.add(Vec3::Zero(), Vec3::Zero(), 20.0, kAnyMass);           // alone: N_i = 0
-  f.p.add(Vec3(10, 0, 0), Vec3::Zero(), 20.0, kAnyMass);         // a pair: N_i = 1 each
+  f.p.add(Vec3::Zero(), Vec3::Zero(), 20.0, kAnyMass);    // alone: N_i = 0
+  f.p.add(Vec3(10, 0, 0), Vec3::Zero(), 20.0, kAnyMass);  // a pair: N_i = 1 each
   f.p.add(Vec3(11, 0, 0), Vec3::Zero(), 20.0, kAnyMass);
   f.connect(1.5);
   f.p.wall_neighbours = {kThreshold, kThreshold - 1.0, kThreshold - 1.5};  // N_a = 60, 60, 59.5
@@ -157,7 +158,8 @@ TEST(HirayamaHeat, SolidHeatsOnlyParticlesInContactWithTheHeatTimeScale) {
   f.p.add(Vec3::Zero(), Vec3::Zero(), 10.0, kAnyMass);
   f.p.add(Vec3(10, 0, 0), Vec3::Zero(), 10.0, kAnyMass);
   f.connect(1.0);
-  for (int i = 0; i < 2; ++i) f.p.wall_surface[i] = 0, f.p.wall_neighbours[i] = kThreshold;  // no air
+  for (int i = 0; i < 2; ++i)
+    f.p.wall_surface[i] = 0, f.p.wall_neighbours[i] = kThreshold;  // no air
   f.p.in_contact[1] = 1;
   f.surfaces[0].temperature = 70.0;
   f.surfaces[0].conductivity_l = 0.2;
@@ -179,7 +181,8 @@ TEST(HirayamaHeat, EachParticleGainsItsThreeTermsAndTheTotalsAreTheirSums) {
   for (auto rule : {NeighbourHeatRule::paper_one_sided, NeighbourHeatRule::symmetric}) {
     HeatFixture f;
     for (int i = 0; i < 64; ++i)
-      f.p.add(Vec3(i % 4, (i / 4) % 4, i / 16), Vec3::Zero(), 10.0 + std::fmod(7.3 * i, 23.0), kAnyMass);
+      f.p.add(Vec3(i % 4, (i / 4) % 4, i / 16), Vec3::Zero(), 10.0 + std::fmod(7.3 * i, 23.0),
+              kAnyMass);
     f.connect(1.8);
     f.surfaces[0].temperature = 50.0;
     f.surfaces[0].conductivity_l = 0.15;

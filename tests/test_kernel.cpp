@@ -110,7 +110,8 @@ TEST(WallBoundary, HalfSpaceIntegralsMatchTheLattice) {
   const int m = 4;
   for (int z = 0; z <= m; ++z)
     for (int y = -m; y <= m; ++y)
-      for (int x = -m; x <= m; ++x) fluid += kernel.value((dx * Vec3(x, y, z)).norm()) * dx * dx * dx;
+      for (int x = -m; x <= m; ++x)
+        fluid += kernel.value((dx * Vec3(x, y, z)).norm()) * dx * dx * dx;
   EXPECT_NEAR(fluid + wall.density_fraction(d), 1.0, 0.02);
 }
 

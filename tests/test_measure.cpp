@@ -160,7 +160,7 @@ TEST(Measure, FewParticlesGiveNaNAngles) {
 // covered, with or without a wall share.
 TEST(Measure, FreeSurfaceStopsAtExactlyNNeighbours) {
   Particles p;
-  const std::vector<std::pair<int, double>> counts = {{49, 0.0}, {50, 0.0}, {51, 0.0},
+  const std::vector<std::pair<int, double>> counts = {{49, 0.0},  {50, 0.0},  {51, 0.0},
                                                       {30, 19.5}, {30, 20.0}, {30, 20.5}};
   for (std::size_t k = 0; k < counts.size(); ++k) {
     p.add(Vec3(k * kDx, 0, 5 * kDx), Vec3::Zero(), 20.0, kAnyMass);
@@ -544,9 +544,9 @@ void expect_line_within_tolerance(const LineCase& c) {
   const unsigned placements = 3;
   for (unsigned k = 1; k <= placements; ++k) {
     const LineErrors e = line_errors(c, k);
-    SCOPED_TRACE(::testing::Message() << shape_name(c.shape) << " theta " << c.theta_deg << " skew "
-                                      << c.skew << " R0 " << c.r0_dx << " tilt " << c.tilt_deg
-                                      << " placement " << k);
+    SCOPED_TRACE(::testing::Message()
+                 << shape_name(c.shape) << " theta " << c.theta_deg << " skew " << c.skew << " R0 "
+                 << c.r0_dx << " tilt " << c.tilt_deg << " placement " << k);
     EXPECT_NEAR(e.angle, 0.0, 3.0);
     EXPECT_NEAR(e.footprint, 0.0, 0.03);
     ASSERT_TRUE(std::isfinite(e.front) && std::isfinite(e.rear));
@@ -561,7 +561,8 @@ void expect_line_within_tolerance(const LineCase& c) {
 
 TEST(MeasureLine, CapsFrom30To150DegreesOnLevelAndTiltedPlates) {
   for (const double theta : {30.0, 45.0, 60.0, 90.0, 120.0, 135.0, 150.0})
-    for (const double tilt : {0.0, 30.0}) expect_line_within_tolerance({Shape::cap, theta, 0.0, 13.0, tilt});
+    for (const double tilt : {0.0, 30.0})
+      expect_line_within_tolerance({Shape::cap, theta, 0.0, 13.0, tilt});
 }
 
 TEST(MeasureLine, ShearedCapsAdvanceAtTheFrontAndRecedeAtTheRear) {
@@ -584,13 +585,13 @@ TEST(MeasureLine, ThreeSpacingsAFactorTwoApart) {
   // at each; at 26 dx front and rear too in a single frame (the lattice's facets are short enough
   // there: largest 2.3 degrees over every case in docs/validation.md's table).
   for (const double r0 : {13.0, 18.0, 26.0}) {
-    for (const LineCase& c : {LineCase{Shape::cap, 30.0, 0.0, r0, 30.0},
-                              LineCase{Shape::cap, 90.0, 0.0, r0, 30.0},
-                              LineCase{Shape::cap, 150.0, 0.0, r0, 30.0},
-                              LineCase{Shape::sheared, 90.0, std::tan(radians(15.0)), r0, 30.0}}) {
+    for (const LineCase& c :
+         {LineCase{Shape::cap, 30.0, 0.0, r0, 30.0}, LineCase{Shape::cap, 90.0, 0.0, r0, 30.0},
+          LineCase{Shape::cap, 150.0, 0.0, r0, 30.0},
+          LineCase{Shape::sheared, 90.0, std::tan(radians(15.0)), r0, 30.0}}) {
       const LineErrors e = line_errors(c, 2);
-      SCOPED_TRACE(::testing::Message() << shape_name(c.shape) << " theta " << c.theta_deg
-                                        << " R0 " << r0);
+      SCOPED_TRACE(::testing::Message()
+                   << shape_name(c.shape) << " theta " << c.theta_deg << " R0 " << r0);
       EXPECT_NEAR(e.angle, 0.0, 3.0);
       EXPECT_NEAR(e.footprint, 0.0, 0.03);
       if (r0 == 26.0) {
@@ -605,7 +606,7 @@ TEST(MeasureLine, TheSameParticlesTiltedGiveTheSameLineMeasures) {
   for (const double theta : {45.0, 120.0}) {
     const ShapeDrop level = make_line_case({Shape::sheared, theta, 0.2, 9.0, 0.0}, 5u);
     const ShapeDrop tilted = make_line_case({Shape::sheared, theta, 0.2, 9.0, 30.0}, 5u);
-    const DropMeasures a = measure_drop(level.d.p, level.d.settings);  // moving towards +x
+    const DropMeasures a = measure_drop(level.d.p, level.d.settings);    // moving towards +x
     const DropMeasures b = measure_drop(tilted.d.p, tilted.d.settings);  // +x down-slope
     ASSERT_TRUE(std::isfinite(a.line_angle_deg));
     EXPECT_NEAR(b.line_angle_deg, a.line_angle_deg, 1e-6);
@@ -690,8 +691,8 @@ TEST(MeasureLine, OneLayerOrNoContactHasNoAngleAtTheLine) {
 }
 
 // The error table of docs/validation.md (scripts/validate-line-measures.sh runs it): every shape
-// at R0/dx = 6, 9, 13, 18, 26 (or LINE_R0, e.g. 9,13), three lattice placements each; per case the mean
-// and the largest error over the placements.
+// at R0/dx = 6, 9, 13, 18, 26 (or LINE_R0, e.g. 9,13), three lattice placements each; per case the
+// mean and the largest error over the placements.
 TEST(MeasureLine, DISABLED_ErrorTable) {
   std::vector<double> r0s{6.0, 9.0, 13.0, 18.0, 26.0};
   if (const char* v = std::getenv("LINE_R0")) {  // e.g. "9,13"
@@ -702,7 +703,9 @@ TEST(MeasureLine, DISABLED_ErrorTable) {
       list = comma == std::string::npos ? "" : list.substr(comma + 1);
     }
   }
-  std::printf("| shape | theta | skew | R0/dx | line mean | line max | front mean | front max | rear mean | rear max | footprint mean %% | footprint max %% |\n");
+  std::printf(
+      "| shape | theta | skew | R0/dx | line mean | line max | front mean | front max | rear mean "
+      "| rear max | footprint mean %% | footprint max %% |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const double r0 : r0s) {
     std::vector<LineCase> cases;
@@ -722,9 +725,10 @@ TEST(MeasureLine, DISABLED_ErrorTable) {
           if (!(std::abs(v[q]) <= std::abs(most[q]))) most[q] = v[q];  // NaN sticks
         }
       }
-      std::printf("| %s | %.0f | %.2g | %.0f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f |\n",
-                  shape_name(c.shape), c.theta_deg, c.skew, r0, sum[0], most[0], sum[1], most[1],
-                  sum[2], most[2], sum[3], most[3]);
+      std::printf(
+          "| %s | %.0f | %.2g | %.0f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f |\n",
+          shape_name(c.shape), c.theta_deg, c.skew, r0, sum[0], most[0], sum[1], most[1], sum[2],
+          most[2], sum[3], most[3]);
     }
   }
 }

@@ -1,16 +1,15 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <chrono>
+#include <unistd.h>
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdint>
 #include <cstdlib>
-#include <csignal>
 #include <cstring>
-#include <thread>
-#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -18,6 +17,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "collision/child_process.h"
 #include "collision/contact.h"
@@ -34,7 +34,8 @@ using testing::HasSubstr;
 const Vec3 lo(0.5, 1.5, 2.5);
 Vec3 corner(int i) { return lo + Vec3(i & 1, (i >> 1) & 1, (i >> 2) & 1); }
 // Outward, counter-clockwise quads and the triangles they split into.
-const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                         {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
 std::vector<Eigen::Vector3i> cube_triangles() {
   std::vector<Eigen::Vector3i> t;
   for (const auto& q : quads) {
@@ -70,7 +71,8 @@ std::string cube_obj() {
   for (int f = 0; f < 6; ++f) {
     if (f == 0) s << "o bottom_half\n";
     if (f == 3) s << "o top_half\n";
-    s << "f " << quads[f][0] + 1 << " " << quads[f][1] + 1 << " " << quads[f][2] + 1 << " " << quads[f][3] + 1 << "\n";
+    s << "f " << quads[f][0] + 1 << " " << quads[f][1] + 1 << " " << quads[f][2] + 1 << " "
+      << quads[f][3] + 1 << "\n";
   }
   return s.str();
 }
@@ -90,7 +92,9 @@ std::string cube_ascii_stl() {
 std::string binary_stl(const std::vector<std::array<Vec3, 3>>& triangles) {
   std::string s(80, ' ');
   s.replace(0, 11, "binary cube");
-  auto put = [&s](const auto& value) { s.append(reinterpret_cast<const char*>(&value), sizeof(value)); };
+  auto put = [&s](const auto& value) {
+    s.append(reinterpret_cast<const char*>(&value), sizeof(value));
+  };
   put(std::uint32_t(triangles.size()));
   for (const auto& t : triangles) {
     for (int k = 0; k < 3; ++k) put(0.0f);  // normal
@@ -103,16 +107,19 @@ std::string binary_stl(const std::vector<std::array<Vec3, 3>>& triangles) {
 
 std::string cube_binary_stl() {
   std::vector<std::array<Vec3, 3>> triangles;
-  for (const Eigen::Vector3i& t : cube_triangles()) triangles.push_back({corner(t[0]), corner(t[1]), corner(t[2])});
+  for (const Eigen::Vector3i& t : cube_triangles())
+    triangles.push_back({corner(t[0]), corner(t[1]), corner(t[2])});
   return binary_stl(triangles);
 }
 
 std::string cube_ascii_ply() {
   std::ostringstream s;
-  s << "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\n"
+  s << "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty "
+       "float z\n"
        "element face 6\nproperty list uchar int vertex_indices\nend_header\n";
   for (int i = 0; i < 8; ++i) s << corner(i).transpose() << "\n";
-  for (const auto& q : quads) s << "4 " << q[0] << " " << q[1] << " " << q[2] << " " << q[3] << "\n";
+  for (const auto& q : quads)
+    s << "4 " << q[0] << " " << q[1] << " " << q[2] << " " << q[3] << "\n";
   return s.str();
 }
 
@@ -129,8 +136,10 @@ void expect_unit_cube(const TriangleMesh& mesh) {
   EXPECT_NEAR(backend->probe(centre, range).signed_distance, -0.5, 1e-12);
   EXPECT_NEAR(backend->probe(centre + Vec3(0.3, 0.1, 0), range).signed_distance, -0.2, 1e-12);
   EXPECT_NEAR(backend->probe(centre + Vec3(0, 0, 0.7), range).signed_distance, 0.2, 1e-12);
-  EXPECT_NEAR(backend->probe(centre + Vec3(0.6, -0.6, 0), range).signed_distance, 0.1 * std::sqrt(2.0), 1e-12);
-  EXPECT_NEAR(backend->probe(centre + Vec3(0.6, 0.6, 0.6), range).signed_distance, 0.1 * std::sqrt(3.0), 1e-12);
+  EXPECT_NEAR(backend->probe(centre + Vec3(0.6, -0.6, 0), range).signed_distance,
+              0.1 * std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(backend->probe(centre + Vec3(0.6, 0.6, 0.6), range).signed_distance,
+              0.1 * std::sqrt(3.0), 1e-12);
   EXPECT_LT((backend->probe(centre + Vec3(0, 0, 0.7), range).normal - Vec3::UnitZ()).norm(), 1e-12);
 }
 
@@ -142,13 +151,16 @@ TEST_F(MeshIo, ObjCube) {
 
 TEST_F(MeshIo, AsciiStlCube) { expect_unit_cube(load_mesh(write("cube.stl", cube_ascii_stl()))); }
 
-TEST_F(MeshIo, BinaryStlCube) { expect_unit_cube(load_mesh(write("cube_binary.stl", cube_binary_stl()))); }
+TEST_F(MeshIo, BinaryStlCube) {
+  expect_unit_cube(load_mesh(write("cube_binary.stl", cube_binary_stl())));
+}
 
 TEST_F(MeshIo, AsciiPlyCube) { expect_unit_cube(load_mesh(write("cube.ply", cube_ascii_ply()))); }
 
 // COLLADA, for its node hierarchy: `nodes` is the opening of the nested nodes (each with its
 // transform elements), the geometry is instanced in the innermost one.
-std::string collada(const std::vector<Vec3>& vertices, const std::vector<Eigen::Vector3i>& triangles,
+std::string collada(const std::vector<Vec3>& vertices,
+                    const std::vector<Eigen::Vector3i>& triangles,
                     const std::vector<std::string>& nodes) {
   std::ostringstream s;
   s << R"(<?xml version="1.0" encoding="utf-8"?>
@@ -172,14 +184,16 @@ std::string collada(const std::vector<Vec3>& vertices, const std::vector<Eigen::
   for (const std::string& node : nodes) s << node << "\n";
   s << "<instance_geometry url=\"#g\"/>\n";
   for (std::size_t i = 0; i < nodes.size(); ++i) s << "</node>\n";
-  s << "</visual_scene></library_visual_scenes>\n<scene><instance_visual_scene url=\"#scene\"/></scene>\n</COLLADA>\n";
+  s << "</visual_scene></library_visual_scenes>\n<scene><instance_visual_scene "
+       "url=\"#scene\"/></scene>\n</COLLADA>\n";
   return s.str();
 }
 
 TEST_F(MeshIo, NodeTransformsAccumulate) {
-  const std::string dae = collada({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)}, {Eigen::Vector3i(0, 1, 2)},
-                                  {"<node id=\"parent\"><translate>10 0 0</translate>",
-                                   "<node id=\"child\"><scale>2 2 2</scale>"});
+  const std::string dae =
+      collada({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)}, {Eigen::Vector3i(0, 1, 2)},
+              {"<node id=\"parent\"><translate>10 0 0</translate>",
+               "<node id=\"child\"><scale>2 2 2</scale>"});
   const TriangleMesh mesh = load_mesh(write("nested.dae", dae));
   ASSERT_EQ(mesh.triangles.size(), 1u);
   EXPECT_LT((mesh.bounds_min() - Vec3(10, 0, 0)).norm(), 1e-12);
@@ -191,7 +205,8 @@ TEST_F(MeshIo, MirroringNodeKeepsTheFrontOutside) {
   for (int i = 0; i < 8; ++i) corners.push_back(corner(i));
   // x -> 2 - x maps the cube onto itself, mirrored.
   const std::string dae =
-      collada(corners, cube_triangles(), {"<node id=\"mirror\"><translate>2 0 0</translate><scale>-1 1 1</scale>"});
+      collada(corners, cube_triangles(),
+              {"<node id=\"mirror\"><translate>2 0 0</translate><scale>-1 1 1</scale>"});
   expect_unit_cube(load_mesh(write("mirrored.dae", dae)));
 }
 
@@ -233,7 +248,8 @@ TEST_F(MeshIo, GarbageFiles) {
 }
 
 TEST_F(MeshIo, NonFiniteCoordinates) {
-  expect_mesh_error(write("nan.obj", "v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n"), "vertex 2 has a non-finite coordinate");
+  expect_mesh_error(write("nan.obj", "v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n"),
+                    "vertex 2 has a non-finite coordinate");
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const float inf = std::numeric_limits<float>::infinity();
   expect_mesh_error(write("nan.stl", binary_stl({{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, nan, 0)}})),
@@ -245,7 +261,8 @@ TEST_F(MeshIo, NonFiniteCoordinates) {
 TEST_F(MeshIo, CoordinatesBeyondTheRangeAreRefusedAfterScaling) {
   const std::string far = "v -1e30 0 0\nv 1e30 0 0\nv 0 1 0\nf 1 2 3\n";
   // assimp reads floats: 1e30 as the nearest float.
-  expect_mesh_error(write("far.obj", far), "vertex 0 is at (-1.0000000150474662e+30, 0, 0) m, beyond +-1000000 m");
+  expect_mesh_error(write("far.obj", far),
+                    "vertex 0 is at (-1.0000000150474662e+30, 0, 0) m, beyond +-1000000 m");
   // 2e6 mm is 2 km: within the range once scaled to metres.
   const std::string mm = "v -2e6 0 0\nv 2e6 0 0\nv 0 1 0\nf 1 2 3\n";
   MeshImportOptions options;
@@ -276,17 +293,21 @@ TEST(MeshImportMessage, FuzzFindingsImportOrFailCleanly) {
 }
 
 TEST_F(MeshIo, NoTriangles) {
-  expect_mesh_error(write("lines.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\np 1\nl 1 2\nl 2 3\n"), "contains no triangles");
+  expect_mesh_error(write("lines.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\np 1\nl 1 2\nl 2 3\n"),
+                    "contains no triangles");
   // assimp itself rejects a mesh without faces.
-  expect_mesh_error(write("vertices_only.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"), "assimp could not read it");
-  expect_mesh_error(write("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n"), "contains no triangles");
+  expect_mesh_error(write("vertices_only.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"),
+                    "assimp could not read it");
+  expect_mesh_error(write("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n"),
+                    "contains no triangles");
 }
 
 // ---------------------------------------------------------------------------------------------
 // The importer runs in a child process: whatever it does, this process gets an answer.
 
 TEST(ChildProcess, HandsBackWhatTheChildWrote) {
-  const ChildOutcome out = run_in_child([](int fd) { write_all(fd, std::string(300000, 'x')); }, 10.0);
+  const ChildOutcome out =
+      run_in_child([](int fd) { write_all(fd, std::string(300000, 'x')); }, 10.0);
   EXPECT_EQ(out.end, ChildOutcome::End::exited);
   EXPECT_EQ(out.code, 0);
   EXPECT_EQ(out.data, std::string(300000, 'x'));  // more than a pipe buffer holds
@@ -296,7 +317,12 @@ TEST(ChildProcess, ACrashIsReportedWithItsSignal) {
   const ChildOutcome segv = run_in_child([](int) { std::raise(SIGSEGV); }, 10.0);
   EXPECT_EQ(segv.end, ChildOutcome::End::signalled);
   EXPECT_EQ(signal_name(segv.code), "SIGSEGV");
-  const ChildOutcome abrt = run_in_child([](int fd) { write_all(fd, "half"); std::abort(); }, 10.0);
+  const ChildOutcome abrt = run_in_child(
+      [](int fd) {
+        write_all(fd, "half");
+        std::abort();
+      },
+      10.0);
   EXPECT_EQ(abrt.end, ChildOutcome::End::signalled);
   EXPECT_EQ(signal_name(abrt.code), "SIGABRT");
   EXPECT_EQ(abrt.data, "half");
@@ -304,13 +330,20 @@ TEST(ChildProcess, ACrashIsReportedWithItsSignal) {
 
 TEST(ChildProcess, AHangIsStoppedAtTheTimeout) {
   const auto start = std::chrono::steady_clock::now();
-  const ChildOutcome out = run_in_child([](int) { std::this_thread::sleep_for(std::chrono::seconds(30)); }, 0.3);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const ChildOutcome out =
+      run_in_child([](int) { std::this_thread::sleep_for(std::chrono::seconds(30)); }, 0.3);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_EQ(out.end, ChildOutcome::End::timed_out);
   EXPECT_GE(seconds, 0.3);
   EXPECT_LT(seconds, 5.0);
   // Also when the child closes its end of the pipe and then hangs.
-  const ChildOutcome closed = run_in_child([](int fd) { ::close(fd); std::this_thread::sleep_for(std::chrono::seconds(30)); }, 0.3);
+  const ChildOutcome closed = run_in_child(
+      [](int fd) {
+        ::close(fd);
+        std::this_thread::sleep_for(std::chrono::seconds(30));
+      },
+      0.3);
   EXPECT_EQ(closed.end, ChildOutcome::End::timed_out);
 }
 
@@ -341,27 +374,34 @@ TEST(ChildProcess, GarbageFromTheImporterIsAMeshError) {
                            bytes(std::uint32_t(1)) + "m" + bytes(std::uint64_t(3));
   std::string verts;
   for (double c : {0., 0., 0., 1., 0., 0., 0., 1., 0.}) verts += bytes(c);
-  const std::string good = head + verts + bytes(std::uint64_t(1), std::uint32_t(0), std::uint32_t(1),
-                                                std::uint32_t(2), std::uint32_t(0), end);
+  const std::string good = head + verts +
+                           bytes(std::uint64_t(1), std::uint32_t(0), std::uint32_t(1),
+                                 std::uint32_t(2), std::uint32_t(0), end);
   EXPECT_EQ(detail::decode_import_message("x.obj", good), 1u);
   EXPECT_EQ(error_of(""), "x.obj: the importer sent back malformed data (no header)");
   EXPECT_EQ(error_of(garbage(1000, 5)), "x.obj: the importer sent back malformed data (no header)");
-  EXPECT_EQ(error_of(bytes(magic, std::uint8_t(7))), "x.obj: the importer sent back malformed data (unknown status 7)");
+  EXPECT_EQ(error_of(bytes(magic, std::uint8_t(7))),
+            "x.obj: the importer sent back malformed data (unknown status 7)");
   EXPECT_EQ(error_of(bytes(magic, std::uint8_t(1), std::uint32_t(4)) + "bad!"), "x.obj: bad!");
   EXPECT_EQ(error_of(bytes(magic, std::uint8_t(1), std::uint32_t(400)) + "bad!"),
             "x.obj: the importer sent back malformed data (truncated error message)");
   EXPECT_EQ(error_of(bytes(magic, std::uint8_t(0), std::uint32_t(0xffffffff))),
             "x.obj: the importer sent back malformed data (part count)");
   for (std::size_t cut = 0; cut < good.size(); ++cut)
-    EXPECT_THAT(error_of(good.substr(0, cut)), testing::StartsWith("x.obj: the importer sent back malformed data")) << cut;
+    EXPECT_THAT(error_of(good.substr(0, cut)),
+                testing::StartsWith("x.obj: the importer sent back malformed data"))
+        << cut;
   EXPECT_EQ(error_of(good + "x"), "x.obj: the importer sent back malformed data (trailing bytes)");
-  const std::string out_of_range = head + verts + bytes(std::uint64_t(1), std::uint32_t(0), std::uint32_t(1),
-                                                        std::uint32_t(3), std::uint32_t(0), end);
-  EXPECT_EQ(error_of(out_of_range), "x.obj: the importer sent back malformed data (an index out of range)");
+  const std::string out_of_range = head + verts +
+                                   bytes(std::uint64_t(1), std::uint32_t(0), std::uint32_t(1),
+                                         std::uint32_t(3), std::uint32_t(0), end);
+  EXPECT_EQ(error_of(out_of_range),
+            "x.obj: the importer sent back malformed data (an index out of range)");
   std::string nan_vertex = good;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   nan_vertex.replace(head.size(), 8, bytes(nan));
-  EXPECT_EQ(error_of(nan_vertex), "x.obj: the importer sent back malformed data (a non-finite vertex)");
+  EXPECT_EQ(error_of(nan_vertex),
+            "x.obj: the importer sent back malformed data (a non-finite vertex)");
 }
 
 // Files made to break importers: each is a MeshError naming the file, and this process lives.
@@ -382,35 +422,49 @@ TEST_F(MeshIo, CraftedBadFiles) {
   expect_any_mesh_error(write("truncated.stl", stl.substr(0, 84 + 2 * 50)));
   expect_any_mesh_error(write("cut.stl", cube_binary_stl().substr(0, 84 + 50 * 5 + 17)));
   // PLY headers that lie.
-  expect_any_mesh_error(write("header.ply", "ply\nformat ascii 1.0\nelement vertex 99999\nproperty float x\nend_header\n1 2 3\n"));
-  expect_any_mesh_error(write("noformat.ply", "ply\nelement vertex 3\nproperty float x\nproperty float y\n"
-                                              "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
-                                              "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n"));
-  expect_any_mesh_error(write("binary.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
-                                            "property float y\nproperty float z\nelement face 1\n"
-                                            "property list uchar int vertex_indices\nend_header\n" + garbage(20, 7)));
-  expect_any_mesh_error(write("listbomb.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
-                                              "property float z\nelement face 1\nproperty list uint int vertex_indices\n"
-                                              "end_header\n0 0 0\n1 0 0\n0 1 0\n4000000000 0 1 2\n"));
+  expect_any_mesh_error(
+      write("header.ply",
+            "ply\nformat ascii 1.0\nelement vertex 99999\nproperty float x\nend_header\n1 2 3\n"));
+  expect_any_mesh_error(
+      write("noformat.ply",
+            "ply\nelement vertex 3\nproperty float x\nproperty float y\n"
+            "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+            "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n"));
+  expect_any_mesh_error(
+      write("binary.ply",
+            "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+            "property float y\nproperty float z\nelement face 1\n"
+            "property list uchar int vertex_indices\nend_header\n" +
+                garbage(20, 7)));
+  expect_any_mesh_error(
+      write("listbomb.ply",
+            "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+            "property float z\nelement face 1\nproperty list uint int vertex_indices\n"
+            "end_header\n0 0 0\n1 0 0\n0 1 0\n4000000000 0 1 2\n"));
   // Random bytes under the extensions of several importers, and empty files.
   unsigned seed = 10;
-  for (const char* ext : {".3mf", ".ply", ".obj", ".stl", ".glb", ".gltf", ".fbx", ".dae", ".3ds", ".off"}) {
+  for (const char* ext :
+       {".3mf", ".ply", ".obj", ".stl", ".glb", ".gltf", ".fbx", ".dae", ".3ds", ".off"}) {
     expect_any_mesh_error(write(std::string("random") + ext, garbage(2048, ++seed)));
     expect_any_mesh_error(write(std::string("empty") + ext, ""));
   }
   // A zip that is not a 3MF package, a glTF that points outside its buffer.
   expect_any_mesh_error(write("notzip.3mf", "PK\x03\x04" + garbage(500, 99)));
-  expect_any_mesh_error(write("bad.gltf", R"({"asset":{"version":"2.0"},"buffers":[{"byteLength":1000000,"uri":"data:application/octet-stream;base64,AAAA"}],)"
-                                          R"("bufferViews":[{"buffer":0,"byteLength":1000000}],"accessors":[{"bufferView":0,"componentType":5126,"count":83333,"type":"VEC3"}],)"
-                                          R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],"nodes":[{"mesh":0}],"scenes":[{"nodes":[0]}],"scene":0})"));
+  expect_any_mesh_error(write(
+      "bad.gltf",
+      R"({"asset":{"version":"2.0"},"buffers":[{"byteLength":1000000,"uri":"data:application/octet-stream;base64,AAAA"}],)"
+      R"("bufferViews":[{"buffer":0,"byteLength":1000000}],"accessors":[{"bufferView":0,"componentType":5126,"count":83333,"type":"VEC3"}],)"
+      R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],"nodes":[{"mesh":0}],"scenes":[{"nodes":[0]}],"scene":0})"));
   // An OBJ whose faces point at vertices that do not exist.
   expect_any_mesh_error(write("faces.obj", "v 0 0 0\nv 1 0 0\nf 1 2 3\nf -9 2 1\n"));
   // NaN and infinity in an OBJ.
-  expect_mesh_error(write("nan2.obj", "v 0 0 0\nv 1 0 nan\nv 0 1 0\nf 1 2 3\n"), "non-finite coordinate");
-  expect_mesh_error(write("inf.obj", "v 0 0 0\nv 1 0 0\nv 0 inf 0\nf 1 2 3\n"), "non-finite coordinate");
-  expect_mesh_error(write("huge.obj", "v 0 0 0\nv 1e39 0 0\nv 0 1 0\nf 1 2 3\n"), "non-finite coordinate");
+  expect_mesh_error(write("nan2.obj", "v 0 0 0\nv 1 0 nan\nv 0 1 0\nf 1 2 3\n"),
+                    "non-finite coordinate");
+  expect_mesh_error(write("inf.obj", "v 0 0 0\nv 1 0 0\nv 0 inf 0\nf 1 2 3\n"),
+                    "non-finite coordinate");
+  expect_mesh_error(write("huge.obj", "v 0 0 0\nv 1e39 0 0\nv 0 1 0\nf 1 2 3\n"),
+                    "non-finite coordinate");
 }
-
 
 // ---------------------------------------------------------------------------------------------
 // Provenance, clean-up and the report.
@@ -425,7 +479,8 @@ std::string plate_obj(int n, const std::vector<int>& holes = {}) {
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i)
       if (std::find(holes.begin(), holes.end(), j * n + i) == holes.end())
-        s << "f " << v(i, j) << " " << v(i + 1, j) << " " << v(i + 1, j + 1) << " " << v(i, j + 1) << "\n";
+        s << "f " << v(i, j) << " " << v(i + 1, j) << " " << v(i + 1, j + 1) << " " << v(i, j + 1)
+          << "\n";
   return s.str();
 }
 
@@ -450,7 +505,8 @@ TEST_F(MeshIo, OpenPlateHasOneBoundaryLoopAndEachHoleAddsOne) {
   EXPECT_EQ(plate.boundary_edges, 16u);
   EXPECT_EQ(plate.holes, 1u);  // the rim
   // Two interior quads removed, not touching each other or the rim: two more loops of 4 edges.
-  const MeshReport holed = import_mesh(write("holed.obj", plate_obj(5, {1 * 5 + 1, 3 * 5 + 3}))).report;
+  const MeshReport holed =
+      import_mesh(write("holed.obj", plate_obj(5, {1 * 5 + 1, 3 * 5 + 3}))).report;
   EXPECT_EQ(holed.triangles, 46u);
   EXPECT_EQ(holed.boundary_edges, 20u + 8u);
   EXPECT_EQ(holed.holes, 3u);
@@ -459,7 +515,8 @@ TEST_F(MeshIo, OpenPlateHasOneBoundaryLoopAndEachHoleAddsOne) {
 
 TEST_F(MeshIo, NonManifoldEdgesAreCountedNotRepaired) {
   // Three triangles on the edge (0,0,0)-(1,0,0): a fin.
-  const std::string obj = "v 0 0 0\nv 1 0 0\nv 0.5 1 0\nv 0.5 -1 0\nv 0.5 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n";
+  const std::string obj =
+      "v 0 0 0\nv 1 0 0\nv 0.5 1 0\nv 0.5 -1 0\nv 0.5 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n";
   const MeshReport r = import_mesh(write("fin.obj", obj)).report;
   EXPECT_EQ(r.triangles, 3u);
   EXPECT_EQ(r.non_manifold_edges, 1u);
@@ -471,8 +528,8 @@ TEST_F(MeshIo, VerticesWithinTheToleranceAreWeldedAndFartherOnesAreNot) {
   auto two = [](double d) {
     std::ostringstream s;
     s.precision(17);
-    s << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv " << 1 + d << " " << d << " 0\nv 2 0 0\nv " << 1 + d << " " << 1 + d
-      << " 0\nf 1 2 3\nf 4 5 6\n";
+    s << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv " << 1 + d << " " << d << " 0\nv 2 0 0\nv " << 1 + d << " "
+      << 1 + d << " 0\nf 1 2 3\nf 4 5 6\n";
     return s.str();
   };
   // The documented tolerance, 1e-6 of the bounding box's diagonal (bbox 2 x 1), written out
@@ -556,8 +613,10 @@ TEST_F(MeshIo, EachTriangleKeepsItsPartAndMaterial) {
   // bottom_half holds quads 0, 1, 2: the faces z = lo.z, z = lo.z + 1 and y = lo.y.
   for (std::size_t t = 0; t < m.mesh.triangles.size(); ++t) {
     const Eigen::Vector3i& tri = m.mesh.triangles[t];
-    const Vec3 centre = (m.mesh.vertices[tri[0]] + m.mesh.vertices[tri[1]] + m.mesh.vertices[tri[2]]) / 3;
-    const bool steel = std::abs(centre.z() - lo.z()) < 1e-12 || std::abs(centre.z() - lo.z() - 1) < 1e-12 ||
+    const Vec3 centre =
+        (m.mesh.vertices[tri[0]] + m.mesh.vertices[tri[1]] + m.mesh.vertices[tri[2]]) / 3;
+    const bool steel = std::abs(centre.z() - lo.z()) < 1e-12 ||
+                       std::abs(centre.z() - lo.z() - 1) < 1e-12 ||
                        std::abs(centre.y() - lo.y()) < 1e-12;
     EXPECT_EQ(m.mesh.material_names[std::size_t(m.mesh.part[t])], steel ? "steel" : "rubber") << t;
   }
@@ -577,22 +636,26 @@ TEST_F(MeshIo, PartsAndMaterialsSelectTriangles) {
     ADD_FAILURE() << "selected a part that is not there";
   } catch (const MeshSelectionError& e) {
     EXPECT_EQ(e.field, "parts");
-    EXPECT_EQ(std::string(e.what()),
-              obj.string() + ": has no mesh (part) named \"lid\"; expected one of: \"bottom_half\", \"top_half\"");
+    EXPECT_EQ(
+        std::string(e.what()),
+        obj.string() +
+            ": has no mesh (part) named \"lid\"; expected one of: \"bottom_half\", \"top_half\"");
   }
   try {
     import_mesh(obj, {.materials = {"glass"}});
     ADD_FAILURE() << "selected a material that is not there";
   } catch (const MeshSelectionError& e) {
     EXPECT_EQ(e.field, "materials");
-    EXPECT_THAT(e.what(), HasSubstr("no material named \"glass\"; expected one of: \"steel\", \"rubber\""));
+    EXPECT_THAT(e.what(),
+                HasSubstr("no material named \"glass\"; expected one of: \"steel\", \"rubber\""));
   }
   // Both selections at once keep what both allow: nothing here.
   try {
     import_mesh(obj, {.parts = {"top_half"}, .materials = {"steel"}});
     ADD_FAILURE() << "an empty selection loaded";
   } catch (const MeshError& e) {
-    EXPECT_EQ(std::string(e.what()), obj.string() + ": contains no triangles in the selected parts / materials");
+    EXPECT_EQ(std::string(e.what()),
+              obj.string() + ": contains no triangles in the selected parts / materials");
   }
 }
 
@@ -618,9 +681,10 @@ std::string base64(const std::string& bytes) {
   static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
   for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    const std::uint32_t n = std::uint32_t(std::uint8_t(bytes[i])) << 16 |
-                            (i + 1 < bytes.size() ? std::uint32_t(std::uint8_t(bytes[i + 1])) << 8 : 0) |
-                            (i + 2 < bytes.size() ? std::uint32_t(std::uint8_t(bytes[i + 2])) : 0);
+    const std::uint32_t n =
+        std::uint32_t(std::uint8_t(bytes[i])) << 16 |
+        (i + 1 < bytes.size() ? std::uint32_t(std::uint8_t(bytes[i + 1])) << 8 : 0) |
+        (i + 2 < bytes.size() ? std::uint32_t(std::uint8_t(bytes[i + 2])) : 0);
     out += table[n >> 18 & 63];
     out += table[n >> 12 & 63];
     out += i + 1 < bytes.size() ? table[n >> 6 & 63] : '=';
@@ -634,7 +698,8 @@ std::string gltf(bool glb) {
   std::string bin;
   auto put = [&bin](const auto& v) { bin.append(reinterpret_cast<const char*>(&v), sizeof v); };
   for (float x0 : {0.0f, 2.0f})
-    for (const auto& p : {std::array{x0, 0.0f, 0.0f}, std::array{x0 + 1, 0.0f, 0.0f}, std::array{x0, 1.0f, 0.0f}})
+    for (const auto& p :
+         {std::array{x0, 0.0f, 0.0f}, std::array{x0 + 1, 0.0f, 0.0f}, std::array{x0, 1.0f, 0.0f}})
       for (float c : p) put(c);
   std::ostringstream j;
   j << R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],)"
@@ -646,7 +711,8 @@ std::string gltf(bool glb) {
     << R"({"bufferView":0,"byteOffset":36,"componentType":5126,"count":3,"type":"VEC3","min":[2,0,0],"max":[3,1,0]}],)"
     << R"("bufferViews":[{"buffer":0,"byteLength":72}],)";
   if (!glb) {
-    j << R"("buffers":[{"byteLength":72,"uri":"data:application/octet-stream;base64,)" << base64(bin) << R"("}]})";
+    j << R"("buffers":[{"byteLength":72,"uri":"data:application/octet-stream;base64,)"
+      << base64(bin) << R"("}]})";
     return j.str();
   }
   j << R"("buffers":[{"byteLength":72}]})";
@@ -688,8 +754,9 @@ const fs::path kData = fs::path(DROPLET_SOURCE_DIR) / "tests" / "data";
 
 TEST(MeshImportIsolation, AnImporterThatAbortsIsAMeshError) {
   // assimp's 3MF reader hits ai_assert (abort) when the package names a model part it lacks.
-  expect_mesh_error(kData / "missing_model.3mf", "the importer (assimp) crashed (SIGABRT) reading " +
-                                                     (kData / "missing_model.3mf").string());
+  expect_mesh_error(
+      kData / "missing_model.3mf",
+      "the importer (assimp) crashed (SIGABRT) reading " + (kData / "missing_model.3mf").string());
 }
 
 TEST(MeshImportIsolation, AnImporterThatHangsIsStopped) {
@@ -700,19 +767,22 @@ TEST(MeshImportIsolation, AnImporterThatHangsIsStopped) {
     load_mesh(ply, MeshImportOptions{.timeout_seconds = 1.0});
     ADD_FAILURE() << "loaded";
   } catch (const MeshError& e) {
-    EXPECT_THAT(e.what(), testing::StartsWith(ply.string() + ": the importer (assimp) did not finish within 1 s"));
+    EXPECT_THAT(e.what(), testing::StartsWith(ply.string() +
+                                              ": the importer (assimp) did not finish within 1 s"));
   }
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 10.0);
 }
 
 TEST_F(MeshIo, APlyHeaderCutShortIsStopped) {
   // assimp 5.2.5 does not return on a PLY header that ends before end_header.
-  const fs::path ply = write("cut_header.ply", std::string("ply\nformat ascii 1.0\nelement vertex 3\n") + "\x01\x02\x03");
+  const fs::path ply = write(
+      "cut_header.ply", std::string("ply\nformat ascii 1.0\nelement vertex 3\n") + "\x01\x02\x03");
   try {
     load_mesh(ply, MeshImportOptions{.timeout_seconds = 1.0});
     ADD_FAILURE() << "loaded";
   } catch (const MeshError& e) {
-    EXPECT_THAT(e.what(), testing::StartsWith(ply.string() + ": the importer (assimp) did not finish within 1 s"));
+    EXPECT_THAT(e.what(), testing::StartsWith(ply.string() +
+                                              ": the importer (assimp) did not finish within 1 s"));
   }
 }
 

@@ -27,7 +27,8 @@ Particles random_cloud(std::size_t n, double size, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-size, size);
   Particles p;
-  for (std::size_t i = 0; i < n; ++i) p.add(Vec3(u(rng), u(rng), 0.3 * u(rng)), Vec3::Zero(), 20.0, kAnyMass);
+  for (std::size_t i = 0; i < n; ++i)
+    p.add(Vec3(u(rng), u(rng), 0.3 * u(rng)), Vec3::Zero(), 20.0, kAnyMass);
   return p;
 }
 
@@ -59,8 +60,9 @@ TEST(NeighbourGrid, EqualsBruteForceAfterErasingParticles) {
 TEST(NeighbourGrid, HandlesPointsOnCellBordersAndCoincidentPoints) {
   Particles p;
   const double r = 1e-3;
-  for (int i = 0; i < 5; ++i) p.add(Vec3(i * r, 0, 0), Vec3::Zero(), 0, kAnyMass);  // exactly r apart
-  p.add(Vec3(0, 0, 0), Vec3::Zero(), 0, kAnyMass);                                 // on top of particle 0
+  for (int i = 0; i < 5; ++i)
+    p.add(Vec3(i * r, 0, 0), Vec3::Zero(), 0, kAnyMass);  // exactly r apart
+  p.add(Vec3(0, 0, 0), Vec3::Zero(), 0, kAnyMass);        // on top of particle 0
   NeighbourGrid grid;
   NeighbourLists fast, slow;
   grid.build(p.position, r, fast);
@@ -76,9 +78,11 @@ NeighbourLists in_cell_order(const std::vector<Vec3>& x, double radius) {
   Vec3 lo = x[0], hi = x[0];
   for (const Vec3& v : x) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
   std::int64_t dims[3];
-  for (int a = 0; a < 3; ++a) dims[a] = static_cast<std::int64_t>((hi[a] - lo[a]) * (1.0 / radius)) + 1;
+  for (int a = 0; a < 3; ++a)
+    dims[a] = static_cast<std::int64_t>((hi[a] - lo[a]) * (1.0 / radius)) + 1;
   auto cell = [&](const Vec3& v, int a) {
-    return std::min<std::int64_t>(static_cast<std::int64_t>((v[a] - lo[a]) * (1.0 / radius)), dims[a] - 1);
+    return std::min<std::int64_t>(static_cast<std::int64_t>((v[a] - lo[a]) * (1.0 / radius)),
+                                  dims[a] - 1);
   };
   std::vector<std::uint32_t> offset(x.size() + 1, 0), index;
   for (std::size_t i = 0; i < x.size(); ++i) {
@@ -87,7 +91,8 @@ NeighbourLists in_cell_order(const std::vector<Vec3>& x, double radius) {
         for (std::int64_t c = cell(x[i], 0) - 1; c <= cell(x[i], 0) + 1; ++c)
           for (std::size_t j = 0; j < x.size(); ++j) {
             if (j == i || cell(x[j], 0) != c || cell(x[j], 1) != y || cell(x[j], 2) != z) continue;
-            if ((x[j] - x[i]).squaredNorm() < radius * radius) index.push_back(static_cast<std::uint32_t>(j));
+            if ((x[j] - x[i]).squaredNorm() < radius * radius)
+              index.push_back(static_cast<std::uint32_t>(j));
           }
     offset[i + 1] = static_cast<std::uint32_t>(index.size());
   }
@@ -104,7 +109,8 @@ TEST(NeighbourGrid, ListsComeInCellOrderExactly) {
   std::vector<Vec3> lattice, random;
   for (int z = 0; z < 9; ++z)
     for (int y = 0; y < 9; ++y)
-      for (int x = 0; x < 9; ++x) lattice.emplace_back(x + jitter(rng), y + jitter(rng), z + jitter(rng));
+      for (int x = 0; x < 9; ++x)
+        lattice.emplace_back(x + jitter(rng), y + jitter(rng), z + jitter(rng));
   for (int i = 0; i < 600; ++i) random.emplace_back(8 * u(rng), 8 * u(rng), 3 * u(rng));
   // Two clumps far apart, most cells between them empty.
   std::vector<Vec3> spread;
@@ -123,7 +129,8 @@ TEST(NeighbourGrid, ListsComeInCellOrderExactly) {
         EXPECT_EQ(fast.offset, want.offset) << "radius " << radius << ", threads " << threads;
         EXPECT_EQ(fast.joined(), want.joined()) << "radius " << radius << ", threads " << threads;
         for (std::size_t i = 0; i < points->size(); ++i) {
-          ASSERT_TRUE(std::equal(fast.of(i).begin(), fast.of(i).end(), want.of(i).begin(), want.of(i).end()))
+          ASSERT_TRUE(std::equal(fast.of(i).begin(), fast.of(i).end(), want.of(i).begin(),
+                                 want.of(i).end()))
               << "particle " << i << ", threads " << threads;
         }
       }
@@ -172,7 +179,8 @@ TEST(NeighbourGrid, FilteredWideListsAreTheListsOfTheRadius) {
 TEST(NeighbourGrid, PairAtExactlyTheRadiusIsNotANeighbour) {
   const double radius = 0.625;
   // 0-1 and 0-2 at exactly 0.625 (0.375^2 + 0.5^2 = 0.625^2); 0-3 and 1-2 closer; the rest farther.
-  const std::vector<Vec3> x = {Vec3(0, 0, 0), Vec3(0.375, 0.5, 0), Vec3(0.625, 0, 0), Vec3(0, 0, 0.6)};
+  const std::vector<Vec3> x = {Vec3(0, 0, 0), Vec3(0.375, 0.5, 0), Vec3(0.625, 0, 0),
+                               Vec3(0, 0, 0.6)};
   const std::vector<std::vector<std::uint32_t>> want = {{3}, {2}, {1}, {0}};
   auto lists = [](const NeighbourLists& nl) {
     std::vector<std::vector<std::uint32_t>> out;

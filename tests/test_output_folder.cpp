@@ -10,9 +10,9 @@
 
 #include <csignal>
 #include <cstring>
-#include <vector>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "cli/atomic_file.h"
 #include "cli/output_folder.h"
@@ -140,7 +140,8 @@ TEST_F(OutputFolder, SceneNameBecomesOneSafeFolderName) {
   EXPECT_EQ(safe_path_component(""), "scene");
   EXPECT_EQ(safe_path_component(std::string(500, 'x')).size(), 100u);
   // Whatever the name, the result is one component that is not . or .. and stays inside.
-  for (const std::string& name : std::vector<std::string>{"..", "../..", "/", "a/../../b", ".hidden", std::string(3, '\0')}) {
+  for (const std::string& name :
+       std::vector<std::string>{"..", "../..", "/", "a/../../b", ".hidden", std::string(3, '\0')}) {
     const fs::path p = fs::path("droplet-out") / safe_path_component(name);
     EXPECT_EQ(p.lexically_normal().parent_path(), fs::path("droplet-out")) << name;
     EXPECT_NE(safe_path_component(name)[0], '.') << name;
@@ -174,7 +175,7 @@ TEST_F(OutputFolder, ClearRemovesEveryOutputAndNothingElseNorThroughLinks) {
   write_text(run / "frames" / "frame_00000.vtp", "x");
   write_text(run / "images" / "frame_00000.png", "x");
   for (const char* file : {"droplet.pvd", "series.csv", "scene.yaml", "surfaces.vtp",
-                                  "measures.csv", "movie.mp4", "checkpoint.bin", "droplet.pvd.tmp"})
+                           "measures.csv", "movie.mp4", "checkpoint.bin", "droplet.pvd.tmp"})
     write_text(run / file, "x");
   // surfaces/ as a link to a folder of the user's: the link goes, the folder and its files stay.
   fs::create_directories(dir_ / "elsewhere");

@@ -38,7 +38,8 @@ struct HeatCase {
   }
   double energy() const {  // J, sum of m c T
     double e = 0.0;
-    for (std::size_t i = 0; i < p.size(); ++i) e += p.mass[i] * water::kSpecificHeat * p.temperature[i];
+    for (std::size_t i = 0; i < p.size(); ++i)
+      e += p.mass[i] * water::kSpecificHeat * p.temperature[i];
     return e;
   }
 };
@@ -84,8 +85,8 @@ TEST(PhysicalHeat, SurfaceAreaOfALatticeBallConverges) {
     for (double a : area) total += a;
     const double r_eq = std::cbrt(3.0 * s.p.size() / (4.0 * kPi)) * s.dx();
     const double error = std::abs(total / (4 * kPi * r_eq * r_eq) - 1.0);
-    std::cout << "heat area shape=ball cells_per_radius=" << per_radius << " ratio=" << total / (4 * kPi * r_eq * r_eq)
-              << "\n";
+    std::cout << "heat area shape=ball cells_per_radius=" << per_radius
+              << " ratio=" << total / (4 * kPi * r_eq * r_eq) << "\n";
     EXPECT_LT(error, 0.6 * last) << per_radius;
     last = error;
   }
@@ -117,12 +118,14 @@ TEST(PhysicalHeat, ConductionKeepsTheEnergyAndFollowsTheHeatEquation) {
   const int steps = 20;
   int substeps = 0;
   for (int step = 0; step < steps; ++step) {
-    substeps += s.heat.apply(s.model, s.k, loss, duration / steps, s.nl, s.p, s.scratch).conduction_steps;
+    substeps +=
+        s.heat.apply(s.model, s.k, loss, duration / steps, s.nl, s.p, s.scratch).conduction_steps;
   }
   EXPECT_GT(substeps, steps);  // the stability limit took over
   EXPECT_NEAR(s.energy() / e0, 1.0, 1e-12);
   const double amplitude = s.p.temperature[probe] - 20.0;
-  std::cout << "heat conduction amplitude=" << amplitude << " want=" << 5.0 * std::exp(-0.5) << "\n";
+  std::cout << "heat conduction amplitude=" << amplitude << " want=" << 5.0 * std::exp(-0.5)
+            << "\n";
   EXPECT_NEAR(amplitude / (5.0 * std::exp(-0.5)), 1.0, 0.05);
 }
 
@@ -137,13 +140,14 @@ TEST(PhysicalHeat, LatentHeatAndTheSolidAsWritten) {
   s.finish();
   const double m = s.k.particle_mass, dm = 0.01 * m;
   s.heat.apply(s.model, s.k, std::vector<double>{dm}, 1.0, s.nl, s.p, s.scratch);
-  EXPECT_NEAR(s.p.temperature[0], 20.0 - water::latent_heat(20.0) * dm / ((m - dm) * water::kSpecificHeat),
-              1e-12);
+  EXPECT_NEAR(s.p.temperature[0],
+              20.0 - water::latent_heat(20.0) * dm / ((m - dm) * water::kSpecificHeat), 1e-12);
   on_plate(s, 0);
   s.p.temperature[0] = 20.0;
   s.model.surfaces[0].conductance = 500.0;  // W/(m^2 K)
   const double rate = 500.0 * s.heat.contact_area(s.k, s.p, 0) / (m * water::kSpecificHeat);
-  const PhysicalHeatFlow f = s.heat.apply(s.model, s.k, std::vector<double>{0.0}, 2.0, s.nl, s.p, s.scratch);
+  const PhysicalHeatFlow f =
+      s.heat.apply(s.model, s.k, std::vector<double>{0.0}, 2.0, s.nl, s.p, s.scratch);
   const double want = 30.0 - 10.0 * std::exp(-rate * 2.0);
   EXPECT_NEAR(s.p.temperature[0], want, 1e-12);
   EXPECT_NEAR(f.from_solid, m * water::kSpecificHeat * (want - 20.0), 1e-15);

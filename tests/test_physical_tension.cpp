@@ -8,19 +8,19 @@
 #include <numbers>
 #include <vector>
 
+#include <cstdio>
+#include <string>
 #include "cli/setup.h"
 #include "engine/neighbour_grid.h"
 #include "engine/physical_tension.h"
 #include "scenes/scene.h"
-#include <cstdio>
-#include <string>
 
 namespace droplet {
 namespace {
 
 constexpr double kDx = 1e-4;
-constexpr double kRatio = 1.3;      // h / dx, the default smoothing ratio
-constexpr double kGamma = 0.072;    // N/m
+constexpr double kRatio = 1.3;    // h / dx, the default smoothing ratio
+constexpr double kGamma = 0.072;  // N/m
 constexpr double kPi = std::numbers::pi;
 constexpr double kMass = 1000.0 * kDx * kDx * kDx;  // kg, rho0 dx^3
 
@@ -100,10 +100,10 @@ TEST(PhysicalTension, FlatLatticeFaceCarriesItsAreaAndNoForce) {
   EXPECT_EQ(column, depth + 1);
   EXPECT_NEAR(column_area, 2.0 * kDx * kDx, 1e-9 * kDx * kDx);  // top and bottom face
   // The top layer is surface, with the outward normal +z and no curvature.
-  const std::size_t top = static_cast<std::size_t>(
-      std::find_if(c.p.position.begin(), c.p.position.end(),
-                   [](const Vec3& x) { return x.norm() < 1e-3 * kDx; }) -
-      c.p.position.begin());
+  const std::size_t top =
+      static_cast<std::size_t>(std::find_if(c.p.position.begin(), c.p.position.end(),
+                                            [](const Vec3& x) { return x.norm() < 1e-3 * kDx; }) -
+                               c.p.position.begin());
   EXPECT_NEAR(s.tension.normal()[top].z(), 1.0, 1e-12);
   EXPECT_NEAR(s.tension.curvature()[top], 0.0, 1e-9 / kDx);
 }
@@ -163,7 +163,8 @@ TEST(PhysicalTension, ContactLineForceFollowsCosThetaAlongTheWall) {
       continue;
     }
     EXPECT_NEAR(at60[i].z(), 0.0, 1e-12 * kGamma * kDx);  // along the wall
-    if (r.norm() > 0.0) radial60 += at60[i].dot(r.normalized()), radial120 += at120[i].dot(r.normalized());
+    if (r.norm() > 0.0)
+      radial60 += at60[i].dot(r.normalized()), radial120 += at120[i].dot(r.normalized());
     // cos 30 sin 30 = cos 60 sin 60 = -cos 120 sin 120, particle by particle.
     EXPECT_NEAR((at30[i] - at60[i]).norm(), 0.0, 1e-9 * kGamma * kDx);
     EXPECT_NEAR((at120[i] + at60[i]).norm(), 0.0, 1e-9 * kGamma * kDx);
@@ -181,9 +182,9 @@ namespace {
 
 // A free drop (no gravity, no solid) of R = 6 dx, from the lattice sphere at rest: after
 // 0.015 s of settling (its mode-2 period is 8 ms) its interior (r < R/2) holds Laplace's
-// 2 gamma / R over the ambient 0 within 10 % (issue 14; measured 1.050 at this spacing, docs/validation.md, where the script
-// scripts/validate-physical-laplace.sh remakes R/dx = 6, 9, 13), and it is at rest: kinetic
-// energy below 0.5 % of m g R, g = 9.81 m/s^2 as the scale.
+// 2 gamma / R over the ambient 0 within 10 % (issue 14; measured 1.050 at this spacing,
+// docs/validation.md, where the script scripts/validate-physical-laplace.sh remakes R/dx = 6, 9,
+// 13), and it is at rest: kinetic energy below 0.5 % of m g R, g = 9.81 m/s^2 as the scale.
 TEST(PhysicalTension, FreeDropHoldsLaplacesPressureAndComesToRest) {
   const double radius = 1.00001e-3, dx = 1e-3 / 6.0;
   auto exact = [](double v) {
@@ -194,9 +195,13 @@ TEST(PhysicalTension, FreeDropHoldsLaplacesPressureAndComesToRest) {
   const scenes::Scene scene = scenes::parse_scene(
       "name: free\nthreads: 2\ntime: { end: 0.02, output_interval: 0.01 }\n"
       "domain: { min: [-0.005, -0.005, -0.005], max: [0.005, 0.005, 0.005] }\n"
-      "fluid: { particle_spacing: " + exact(dx) + ", gravity: [0, 0, 0] }\n"
-      "model: { tension_form: physical, surface_tension: 0.072, evaporation_temperature: 100 }\n"
-      "drops: [ { radius: " + exact(radius) + ", position: [0, 0, 0], temperature: 20 } ]\n",
+      "fluid: { particle_spacing: " +
+          exact(dx) +
+          ", gravity: [0, 0, 0] }\n"
+          "model: { tension_form: physical, surface_tension: 0.072, evaporation_temperature: 100 "
+          "}\n"
+          "drops: [ { radius: " +
+          exact(radius) + ", position: [0, 0, 0], temperature: 20 } ]\n",
       "free.yaml");
   BuiltScene built = build_scene(scene);
   Simulation& sim = *built.simulation;

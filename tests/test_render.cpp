@@ -36,7 +36,8 @@ using droplet::collision::TriangleMesh;
 constexpr double kDx = 3.3e-4;  // m, the default particle spacing
 
 fs::path temp_path(const std::string& name) {
-  return fs::temp_directory_path() / ("droplet-test-render-" + std::to_string(getpid()) + "-" + name);
+  return fs::temp_directory_path() /
+         ("droplet-test-render-" + std::to_string(getpid()) + "-" + name);
 }
 
 // Lattice particles (spacing kDx) whose centres satisfy `inside`, within [-extent, extent]^3.
@@ -167,7 +168,8 @@ TEST(RenderPicture, HotterParticleIsDrawnAtTheHotEnd) {
 }
 
 TEST(RenderPicture, SolidSurfaceIsGreyAndHiddenBehindParticles) {
-  const TriangleMesh plate = droplet::collision::make_slope_plate(0.0, 0.01, 0.01, Vec3(0, 0, -kDx), 2);
+  const TriangleMesh plate =
+      droplet::collision::make_slope_plate(0.0, 0.01, 0.01, Vec3(0, 0, -kDx), 2);
   const std::vector<Vec3> positions = {Vec3(0, 0, 0)};
   const std::vector<double> values = {30.0};
   const PictureSettings s = small_picture(Vec3::Constant(-1e-3), Vec3::Constant(1e-3));
@@ -184,7 +186,8 @@ TEST(RenderPicture, SolidSurfaceIsGreyAndHiddenBehindParticles) {
 
 TEST(RenderSurface, SphereOfParticlesEnclosesTheirVolumeAndIsWatertight) {
   const double radius = 2e-3;  // the default drop
-  const std::vector<Vec3> points = lattice(radius, [&](const Vec3& x) { return x.norm() <= radius; });
+  const std::vector<Vec3> points =
+      lattice(radius, [&](const Vec3& x) { return x.norm() <= radius; });
   const WaterSurface s = surface_of(points);
   ASSERT_FALSE(s.mesh.triangles.empty());
   EXPECT_TRUE(is_watertight(s.mesh));
@@ -339,9 +342,7 @@ TEST(RenderSurface, DisorderedParticlesAndTwoDropsStayWatertight) {
   EXPECT_NEAR(enclosed_volume(s.mesh) / particle_volume(points), 1.0, 0.10);
 }
 
-TEST(RenderSurface, NoParticlesNoSurface) {
-  EXPECT_TRUE(surface_of({}).mesh.triangles.empty());
-}
+TEST(RenderSurface, NoParticlesNoSurface) { EXPECT_TRUE(surface_of({}).mesh.triangles.empty()); }
 
 TEST(RenderSurface, WatertightCheckFindsHolesAndFlippedTriangles) {
   TriangleMesh sphere = droplet::collision::make_icosphere(1.0, 2, Vec3::Zero());
@@ -371,9 +372,11 @@ TEST(RenderSurface, PlyReadsBackThroughAssimp) {
 TEST(RenderPovray, SceneHasWaterWithRefractionSolidCameraAndLights) {
   const std::vector<Vec3> points = lattice(1e-3, [](const Vec3& x) { return x.norm() <= 1e-3; });
   const WaterSurface water = surface_of(points);
-  const TriangleMesh plate = droplet::collision::make_slope_plate(0.0, 0.01, 0.01, Vec3(0, 0, -1e-3), 1);
+  const TriangleMesh plate =
+      droplet::collision::make_slope_plate(0.0, 0.01, 0.01, Vec3(0, 0, -1e-3), 1);
   PovrayFrame frame;
-  frame.camera = frame_box(Vec3::Constant(-1e-3), Vec3::Constant(1e-3), default_view_direction(), 30, 16.0 / 9);
+  frame.camera = frame_box(Vec3::Constant(-1e-3), Vec3::Constant(1e-3), default_view_direction(),
+                           30, 16.0 / 9);
   const fs::path path = temp_path("frame.pov");
   write_povray_scene(path, frame, water, {plate});
   std::ifstream in(path);
@@ -381,13 +384,14 @@ TEST(RenderPovray, SceneHasWaterWithRefractionSolidCameraAndLights) {
   text << in.rdbuf();
   fs::remove(path);
   const std::string pov = text.str();
-  for (const char* part : {"camera", "light_source", "mesh2", "normal_vectors", "ior 1.33",
-                           "plane", "sky_sphere", "inside_vector"}) {
+  for (const char* part : {"camera", "light_source", "mesh2", "normal_vectors", "ior 1.33", "plane",
+                           "sky_sphere", "inside_vector"}) {
     EXPECT_NE(pov.find(part), std::string::npos) << part;
   }
   EXPECT_EQ(pov.find("#include"), std::string::npos) << "needs no include files";
   // Two meshes: the plate and the water; the water has every triangle.
-  EXPECT_NE(pov.find("face_indices { " + std::to_string(water.mesh.triangles.size())), std::string::npos);
+  EXPECT_NE(pov.find("face_indices { " + std::to_string(water.mesh.triangles.size())),
+            std::string::npos);
 }
 
 TEST(RenderPlot, ImageHasTheSizeAndDrawsTheLinesAndLegend) {

@@ -60,7 +60,8 @@ TEST(SatoDrag, AtTheRegularisationSpeedTheUpdateIsTheImplicitFormula) {
     const double s2 = v.squaredNorm() + 1e-6;
     const double gamma = params.k_r * std::abs(v.dot(f)) / (m * s2 * f.norm());
     ASSERT_GT(dt * gamma, 0.02);  // the drag is more than round-off here
-    EXPECT_NEAR((p.velocity[0] - v / (1.0 + dt * gamma)).norm(), 0.0, 1e-14 * v.norm()) << v.transpose();
+    EXPECT_NEAR((p.velocity[0] - v / (1.0 + dt * gamma)).norm(), 0.0, 1e-14 * v.norm())
+        << v.transpose();
   }
 }
 
@@ -96,8 +97,7 @@ TEST(SatoDrag, ExactUpdateIsTheDragsOwnSolutionAtAnyStep) {
   drag(params, m, kSpacing, kThreshold, dt, exact, DragUpdate::exact);
   Particles fine = with_friction(one_particle(v, f));
   constexpr int kSubsteps = 100000;
-  for (int s = 0; s < kSubsteps; ++s)
-    drag(params, m, kSpacing, kThreshold, dt / kSubsteps, fine);
+  for (int s = 0; s < kSubsteps; ++s) drag(params, m, kSpacing, kThreshold, dt / kSubsteps, fine);
   Particles coarse = with_friction(one_particle(v, f));
   drag(params, m, kSpacing, kThreshold, dt, coarse);
   // The two terms are split (friction first): that, not the fine steps, limits the agreement
@@ -331,12 +331,15 @@ TEST(SatoDrag, PinningIsTheSameForcePerLengthOfLineAtAnySpacing) {
   const double length = 2e-3, rho = 1000.0, speed = 0.01;
   for (double dx : {1e-4, 5e-5, 2.5e-5}) {
     Particles p = pinning_band(length, dx, 3, Vec3(speed, 0, 0));  // a third row above the band
-    const double m = rho * dx * dx * dx, dt = 1e-9;               // cap << speed: sliding
+    const double m = rho * dx * dx * dx, dt = 1e-9;                // cap << speed: sliding
     drag(params, m, dx, kThreshold, dt, p);
     double force = 0.0, above = 0.0;
     for (std::size_t i = 0; i < p.size(); ++i) {
       const double f = m * (speed - p.velocity[i].x()) / dt;
-      if (p.wall_distance[i] < 2.0 * dx) force += f; else above += f;
+      if (p.wall_distance[i] < 2.0 * dx)
+        force += f;
+      else
+        above += f;
     }
     EXPECT_NEAR(force, params.pinning * length, 1e-6 * params.pinning * length) << "dx " << dx;
     EXPECT_EQ(above, 0.0) << "dx " << dx << ": the third row is above the band";

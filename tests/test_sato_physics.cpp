@@ -42,40 +42,48 @@ std::string slope_scene(double drag_kr, double drag_contact_line_kr, double pinn
   // 30 cm long, the drop 14 cm up-slope, so that even a free drop stays on it for 0.4 s.
   const bool pin = pinning >= 0.0;
   const double up = pin ? 0.14 : 0.04, lift = radius + dx / 2;
-  const double x = -up * std::cos(a) + lift * std::sin(a), z = up * std::sin(a) + lift * std::cos(a);
+  const double x = -up * std::cos(a) + lift * std::sin(a),
+               z = up * std::sin(a) + lift * std::cos(a);
   return "name: sato\n"
          "threads: 1\n"
          "time: { end: 10.0, output_interval: 1.0 }\n"
-         "domain: " + std::string(pin ? "{ min: [-0.16, -0.02, -0.16], max: [0.16, 0.02, 0.16] }"
-                           : "{ min: [-0.06, -0.02, -0.06], max: [0.06, 0.02, 0.06] }") + "\n"
-         "fluid: { particle_spacing: " + num(dx) + (pin ? ", gravity_ramp_time: 0.2" : "") + " }\n"
+         "domain: " +
+         std::string(pin ? "{ min: [-0.16, -0.02, -0.16], max: [0.16, 0.02, 0.16] }"
+                         : "{ min: [-0.06, -0.02, -0.06], max: [0.06, 0.02, 0.06] }") +
+         "\n"
+         "fluid: { particle_spacing: " +
+         num(dx) + (pin ? ", gravity_ramp_time: 0.2" : "") +
+         " }\n"
          "air: { temperature: 20 }\n"
          "model: { tension_c: 3.0e-5, tension_threshold_ramp: 15, remove_net_tension: true,\n"
-         "         drag_kr: " + num(drag_kr) + ", drag_contact_line_kr: " +
-         num(drag_contact_line_kr) + ", drag_pinning: " + num(pin ? pinning : 0.0) +
+         "         drag_kr: " +
+         num(drag_kr) + ", drag_contact_line_kr: " + num(drag_contact_line_kr) +
+         ", drag_pinning: " + num(pin ? pinning : 0.0) +
          ", evaporation_temperature: 100 }\n"
          "collision: { backend: bullet }\n"
-         "drops: [ { radius: " + num(radius) + ", position: [" + num(x) + ", 0, " + num(z) +
+         "drops: [ { radius: " +
+         num(radius) + ", position: [" + num(x) + ", 0, " + num(z) +
          "], temperature: 20 } ]\n"
-         "surfaces: [ { slope_deg: " + num(kSlopeDeg) + ", length: " + (pin ? "0.30" : "0.10") +
+         "surfaces: [ { slope_deg: " +
+         num(kSlopeDeg) + ", length: " + (pin ? "0.30" : "0.10") +
          ", width: 0.03, "
          "temperature: 20 } ]\n";
 }
 
 struct SlopeRun {
-  double speed = 0.0;        // m/s, mean down-slope centroid velocity over [t_end/2, t_end]
-  double advancing = 0.0;    // deg, mean over the same samples
+  double speed = 0.0;      // m/s, mean down-slope centroid velocity over [t_end/2, t_end]
+  double advancing = 0.0;  // deg, mean over the same samples
   double receding = 0.0;
-  double hysteresis = 0.0;   // mean of advancing - receding
-  double hysteresis_se = 0.0;  // deg, block standard error (8 blocks)
-  int samples = 0;           // samples with both angles defined
-  std::size_t particles = 0; // at the end
+  double hysteresis = 0.0;       // mean of advancing - receding
+  double hysteresis_se = 0.0;    // deg, block standard error (8 blocks)
+  int samples = 0;               // samples with both angles defined
+  std::size_t particles = 0;     // at the end
   std::size_t largest_drop = 0;  // particles of the largest drop at the end
 };
 
 // Runs to t_end, sampling every 5 ms in the second half.
-SlopeRun run_slope(double drag_kr, double drag_contact_line_kr, double t_end,
-                   double pinning = -1.0, double t_start = -1.0) {
+SlopeRun run_slope(double drag_kr, double drag_contact_line_kr, double t_end, double pinning = -1.0,
+                   double t_start = -1.0) {
   omp_set_num_threads(1);
   BuiltScene built = build_scene(
       scenes::parse_scene(slope_scene(drag_kr, drag_contact_line_kr, pinning), "sato.yaml"));
@@ -129,10 +137,11 @@ SlopeRun run_slope(double drag_kr, double drag_contact_line_kr, double t_end,
     r.hysteresis_se = std::sqrt(std::max(0.0, ss / kBlocks - mean * mean) / (kBlocks - 1));
   }
   std::cout << "drag_kr " << drag_kr << " N, drag_contact_line_kr " << drag_contact_line_kr
-            << " N/m, drag_pinning " << pinning << " N/m: speed " << 1e3 * r.speed << " mm/s, advancing " << r.advancing
-            << ", receding " << r.receding << ", hysteresis " << r.hysteresis << " +- "
-            << r.hysteresis_se << " deg over " << r.samples << " samples, " << r.particles
-            << " particles left, " << r.largest_drop << " in the largest drop\n";
+            << " N/m, drag_pinning " << pinning << " N/m: speed " << 1e3 * r.speed
+            << " mm/s, advancing " << r.advancing << ", receding " << r.receding << ", hysteresis "
+            << r.hysteresis << " +- " << r.hysteresis_se << " deg over " << r.samples
+            << " samples, " << r.particles << " particles left, " << r.largest_drop
+            << " in the largest drop\n";
   return r;
 }
 
@@ -206,12 +215,12 @@ TEST(SatoPhysics, ContactLineDragPinsTheDropWithHysteresis) {
 // (the CLI, the scene of scripts/validate-sato.sh g at dx = 2.5e-4, 0.5 s: 5.3 +- 1.4,
 // 14.8 +- 2.0, 32.0 +- 5.6; this test on the branch merged with the engine's later speed work,
 // whose floating-point bits differ: -2.9 +- 1.3, 9.2 +- 3.0, 31.1 +- 1.7. So runs whose bits
-// differ spread by several block s.e.) Margins: the hysteresis at 2e-3 exceeds the free drop's by more than 3 s.e. of
-// the difference (measured 4.6); the 0 -> 1e-3 step (4.4 deg, 1.1 s.e.) is not resolved by one
-// short run at this spacing and is not asserted. The speeds fall by 28% per step (1e-3 N/m on
-// the 4-5 mm of line round the base is 4-5e-6 N, a fifth of the drop's down-slope weight,
-// 2.0e-5 N); asserted: each at least 10% below the last, and still > 0.1 m/s.
-// Every run stays one drop (the largest holds >= 95% of the particles).
+// differ spread by several block s.e.) Margins: the hysteresis at 2e-3 exceeds the free drop's by
+// more than 3 s.e. of the difference (measured 4.6); the 0 -> 1e-3 step (4.4 deg, 1.1 s.e.) is not
+// resolved by one short run at this spacing and is not asserted. The speeds fall by 28% per step
+// (1e-3 N/m on the 4-5 mm of line round the base is 4-5e-6 N, a fifth of the drop's down-slope
+// weight, 2.0e-5 N); asserted: each at least 10% below the last, and still > 0.1 m/s. Every run
+// stays one drop (the largest holds >= 95% of the particles).
 TEST(SatoPhysics, PinningGrowsTheHysteresisAndSlowsTheDrop) {
   const SlopeRun& free = pinned_run(0.0);
   const SlopeRun& weak = pinned_run(1e-3);

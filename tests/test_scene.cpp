@@ -336,10 +336,9 @@ TEST(SceneErrors, UnknownKeyNamesLineAndSuggests) {
   EXPECT_EQ(error_of("nmae: a\n"), "scenes/x.yaml:1: nmae: unknown field (did you mean name?)");
   // Nothing close: list what is allowed.
   const std::string far = error_of("time: { end: 1, zzzzzz: 2 }\n");
-  EXPECT_NE(
-      far.find(
-          "scenes/x.yaml:1: time.zzzzzz: unknown field (expected one of: end, output_interval, checkpoint_interval)"),
-      std::string::npos)
+  EXPECT_NE(far.find("scenes/x.yaml:1: time.zzzzzz: unknown field (expected one of: end, "
+                     "output_interval, checkpoint_interval)"),
+            std::string::npos)
       << far;
   EXPECT_NE(error_of("drops:\n  - { radius: 1e-3, temprature: 3 }\n")
                 .find("drops[0].temprature: unknown field (did you mean temperature?)"),
@@ -421,7 +420,8 @@ TEST(SceneErrors, BadValuesNameFileLineAndField) {
        "scenes/x.yaml:1: model.remove_net_tension: expected true or false, got \"maybe\""},
       {"threads: -2\n", "scenes/x.yaml:1: threads: must be >= 0, got -2"},
       {"time: 5\n",
-       "scenes/x.yaml:1: time: expected a map with keys end, output_interval, checkpoint_interval, got \"5\""},
+       "scenes/x.yaml:1: time: expected a map with keys end, output_interval, checkpoint_interval, "
+       "got \"5\""},
       {"drops: { radius: 1 }\n", "scenes/x.yaml:1: drops: expected a list of drops, got a map"},
       {"domain:\n  min: [0, 0, 0]\n  max: [1, 0, 1]\n",
        "scenes/x.yaml:1: domain: min must be below max on every axis; on y min is 0 m and max is 0 "
@@ -612,8 +612,9 @@ TEST(SceneMeshImport, UnitsUpAxisPartsAndMaterials) {
   EXPECT_TRUE(s.surfaces[4].parts.empty());
   // Written back (units as the scale they stand for) and read again: the same scene.
   const std::string yaml = to_yaml(s);
-  EXPECT_NE(yaml.find("    up_axis: y\n    parts: [\"body\", \"lid 2\"]\n    materials: [\"steel\"]\n"),
-            std::string::npos)
+  EXPECT_NE(
+      yaml.find("    up_axis: y\n    parts: [\"body\", \"lid 2\"]\n    materials: [\"steel\"]\n"),
+      std::string::npos)
       << yaml;
   EXPECT_EQ(without_source(s), without_source(parse_scene(yaml, "/elsewhere/y.yaml")));
 }
@@ -632,7 +633,8 @@ TEST(SceneMeshImport, ErrorsNameTheSurfaceTheFieldAndWhatIsExpected) {
       {"surfaces:\n  - { slope_deg: 10, up_axis: y }\n",
        "scenes/x.yaml:2: surfaces[0].up_axis: only applies to mesh surfaces (ones with mesh:)"},
       {"surfaces:\n  - { mesh: a.stl, parts: body }\n",
-       "scenes/x.yaml:2: surfaces[0].parts: expected a non-empty list of names of meshes (parts) of "
+       "scenes/x.yaml:2: surfaces[0].parts: expected a non-empty list of names of meshes (parts) "
+       "of "
        "the file, e.g. [body, lid], got \"body\""},
       {"surfaces:\n  - { mesh: a.stl, materials: [] }\n",
        "scenes/x.yaml:2: surfaces[0].materials: expected a non-empty list of names of materials of "
@@ -650,19 +652,23 @@ TEST(SceneMeshImport, ErrorsNameTheSurfaceTheFieldAndWhatIsExpected) {
 }
 
 TEST(SceneSurfaces, TensionCPerSurfaceAndNotWithAContactAngle) {
-  const Scene s = parse_scene("surfaces:\n  - { slope_deg: 0, tension_c: 1.5e-4 }\n  - { slope_deg: 10 }\n",
-                              "/data/x.yaml");
+  const Scene s =
+      parse_scene("surfaces:\n  - { slope_deg: 0, tension_c: 1.5e-4 }\n  - { slope_deg: 10 }\n",
+                  "/data/x.yaml");
   EXPECT_EQ(s.surfaces.at(0).material.tension_c, 1.5e-4);
   EXPECT_EQ(s.model.surfaces.at(0).tension_c, 1.5e-4);
   EXPECT_LT(s.model.surfaces.at(1).tension_c, 0.0);
   EXPECT_EQ(parse_scene(to_yaml(s), "/data/y.yaml").surfaces.at(0).material.tension_c, 1.5e-4);
   try {
-    parse_scene("surfaces:\n  - { slope_deg: 0, tension_c: 1e-4, contact_angle_deg: 90 }\n", "scenes/x.yaml");
+    parse_scene("surfaces:\n  - { slope_deg: 0, tension_c: 1e-4, contact_angle_deg: 90 }\n",
+                "scenes/x.yaml");
     ADD_FAILURE() << "expected a SceneError";
   } catch (const SceneError& e) {
-    EXPECT_NE(std::string(e.what()).find("contact_angle_deg and tension_c both set"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("contact_angle_deg and tension_c both set"),
+              std::string::npos)
         << e.what();
-    EXPECT_NE(std::string(e.what()).find("scenes/x.yaml:2: surfaces[0]"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("scenes/x.yaml:2: surfaces[0]"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -695,7 +701,8 @@ TEST(SceneMeshImport, MaterialOverridesStartFromTheSurfaceAndRoundTrip) {
 TEST(SceneMeshImport, MaterialOverrideErrorsNameTheMaterialAndField) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"surfaces:\n  - { slope_deg: 10, material_overrides: { a: { friction: 1 } } }\n",
-       "scenes/x.yaml:2: surfaces[0].material_overrides: only applies to mesh surfaces (ones with mesh:)"},
+       "scenes/x.yaml:2: surfaces[0].material_overrides: only applies to mesh surfaces (ones with "
+       "mesh:)"},
       {"surfaces:\n  - { mesh: a.obj, material_overrides: [ptfe] }\n",
        "scenes/x.yaml:2: surfaces[0].material_overrides: expected a map from material names of the "
        "file to their surface parameters, e.g. { ptfe: { friction: 0 } }, got a list of 1"},
@@ -703,7 +710,8 @@ TEST(SceneMeshImport, MaterialOverrideErrorsNameTheMaterialAndField) {
        "scenes/x.yaml:4: surfaces[0].material_overrides.ptfe.frction: unknown field (did you mean "
        "friction?)"},
       {"surfaces:\n  - mesh: a.obj\n    material_overrides:\n      ptfe: { conductivity_l: 2 }\n",
-       "scenes/x.yaml:4: surfaces[0].material_overrides.ptfe.conductivity_l: must be in [0, 1) 1/s, got 2"},
+       "scenes/x.yaml:4: surfaces[0].material_overrides.ptfe.conductivity_l: must be in [0, 1) "
+       "1/s, got 2"},
       {"surfaces:\n  - mesh: a.obj\n    material_overrides:\n      ptfe: 3\n",
        "scenes/x.yaml:4: surfaces[0].material_overrides.ptfe: expected a map of temperature, "
        "conductivity_l, friction, restitution, tension_c, conductance, got \"3\""},
@@ -788,7 +796,8 @@ TEST(SceneFiles, SessileIsLevelAtRestWithoutEvaporation) {
 TEST(SceneCollision, BackendIsReadAndWrittenBack) {
   EXPECT_EQ(parse_scene("name: a\n", "x.yaml").collision.backend, CollisionBackend::bullet);
   EXPECT_EQ(default_scene().collision.backend, CollisionBackend::bullet);
-  EXPECT_EQ(load_scene(kSource / "scenes" / "slope.yaml").collision.backend, CollisionBackend::bullet);
+  EXPECT_EQ(load_scene(kSource / "scenes" / "slope.yaml").collision.backend,
+            CollisionBackend::bullet);
   EXPECT_EQ(parse_scene("collision:\n", "x.yaml").collision.backend, CollisionBackend::bullet);
   EXPECT_EQ(parse_scene("collision: { backend: bullet }\n", "x.yaml").collision.backend,
             CollisionBackend::bullet);
@@ -800,8 +809,7 @@ TEST(SceneCollision, BackendIsReadAndWrittenBack) {
   EXPECT_EQ(parse_scene(yaml, "y.yaml").collision.backend, CollisionBackend::fcl);
   EXPECT_NE(to_yaml(default_scene()).find("\ncollision:\n  backend: bullet\n"), std::string::npos);
 
-  EXPECT_EQ(default_scene({{"collision.backend", "fcl"}}).collision.backend,
-            CollisionBackend::fcl);
+  EXPECT_EQ(default_scene({{"collision.backend", "fcl"}}).collision.backend, CollisionBackend::fcl);
 }
 
 TEST(SceneCollision, UnknownBackendNamesLineAndAllowedValues) {
@@ -872,8 +880,9 @@ TEST(SceneContactAngle, OutOfRangeIsAnErrorNamingLineAndField) {
        "contact_angle_deg?)"},
   };
   for (const BadCase& c : cases) EXPECT_EQ(error_of(c.yaml), c.expected) << c.yaml;
-  EXPECT_EQ(error_of("surfaces:\n  - { slope_deg: 0 }\n", {{"surfaces.0.contact_angle_deg", "200"}}),
-            "--set surfaces.0.contact_angle_deg: must be in (0, 180) deg, got 200");
+  EXPECT_EQ(
+      error_of("surfaces:\n  - { slope_deg: 0 }\n", {{"surfaces.0.contact_angle_deg", "200"}}),
+      "--set surfaces.0.contact_angle_deg: must be in (0, 180) deg, got 200");
 }
 
 TEST(SceneContactAngle, DisagreeingSurfacesAreAnErrorNamingBothFields) {

@@ -18,7 +18,6 @@
 namespace droplet {
 namespace {
 
-
 // A 1 mm drop at R/5 resolution (about 500 particles) keeps each run to seconds.
 constexpr double kRadius = 1.0e-3;
 constexpr double kSpacing = 2.0e-4;
@@ -29,9 +28,13 @@ std::string plate_scene(double slope_deg, double end_time) {
   const double a = slope_deg * std::numbers::pi / 180.0;
   const double lift = kRadius + 0.5 * kSpacing;
   return "name: test\n"
-         "time: { end: " + std::to_string(end_time) + ", output_interval: 0.1 }\n"
+         "time: { end: " +
+         std::to_string(end_time) +
+         ", output_interval: 0.1 }\n"
          "domain: { min: [-0.06, -0.03, -0.04], max: [0.06, 0.03, 0.04] }\n"
-         "fluid: { particle_spacing: " + std::to_string(kSpacing) + " }\n"
+         "fluid: { particle_spacing: " +
+         std::to_string(kSpacing) +
+         " }\n"
          // The threshold ramp: with the paper's hard switch this drop (about 30 deg) spreads
          // into a film and tears within 1 s for some last-bit changes of the run (measured: at
          // cfl 0.2501 instead of 0.25, 93 of 515 particles left the plate by 0.8 s), so a test
@@ -39,11 +42,14 @@ std::string plate_scene(double slope_deg, double end_time) {
          "model: { tension_c: 1.0e-5, tension_threshold_ramp: 15, remove_net_tension: true,\n"
          "         evaporation_temperature: 100 }\n"
          "drops:\n"
-         "  - { radius: " + std::to_string(kRadius) + ", position: [" +
-         std::to_string(lift * std::sin(a)) + ", 0, " + std::to_string(lift * std::cos(a)) +
+         "  - { radius: " +
+         std::to_string(kRadius) + ", position: [" + std::to_string(lift * std::sin(a)) + ", 0, " +
+         std::to_string(lift * std::cos(a)) +
          "], temperature: 20 }\n"
          "surfaces:\n"
-         "  - { slope_deg: " + std::to_string(slope_deg) + ", length: 0.1, width: 0.02 }\n"
+         "  - { slope_deg: " +
+         std::to_string(slope_deg) +
+         ", length: 0.1, width: 0.02 }\n"
          "air: { temperature: 20 }\n";
 }
 
@@ -200,9 +206,9 @@ std::vector<double> state_after(int threads, int steps,
   std::vector<double> state;
   const Particles& p = built.simulation->particles();
   for (std::size_t i = 0; i < p.size(); ++i) {
-    state.insert(state.end(), {p.position[i].x(), p.position[i].y(), p.position[i].z(),
-                               p.velocity[i].x(), p.velocity[i].y(), p.velocity[i].z(),
-                               p.temperature[i], p.density[i]});
+    state.insert(state.end(),
+                 {p.position[i].x(), p.position[i].y(), p.position[i].z(), p.velocity[i].x(),
+                  p.velocity[i].y(), p.velocity[i].z(), p.temperature[i], p.density[i]});
   }
   state.push_back(built.simulation->time());
   return state;
@@ -225,12 +231,13 @@ struct PlateParticles {
   double dx() const { return model.fluid.particle_spacing; }
   std::size_t add(double height, const Vec3& velocity) {
     // Over the plate, 1.5 mm from the last particle (up to six of them).
-    particles.add(Vec3(-3.7e-3 + 1.5e-3 * static_cast<double>(particles.size()), 0.6e-3, height), velocity, 20.0,
-                  lattice_particle_mass(model.fluid));
+    particles.add(Vec3(-3.7e-3 + 1.5e-3 * static_cast<double>(particles.size()), 0.6e-3, height),
+                  velocity, 20.0, lattice_particle_mass(model.fluid));
     return particles.size() - 1;
   }
   Simulation make() {
-    std::vector<collision::TriangleMesh> plate{collision::make_slope_plate(0, 0.01, 0.01, Vec3::Zero(), 4)};
+    std::vector<collision::TriangleMesh> plate{
+        collision::make_slope_plate(0, 0.01, 0.01, Vec3::Zero(), 4)};
     return Simulation(model, collision::make_fcl_backend(std::move(plate)), particles, 2e-3);
   }
 };
@@ -259,7 +266,8 @@ TEST(SimulationStep, PushOutToHalfASpacingAndContactCloserThanOneSpacing) {
     EXPECT_EQ(p.position[at_radius].z(), 0.5 * dx);
     EXPECT_EQ(p.velocity[at_radius], Vec3(0, 0, -0.2));  // not closer than dx/2: untouched
     EXPECT_EQ(p.wall_distance[at_contact], dx);
-    for (std::size_t i : {pushed, leaving, at_radius, inside_contact}) EXPECT_EQ(p.in_contact[i], 1) << i;
+    for (std::size_t i : {pushed, leaving, at_radius, inside_contact})
+      EXPECT_EQ(p.in_contact[i], 1) << i;
     for (std::size_t i : {at_contact, free}) EXPECT_EQ(p.in_contact[i], 0) << i;
     for (std::size_t i = 0; i < p.size(); ++i) {
       EXPECT_EQ(p.wall_surface[i], 0);
@@ -306,10 +314,11 @@ TEST(SimulationStep, ParticleReachingTheEvaporationTemperatureIsErasedInItsStep)
 }
 
 TEST(SimulationNeighbours, VerletListsHoldExactlyThePairsWithinTheSupportAtEveryStep) {
-  const scenes::Scene scene = scenes::parse_scene(
-      plate_scene(30.0, 1.0), "slope.yaml",
-      {{"fluid.neighbour_skin", "0.1"}, {"air.temperature", "90"},
-       {"model.evaporation_temperature", "20.3"}, {"model.heat_time_scale", "30"}});
+  const scenes::Scene scene = scenes::parse_scene(plate_scene(30.0, 1.0), "slope.yaml",
+                                                  {{"fluid.neighbour_skin", "0.1"},
+                                                   {"air.temperature", "90"},
+                                                   {"model.evaporation_temperature", "20.3"},
+                                                   {"model.heat_time_scale", "30"}});
   BuiltScene built = build_scene(scene);
   Simulation& sim = *built.simulation;
   const double support = sim.constants().kernel.support();
@@ -374,7 +383,8 @@ TEST(SimulationDeterminism, ContactLineFrictionIsTheSameOnOneAndTwoThreads) {
 // above the steel mean (half the measured gap).
 TEST(SimulationModel, DropBeadsUpOnTheLessWettableMaterial) {
   omp_set_num_threads(1);
-  scenes::Scene scene = scenes::load_scene(std::string(DROPLET_SOURCE_DIR) + "/scenes/two_materials.yaml");
+  scenes::Scene scene =
+      scenes::load_scene(std::string(DROPLET_SOURCE_DIR) + "/scenes/two_materials.yaml");
   scene.model.heat.evaporation_temperature = 100.0;
   BuiltScene built = build_scene(scene);
   Simulation& sim = *built.simulation;
@@ -399,7 +409,7 @@ TEST(SimulationModel, TensionPerLengthIsCTimesTheSpacing) {
   // model.tension_c_per_length = s gives c = s * dx in newtons, whatever tension_c says.
   const double per_length = 0.1;  // N/m
   scenes::Scene scene = scenes::parse_scene(plate_scene(0.0, 0.01), "level.yaml");
-  scene.model.tension.c = 1.0;     // ignored
+  scene.model.tension.c = 1.0;  // ignored
   scene.model.tension.c_per_length = per_length;
   const BuiltScene built = build_scene(scene);
   EXPECT_DOUBLE_EQ(built.simulation->model().tension.c, per_length * kSpacing);
@@ -411,7 +421,8 @@ TEST(SimulationModel, TensionPerLengthIsCTimesTheSpacing) {
 // speeds, a fall across the domain and capillary energy can give) is a blow-up that names the
 // particle, where and when, inside the domain and when it leaves it.
 TEST(SimulationBlowUp, FasterThanThePhysicalBoundIsABlowUpNamingWhereAndWhen) {
-  const scenes::Scene scene = scenes::default_scene(scenes::parse_overrides({"fluid.particle_spacing=5e-4"}));
+  const scenes::Scene scene =
+      scenes::default_scene(scenes::parse_overrides({"fluid.particle_spacing=5e-4"}));
   BuiltScene built = build_scene(scene);
   Simulation& sim = *built.simulation;
   const double bound = sim.speed_bound();

@@ -38,7 +38,9 @@ Particles moving_ball(const Model& model) {
   return p;
 }
 
-bool same_bits(const void* a, const void* b, std::size_t bytes) { return std::memcmp(a, b, bytes) == 0; }
+bool same_bits(const void* a, const void* b, std::size_t bytes) {
+  return std::memcmp(a, b, bytes) == 0;
+}
 
 TEST(SphPasses, Avx2AndBaselineGiveTheSameBits) {
   if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "this CPU has no AVX2";
@@ -69,7 +71,8 @@ TEST(SphPasses, Avx2AndBaselineGiveTheSameBits) {
   EXPECT_TRUE(same_bits(base.acceleration.data(), wide.acceleration.data(), n * sizeof(Vec3)));
   // And the pressure forces are not all zero (a sum of zeros would be the same bits too).
   double largest = 0.0;
-  for (std::size_t i = 0; i < n; ++i) largest = std::max(largest, (base.acceleration[i] - model.fluid.gravity).norm());
+  for (std::size_t i = 0; i < n; ++i)
+    largest = std::max(largest, (base.acceleration[i] - model.fluid.gravity).norm());
   EXPECT_GT(largest, 1.0);  // m/s^2
 }
 
@@ -94,7 +97,7 @@ TEST(SphConstants, ThresholdContactDistancesMassAndStiffness) {
   EXPECT_DOUBLE_EQ(k.tait_stiffness, 1000.0 * 3.0 * 3.0 / 7.0);
   model.fluid.smoothing_ratio = 1.0;
   EXPECT_EQ(SphConstants(model, 2e-3).neighbour_threshold, 20);  // round(0.75 x 26 = 19.5)
-  model.tension.neighbour_threshold = 45;  // set by the scene: used as it is
+  model.tension.neighbour_threshold = 45;                        // set by the scene: used as it is
   EXPECT_EQ(SphConstants(model, 2e-3).neighbour_threshold, 45);
 }
 
@@ -120,8 +123,8 @@ TEST(SphSingleParticle, DensityIsTheSelfTermPlusTheWallShareAndPressureIsClamped
     EXPECT_DOUBLE_EQ(p.density[0], self);
     EXPECT_DOUBLE_EQ(p.density[1], self + 1000.0 * k.wall.density_fraction(0.7 * dx));
     const double two_h = k.kernel.support(), depth = two_h - 0.7 * dx;
-    EXPECT_NEAR(p.wall_neighbours[1], std::numbers::pi * depth * depth * (3 * two_h - depth) / 3 / (dx * dx * dx),
-                1e-12);
+    EXPECT_NEAR(p.wall_neighbours[1],
+                std::numbers::pi * depth * depth * (3 * two_h - depth) / 3 / (dx * dx * dx), 1e-12);
     EXPECT_EQ(p.wall_neighbours[0], 0.0);
     EXPECT_EQ(p.neighbour_count[0], 0);
     ASSERT_LT(p.density[1], 1000.0);
@@ -151,7 +154,8 @@ TEST(SphSingleParticle, CompressedParticleHasTheTaitPressure) {
     Particles p;
     for (int z = -3; z <= 3; ++z)
       for (int y = -3; y <= 3; ++y)
-        for (int x = -3; x <= 3; ++x) p.add(0.93 * dx * Vec3(x, y, z), Vec3::Zero(), 20.0, k.particle_mass);
+        for (int x = -3; x <= 3; ++x)
+          p.add(0.93 * dx * Vec3(x, y, z), Vec3::Zero(), 20.0, k.particle_mass);
     NeighbourLists nl;
     NeighbourGrid().build(p.position, k.kernel.support(), nl);
     std::vector<double> density_scratch;
@@ -202,7 +206,8 @@ TEST(SphPair, AccelerationIsTheMomentumEquationAndEqualAndOpposite) {
       const Vec3 laminar =
           m * nu * (rho_i + rho_j) / (rho_i * rho_j) * xij.dot(grad) / (r * r + eta2) * vij;
       const Vec3 want = model.fluid.gravity + pressure + laminar;
-      EXPECT_NEAR((p.acceleration[0] - want).norm(), 0.0, 1e-12 * (pressure.norm() + laminar.norm()));
+      EXPECT_NEAR((p.acceleration[0] - want).norm(), 0.0,
+                  1e-12 * (pressure.norm() + laminar.norm()));
       // Repulsive: the pressure pushes particle 0 away from particle 1.
       EXPECT_LT(pressure.dot(p.position[1] - p.position[0]), 0.0);
       const Vec3 pair_sum = p.acceleration[0] + p.acceleration[1] - 2.0 * model.fluid.gravity;
@@ -259,8 +264,10 @@ TEST(SphSingleParticle, WallPushIsTheMirrorOrTheConsistentTerm) {
       std::vector<double> scratch;
       compute_fluid_forces(model, k, nl, std::vector<Vec3>{Vec3::Zero()}, p, 1.0, scratch, code);
       const double factor = form == WallPressure::mirror ? 2.0 : 1.0;
-      const Vec3 push = factor * 450.0 / (1040.0 * 1040.0) * 1000.0 * k.wall.density_gradient(0.6 * dx) * n;
-      EXPECT_NEAR((p.acceleration[0] - model.fluid.gravity - push).norm(), 0.0, 1e-12 * push.norm());
+      const Vec3 push =
+          factor * 450.0 / (1040.0 * 1040.0) * 1000.0 * k.wall.density_gradient(0.6 * dx) * n;
+      EXPECT_NEAR((p.acceleration[0] - model.fluid.gravity - push).norm(), 0.0,
+                  1e-12 * push.norm());
     }
   }
 }
@@ -330,7 +337,8 @@ TEST(SphPasses, DensityIsTheSumOfEachNeighboursOwnMass) {
   compute_density(model, k, nl, p, scratch);
   for (std::size_t i = 0; i < p.size(); ++i) {
     double rho = p.mass[i] * k.kernel.value(0.0);
-    for (std::uint32_t j : nl.of(i)) rho += p.mass[j] * k.kernel.value((p.position[i] - p.position[j]).norm());
+    for (std::uint32_t j : nl.of(i))
+      rho += p.mass[j] * k.kernel.value((p.position[i] - p.position[j]).norm());
     if (p.wall_surface[i] >= 0 && p.wall_distance[i] < k.kernel.support())
       rho += model.fluid.rest_density * k.wall.density_fraction(p.wall_distance[i]);
     ASSERT_NEAR(p.density[i], rho, 1e-12 * rho) << "particle " << i;

@@ -30,7 +30,8 @@ TEST(TimeStep, EachLimitBindsWhenItIsTheSmallest) {
   const double h = k.kernel.h();
   const double inf = std::numeric_limits<double>::infinity();
   // At rest under gravity alone the sound speed sets the step: cfl h / c0.
-  TimeStepChoice c = stable_time_step(model, k, one_particle(Vec3::Zero(), model.fluid.gravity), inf);
+  TimeStepChoice c =
+      stable_time_step(model, k, one_particle(Vec3::Zero(), model.fluid.gravity), inf);
   EXPECT_EQ(c.limit, TimeStepLimit::sound);
   EXPECT_DOUBLE_EQ(c.dt, model.fluid.cfl * h / k.sound_speed);
   // A large acceleration: 0.25 sqrt(h / a).
@@ -67,7 +68,8 @@ TEST(TimeStep, NoTensionNoCapillaryLimit) {
   Model model;
   model.tension.c = 0.0;
   const SphConstants k(model, 2.0e-3);
-  const PairCohesion cohesion(k.kernel.support(), model.fluid.particle_spacing, k.neighbour_threshold);
+  const PairCohesion cohesion(k.kernel.support(), model.fluid.particle_spacing,
+                              k.neighbour_threshold);
   EXPECT_EQ(equivalent_surface_tension(model, k, cohesion), 0.0);
 }
 
@@ -127,13 +129,14 @@ TEST(TimeStep, EquationOneHasTheLaplacePressureOfItsEquivalentTension) {
     model.tension.c = 8.0e-5;
     model.tension.threshold_ramp = ramp;
     const SphConstants k(model, 2.0e-3);
-    const PairCohesion cohesion(k.kernel.support(), model.fluid.particle_spacing, k.neighbour_threshold);
+    const PairCohesion cohesion(k.kernel.support(), model.fluid.particle_spacing,
+                                k.neighbour_threshold);
     const double derived = equivalent_surface_tension(model, k, cohesion);
     const double lattice = lattice_surface_tension(model);
     std::printf("ramp %g: derived %g N/m, lattice %g N/m\n", ramp, derived, lattice);
     EXPECT_GT(derived, 0.0);
-    EXPECT_NEAR(lattice / derived, 1.0, 0.3) << "ramp " << ramp << ": derived " << derived
-                                             << " N/m, lattice " << lattice << " N/m";
+    EXPECT_NEAR(lattice / derived, 1.0, 0.3)
+        << "ramp " << ramp << ": derived " << derived << " N/m, lattice " << lattice << " N/m";
     // gamma is linear in c: the pressure is.
     model.tension.c = 1.6e-4;
     EXPECT_NEAR(equivalent_surface_tension(model, k, cohesion), 2.0 * derived, 1e-12);

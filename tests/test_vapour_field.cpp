@@ -44,8 +44,10 @@ std::unique_ptr<collision::ContactBackend> level_plate() {
 std::unique_ptr<collision::ContactBackend> solid_block() {
   collision::TriangleMesh box;
   const double a = 10 * kRadius, d = 4 * kRadius;
-  for (int k = 0; k < 8; ++k) box.vertices.emplace_back(k & 1 ? a : -a, k & 2 ? a : -a, k & 4 ? 0.0 : -d);
-  const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (int k = 0; k < 8; ++k)
+    box.vertices.emplace_back(k & 1 ? a : -a, k & 2 ? a : -a, k & 4 ? 0.0 : -d);
+  const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
   for (const auto& f : faces) {
     box.triangles.emplace_back(f[0], f[1], f[2]);
     box.triangles.emplace_back(f[0], f[2], f[3]);
@@ -65,7 +67,8 @@ TEST(Reference, PopovTotalMeetsItsExactLimits) {
   // here it stays within 2.3 % of Popov there (1.8 % high at 1 degree, 2.2 % low at 30).
   for (double deg : {1.0, 10.0, 30.0, 45.0, 60.0, 90.0}) {
     const double theta = deg * kPi / 180.0;
-    EXPECT_NEAR(reference::hu_larson_cap_flux(1.0, theta) / reference::popov_cap_flux(1.0, theta), 1.0, 0.025)
+    EXPECT_NEAR(reference::hu_larson_cap_flux(1.0, theta) / reference::popov_cap_flux(1.0, theta),
+                1.0, 0.025)
         << deg;
   }
 }
@@ -82,7 +85,8 @@ TEST(Reference, PopovProfileIsUniformOnAHemisphereAndIntegratesToTheTotal) {
   const int n = 48;
   for (int k = 0; k < n; ++k) {
     const double u = (k + 0.5) * (kPi / 2) / n, r = std::sin(u), dr = std::cos(u) * (kPi / 2) / n;
-    total += reference::popov_local_flux(r, 1.0, theta) * 2 * kPi * r * rs / std::sqrt(rs * rs - r * r) * dr;
+    total += reference::popov_local_flux(r, 1.0, theta) * 2 * kPi * r * rs /
+             std::sqrt(rs * rs - r * r) * dr;
   }
   EXPECT_NEAR(total / reference::popov_cap_flux(1.0, theta), 1.0, 0.01);
 }
@@ -91,25 +95,27 @@ TEST(Reference, StillAirWetBulbBalancesHeatAndLatentHeat) {
   const double ts = reference::still_air_wet_bulb(35.0, 0.5);
   EXPECT_LT(ts, 35.0);
   const double heat = water::air_conductivity(35.0) * (35.0 - ts);
-  const double latent = water::latent_heat(ts) * water::vapour_diffusivity(35.0) *
-                        (water::saturation_concentration(ts) - 0.5 * water::saturation_concentration(35.0));
+  const double latent =
+      water::latent_heat(ts) * water::vapour_diffusivity(35.0) *
+      (water::saturation_concentration(ts) - 0.5 * water::saturation_concentration(35.0));
   EXPECT_NEAR(heat / latent, 1.0, 1e-9);
   // Saturated air: no evaporation, the drop stays at the air temperature.
   EXPECT_NEAR(reference::still_air_wet_bulb(25.0, 1.0), 25.0, 1e-9);
 }
 
 TEST(VapourProperties, PublishedValuesAt25C) {
-  EXPECT_NEAR(water::saturation_pressure(25.0), 3169.0, 3.0);   // Pa (Buck; tables 3169.9)
+  EXPECT_NEAR(water::saturation_pressure(25.0), 3169.0, 3.0);         // Pa (Buck; tables 3169.9)
   EXPECT_NEAR(water::saturation_concentration(25.0), 0.02303, 5e-5);  // kg/m^3
-  EXPECT_NEAR(water::vapour_diffusivity(25.0), 2.50e-5, 0.01e-5);    // m^2/s
-  EXPECT_NEAR(water::latent_heat(25.0), 2.442e6, 0.002e6);          // J/kg (tables 2.442e6)
-  EXPECT_NEAR(water::air_conductivity(26.85), 0.0263, 1e-6);        // W/(m K) at 300 K
+  EXPECT_NEAR(water::vapour_diffusivity(25.0), 2.50e-5, 0.01e-5);     // m^2/s
+  EXPECT_NEAR(water::latent_heat(25.0), 2.442e6, 0.002e6);            // J/kg (tables 2.442e6)
+  EXPECT_NEAR(water::air_conductivity(26.85), 0.0263, 1e-6);          // W/(m K) at 300 K
 }
 
 TEST(VapourField, OuterFluxEqualsInterfaceFluxAndTheWarmStartHolds) {
   const double cell = kRadius / 5;
   VapourGridLayout layout{cell, 1.2, 3 * kRadius, FarField::robin};
-  VapourGrid grid(Vec3::Constant(-1.5 * kRadius), Vec3::Constant(1.5 * kRadius), layout, nullptr, {});
+  VapourGrid grid(Vec3::Constant(-1.5 * kRadius), Vec3::Constant(1.5 * kRadius), layout, nullptr,
+                  {});
   grid.sample_functions(sphere_colour(Vec3::Zero(), kRadius, cell), uniform(20.0), Vec3::Zero());
   std::vector<double> field;
   const GridSolve s = solve_unit(grid, field);
@@ -128,7 +134,8 @@ TEST(VapourField, OuterFluxEqualsInterfaceFluxAndTheWarmStartHolds) {
 double sphere_ratio(int cells_per_radius, double far, FarField ff) {
   const double cell = kRadius / cells_per_radius;
   VapourGridLayout layout{cell, 1.2, far * kRadius, ff};
-  VapourGrid grid(Vec3::Constant(-1.3 * kRadius), Vec3::Constant(1.3 * kRadius), layout, nullptr, {});
+  VapourGrid grid(Vec3::Constant(-1.3 * kRadius), Vec3::Constant(1.3 * kRadius), layout, nullptr,
+                  {});
   grid.sample_functions(sphere_colour(Vec3::Zero(), kRadius, cell), uniform(20.0), Vec3::Zero());
   std::vector<double> field;
   const GridSolve s = solve_unit(grid, field, 1e-9);
@@ -164,8 +171,8 @@ TEST(VapourField, DISABLED_SphereSweep) {
 // the surface, and the links of a ring a cell or two wide depend on how the staircase falls);
 // the cumulative share does not. Returns measured minus Popov's cumulative share per ring.
 // Printed: "vapour profile ...".
-std::vector<double> print_profile(const VapourGrid& grid, const GridSolve& s, double a, double theta,
-                                  const char* shape, int per_radius, int rings) {
+std::vector<double> print_profile(const VapourGrid& grid, const GridSolve& s, double a,
+                                  double theta, const char* shape, int per_radius, int rings) {
   const double rs = a / std::sin(theta);
   std::vector<double> flux(static_cast<std::size_t>(rings) + 1, 0.0), difference;
   for (std::size_t k = 0; k < grid.interfaces().size(); ++k) {
@@ -190,7 +197,8 @@ std::vector<double> print_profile(const VapourGrid& grid, const GridSolve& s, do
     difference.push_back(inside - inside_popov);
     std::cout << "vapour profile shape=" << shape << " theta=" << theta * 180 / kPi
               << " cells_per_radius=" << per_radius << " r_over_a=" << mid
-              << " flux=" << flux[static_cast<std::size_t>(ring)] / area * a << " popov=" << want / area * a
+              << " flux=" << flux[static_cast<std::size_t>(ring)] / area * a
+              << " popov=" << want / area * a
               << " deegan_shape=" << std::pow(1.0 - mid * mid, -reference::deegan_exponent(theta))
               << " inside=" << inside << " inside_popov=" << inside_popov << "\n";
   }
@@ -205,8 +213,9 @@ double cap_ratio(double theta_deg, int cells_per_radius, const collision::Contac
   const double cell = a / cells_per_radius;
   const double top = zc + rs, half = theta > kPi / 2 ? rs : a;
   VapourGridLayout layout{cell, 1.2, 3 * std::max(half, top), FarField::robin};
-  VapourGrid grid(Vec3(-half - 2 * cell, -half - 2 * cell, -2 * cell), Vec3(half + 2 * cell, half + 2 * cell, top + 2 * cell),
-                  layout, solids, GridPlane{2, 0.0});
+  VapourGrid grid(Vec3(-half - 2 * cell, -half - 2 * cell, -2 * cell),
+                  Vec3(half + 2 * cell, half + 2 * cell, top + 2 * cell), layout, solids,
+                  GridPlane{2, 0.0});
   const auto sphere = sphere_colour(Vec3(0, 0, zc), rs, cell);
   auto cap = [&](const Vec3& x) { return x.z() > 0.0 ? sphere(x) : 0.0; };  // above the plate only
   grid.sample_functions(cap, uniform(20.0), Vec3::Zero());
@@ -215,8 +224,8 @@ double cap_ratio(double theta_deg, int cells_per_radius, const collision::Contac
   const double ratio = s.total / reference::popov_cap_flux(a, theta);
   std::cout << "vapour shape=cap-exact solid=" << solid_name << " theta=" << theta_deg
             << " cells_per_radius=" << cells_per_radius << " cells=" << grid.cell_count()
-            << " solid_cells=" << grid.solid_cells() << " ratio=" << ratio << " iterations=" << s.iterations
-            << "\n";
+            << " solid_cells=" << grid.solid_cells() << " ratio=" << ratio
+            << " iterations=" << s.iterations << "\n";
   if (profile) *profile = print_profile(grid, s, a, theta, "cap-exact", cells_per_radius, 5);
   return ratio;
 }
@@ -230,12 +239,14 @@ TEST(VapourField, HemisphereOnAnOpenPlateAndOnAClosedBlockIsHalfASphere) {
 
 TEST(VapourField, CapsOnAPlateFollowPopov) {
   const auto plate = level_plate();
-  for (double deg : {45.0, 120.0}) EXPECT_NEAR(cap_ratio(deg, 8, plate.get(), "open-plate"), 1.0, 0.03) << deg;
+  for (double deg : {45.0, 120.0})
+    EXPECT_NEAR(cap_ratio(deg, 8, plate.get(), "open-plate"), 1.0, 0.03) << deg;
   // Along the radius of a 60 degree cap: the share of the flux inside r / a = 0.2 ... 0.8
   // within 0.02 of Popov's (the last ring's J grows without bound at the contact line).
   std::vector<double> profile;
   cap_ratio(60, 10, plate.get(), "open-plate", &profile);
-  for (std::size_t ring = 0; ring + 1 < profile.size(); ++ring) EXPECT_NEAR(profile[ring], 0.0, 0.02) << ring;
+  for (std::size_t ring = 0; ring + 1 < profile.size(); ++ring)
+    EXPECT_NEAR(profile[ring], 0.0, 0.02) << ring;
 }
 
 TEST(VapourField, DISABLED_CapSweep) {
@@ -243,7 +254,6 @@ TEST(VapourField, DISABLED_CapSweep) {
   for (double deg : {30.0, 60.0, 90.0, 120.0})
     for (int per_radius : {5, 10, 20}) cap_ratio(deg, per_radius, plate.get(), "open-plate");
 }
-
 
 // Particles on the lattice (spacing dx, seeded mass): a ball of radius R in free space, or a cap
 // of angle theta on the plate z = 0 (sites (i, j, k + 1/2) dx, as seeding puts them over a
@@ -311,8 +321,9 @@ double ball_ratio(int per_radius) {
   const double ratio = s.total / reference::sphere_flux(r_eq);
   // Every interface has its particle, the nearest to where the link meets the surface.
   for (const GridInterface& f : grid.interfaces()) EXPECT_GE(f.particle, 0);
-  std::cout << "vapour shape=sphere-particles cells_per_radius=" << per_radius << " particles=" << l.p.size()
-            << " cells=" << grid.cell_count() << " ratio=" << ratio << " iterations=" << s.iterations << "\n";
+  std::cout << "vapour shape=sphere-particles cells_per_radius=" << per_radius
+            << " particles=" << l.p.size() << " cells=" << grid.cell_count() << " ratio=" << ratio
+            << " iterations=" << s.iterations << "\n";
   return ratio;
 }
 
@@ -337,8 +348,9 @@ double particle_cap_ratio(double theta_deg, int per_radius, bool profile) {
   const GridSolve s = solve_unit(grid, field, 1e-9);
   const double a = reference::cap_contact_radius(l.volume(), theta);
   const double ratio = s.total / reference::popov_cap_flux(a, theta);
-  std::cout << "vapour shape=cap-particles theta=" << theta_deg << " cells_per_radius=" << per_radius
-            << " particles=" << l.p.size() << " cells=" << grid.cell_count() << " ratio=" << ratio
+  std::cout << "vapour shape=cap-particles theta=" << theta_deg
+            << " cells_per_radius=" << per_radius << " particles=" << l.p.size()
+            << " cells=" << grid.cell_count() << " ratio=" << ratio
             << " iterations=" << s.iterations << "\n";
   if (profile && theta <= kPi / 2) print_profile(grid, s, a, theta, "cap-particles", per_radius, 5);
   return ratio;

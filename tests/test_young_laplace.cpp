@@ -1,8 +1,8 @@
 // The Young-Laplace reference (tools/young_laplace.h) against its two analytic limits.
-//   Bo -> 0: the spherical cap, h = R (1 - cos t), a = R sin t, V = pi R^3 (2 - 3 cos t + cos^3 t)/3.
-//   Bo -> infinity: a puddle, whose height is 2 l_c sin(t / 2) (the 2-D meniscus: the pressure
-//   rho g h at the base balances the surface's turning through t). The azimuthal curvature of
-//   the rim, sin(phi)/x ~ 1/a against z/l_c^2 ~ 1/l_c, corrects it by a relative O(l_c / a).
+//   Bo -> 0: the spherical cap, h = R (1 - cos t), a = R sin t, V = pi R^3 (2 - 3 cos t + cos^3
+//   t)/3. Bo -> infinity: a puddle, whose height is 2 l_c sin(t / 2) (the 2-D meniscus: the
+//   pressure rho g h at the base balances the surface's turning through t). The azimuthal curvature
+//   of the rim, sin(phi)/x ~ 1/a against z/l_c^2 ~ 1/l_c, corrects it by a relative O(l_c / a).
 #include <gtest/gtest.h>
 
 #include <array>

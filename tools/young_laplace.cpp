@@ -66,8 +66,8 @@ Drop solve(const DropSpec& spec, int steps) {
   require(spec.volume > 0.0 && std::isfinite(spec.volume), "volume", "> 0 (m^3)", spec.volume);
   require(spec.contact_angle_deg > 0.0 && spec.contact_angle_deg < 180.0, "angle",
           "in (0, 180) degrees", spec.contact_angle_deg);
-  require(spec.surface_tension > 0.0 && std::isfinite(spec.surface_tension), "gamma",
-          "> 0 (N/m)", spec.surface_tension);
+  require(spec.surface_tension > 0.0 && std::isfinite(spec.surface_tension), "gamma", "> 0 (N/m)",
+          spec.surface_tension);
   require(spec.density > 0.0 && std::isfinite(spec.density), "rho", "> 0 (kg/m^3)", spec.density);
   require(spec.gravity >= 0.0 && std::isfinite(spec.gravity), "g", ">= 0 (m/s^2)", spec.gravity);
   require(steps >= 10, "steps", ">= 10", steps);

@@ -20,11 +20,11 @@
 namespace droplet::young_laplace {
 
 struct DropSpec {
-  double volume = 0.0;             // m^3, > 0
-  double contact_angle_deg = 90.0; // (0, 180)
-  double surface_tension = 0.072;  // N/m, > 0
-  double density = 1000.0;         // kg/m^3, > 0
-  double gravity = 9.81;           // m/s^2, the component normal to the plate, >= 0
+  double volume = 0.0;              // m^3, > 0
+  double contact_angle_deg = 90.0;  // (0, 180)
+  double surface_tension = 0.072;   // N/m, > 0
+  double density = 1000.0;          // kg/m^3, > 0
+  double gravity = 9.81;            // m/s^2, the component normal to the plate, >= 0
 };
 
 struct ProfilePoint {
