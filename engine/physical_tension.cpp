@@ -10,6 +10,14 @@ namespace droplet {
 
 namespace {
 constexpr double kSurfaceFraction = 0.2;
+// A particle has a free side when the smallest eigenvalue of its kernel moment matrix
+// M_i = V sum_j (x_j - x_i) (x_j - x_i)^T |W'(r_ij)| / r_ij (1 for a full neighbourhood, the
+// matrix Marrone et al. 2010 detect free surfaces with) is below this. Half a kernel (a flat
+// face) gives about 1/2. Measured on the free drop of R = 13 dx as it relaxes (4 and 8 ms): the
+// outer layer 0.25-0.47, every particle below it 0.72-1.03; on lattice balls jittered by up to
+// 0.25 dx no interior particle goes below 0.6 (tests/test_physical_tension.cpp), while up to
+// 2/3 of them cross the |g| threshold alone.
+constexpr double kFreeSideEigenvalue = 0.6;
 }  // namespace
 
 PhysicalTension::PhysicalTension(const CubicSplineKernel& kernel, const WallBoundary& wall,
@@ -70,11 +78,14 @@ void PhysicalTension::compute(double surface_tension, std::span<const double> co
     const auto i = static_cast<std::size_t>(ii);
     const Vec3 xi = p.position[i];
     Vec3 g = Vec3::Zero();
+    Eigen::Matrix3d moment = Eigen::Matrix3d::Zero();
     auto add = [&](const Vec3& xj) {
       const Vec3 d = xi - xj;
       const double r = d.norm();
       if (r <= 0.0 || r >= support) return;
-      g += (V * kernel_.derivative(r) / r) * d;
+      const double slope = V * kernel_.derivative(r) / r;  // < 0
+      g += slope * d;
+      moment.noalias() -= slope * d * d.transpose();
     };
     for (std::uint32_t j : nl.of(i)) {
       add(p.position[j]);
@@ -83,7 +94,16 @@ void PhysicalTension::compute(double surface_tension, std::span<const double> co
     if (mirrored(i, i)) add(image(i));
     gradient_[i] = g;
     const double length = g.norm();
-    normal_[i] = length > g_min_ ? Vec3(-g / length) : Vec3::Zero();
+    // Surface: a strong gradient and a free side. |g| alone is not enough: in a disordered
+    // interior it reaches the threshold (a free drop of R = 13 dx broke up from the false
+    // surface particles inside it, docs/validation.md).
+    bool surface = length > g_min_;
+    if (surface) {
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+      eig.computeDirect(moment, Eigen::EigenvaluesOnly);
+      surface = eig.eigenvalues()[0] < kFreeSideEigenvalue;
+    }
+    normal_[i] = surface ? Vec3(-g / length) : Vec3::Zero();
   }
 
   // 2. Curvature of the surface particles: trace of the least-squares tangential gradient of n,
@@ -157,10 +177,15 @@ void PhysicalTension::compute(double surface_tension, std::span<const double> co
     Vec3 force = (gamma * kappa * V / norm) * g;
     const double dw = p.wall_distance[i];
     const int s = p.wall_surface[i];
-    if (s >= 0 && dw < support && normal_[i].squaredNorm() > 0.0 &&
+    // The line band takes every particle of strong gradient, free side or not: with the free
+    // side asked too, the lattice caps' line force fell from 0.62-0.97 to 0.47-0.73 of
+    // 2 pi a gamma cos(theta_e) (docs/validation.md).
+    const double g_length = g.norm();
+    if (s >= 0 && dw < support && g_length > g_min_ &&
         static_cast<std::size_t>(s) < contact_cos.size()) {
       const Vec3 nw = p.wall_normal[i];
-      const Vec3 along = normal_[i] - normal_[i].dot(nw) * nw;
+      const Vec3 outward = -g / g_length;
+      const Vec3 along = outward - outward.dot(nw) * nw;
       const double length = along.norm();
       if (length > 1e-6) {
         const double cos_e = contact_cos[static_cast<std::size_t>(s)];

@@ -9,7 +9,9 @@
 //
 //   g_i     = V sum_j grad_i W_ij - f_w G(d_i) n_w,i              colour gradient, into the liquid
 //   n_i     = -g_i / |g_i|                                          outward unit normal
-//   surface = |g_i| > g_min
+//   surface = |g_i| > g_min  and  lambda_min(M_i) < 0.6          a strong gradient, a free side
+//             M_i = V sum_j (x_j - x_i)(x_j - x_i)^T |W'(r_ij)| / r_ij   (1 in a full
+//             neighbourhood)
 //   kappa_i = sum_j w_ij t_ij . A_i^-1 (n_j - n_i),  t_ij = P_i (x_j - x_i),  P_i = 1 - n_i n_i
 //             A_i = sum_j w_ij t_ij t_ij^T + n_i n_i^T,  w_ij = W_ij,  j surface neighbours
 //             (the trace of the least-squares tangential gradient of n: 2 / R on a sphere)

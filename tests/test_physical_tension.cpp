@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <vector>
 
@@ -72,6 +73,61 @@ Cloud lattice_cap(double radius, double zc) {
   return c;
 }
 
+// Lattice sites within radius (dx) of the origin, each moved by up to +-jitter (dx) per
+// coordinate (a fixed hash of the site, the same on every platform).
+Cloud jittered_ball(double radius, double jitter) {
+  Cloud c;
+  const int m = static_cast<int>(radius);
+  std::uint64_t state = 0x9E3779B97F4A7C15ull;
+  auto uniform = [&state]() {  // splitmix64, in [-1, 1)
+    state += 0x9E3779B97F4A7C15ull;
+    std::uint64_t z = state;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return 2.0 * static_cast<double>(z >> 11) / 9007199254740992.0 - 1.0;
+  };
+  for (int z = -m; z <= m; ++z)
+    for (int y = -m; y <= m; ++y)
+      for (int x = -m; x <= m; ++x)
+        if (Vec3(x, y, z).norm() <= radius) {
+          const Vec3 shift(uniform(), uniform(), uniform());
+          c.p.add(kDx * (Vec3(x, y, z) + jitter * shift), Vec3::Zero(), 20.0, kMass);
+        }
+  c.connect();
+  return c;
+}
+
+// A disordered interior is no surface: on lattice balls jittered by up to 0.25 dx no particle
+// more than 3 dx deep is taken for surface (it would get a curvature force: the free drop of
+// R = 13 dx broke up that way), every particle of the outer shell is, and the jitter is strong
+// enough that the colour gradient's threshold alone takes a good part of the interior.
+TEST(PhysicalTension, JitteredInteriorHasNoSurface) {
+  for (double jitter : {0.1, 0.25}) {
+    Forms s;
+    const double radius = 9.0;
+    Cloud c = jittered_ball(radius, jitter);
+    s.tension.compute(kGamma, {}, c.nl, c.p);
+    int deep = 0, deep_surface = 0, deep_strong = 0, outer = 0, outer_surface = 0;
+    for (std::size_t i = 0; i < c.p.size(); ++i) {
+      const double r = c.p.position[i].norm() / kDx;
+      const bool surface = s.tension.normal()[i].squaredNorm() > 0.0;
+      if (r < radius - 3.0) {
+        ++deep;
+        deep_surface += surface;
+        deep_strong += s.tension.colour_gradient()[i].norm() > s.tension.surface_threshold();
+      }
+      if (r > radius - 0.5 + jitter) ++outer, outer_surface += surface;
+    }
+    EXPECT_EQ(deep_surface, 0) << "jitter " << jitter;
+    EXPECT_EQ(outer_surface, outer) << "jitter " << jitter;
+    EXPECT_GT(outer, 0);
+    if (jitter >= 0.25) {
+      EXPECT_GT(deep_strong, deep / 4) << "the jitter does not test anything";
+    }
+  }
+}
+
 // The delta normalisation D: dx times the sum of |g| over the layers of a flat lattice face,
 // so the area each particle of a column through a flat slab stands for sums to dx^2 per face;
 // the faces are flat, so no particle feels a force; only the outermost layers are surface.
@@ -110,8 +166,8 @@ TEST(PhysicalTension, FlatLatticeFaceCarriesItsAreaAndNoForce) {
 
 // Young-Laplace in the coefficients: on a seeded ball the surface force pushes inward with
 // 2 gamma / R per unit area, within the 10 % the free drop's pressure is held to (issue 14), at
-// R/dx = 6, 9, 13. R from the particles' volume, N dx^3 = 4/3 pi R^3. Measured 0.935, 0.992,
-// 1.023 (docs/validation.md). The force is linear in gamma and sums to zero over the ball.
+// R/dx = 6, 9, 13. R from the particles' volume, N dx^3 = 4/3 pi R^3. Measured 0.904, 0.958,
+// 1.015 (docs/validation.md). The force is linear in gamma and sums to zero over the ball.
 TEST(PhysicalTension, BallIsPressedWithLaplacesPressureAtThreeSpacings) {
   for (double radius : {6.0, 9.0, 13.0}) {
     Forms s;
@@ -182,7 +238,7 @@ namespace {
 
 // A free drop (no gravity, no solid) of R = 6 dx, from the lattice sphere at rest: after
 // 0.015 s of settling (its mode-2 period is 8 ms) its interior (r < R/2) holds Laplace's
-// 2 gamma / R over the ambient 0 within 10 % (issue 14; measured 1.050 at this spacing,
+// 2 gamma / R over the ambient 0 within 10 % (issue 14; measured 1.095 at this spacing,
 // docs/validation.md, where the script scripts/validate-physical-laplace.sh remakes R/dx = 6, 9,
 // 13), and it is at rest: kinetic energy below 0.5 % of m g R, g = 9.81 m/s^2 as the scale.
 TEST(PhysicalTension, FreeDropHoldsLaplacesPressureAndComesToRest) {
