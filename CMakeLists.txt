@@ -19,6 +19,7 @@ find_package(yaml-cpp REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(nlohmann_json 3.10 REQUIRED CONFIG)
 find_package(OpenMP REQUIRED)
+find_package(ZLIB REQUIRED)  # binary frames: VTK XML's zlib-compressed appended data
 # Bullet in double precision, to match our doubles. Debian's BulletConfig.cmake (plain
 # find_package) describes the float build; the float64 build is only described by pkg-config,
 # which also adds -DBT_USE_DOUBLE_PRECISION. Mixing the two links and crashes at run time.

@@ -1,15 +1,21 @@
 // Reading back what a run wrote (cli/output.cpp): the particle frames frames/frame_NNNNN.vtp and
-// the series droplet.pvd, plus the number formatting every text file of the output folder uses.
+// the series droplet.pvd, plus the number formatting every text file of the output folder uses,
+// and the list of the arrays a frame holds (for_each_frame_field).
 //
 // The parser reads our own files only: the VTK XML PolyData layout write_particles_vtp writes
-// (one Piece, ascii DataArrays, attributes in double quotes), not VTK XML in general. Numbers are
-// read with std::from_chars, so a frame read back gives the doubles that were written, bit for bit.
+// (one Piece, attributes in double quotes), not VTK XML in general. It reads both forms: ascii
+// DataArrays (numbers read with std::from_chars, so the doubles that were written, bit for bit)
+// and binary ones, appended raw and compressed by zlib as VTK's vtkZLibDataCompressor does
+// (header_type UInt64 or UInt32, little-endian), in Float32 or Float64.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "engine/particles.h"
@@ -33,13 +39,86 @@ std::string format_number_or_nan(double value);
 // unambiguous; read_frame maps it back to +infinity.
 constexpr double kFarFromWalls = -1.0;
 
-// The particles of one frame. Filled from the file: position, velocity, density, pressure,
-// temperature, neighbour_count, wall_neighbours, wall_distance (kFarFromWalls back to +inf),
-// wall_normal, wall_surface, in_contact, tension, drop_label, id; every other field as
-// Particles::add leaves it (acceleration 0, a probe cache to be looked up afresh), mass 0 (a
-// frame does not hold it), and next_id one past the largest id. Throws FrameError "<path>: ..."
-// naming what is missing or wrong. A FIFO, device or a file over 16 GiB is refused without
-// reading it.
+// One array of a frame file.
+struct FrameField {
+  const char* name;
+  bool coordinates = false;       // the frame's <Points> (position), not a <PointData> array
+  bool far_as_minus_one = false;  // +infinity in memory is kFarFromWalls in the file
+};
+
+// Every array a frame holds, in the file's order, with the Particles array it is: the one list
+// that the frame writers (ascii and binary, cli/output.cpp), read_frame below and droplet
+// export (cli/export.h) go through, so a field added here is written, read and exported.
+// P is Particles or const Particles; f(const FrameField&, array) gets a std::vector of double,
+// Vec3, int, std::uint8_t or std::uint32_t (FrameValue below). Fields a frame does not hold:
+// acceleration, mass, line_friction and the probe cache (read_frame says what they become).
+template <class P, class F>
+void for_each_frame_field(P& p, F&& f) {
+  f(FrameField{"temperature"}, p.temperature);
+  f(FrameField{"velocity"}, p.velocity);
+  f(FrameField{"density"}, p.density);
+  f(FrameField{"pressure"}, p.pressure);
+  f(FrameField{"neighbour_count"}, p.neighbour_count);
+  f(FrameField{"wall_neighbours"}, p.wall_neighbours);
+  f(FrameField{"wall_distance", false, true}, p.wall_distance);
+  f(FrameField{"wall_normal"}, p.wall_normal);
+  f(FrameField{"wall_surface"}, p.wall_surface);
+  f(FrameField{"in_contact"}, p.in_contact);
+  f(FrameField{"tension"}, p.tension);
+  f(FrameField{"drop_label"}, p.drop_label);
+  f(FrameField{"id"}, p.id);
+  f(FrameField{"position", true}, p.position);
+}
+
+// How an element of a frame array is stored: its scalar type, VTK type name and components.
+template <class T>
+struct FrameValue;
+template <>
+struct FrameValue<double> {
+  using Scalar = double;
+  static constexpr int components = 1;
+  static constexpr const char* vtk_type = "Float64";  // Float32 in single-precision binary frames
+};
+template <>
+struct FrameValue<Vec3> {
+  using Scalar = double;
+  static constexpr int components = 3;
+  static constexpr const char* vtk_type = "Float64";
+};
+template <>
+struct FrameValue<int> {
+  static_assert(sizeof(int) == 4);
+  using Scalar = std::int32_t;
+  static constexpr int components = 1;
+  static constexpr const char* vtk_type = "Int32";
+};
+template <>
+struct FrameValue<std::uint8_t> {
+  using Scalar = std::uint8_t;
+  static constexpr int components = 1;
+  static constexpr const char* vtk_type = "UInt8";
+};
+template <>
+struct FrameValue<std::uint32_t> {
+  using Scalar = std::uint32_t;
+  static constexpr int components = 1;
+  static constexpr const char* vtk_type = "UInt32";
+};
+
+// Component k of one element as a frame holds it: wall_distance's +infinity as kFarFromWalls.
+inline double frame_component(const FrameField&, const Vec3& v, int k) { return v[k]; }
+inline double frame_component(const FrameField& field, double v, int) {
+  return field.far_as_minus_one && v == std::numeric_limits<double>::infinity() ? kFarFromWalls : v;
+}
+template <class T>
+requires std::is_integral_v<T> T frame_component(const FrameField&, T v, int) { return v; }
+
+// The particles of one frame. Filled from the file: every array of for_each_frame_field
+// (wall_distance's kFarFromWalls back to +inf; a Float32 array widened to the doubles it holds);
+// every other field as Particles::add leaves it (acceleration 0, a probe cache to be looked up
+// afresh), mass 0 (a frame does not hold it), and next_id one past the largest id. Throws
+// FrameError "<path>: ..." naming what is missing or wrong. A FIFO, device or a file over 16 GiB
+// is refused without reading it.
 Particles read_frame(const std::filesystem::path& path);
 // The same from the file's text; `path` only names it in messages (fuzz/fuzz_frame.cpp).
 Particles parse_frame(std::string_view text, const std::filesystem::path& path);

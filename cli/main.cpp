@@ -11,6 +11,7 @@
 #include "cli/bench.h"
 #include "cli/calibrate.h"
 #include "cli/checkpoint.h"
+#include "cli/export.h"
 #include "cli/inspect.h"
 #include "cli/measure.h"
 #include "cli/output_folder.h"
@@ -81,7 +82,8 @@ void print_done(const droplet::RunResult& r, const std::string& output_dir,
             << "  droplet.pvd          open in ParaView (particles over time + surfaces)\n"
             << "  frames/frame_*.vtp   particles: temperature, velocity, density, pressure,\n"
             << "                       neighbour_count, wall_* (distance -1: none near),\n"
-            << "                       in_contact, tension, drop_label, id\n"
+            << "                       in_contact, tension, drop_label, id (for other tools:\n"
+            << "                       droplet export " << output_dir << " --format ply|vtk|csv)\n"
             << "  surfaces.vtp         the solid surfaces\n"
             << "  series.csv           one row per frame (measure again: droplet measure "
             << output_dir << ")\n"
@@ -181,6 +183,19 @@ int measure_command(const std::string& dir) {
     droplet::measure_output(dir, std::cout);
     return 0;
   } catch (const std::exception& e) {  // SceneError, FrameError, I/O: the message names the path
+    std::cerr << "error: " << e.what() << "\n";
+    return kBadInput;
+  }
+}
+
+int export_command(const std::string& dir, const std::string& format, const std::string& dest) {
+  try {
+    droplet::export_frames(dir, droplet::export_format(format), dest, std::cout);
+    return 0;
+  } catch (const droplet::OutputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kWriteFailed;
+  } catch (const std::exception& e) {  // FrameError: the message names the path
     std::cerr << "error: " << e.what() << "\n";
     return kBadInput;
   }
@@ -296,6 +311,22 @@ int main(int argc, char** argv) {
       ->add_option("outdir", measure_dir, "Output folder of a run (holds droplet.pvd, scene.yaml)")
       ->required();
 
+  std::string export_dir, export_format_name, export_dest;
+  CLI::App* export_app = app.add_subcommand(
+      "export",
+      "Write a run's frames as PLY, legacy VTK or CSV files, for tools that do not read .vtp "
+      "(splashsurf reads .ply and .vtk)");
+  export_app->add_option("outdir", export_dir, "Output folder of a run (holds droplet.pvd)")
+      ->required();
+  export_app
+      ->add_option(
+          "--format", export_format_name,
+          "ply (binary, float x y z and every field), vtk (legacy, binary, doubles) or csv")
+      ->required()
+      ->check(CLI::IsMember({"ply", "vtk", "csv"}));
+  export_app->add_option("-o,--output", export_dest,
+                         "Folder for the files (default: OUTDIR/export/FORMAT)");
+
   std::string calibrate_scene;
   std::vector<std::string> calibrate_sets;
   double contact_angle = 0.0;
@@ -341,6 +372,7 @@ int main(int argc, char** argv) {
     return droplet::inspect_command(inspect_file, inspect_units, inspect_up_axis, std::cout,
                                     std::cerr);
   if (*measure) return measure_command(measure_dir);
+  if (*export_app) return export_command(export_dir, export_format_name, export_dest);
   if (*resume) return resume_command(resume_dir, resume_sets, resume_quiet, resume_max_particles);
   if (const auto code = render_commands.dispatch()) return *code;
   if (*calibrate_app) {

@@ -1,9 +1,14 @@
 #include "cli/output.h"
 
+#include <zlib.h>
+
 #include <algorithm>
+#include <bit>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -32,13 +37,143 @@ std::string integer(T value) {
   return std::string(buffer, result.ptr);
 }
 
-template <typename T, typename F>
-void data_array(std::ostream& out, const char* type, const char* name, int components,
-                const std::vector<T>& values, F&& write_one) {
-  out << "<DataArray type=\"" << type << "\" Name=\"" << name << "\" NumberOfComponents=\""
-      << components << "\" format=\"ascii\">\n";
-  for (const T& v : values) write_one(v);
-  out << "\n</DataArray>\n";
+// The bytes of a binary frame are the host's, which is little-endian on every machine droplet
+// builds for (x86-64, aarch64); the file says byte_order="LittleEndian".
+static_assert(std::endian::native == std::endian::little,
+              "binary frames assume a little-endian host");
+
+// The element type of a Particles array (double, Vec3, int, std::uint8_t, std::uint32_t).
+template <class Array>
+using Element = typename std::remove_cvref_t<Array>::value_type;
+
+// An ascii frame: every array of for_each_frame_field as text, floating point with the shortest
+// round-trip text, integers as integers.
+void write_ascii_frame(std::ostream& out, const Particles& p) {
+  const std::size_t n = p.size();
+  out << "<?xml version=\"1.0\"?>\n"
+         "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n"
+      << "<Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n
+      << "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
+      << "<PointData Scalars=\"temperature\" Vectors=\"velocity\">\n";
+  bool points = false;
+  for_each_frame_field(p, [&](const FrameField& field, const auto& values) {
+    using V = FrameValue<Element<decltype(values)>>;
+    if (field.coordinates && !points) out << "</PointData>\n<Points>\n";
+    points = points || field.coordinates;
+    out << "<DataArray type=\"" << V::vtk_type << "\" Name=\"" << field.name
+        << "\" NumberOfComponents=\"" << V::components << "\" format=\"ascii\">\n";
+    for (const auto& element : values) {
+      for (int k = 0; k < V::components; ++k) {
+        const auto v = frame_component(field, element, k);
+        if constexpr (std::is_same_v<typename V::Scalar, double>)
+          out << number(v) << ' ';
+        else
+          out << integer(+v) << ' ';  // + : a uint8_t as a number
+      }
+    }
+    out << "\n</DataArray>\n";
+  });
+  out << "</Points>\n<Verts>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) out << i << ' ';
+  out << "\n</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+  for (std::size_t i = 0; i < n; ++i) out << i + 1 << ' ';
+  out << "\n</DataArray>\n</Verts>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+}
+
+// Binary frames: the layout VTK's vtkZLibDataCompressor reads (header_type UInt64). Each array
+// is a header of [blocks, block size, size of a partial last block (0: the last is full),
+// compressed size of each block], then the blocks, each compressed by zlib on its own.
+constexpr std::size_t kBlockBytes = std::size_t(1) << 15;  // VTK's own block size
+
+void append_compressed(const std::filesystem::path& path, const char* name, std::string_view raw,
+                       std::string& data) {
+  const std::size_t blocks = (raw.size() + kBlockBytes - 1) / kBlockBytes;
+  std::vector<std::uint64_t> header = {blocks, kBlockBytes, raw.size() % kBlockBytes};
+  std::string compressed;
+  std::vector<Bytef> buffer(compressBound(kBlockBytes));
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const std::string_view block = raw.substr(b * kBlockBytes, kBlockBytes);
+    uLongf size = static_cast<uLongf>(buffer.size());
+    const int status = compress2(buffer.data(), &size, reinterpret_cast<const Bytef*>(block.data()),
+                                 static_cast<uLong>(block.size()), Z_DEFAULT_COMPRESSION);
+    if (status != Z_OK)
+      throw OutputError(path.string() + ": zlib could not compress the array '" + name + "' (" +
+                        zError(status) + ")");
+    header.push_back(size);
+    compressed.append(reinterpret_cast<const char*>(buffer.data()), size);
+  }
+  data.append(reinterpret_cast<const char*>(header.data()), header.size() * sizeof(std::uint64_t));
+  data += compressed;
+}
+
+// The little-endian bytes of one array: floating point as float (`single`) or double,
+// integers as their own type.
+template <class T>
+std::string raw_bytes(const FrameField& field, const std::vector<T>& values, bool single) {
+  using V = FrameValue<T>;
+  std::string raw;
+  auto put = [&raw](auto v) {
+    char bytes[sizeof v];
+    std::memcpy(bytes, &v, sizeof v);
+    raw.append(bytes, sizeof v);
+  };
+  raw.reserve(values.size() * V::components * 8);
+  for (const T& element : values) {
+    for (int k = 0; k < V::components; ++k) {
+      const auto v = frame_component(field, element, k);
+      if constexpr (std::is_same_v<typename V::Scalar, double>) {
+        if (single)
+          put(static_cast<float>(v));  // rounded to nearest
+        else
+          put(v);
+      } else {
+        put(v);
+      }
+    }
+  }
+  return raw;
+}
+
+void write_binary_frame(const std::filesystem::path& path, std::ostream& out, const Particles& p,
+                        bool single) {
+  const std::size_t n = p.size();
+  std::string data, point_data, points, verts;
+  auto add = [&](std::string& xml, const char* type, const char* name, int components,
+                 std::string_view raw) {
+    xml += "<DataArray type=\"" + std::string(type) + "\" Name=\"" + name +
+           "\" NumberOfComponents=\"" + std::to_string(components) +
+           "\" format=\"appended\" offset=\"" + std::to_string(data.size()) + "\"/>\n";
+    append_compressed(path, name, raw, data);
+  };
+  for_each_frame_field(p, [&](const FrameField& field, const auto& values) {
+    using V = FrameValue<Element<decltype(values)>>;
+    constexpr bool floating = std::is_same_v<typename V::Scalar, double>;
+    add(field.coordinates ? points : point_data, floating && single ? "Float32" : V::vtk_type,
+        field.name, V::components, raw_bytes(field, values, single));
+  });
+  std::vector<std::int64_t> connectivity(n), offsets(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    connectivity[i] = static_cast<std::int64_t>(i);
+    offsets[i] = static_cast<std::int64_t>(i + 1);
+  }
+  auto bytes_of = [](const std::vector<std::int64_t>& v) {
+    return std::string_view(reinterpret_cast<const char*>(v.data()),
+                            v.size() * sizeof(std::int64_t));
+  };
+  add(verts, "Int64", "connectivity", 1, bytes_of(connectivity));
+  add(verts, "Int64", "offsets", 1, bytes_of(offsets));
+  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" "
+         "byte_order=\"LittleEndian\" header_type=\"UInt64\" "
+         "compressor=\"vtkZLibDataCompressor\">\n"
+         "<PolyData>\n"
+      << "<Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n
+      << "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
+      << "<PointData Scalars=\"temperature\" Vectors=\"velocity\">\n"
+      << point_data << "</PointData>\n<Points>\n"
+      << points << "</Points>\n<Verts>\n"
+      << verts << "</Verts>\n</Piece>\n</PolyData>\n<AppendedData encoding=\"raw\">\n_";
+  out.write(data.data(), static_cast<std::streamsize>(data.size()));
+  out << "\n</AppendedData>\n</VTKFile>\n";
 }
 
 }  // namespace
@@ -203,50 +338,20 @@ FrameSummary summarize(const Simulation& sim) {
   return s;
 }
 
-// Every field droplet measure needs (engine/measure.h) is written, so that a frame read back
-// (cli/frame_io.h) measures exactly as the run did: position, velocity, neighbour_count,
-// wall_neighbours, wall_distance, wall_normal, in_contact, drop_label; besides those, the
-// fields a user looks at in ParaView. Floating point with the shortest round-trip text,
-// integers as integers. wall_distance is kFarFromWalls (-1) where no surface is within reach
-// (+infinity in memory; every value in a frame is finite); wall_surface is -1 there too, and
-// wall_normal is that of the last surface found.
-void write_particles_vtp(const std::filesystem::path& path, const Particles& p) {
+// Every field droplet measure needs (engine/measure.h) is written (for_each_frame_field), so
+// that a frame read back (cli/frame_io.h) measures as the run did, exactly from ascii and float64
+// frames: position, velocity, neighbour_count, wall_neighbours, wall_distance, wall_normal,
+// in_contact, drop_label; besides those, the fields a user looks at in ParaView. wall_distance
+// is kFarFromWalls (-1) where no surface is within reach (+infinity in memory; every value in a
+// frame is finite); wall_surface is -1 there too, and wall_normal is that of the last surface
+// found.
+void write_particles_vtp(const std::filesystem::path& path, const Particles& p,
+                         const scenes::OutputSpec& how) {
   AtomicFile file(path);
-  std::ostream& out = file.stream();
-  const std::size_t n = p.size();
-  out << "<?xml version=\"1.0\"?>\n"
-         "<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n"
-      << "<Piece NumberOfPoints=\"" << n << "\" NumberOfVerts=\"" << n
-      << "\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
-      << "<PointData Scalars=\"temperature\" Vectors=\"velocity\">\n";
-  auto scalar = [&](double v) { out << number(v) << ' '; };
-  auto whole = [&](auto v) { out << integer(+v) << ' '; };  // + : a uint8_t as a number
-  auto vector = [&](const Vec3& v) {
-    out << number(v.x()) << ' ' << number(v.y()) << ' ' << number(v.z()) << ' ';
-  };
-  auto distance = [&](double d) {
-    scalar(d == std::numeric_limits<double>::infinity() ? kFarFromWalls : d);
-  };
-  data_array(out, "Float64", "temperature", 1, p.temperature, scalar);
-  data_array(out, "Float64", "velocity", 3, p.velocity, vector);
-  data_array(out, "Float64", "density", 1, p.density, scalar);
-  data_array(out, "Float64", "pressure", 1, p.pressure, scalar);
-  data_array(out, "Int32", "neighbour_count", 1, p.neighbour_count, whole);
-  data_array(out, "Float64", "wall_neighbours", 1, p.wall_neighbours, scalar);
-  data_array(out, "Float64", "wall_distance", 1, p.wall_distance, distance);
-  data_array(out, "Float64", "wall_normal", 3, p.wall_normal, vector);
-  data_array(out, "Int32", "wall_surface", 1, p.wall_surface, whole);
-  data_array(out, "UInt8", "in_contact", 1, p.in_contact, whole);
-  data_array(out, "Float64", "tension", 3, p.tension, vector);
-  data_array(out, "Int32", "drop_label", 1, p.drop_label, whole);
-  data_array(out, "UInt32", "id", 1, p.id, whole);
-  out << "</PointData>\n<Points>\n";
-  data_array(out, "Float64", "position", 3, p.position, vector);
-  out << "</Points>\n<Verts>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n; ++i) out << i << ' ';
-  out << "\n</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
-  for (std::size_t i = 0; i < n; ++i) out << i + 1 << ' ';
-  out << "\n</DataArray>\n</Verts>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+  if (how.frames == scenes::FrameFormat::ascii)
+    write_ascii_frame(file.stream(), p);
+  else
+    write_binary_frame(path, file.stream(), p, how.precision == scenes::FramePrecision::float32);
   file.commit();
 }
 
@@ -287,7 +392,7 @@ void write_surfaces_vtp(const std::filesystem::path& path,
 
 RunOutput::RunOutput(std::filesystem::path dir, const scenes::Scene& scene,
                      const std::vector<collision::TriangleMesh>& surfaces, bool overwrite)
-    : dir_(std::move(dir)) {
+    : dir_(std::move(dir)), how_(scene.output) {
   check_output_folder(dir_, overwrite);
   clear_earlier_run(dir_);  // only with overwrite: else there is nothing to clear
   std::error_code error;
@@ -299,8 +404,8 @@ RunOutput::RunOutput(std::filesystem::path dir, const scenes::Scene& scene,
   write_file_atomically(dir_ / "series.csv", state_.series);
 }
 
-RunOutput::RunOutput(std::filesystem::path dir, OutputState state)
-    : dir_(std::move(dir)), state_(std::move(state)) {
+RunOutput::RunOutput(std::filesystem::path dir, OutputState state, const scenes::OutputSpec& how)
+    : dir_(std::move(dir)), state_(std::move(state)), how_(how) {
   // Frames after the checkpoint (written before a kill, or the last frame of a finished run)
   // are written again by the resumed run; none may stay listed or lie about.
   std::error_code error;
@@ -319,7 +424,7 @@ void RunOutput::write_frame(const Simulation& sim) {
   char name[32];
   std::snprintf(name, sizeof name, "frame_%05d.vtp", frames());
   const std::string relative = std::string("frames/") + name;
-  write_particles_vtp(dir_ / relative, sim.particles());
+  write_particles_vtp(dir_ / relative, sim.particles(), how_);
   state_.frame_files.emplace_back(sim.time(), relative);
   // Frame, then series, then index, each replaced whole: after a kill at any point the index
   // lists only frames that are complete, and a run stopped early still opens in ParaView.

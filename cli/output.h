@@ -1,5 +1,6 @@
 // What a run leaves in its output folder:
-//   frames/frame_NNNNN.vtp  particles with their fields (VTK PolyData, one file per frame)
+//   frames/frame_NNNNN.vtp  particles with their fields (VTK PolyData, one file per frame;
+//                           binary or ascii: scene key output.frames)
 //   droplet.pvd             the frame series with times, for ParaView
 //   surfaces.vtp            the solid surfaces
 //   series.csv              one row per frame: frame_columns() then drop_columns()
@@ -84,7 +85,13 @@ std::string series_row(const FrameSummary& s);
 // next `<!-- /columns -->` made anew from the columns above; std::invalid_argument without them.
 std::string with_column_table(const std::string& doc);
 
-void write_particles_vtp(const std::filesystem::path& path, const Particles& p);
+// One particle frame, every array of for_each_frame_field (cli/frame_io.h), as `how` says:
+// output.frames binary (appended raw, each array zlib-compressed in blocks of 32 KiB as VTK's
+// vtkZLibDataCompressor reads it; floating point as Float32 or, with output.precision float64,
+// Float64) or ascii (shortest round-trip text: the doubles exactly). Either form reads back
+// with read_frame and opens in ParaView; the same particles give the same bytes.
+void write_particles_vtp(const std::filesystem::path& path, const Particles& p,
+                         const scenes::OutputSpec& how);
 void write_surfaces_vtp(const std::filesystem::path& path,
                         const std::vector<collision::TriangleMesh>& surfaces);
 
@@ -103,8 +110,9 @@ class RunOutput {
   // all of it first (cli/output_folder.h); then scene.yaml, surfaces.vtp, series.csv's header.
   RunOutput(std::filesystem::path dir, const scenes::Scene& scene,
             const std::vector<collision::TriangleMesh>& surfaces, bool overwrite = false);
-  // A resumed run: series.csv and droplet.pvd as in `state`; frames it does not list are removed.
-  RunOutput(std::filesystem::path dir, OutputState state);
+  // A resumed run: series.csv and droplet.pvd as in `state`; frames it does not list are removed;
+  // frames from here on are written as `how` (the scene's output section) says.
+  RunOutput(std::filesystem::path dir, OutputState state, const scenes::OutputSpec& how);
   void write_frame(const Simulation& sim);
   const std::filesystem::path& dir() const { return dir_; }
   int frames() const { return static_cast<int>(state_.frame_files.size()); }
@@ -115,6 +123,7 @@ class RunOutput {
 
   std::filesystem::path dir_;
   OutputState state_;
+  scenes::OutputSpec how_;  // how the frames are written
 };
 
 }  // namespace droplet

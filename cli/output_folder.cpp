@@ -12,7 +12,9 @@ const std::vector<std::string>& output_entries() {
   static const std::vector<std::string> names = {
       "droplet.pvd", "series.csv", "scene.yaml", "surfaces.vtp", "checkpoint.bin", "frames",
       // droplet measure and droplet render / run --images:
-      "measures.csv", "images", "surfaces", "povray", "plots", "movie.mp4", "movie.log"};
+      "measures.csv", "images", "surfaces", "povray", "plots", "movie.mp4", "movie.log",
+      // droplet export:
+      "export"};
   return names;
 }
 

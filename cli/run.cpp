@@ -393,7 +393,7 @@ RunResult resume_run(const std::vector<scenes::Override>& overrides, const RunOp
   log << "resuming from " << file.string() << ": t = " << sim.time() << " s, step " << sim.steps()
       << ", " << checkpoint.output.frame_files.size() << " frames written\n";
 
-  RunOutput output(dir, checkpoint.output);
+  RunOutput output(dir, checkpoint.output, scene.output);
   write_file_atomically(scene_file, scenes::to_yaml(scene));  // the time.end it now runs to
   RunLoop loop(scene, built, output, checkpoint.loop, options, log);
   loop.write_checkpoint_now();  // with the new scene.yaml, so that the two agree again

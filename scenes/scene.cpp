@@ -844,6 +844,24 @@ constexpr std::array<const char*, 2> kUpAxisNames{"y", "z"};
 constexpr std::array<const char*, 4> kLengthUnitNames{"m", "cm", "mm", "in"};
 constexpr std::array<double, 4> kLengthUnitMetres{1.0, 0.01, 0.001, 0.0254};
 
+constexpr std::array<const char*, 2> kFrameFormatNames{"binary", "ascii"};
+constexpr std::array<const char*, 2> kFramePrecisionNames{"float32", "float64"};
+
+const KeyTable<OutputSpec>& output_keys() {
+  using K = Keys<OutputSpec>;
+  static const KeyTable<OutputSpec> table = {
+      K::choice("frames", MEMBER(frames), kFrameFormatNames,
+                "form of `frames/frame_NNNNN.vtp`: `binary` (VTK XML with appended, "
+                "zlib-compressed arrays) or `ascii` (VTK XML text); `droplet measure`, `render` "
+                "and `export` read both"),
+      K::choice("precision", MEMBER(precision), kFramePrecisionNames,
+                "floating-point arrays of binary frames: `float32` (positions to 2^−24 of their "
+                "size) or `float64` (the doubles, so that `droplet measure` gives series.csv's "
+                "values to the bit); ascii frames always hold the doubles"),
+  };
+  return table;
+}
+
 const KeyTable<TimeSpec>& time_keys() {
   using K = Keys<TimeSpec>;
   static const KeyTable<TimeSpec> table = {
@@ -1253,6 +1271,7 @@ const KeyTable<Scene>& scene_keys() {
         check_evaporation(f, s.model);
       }),
       K::section("collision", REF(collision), collision_keys()),
+      K::section("output", REF(output), output_keys()),
       K::list("drops", REF(drops), drop_keys(), "one default sphere",
               "see below; `drops: []` means no drops at all"),
       K::list("surfaces", REF(surfaces), surface_keys(), "none", "see below"),

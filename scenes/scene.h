@@ -68,6 +68,21 @@ struct CollisionSpec {
   bool operator==(const CollisionSpec&) const = default;
 };
 
+// How the particle frames are written (cli/output.h; docs/scene-format.md, `output`).
+enum class FrameFormat { binary, ascii };
+enum class FramePrecision { float32, float64 };
+
+struct OutputSpec {
+  // binary: VTK XML with appended, zlib-compressed arrays; ascii: VTK XML text, the doubles'
+  // shortest round-trip digits (docs/scene-format.md gives the bytes a particle of each).
+  FrameFormat frames = FrameFormat::binary;
+  // The floating-point arrays of binary frames: float32 (about 7 digits: 3e-9 m in a position
+  // of the default scene's domain) or float64 (the doubles: `droplet measure` then gives
+  // series.csv's values to the bit). Ascii frames always hold the doubles.
+  FramePrecision precision = FramePrecision::float32;
+  bool operator==(const OutputSpec&) const = default;
+};
+
 struct TimeSpec {
   double end = 4.0;               // s, simulated time to stop at
   double output_interval = 0.05;  // s, simulated time between output frames
@@ -85,6 +100,7 @@ struct Scene {
   std::vector<SurfaceSpec> surfaces;
   CollisionSpec collision;
   TimeSpec time;
+  OutputSpec output;
   int threads = 0;                   // 0 = all hardware threads
   bool stop_when_evaporated = true;  // end the run early once no particle is left
   std::filesystem::path source;      // file it was read from ("" for the built-in default)

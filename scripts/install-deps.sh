@@ -10,6 +10,8 @@ packages=(
   libyaml-cpp-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev  # JSON: `droplet bench --json` and its test
   libpng-dev
+  zlib1g-dev  # binary frames: VTK XML's zlib-compressed appended data
+  python3-vtk9 python3-numpy  # tests/test_vtk_frames.py: VTK itself reads the frames and exports
   povray  # optional for the build: `droplet render --povray` renders with it (15 small packages)
 )
 

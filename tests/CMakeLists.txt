@@ -55,6 +55,18 @@ droplet_test(test_contact_physics droplet_app)
 droplet_test(test_cli_bench nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_bench droplet)  # runs the real executable (DROPLET_BINARY)
 droplet_test(test_young_laplace droplet_young_laplace)
+droplet_test(test_export droplet_app)
+add_dependencies(test_export droplet)  # runs the real executable (DROPLET_BINARY)
+
+# VTK itself reads the frames and the exports (python3-vtk9, Debian's interpreter: the module is
+# installed for /usr/bin/python3); skipped, with a message, where it is not installed.
+find_program(DROPLET_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(DROPLET_DEBIAN_PYTHON)
+  add_test(NAME VtkReadsFrames
+           COMMAND ${DROPLET_DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tests/test_vtk_frames.py $<TARGET_FILE:droplet>)
+  set_tests_properties(VtkReadsFrames PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600
+                       ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+endif()
 
 # Every mutant of tests/mutants.txt still applies (its fragment occurs exactly once): an edit
 # of a line the list targets shows here at once, not only when scripts/mutate.sh runs. Fix: bring

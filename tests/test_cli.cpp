@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "cli/calibrate.h"
+#include "cli/frame_io.h"
 #include "collision/triangle_mesh.h"
 #include "scenes/scene.h"
 #include "tests/cli_process.h"
@@ -156,71 +157,48 @@ std::string attribute(const std::string& tag, const std::string& name) {
   return std::regex_search(tag, m, re) ? m[1].str() : std::string();
 }
 
-// The DataArrays between `open` and `close` (e.g. "<PointData", "</PointData>").
-void read_arrays(const fs::path& path, const std::string& text, const std::string& open,
-                 const std::string& close, std::vector<DataArray>& arrays) {
-  const std::size_t begin = text.find(open);
-  ASSERT_NE(begin, std::string::npos) << path << ": no " << open;
-  const std::size_t end = text.find(close, begin);
-  ASSERT_NE(end, std::string::npos) << path << ": no " << close;
-  std::size_t at = begin;
-  while ((at = text.find("<DataArray", at)) < end) {
-    const std::size_t tag_end = text.find('>', at);
-    const std::size_t body_end = text.find("</DataArray>", tag_end);
-    ASSERT_LT(body_end, end) << path << ": unterminated DataArray";
-    const std::string tag = text.substr(at, tag_end - at + 1);
-    EXPECT_EQ(attribute(tag, "format"), "ascii") << path << ": " << tag;
-    DataArray a;
-    a.name = attribute(tag, "Name");
-    const std::string comps = attribute(tag, "NumberOfComponents");
-    if (!comps.empty()) a.components = std::stoi(comps);
-    std::istringstream body(text.substr(tag_end + 1, body_end - tag_end - 1));
-    std::string token;
-    while (body >> token) {
-      char* stop = nullptr;
-      const double v = std::strtod(token.c_str(), &stop);
-      ASSERT_TRUE(*stop == '\0' && std::isfinite(v))
-          << path << ": array " << a.name << " holds '" << token << "'";
-      a.values.push_back(v);
-    }
-    arrays.push_back(std::move(a));
-    at = body_end;
-  }
-}
-
-// Well-formed VTK XML PolyData with one piece; every point array holds points x components
-// finite values.
+// Well-formed VTK XML PolyData with one piece (its XML, before any appended binary data);
+// every point array, read by droplet's own reader (cli/frame_io.h: ascii or binary; VTK's reader
+// is tried on both forms by tests/test_vtk_frames.py), holds points x components finite values.
 void read_vtp(const fs::path& path, Vtp& v) {
   ASSERT_TRUE(fs::is_regular_file(path)) << path << " missing";
   const std::string text = read_text(path);
   ASSERT_TRUE(text.starts_with("<?xml") || text.starts_with("<VTKFile")) << path;
-  const std::size_t vtk = text.find("<VTKFile");
+  const std::string xml = text.substr(0, text.find("<AppendedData"));
+  const std::size_t vtk = xml.find("<VTKFile");
   ASSERT_NE(vtk, std::string::npos) << path;
-  const std::string vtk_tag = text.substr(vtk, text.find('>', vtk) - vtk + 1);
+  const std::string vtk_tag = xml.substr(vtk, xml.find('>', vtk) - vtk + 1);
   EXPECT_EQ(attribute(vtk_tag, "type"), "PolyData") << path;
-  EXPECT_NE(text.find("</VTKFile>"), std::string::npos) << path << ": truncated";
-  const std::size_t piece = text.find("<Piece");
+  EXPECT_TRUE(text.ends_with("</VTKFile>\n")) << path << ": truncated";
+  const std::size_t piece = xml.find("<Piece");
   ASSERT_NE(piece, std::string::npos) << path;
-  EXPECT_EQ(text.find("<Piece", piece + 1), std::string::npos) << path << ": more than one piece";
-  const std::string piece_tag = text.substr(piece, text.find('>', piece) - piece + 1);
+  EXPECT_EQ(xml.find("<Piece", piece + 1), std::string::npos) << path << ": more than one piece";
+  const std::string piece_tag = xml.substr(piece, xml.find('>', piece) - piece + 1);
   ASSERT_FALSE(attribute(piece_tag, "NumberOfPoints").empty()) << path;
   v.points = std::stol(attribute(piece_tag, "NumberOfPoints"));
 
-  std::vector<DataArray> arrays;
-  read_arrays(path, text, "<PointData", "</PointData>", arrays);
-  for (DataArray& a : arrays) {
-    EXPECT_EQ(a.values.size(), static_cast<std::size_t>(v.points * a.components))
-        << path << ": " << a.name;
-    v.point_data[a.name] = std::move(a);
-  }
-  std::vector<DataArray> points;
-  read_arrays(path, text, "<Points>", "</Points>", points);
-  ASSERT_EQ(points.size(), 1u) << path;
-  ASSERT_EQ(points[0].components, 3) << path;
-  ASSERT_EQ(points[0].values.size(), static_cast<std::size_t>(3 * v.points)) << path;
-  for (long i = 0; i < v.points; ++i)
-    v.positions.emplace_back(points[0].values[3 * i], points[0].values[3 * i + 1],
-                             points[0].values[3 * i + 2]);
+  droplet::Particles p;
+  ASSERT_NO_THROW(p = droplet::read_frame(path)) << path;
+  ASSERT_EQ(static_cast<long>(p.size()), v.points) << path;
+  droplet::for_each_frame_field(p, [&](const droplet::FrameField& field, const auto& values) {
+    using V = droplet::FrameValue<typename std::remove_cvref_t<decltype(values)>::value_type>;
+    DataArray a;
+    a.name = field.name;
+    a.components = V::components;
+    for (const auto& element : values) {
+      for (int k = 0; k < V::components; ++k) {
+        const double x = static_cast<double>(droplet::frame_component(field, element, k));
+        EXPECT_TRUE(std::isfinite(x)) << path << ": array " << a.name << " holds " << x;
+        a.values.push_back(x);
+      }
+    }
+    if (field.coordinates) {
+      for (long i = 0; i < v.points; ++i)
+        v.positions.emplace_back(a.values[3 * i], a.values[3 * i + 1], a.values[3 * i + 2]);
+    } else {
+      v.point_data[a.name] = std::move(a);
+    }
+  });
 }
 
 // What a finished run must have written into `out`, checked file against file: the .pvd
@@ -668,54 +646,59 @@ std::vector<std::string> read_lines(const fs::path& path) {
 // The honest check that a frame holds everything the measures need: measured again from the
 // frames, every column equals series.csv's as text, so the same doubles to the last bit (both
 // files write shortest round-trip numbers), including where a measure is `nan`.
+// Frames that hold the doubles: ascii and float64 binary ones (float32 frames measure within
+// the rounding of a float, tests/test_export.cpp).
 TEST_F(Cli, MeasureFromFramesEqualsSeriesBitForBit) {
-  const fs::path out = dir_ / "out";
-  const Result r = run(
-      {"-q", "-o", out.string(), "--set", "time.end=0.03", "--set", "time.output_interval=0.01"});
-  ASSERT_EQ(r.exit_code, 0) << r;
-  EXPECT_NE(r.out.find("final drop: contact angle "), std::string::npos) << r;
-  EXPECT_NE(r.out.find(" m^2, volume "), std::string::npos) << r;
+  for (const char* form : {"output.frames=ascii", "output.precision=float64"}) {
+    SCOPED_TRACE(form);
+    const fs::path out = dir_ / form;
+    const Result r = run({"-q", "-o", out.string(), "--set", "time.end=0.03", "--set",
+                          "time.output_interval=0.01", "--set", form});
+    ASSERT_EQ(r.exit_code, 0) << r;
+    EXPECT_NE(r.out.find("final drop: contact angle "), std::string::npos) << r;
+    EXPECT_NE(r.out.find(" m^2, volume "), std::string::npos) << r;
 
-  const Result m = droplet({"measure", out.string()});
-  ASSERT_EQ(m.exit_code, 0) << m;
-  EXPECT_NE(m.out.find("written: " + (out / "measures.csv").string()), std::string::npos) << m;
-  EXPECT_NE(m.out.find("contact deg  advancing deg  receding deg"), std::string::npos) << m;
+    const Result m = droplet({"measure", out.string()});
+    ASSERT_EQ(m.exit_code, 0) << m;
+    EXPECT_NE(m.out.find("written: " + (out / "measures.csv").string()), std::string::npos) << m;
+    EXPECT_NE(m.out.find("contact deg  advancing deg  receding deg"), std::string::npos) << m;
 
-  const std::vector<std::string> measures = read_lines(out / "measures.csv");
-  const std::vector<std::string> series = read_lines(out / "series.csv");
-  ASSERT_FALSE(measures.empty()) << "measures.csv is empty";
-  ASSERT_FALSE(series.empty());
-  EXPECT_EQ(measures[0],
-            "time,particles,contact_angle_deg,base_radius,height,advancing_deg,"
-            "receding_deg,wetted_area,volume,footprint_radius,line_angle_deg,"
-            "line_advancing_deg,line_receding_deg,line_fit_rms");
-  // One row per frame: 0, 0.01, 0.02, 0.03 s, as in series.csv and droplet.pvd.
-  ASSERT_EQ(measures.size(), 5u);
-  ASSERT_EQ(measures.size(), series.size());
-  std::size_t frames = 0;
-  for (const PvdEntry& e : read_pvd(out / "droplet.pvd")) frames += e.part == 0;
-  EXPECT_EQ(frames, measures.size() - 1);
+    const std::vector<std::string> measures = read_lines(out / "measures.csv");
+    const std::vector<std::string> series = read_lines(out / "series.csv");
+    ASSERT_FALSE(measures.empty()) << "measures.csv is empty";
+    ASSERT_FALSE(series.empty());
+    EXPECT_EQ(measures[0],
+              "time,particles,contact_angle_deg,base_radius,height,advancing_deg,"
+              "receding_deg,wetted_area,volume,footprint_radius,line_angle_deg,"
+              "line_advancing_deg,line_receding_deg,line_fit_rms");
+    // One row per frame: 0, 0.01, 0.02, 0.03 s, as in series.csv and droplet.pvd.
+    ASSERT_EQ(measures.size(), 5u);
+    ASSERT_EQ(measures.size(), series.size());
+    std::size_t frames = 0;
+    for (const PvdEntry& e : read_pvd(out / "droplet.pvd")) frames += e.part == 0;
+    EXPECT_EQ(frames, measures.size() - 1);
 
-  const std::vector<std::string> m_header = split(measures[0], ','),
-                                 s_header = split(series[0], ',');
-  for (std::size_t row = 1; row < measures.size(); ++row) {
-    const std::vector<std::string> m_cells = split(measures[row], ','),
-                                   s_cells = split(series[row], ',');
-    ASSERT_EQ(m_cells.size(), m_header.size())
-        << "measures.csv row " << row << ": " << measures[row];
-    for (std::size_t c = 0; c < m_header.size(); ++c) {
-      const auto it = std::find(s_header.begin(), s_header.end(), m_header[c]);
-      ASSERT_NE(it, s_header.end()) << "series.csv has no column " << m_header[c];
-      const auto sc = static_cast<std::size_t>(it - s_header.begin());
-      ASSERT_LT(sc, s_cells.size()) << "series.csv row " << row;
-      EXPECT_EQ(m_cells[c], s_cells[sc]) << "row " << row << ", column " << m_header[c];
+    const std::vector<std::string> m_header = split(measures[0], ','),
+                                   s_header = split(series[0], ',');
+    for (std::size_t row = 1; row < measures.size(); ++row) {
+      const std::vector<std::string> m_cells = split(measures[row], ','),
+                                     s_cells = split(series[row], ',');
+      ASSERT_EQ(m_cells.size(), m_header.size())
+          << "measures.csv row " << row << ": " << measures[row];
+      for (std::size_t c = 0; c < m_header.size(); ++c) {
+        const auto it = std::find(s_header.begin(), s_header.end(), m_header[c]);
+        ASSERT_NE(it, s_header.end()) << "series.csv has no column " << m_header[c];
+        const auto sc = static_cast<std::size_t>(it - s_header.begin());
+        ASSERT_LT(sc, s_cells.size()) << "series.csv row " << row;
+        EXPECT_EQ(m_cells[c], s_cells[sc]) << "row " << row << ", column " << m_header[c];
+      }
     }
+    // Not a comparison of nan with nan only: by 0.03 s the drop sits on the plate.
+    const std::vector<std::string> last = split(measures.back(), ',');
+    EXPECT_NE(last[2], "nan") << measures.back();
+    EXPECT_NE(last[5], "nan") << measures.back();
+    EXPECT_NE(last[13], "nan") << measures.back();  // line_fit_rms (the others: nan if it is large)
   }
-  // Not a comparison of nan with nan only: by 0.03 s the drop sits on the plate.
-  const std::vector<std::string> last = split(measures.back(), ',');
-  EXPECT_NE(last[2], "nan") << measures.back();
-  EXPECT_NE(last[5], "nan") << measures.back();
-  EXPECT_NE(last[13], "nan") << measures.back();  // line_fit_rms (the others: nan if it is large)
 }
 
 TEST_F(Cli, MeasureBrokenFrameIsAnErrorNamingTheFrame) {

@@ -331,7 +331,7 @@ TEST_F(CliRender, MovieJoinsTheImagesWhenFfmpegIsInstalled) {
 // PLY for it, instead of one without vertices that assimp rejects; the other frames have theirs.
 TEST_F(CliRender, FrameWithoutParticlesGetsNoEmptySurfaceFile) {
   const fs::path run = tiny_run();
-  droplet::write_particles_vtp(run / "frames" / "frame_00002.vtp", droplet::Particles{});
+  droplet::write_particles_vtp(run / "frames" / "frame_00002.vtp", droplet::Particles{}, {});
   const Result r = droplet({"render", run.string(), "--surfaces"});
   ASSERT_EQ(r.exit_code, 0) << r;
   EXPECT_TRUE(fs::exists(run / "surfaces" / "water_00000.ply"));

@@ -1,6 +1,7 @@
 // cli/frame_io: a frame written by cli/output.cpp's writer reads back to the same particles, bit
-// for bit, awkward values included; a broken frame or .pvd is an error naming the file and what
-// is wrong.
+// for bit, awkward values included, from an ascii or a float64 binary frame, and to the doubles
+// rounded to float from a float32 one; a broken frame (text or compressed bytes) or .pvd is an
+// error naming the file and what is wrong.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -30,6 +31,18 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 using droplet::cli_test::read_text;
 using droplet::cli_test::write_text;
+using droplet::scenes::FrameFormat;
+using droplet::scenes::FramePrecision;
+using droplet::scenes::OutputSpec;
+
+const OutputSpec kAscii{FrameFormat::ascii, FramePrecision::float64};
+const OutputSpec kFloat64{FrameFormat::binary, FramePrecision::float64};
+const OutputSpec kFloat32{FrameFormat::binary, FramePrecision::float32};
+
+const char* name_of(const OutputSpec& how) {
+  if (how.frames == FrameFormat::ascii) return "ascii";
+  return how.precision == FramePrecision::float64 ? "binary float64" : "binary float32";
+}
 
 // The same double, to the bit (-0 differs from 0, every NaN payload counts).
 ::testing::AssertionResult same_bits(double a, double b) {
@@ -89,47 +102,112 @@ Particles awkward_particles() {
 }
 
 TEST_F(FrameIo, AwkwardValuesReadBackBitForBit) {
+  for (const OutputSpec& how : {kAscii, kFloat64}) {
+    SCOPED_TRACE(name_of(how));
+    const Particles p = awkward_particles();
+    const fs::path frame = dir_ / "frame.vtp";
+    droplet::write_particles_vtp(frame, p, how);
+    const Particles q = droplet::read_frame(frame);
+
+    ASSERT_EQ(q.size(), p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const std::string at = "particle " + std::to_string(i) + ": ";
+      expect_same(q.position[i], p.position[i], at + "position");
+      expect_same(q.velocity[i], p.velocity[i], at + "velocity");
+      expect_same(q.wall_normal[i], p.wall_normal[i], at + "wall_normal");
+      expect_same(q.tension[i], p.tension[i], at + "tension");
+      EXPECT_TRUE(same_bits(q.density[i], p.density[i])) << at << "density";
+      EXPECT_TRUE(same_bits(q.pressure[i], p.pressure[i])) << at << "pressure";
+      EXPECT_TRUE(same_bits(q.temperature[i], p.temperature[i])) << at << "temperature";
+      EXPECT_TRUE(same_bits(q.wall_neighbours[i], p.wall_neighbours[i])) << at << "wall_neighbours";
+      EXPECT_TRUE(same_bits(q.wall_distance[i], p.wall_distance[i])) << at << "wall_distance";
+      EXPECT_EQ(q.neighbour_count[i], p.neighbour_count[i]) << at;
+      EXPECT_EQ(q.wall_surface[i], p.wall_surface[i]) << at;
+      EXPECT_EQ(q.in_contact[i], p.in_contact[i]) << at;
+      EXPECT_EQ(q.drop_label[i], p.drop_label[i]) << at;
+      EXPECT_EQ(q.id[i], p.id[i]) << at;
+      // Not in a frame: as Particles::add leaves them.
+      EXPECT_EQ(q.acceleration[i], Vec3::Zero()) << at;
+      EXPECT_EQ(q.probe_candidates[i].count, 0) << at;
+      EXPECT_EQ(q.probe_anchor[i], Vec3::Constant(std::numeric_limits<double>::max()))
+          << at << "the first contact stage must look the triangles up afresh";
+    }
+    // One past the largest id, wrapping as Particles::add's next_id++ does.
+    EXPECT_EQ(q.next_id, 0u);
+
+    // Written again, the frame is the same file: nothing was lost or rounded on the way.
+    droplet::write_particles_vtp(dir_ / "again.vtp", q, how);
+    EXPECT_EQ(read_text(dir_ / "again.vtp"), read_text(frame));
+  }
+}
+
+// Float32 frames hold every floating-point value rounded to the nearest float (a denormal double
+// to 0, beyond float's range to infinity), widened back on reading; integers are exact.
+TEST_F(FrameIo, Float32FramesReadBackAsTheDoublesRoundedToFloat) {
   const Particles p = awkward_particles();
   const fs::path frame = dir_ / "frame.vtp";
-  droplet::write_particles_vtp(frame, p);
+  droplet::write_particles_vtp(frame, p, kFloat32);
   const Particles q = droplet::read_frame(frame);
-
   ASSERT_EQ(q.size(), p.size());
+  auto as_float = [](double v) { return static_cast<double>(static_cast<float>(v)); };
   for (std::size_t i = 0; i < p.size(); ++i) {
     const std::string at = "particle " + std::to_string(i) + ": ";
-    expect_same(q.position[i], p.position[i], at + "position");
-    expect_same(q.velocity[i], p.velocity[i], at + "velocity");
-    expect_same(q.wall_normal[i], p.wall_normal[i], at + "wall_normal");
-    expect_same(q.tension[i], p.tension[i], at + "tension");
-    EXPECT_TRUE(same_bits(q.density[i], p.density[i])) << at << "density";
-    EXPECT_TRUE(same_bits(q.pressure[i], p.pressure[i])) << at << "pressure";
-    EXPECT_TRUE(same_bits(q.temperature[i], p.temperature[i])) << at << "temperature";
-    EXPECT_TRUE(same_bits(q.wall_neighbours[i], p.wall_neighbours[i])) << at << "wall_neighbours";
-    EXPECT_TRUE(same_bits(q.wall_distance[i], p.wall_distance[i])) << at << "wall_distance";
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_TRUE(same_bits(q.position[i][k], as_float(p.position[i][k]))) << at << "position";
+      EXPECT_TRUE(same_bits(q.velocity[i][k], as_float(p.velocity[i][k]))) << at << "velocity";
+      EXPECT_TRUE(same_bits(q.wall_normal[i][k], as_float(p.wall_normal[i][k]))) << at;
+      EXPECT_TRUE(same_bits(q.tension[i][k], as_float(p.tension[i][k]))) << at << "tension";
+    }
+    EXPECT_TRUE(same_bits(q.density[i], as_float(p.density[i]))) << at << "density";
+    EXPECT_TRUE(same_bits(q.pressure[i], as_float(p.pressure[i]))) << at << "pressure";
+    EXPECT_TRUE(same_bits(q.temperature[i], as_float(p.temperature[i]))) << at;
+    EXPECT_TRUE(same_bits(q.wall_neighbours[i], as_float(p.wall_neighbours[i]))) << at;
+    // +infinity (no wall near) is -1 in the file, exact in a float, and +infinity again.
+    EXPECT_TRUE(same_bits(q.wall_distance[i], as_float(p.wall_distance[i]))) << at;
     EXPECT_EQ(q.neighbour_count[i], p.neighbour_count[i]) << at;
     EXPECT_EQ(q.wall_surface[i], p.wall_surface[i]) << at;
     EXPECT_EQ(q.in_contact[i], p.in_contact[i]) << at;
     EXPECT_EQ(q.drop_label[i], p.drop_label[i]) << at;
     EXPECT_EQ(q.id[i], p.id[i]) << at;
-    // Not in a frame: as Particles::add leaves them.
-    EXPECT_EQ(q.acceleration[i], Vec3::Zero()) << at;
-    EXPECT_EQ(q.probe_candidates[i].count, 0) << at;
-    EXPECT_EQ(q.probe_anchor[i], Vec3::Constant(std::numeric_limits<double>::max()))
-        << at << "the first contact stage must look the triangles up afresh";
   }
-  // One past the largest id, wrapping as Particles::add's next_id++ does.
-  EXPECT_EQ(q.next_id, 0u);
+  EXPECT_EQ(q.wall_distance[0], kInf);
+  EXPECT_EQ(q.position[2].z(), 123456792.0) << "123456789.123456789 to the nearest float";
+}
 
-  // Written again, the frame is the same file: nothing was lost or rounded on the way.
-  droplet::write_particles_vtp(dir_ / "again.vtp", q);
-  EXPECT_EQ(read_text(dir_ / "again.vtp"), read_text(frame));
+// The same particles give the same bytes, every time (same scene, same output), and the binary
+// layout is what VTK's reader expects: its header and one appended block per array.
+TEST_F(FrameIo, BinaryFramesAreTheSameBytesAndSayTheirLayout) {
+  for (const OutputSpec& how : {kFloat32, kFloat64}) {
+    SCOPED_TRACE(name_of(how));
+    droplet::write_particles_vtp(dir_ / "a.vtp", awkward_particles(), how);
+    droplet::write_particles_vtp(dir_ / "b.vtp", awkward_particles(), how);
+    const std::string text = read_text(dir_ / "a.vtp");
+    EXPECT_TRUE(text == read_text(dir_ / "b.vtp"));
+    EXPECT_NE(text.find("<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
+                        "header_type=\"UInt64\" compressor=\"vtkZLibDataCompressor\">"),
+              std::string::npos);
+    EXPECT_NE(text.find("<AppendedData encoding=\"raw\">\n_"), std::string::npos);
+    EXPECT_TRUE(text.ends_with("\n</AppendedData>\n</VTKFile>\n"));
+    const std::string real = how.precision == FramePrecision::float32 ? "Float32" : "Float64";
+    EXPECT_NE(text.find("<DataArray type=\"" + real +
+                        "\" Name=\"temperature\" NumberOfComponents=\"1\" format=\"appended\" "
+                        "offset=\"0\"/>"),
+              std::string::npos);
+    EXPECT_NE(text.find("<DataArray type=\"" + real +
+                        "\" Name=\"position\" NumberOfComponents=\"3\" format=\"appended\""),
+              std::string::npos);
+    EXPECT_NE(text.find("<DataArray type=\"UInt32\" Name=\"id\" NumberOfComponents=\"1\" "
+                        "format=\"appended\""),
+              std::string::npos);
+    EXPECT_EQ(text.find("format=\"ascii\""), std::string::npos);
+  }
 }
 
 // The writer keeps the files readable by VTK's ascii parser (ParaView): no `inf`, and integers
 // as integers.
 TEST_F(FrameIo, WrittenTextHasNoInfAndIntegersAsIntegers) {
   const fs::path frame = dir_ / "frame.vtp";
-  droplet::write_particles_vtp(frame, awkward_particles());
+  droplet::write_particles_vtp(frame, awkward_particles(), kAscii);
   const std::string text = read_text(frame);
   EXPECT_EQ(text.find("inf"), std::string::npos);
   const std::size_t id = text.find("Name=\"id\"");
@@ -146,11 +224,14 @@ TEST_F(FrameIo, WrittenTextHasNoInfAndIntegersAsIntegers) {
 }
 
 TEST_F(FrameIo, EmptyFrameReadsBackEmpty) {
-  const fs::path frame = dir_ / "empty.vtp";
-  droplet::write_particles_vtp(frame, Particles{});
-  const Particles q = droplet::read_frame(frame);
-  EXPECT_EQ(q.size(), 0u);
-  EXPECT_EQ(q.id.size(), 0u);
+  for (const OutputSpec& how : {kAscii, kFloat64, kFloat32}) {
+    SCOPED_TRACE(name_of(how));
+    const fs::path frame = dir_ / "empty.vtp";
+    droplet::write_particles_vtp(frame, Particles{}, how);
+    const Particles q = droplet::read_frame(frame);
+    EXPECT_EQ(q.size(), 0u);
+    EXPECT_EQ(q.id.size(), 0u);
+  }
 }
 
 // The message of the FrameError that `f` throws ("" if it throws none).
@@ -166,7 +247,7 @@ std::string error_of(F&& f) {
 
 TEST_F(FrameIo, BrokenFramesAreErrorsNamingFileAndProblem) {
   const fs::path frame = dir_ / "frame.vtp";
-  droplet::write_particles_vtp(frame, awkward_particles());
+  droplet::write_particles_vtp(frame, awkward_particles(), kAscii);
   const std::string good = read_text(frame);
   auto read = [&] { droplet::read_frame(frame); };
 
@@ -211,6 +292,89 @@ TEST_F(FrameIo, BrokenFramesAreErrorsNamingFileAndProblem) {
   EXPECT_TRUE(huge.starts_with(frame.string() + ": <Piece> NumberOfPoints=\"99999999999\" is more "
                                                 "than a file of "))
       << huge;
+}
+
+// Many particles, so that the arrays span several 32 KiB blocks (the position array of 5000
+// particles in float64 is 120000 bytes: 4 blocks, the last a partial one).
+Particles many_particles(std::size_t n) {
+  Particles p;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = static_cast<double>(i);
+    p.add(Vec3(std::sin(x), std::cos(x), x * 1e-3), Vec3(x, -x, 0.5), 20.0 + 1e-3 * x, kAnyMass);
+    p.wall_distance[i] = i % 3 == 0 ? kInf : 1e-4 * x;
+  }
+  return p;
+}
+
+TEST_F(FrameIo, BinaryFramesOfManyBlocksReadBack) {
+  const Particles p = many_particles(5000);
+  const fs::path frame = dir_ / "frame.vtp";
+  droplet::write_particles_vtp(frame, p, kFloat64);
+  const Particles q = droplet::read_frame(frame);
+  ASSERT_EQ(q.size(), p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    expect_same(q.position[i], p.position[i], "position " + std::to_string(i));
+    expect_same(q.velocity[i], p.velocity[i], "velocity " + std::to_string(i));
+    EXPECT_TRUE(same_bits(q.temperature[i], p.temperature[i])) << i;
+    EXPECT_TRUE(same_bits(q.wall_distance[i], p.wall_distance[i])) << i;
+    EXPECT_EQ(q.id[i], p.id[i]);
+  }
+}
+
+TEST_F(FrameIo, BrokenBinaryFramesAreErrorsNamingFileAndProblem) {
+  const fs::path frame = dir_ / "frame.vtp";
+  droplet::write_particles_vtp(frame, many_particles(2000), kFloat32);
+  const std::string good = read_text(frame);
+  auto read = [&] { droplet::read_frame(frame); };
+  const std::size_t data = good.find("<AppendedData encoding=\"raw\">\n_") + 30;
+
+  // Cut anywhere, in the XML or in the compressed bytes: an error, never a short particle set.
+  for (std::size_t length : {std::size_t{10}, data / 2, data + 5, data + 100,
+                             (data + good.size()) / 2, good.size() - 30, good.size() - 3}) {
+    write_text(frame, good.substr(0, length));
+    const std::string message = error_of(read);
+    EXPECT_TRUE(message.starts_with(frame.string() + ": "))
+        << "cut at " << length << " of " << good.size() << ": '" << message << "'";
+  }
+  // A byte of an array read back changed, in a compressed block or in the header before the
+  // blocks: zlib's check sum (or the header check) finds it. (The Verts, not read, are VTK's.)
+  auto offset_of = [&](const std::string& name) {
+    const std::size_t tag = good.find("Name=\"" + name + "\"");
+    const std::size_t at = good.find("offset=\"", tag) + 8;
+    return data + std::stoul(good.substr(at, good.find('"', at) - at));
+  };
+  for (std::size_t at : {data + 200, offset_of("position") + 100, offset_of("position") + 5000,
+                         offset_of("id") + 1, offset_of("id") + 17}) {
+    std::string text = good;
+    text[at] = static_cast<char>(text[at] ^ 0x5a);
+    write_text(frame, text);
+    const std::string message = error_of(read);
+    EXPECT_TRUE(message.starts_with(frame.string() + ": DataArray '")) << at << ": " << message;
+  }
+  auto edited = [&](const std::string& from, const std::string& to) {
+    std::string text = good;
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+    write_text(frame, text);
+    return error_of(read);
+  };
+  // More points than the arrays hold: refused before the particles are allocated.
+  EXPECT_EQ(edited("NumberOfPoints=\"2000\"", "NumberOfPoints=\"99999999999\""),
+            frame.string() +
+                ": point array 'temperature' holds 2000 values, expected 99999999999 (99999999999 "
+                "points x 1)");
+  EXPECT_EQ(edited(" compressor=\"vtkZLibDataCompressor\"", ""),
+            frame.string() +
+                ": appended data without compressor=\"vtkZLibDataCompressor\" (as droplet writes "
+                "it)");
+  EXPECT_EQ(edited("Name=\"id\" NumberOfComponents=\"1\" format=\"appended\" offset=\"",
+                   "Name=\"id\" NumberOfComponents=\"1\" format=\"appended\" offset=\"9"),
+            frame.string() +
+                ": DataArray 'id': offset past the appended data (file truncated or "
+                "not droplet's?)");
+  const std::string type = edited("type=\"UInt32\" Name=\"id\"", "type=\"Float32\" Name=\"id\"");
+  EXPECT_EQ(type, frame.string() + ": point array 'id' is Float32, expected UInt32");
 }
 
 TEST_F(FrameIo, SeriesPvdListsTheParticleFramesInOrder) {
