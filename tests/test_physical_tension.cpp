@@ -15,6 +15,7 @@
 #include "engine/neighbour_grid.h"
 #include "engine/physical_tension.h"
 #include "scenes/scene.h"
+#include "tools/rayleigh_mode2.h"
 
 namespace droplet {
 namespace {
@@ -288,6 +289,29 @@ TEST(PhysicalTension, FreeDropHoldsLaplacesPressureAndComesToRest) {
   ASSERT_GT(samples, 0);
   EXPECT_NEAR(pressure_sum / samples / laplace, 1.0, 0.10);
   EXPECT_LT(kinetic_max, 0.005 * mass * 9.81 * r_eff);
+}
+
+}  // namespace
+}  // namespace droplet
+
+namespace droplet {
+namespace {
+
+// A free drop of R = 6 dx given the l = 2 mode's potential flow (tools/rayleigh_mode2.h)
+// oscillates at Rayleigh's f = (1/2 pi) sqrt(8 gamma / (rho R^3)) within the 10 % issue 14
+// asks, over its first three half periods (measured 0.918 here, 0.932 over 0.03 s, 1.006 at
+// R/dx = 9; scripts/validate-physical-rayleigh.sh remakes R/dx = 6, 9, 13), and it is damped,
+// not driven: the last half period's amplitude is below the second's.
+TEST(PhysicalTension, FreeDropOscillatesAtRayleighsFrequency) {
+  rayleigh::DropSpec spec;
+  spec.radius_over_spacing = 6.0;
+  spec.end_time = 0.02;
+  spec.threads = 2;
+  const rayleigh::Oscillation o = rayleigh::run(spec);
+  ASSERT_EQ(o.particles, 925u);  // the R = 6 dx lattice ball
+  ASSERT_GE(o.crossings, 3u);
+  EXPECT_NEAR(o.frequency / o.rayleigh_frequency, 1.0, 0.10);
+  EXPECT_LT(o.last_half_amplitude, o.second_half_amplitude);
 }
 
 }  // namespace
