@@ -17,6 +17,7 @@
 #include "cli/output_folder.h"
 #include "cli/render_commands.h"
 #include "cli/run.h"
+#include "cli/sweep.h"
 #include "collision/triangle_mesh.h"
 #include "engine/simulation.h"
 #include "render/image.h"
@@ -201,6 +202,31 @@ int export_command(const std::string& dir, const std::string& format, const std:
   }
 }
 
+// `droplet sweep` (cli/sweep.h): the runs, or --emit parallel, or --collect DIR.
+int sweep_command(droplet::SweepOptions options, const std::vector<std::string>& vary,
+                  const std::string& emit, const std::string& collect_dir) {
+  using namespace droplet;
+  try {
+    if (!collect_dir.empty()) return collect_sweep(collect_dir, std::cout) == 0 ? 0 : kBadInput;
+    if (options.dir.empty() || vary.empty()) {
+      std::cerr << "error: droplet sweep needs -o DIR and at least one --vary key=v1,v2,... "
+                   "(or --collect DIR)\n";
+      return kUsage;
+    }
+    options.emit_parallel = emit == "parallel";
+    std::error_code error;
+    options.program = std::filesystem::read_symlink("/proc/self/exe", error);
+    if (error) throw OutputError("/proc/self/exe: cannot find this program: " + error.message());
+    return run_sweep(options, parse_vary(vary), std::cout) == 0 ? 0 : kBadInput;
+  } catch (const OutputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kWriteFailed;
+  } catch (const std::exception& e) {  // SceneError, FrameError: the message names the problem
+    std::cerr << "error: " << e.what() << "\n";
+    return kBadInput;
+  }
+}
+
 int calibrate(const std::string& scene_file, const std::vector<std::string>& sets,
               std::optional<double> angle, bool recalibrate) {
   using namespace droplet;
@@ -327,6 +353,32 @@ int main(int argc, char** argv) {
   export_app->add_option("-o,--output", export_dest,
                          "Folder for the files (default: OUTDIR/export/FORMAT)");
 
+  droplet::SweepOptions sweep_options;
+  std::vector<std::string> sweep_vary;
+  std::string sweep_dir, sweep_emit, sweep_collect;
+  CLI::App* sweep = app.add_subcommand(
+      "sweep",
+      "Run every combination of --vary values as independent runs, one folder each, and "
+      "DIR/sweep.csv with a row a run");
+  sweep->add_option("scene", sweep_options.scene_file,
+                    "Scene file (YAML); omit for the built-in default");
+  sweep->add_option("-o,--output", sweep_dir, "Folder of the sweep: a folder a run, sweep.csv");
+  sweep
+      ->add_option("--vary", sweep_vary, "key=v1,v2,...: the values of one scene key (a --set key)")
+      ->take_all();
+  sweep->add_option("--set", sweep_options.sets, "key=value for every run")->take_all();
+  sweep->add_option("--jobs", sweep_options.jobs, "Runs at once (default 1)")
+      ->check(CLI::PositiveNumber);
+  sweep->add_flag("--overwrite", sweep_options.overwrite,
+                  "Replace an earlier sweep in the folder, and its runs");
+  sweep
+      ->add_option("--emit", sweep_emit,
+                   "parallel: write DIR/sweep-commands.txt (a droplet run a line) instead of "
+                   "running; then --collect")
+      ->check(CLI::IsMember({"parallel"}));
+  sweep->add_option("--collect", sweep_collect,
+                    "Build DIR/sweep.csv from the finished runs of a sweep folder");
+
   std::string calibrate_scene;
   std::vector<std::string> calibrate_sets;
   double contact_angle = 0.0;
@@ -373,6 +425,10 @@ int main(int argc, char** argv) {
                                     std::cerr);
   if (*measure) return measure_command(measure_dir);
   if (*export_app) return export_command(export_dir, export_format_name, export_dest);
+  if (*sweep) {
+    sweep_options.dir = sweep_dir;
+    return sweep_command(sweep_options, sweep_vary, sweep_emit, sweep_collect);
+  }
   if (*resume) return resume_command(resume_dir, resume_sets, resume_quiet, resume_max_particles);
   if (const auto code = render_commands.dispatch()) return *code;
   if (*calibrate_app) {

@@ -57,6 +57,8 @@ add_dependencies(test_cli_bench droplet)  # runs the real executable (DROPLET_BI
 droplet_test(test_young_laplace droplet_young_laplace)
 droplet_test(test_export droplet_app)
 add_dependencies(test_export droplet)  # runs the real executable (DROPLET_BINARY)
+droplet_test(test_sweep droplet_app)
+add_dependencies(test_sweep droplet)  # runs the real executable (DROPLET_BINARY)
 
 # VTK itself reads the frames and the exports (python3-vtk9, Debian's interpreter: the module is
 # installed for /usr/bin/python3); skipped, with a message, where it is not installed.
