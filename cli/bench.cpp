@@ -225,10 +225,10 @@ void print_text(const BenchResult& r, std::ostream& out) {
         << " divergence iterations per step";
   }
   out << "\n"
-      << "  stage seconds: neighbours " << s.neighbours << ", density " << s.density << ", tension "
-      << s.tension << ", forces " << s.forces << ", contact " << s.contact << ", heat " << s.heat
-      << ", evaporation " << s.evaporation << ", integrate " << s.integrate << ", pressure "
-      << s.pressure << ", output " << s.output << ", other " << s.other << "\n"
+      << "  stage seconds:";
+  for (const StageProfile::Stage& stage : StageProfile::stages)
+    out << " " << stage.name << " " << s.steps.*stage.seconds << ",";
+  out << " output " << s.output << ", other " << s.other << "\n"
       << "  peak memory " << static_cast<double>(r.peak_bytes) / 1048576.0 << " MiB above a "
       << static_cast<double>(r.baseline_bytes) / 1048576.0
       << " MiB baseline = " << r.peak_bytes_per_particle << " bytes/particle (" << r.peak_method
@@ -270,11 +270,12 @@ void print_json(const BenchResult& r, std::ostream& out) {
   j["peak_bytes"] = r.peak_bytes;
   j["peak_bytes_per_particle"] = r.peak_bytes_per_particle;
   j["peak_method"] = r.peak_method;
-  j["stage_seconds"] = {
-      {"neighbours", s.neighbours},   {"density", s.density},     {"tension", s.tension},
-      {"forces", s.forces},           {"contact", s.contact},     {"heat", s.heat},
-      {"evaporation", s.evaporation}, {"integrate", s.integrate}, {"pressure", s.pressure},
-      {"output", s.output},           {"other", s.other}};
+  nlohmann::ordered_json stages = nlohmann::ordered_json::object();
+  for (const StageProfile::Stage& stage : StageProfile::stages)
+    stages[stage.name] = s.steps.*stage.seconds;
+  stages["output"] = s.output;
+  stages["other"] = s.other;
+  j["stage_seconds"] = stages;
   out << j.dump() << "\n";
 }
 
@@ -363,15 +364,7 @@ BenchResult run_bench(BenchScene scene, long particles, int threads, const Bench
   r.particle_steps_per_second = static_cast<double>(particle_steps) / r.wall_seconds;
 
   BenchStageSeconds& st = r.stages;
-  st.neighbours = p1.neighbours - p0.neighbours;
-  st.density = p1.density - p0.density;
-  st.tension = p1.tension - p0.tension;
-  st.forces = p1.forces - p0.forces;
-  st.contact = p1.contact - p0.contact;
-  st.heat = p1.heat - p0.heat;
-  st.evaporation = p1.evaporation - p0.evaporation;
-  st.integrate = p1.integrate - p0.integrate;
-  st.pressure = p1.pressure - p0.pressure;
+  st.steps = p1.since(p0);
   st.output = 0.0;
   st.other = std::max(0.0, r.wall_seconds - (p1.total() - p0.total()));
 

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/simulation.h"
 #include "engine/time_step.h"
 #include "scenes/scene.h"
 
@@ -50,8 +51,8 @@ std::string bench_scene_yaml(BenchScene scene, long particles);
 // is 0 (the benchmark writes nothing) and other = wall - the stages (time step, domain check,
 // state check).
 struct BenchStageSeconds {
-  double neighbours = 0, density = 0, tension = 0, forces = 0, contact = 0, heat = 0,
-         evaporation = 0, integrate = 0, pressure = 0, output = 0, other = 0;
+  StageProfile steps;  // StageProfile::stages
+  double output = 0, other = 0;
 };
 
 struct BenchResult {

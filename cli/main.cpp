@@ -74,11 +74,18 @@ void print_done(const droplet::RunResult& r, const std::string& output_dir,
               << " solves stopped at max_solver_iterations; last errors " << c.density_error
               << " (density) and " << c.divergence_error << " (divergence) of rho0\n";
   }
-  std::cout << "stage seconds: contact " << r.profile.contact << ", neighbours "
-            << r.profile.neighbours << ", density " << r.profile.density << ", tension "
-            << r.profile.tension << ", forces " << r.profile.forces << ", heat " << r.profile.heat
-            << ", integrate " << r.profile.integrate << ", pressure " << r.profile.pressure
-            << " (neighbour lists built " << r.neighbour_builds << " times)\n"
+  if (r.vapour.solves > 0) {
+    std::cout << "vapour field: " << r.vapour.solves << " solves (one per "
+              << static_cast<double>(r.steps) / static_cast<double>(r.vapour.solves) << " steps), "
+              << r.vapour.grid_builds << " grid layouts; the last: " << r.vapour.air_cells
+              << " air cells, " << r.vapour.iterations << " CG iterations\n";
+  }
+  const char* separator = "stage seconds: ";
+  for (const StageProfile::Stage& stage : StageProfile::stages) {
+    std::cout << separator << stage.name << " " << r.profile.*stage.seconds;
+    separator = ", ";
+  }
+  std::cout << " (neighbour lists built " << r.neighbour_builds << " times)\n"
             << "output: " << output_dir << "/\n"
             << "  droplet.pvd          open in ParaView (particles over time + surfaces)\n"
             << "  frames/frame_*.vtp   particles: temperature, velocity, density, pressure,\n"

@@ -270,6 +270,7 @@ class RunLoop {
     result.profile = sim_.profile();
     result.limit_counts = sim_.time_step_limit_counts();
     result.solver = sim_.solver_counts();
+    if (sim_.diffusion()) result.vapour = sim_.diffusion()->last_solve();
     if (imager_) {
       result.images = imager_->images();
       result.image_seconds = imager_->seconds();

@@ -31,7 +31,8 @@ struct RunResult {
   StageProfile profile;
   std::array<long, kTimeStepLimits> limit_counts{};  // steps set by each TimeStepLimit
   DfsphCounts solver;                                // the DFSPH solves (fluid.solver: dfsph)
-  int images = 0;                                    // PNGs written by RunOptions::images
+  VapourSolveInfo vapour;    // the last vapour solve and the count (evaporation_form: diffusion)
+  int images = 0;            // PNGs written by RunOptions::images
   double image_seconds = 0;  // wall time they took, s (included in wall_seconds)
 };
 

@@ -16,6 +16,12 @@ namespace {
 constexpr double kFarDistanceRatio = 6.0;
 // Cell width ratio beyond the core: coarse far away, where u ~ 1/r varies slowly.
 constexpr double kStretch = 1.2;
+// CG's relative residual in the step. On the 1 uL scene (84k unknowns) the total flux at 1e-6
+// differs by 6e-5 of itself from 1e-9 with half the iterations (warm-started: 110 against 230);
+// at 1e-4 by up to 1 %.
+constexpr double kSolveTolerance = 1e-6;
+// The liquid's extent moved by this many cells since the last solve: solve again.
+constexpr double kRefreshMove = 0.25;
 
 }  // namespace
 
@@ -67,6 +73,7 @@ void DiffusionEvaporation::solve(const Model& model, const SphConstants& k,
   std::fill(p.air_heat.begin(), p.air_heat.end(), 0.0);
   steps_since_solve_ = 0;
   if (p.size() == 0) return;
+  at_solve_ = liquid(model, p);
   Vec3 lo = p.position[0], hi = p.position[0];
   for (const Vec3& x : p.position) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
   const Vec3 reach = Vec3::Constant(k.kernel.support());
@@ -86,7 +93,7 @@ void DiffusionEvaporation::solve(const Model& model, const SphConstants& k,
   for (std::size_t f = 0; f < faces.size(); ++f) {
     surface_value_[f] = water::saturation_concentration(faces[f].temperature) - c_far;
   }
-  const GridSolve vapour = grid_->solve(surface_value_, vapour_field_);
+  const GridSolve vapour = grid_->solve(surface_value_, vapour_field_, kSolveTolerance);
   info_.total_flux = 0.0;
   for (std::size_t f = 0; f < faces.size(); ++f) {  // serial, in interface order
     const double flux = diffusivity * vapour.flux[f];
@@ -102,7 +109,7 @@ void DiffusionEvaporation::solve(const Model& model, const SphConstants& k,
   if (model.evaporation.heat_form == HeatForm::physical && model.heat.air_heat_transfer <= 0.0) {
     // Conduction through the same still air: T - T_air obeys the same equation.
     for (std::size_t f = 0; f < faces.size(); ++f) surface_value_[f] = faces[f].temperature - t_air;
-    const GridSolve heat = grid_->solve(surface_value_, heat_field_);
+    const GridSolve heat = grid_->solve(surface_value_, heat_field_, kSolveTolerance);
     const double conductivity = water::air_conductivity(t_air);
     for (std::size_t f = 0; f < faces.size(); ++f) {
       const double into_liquid = -conductivity * heat.flux[f];  // W
@@ -126,6 +133,9 @@ void DiffusionEvaporation::save_state(StateWriter& out) const {
   out.array(vapour_field_);
   out.array(heat_field_);
   out.value(steps_since_solve_);
+  out.value(at_solve_.mass);
+  out.value(at_solve_.difference);
+  for (int a = 0; a < 3; ++a) out.value(at_solve_.lo[a]), out.value(at_solve_.hi[a]);
   out.value(info_.total_flux);
   out.value(info_.air_heat);
   out.value(info_.iterations);
@@ -148,6 +158,9 @@ void DiffusionEvaporation::restore_state(StateReader& in, const collision::Conta
   in.array(vapour_field_);
   in.array(heat_field_);
   in.value(steps_since_solve_);
+  in.value(at_solve_.mass);
+  in.value(at_solve_.difference);
+  for (int a = 0; a < 3; ++a) in.value(at_solve_.lo[a]), in.value(at_solve_.hi[a]);
   in.value(info_.total_flux);
   in.value(info_.air_heat);
   in.value(info_.iterations);
@@ -168,8 +181,40 @@ void DiffusionEvaporation::restore_state(StateReader& in, const collision::Conta
   }
 }
 
-bool DiffusionEvaporation::solve_due(const Model& model) const {
-  return !grid_ || steps_since_solve_ >= model.evaporation.vapour_refresh_steps;
+DiffusionEvaporation::Liquid DiffusionEvaporation::liquid(const Model& model,
+                                                          const Particles& p) const {
+  Liquid l;
+  if (p.size() == 0) return l;
+  double heat = 0.0;
+  l.lo = l.hi = p.position[0];
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    l.mass += p.mass[i];
+    heat += p.mass[i] * p.temperature[i];
+    l.lo = l.lo.cwiseMin(p.position[i]), l.hi = l.hi.cwiseMax(p.position[i]);
+  }
+  const double t_air = model.heat.air_temperature;
+  l.difference = water::saturation_concentration(heat / l.mass) -
+                 model.heat.relative_humidity * water::saturation_concentration(t_air);
+  return l;
+}
+
+// The field is quasi-steady: it follows the liquid, so it needs solving again only when the
+// liquid has changed. The fixed interval alone either wastes solves on a drop at rest (the
+// solve is most of the run's cost) or misses a drop that moves.
+bool DiffusionEvaporation::solve_due(const Model& model, const Particles& p) const {
+  if (!grid_ || steps_since_solve_ >= model.evaporation.vapour_refresh_steps) return true;
+  if (p.size() == 0) return false;
+  const double change = model.evaporation.vapour_refresh_change;
+  const Liquid now = liquid(model, p);
+  // The grid resolves the liquid to a cell: a quarter of one is what it can see move.
+  const double cell = model.evaporation.vapour_cell_size > 0.0 ? model.evaporation.vapour_cell_size
+                                                               : model.fluid.particle_spacing;
+  const double moved = std::max((now.lo - at_solve_.lo).cwiseAbs().maxCoeff(),
+                                (now.hi - at_solve_.hi).cwiseAbs().maxCoeff());
+  return std::abs(now.mass - at_solve_.mass) > change * at_solve_.mass ||
+         std::abs(now.difference - at_solve_.difference) >
+             change * std::abs(at_solve_.difference) ||
+         moved > kRefreshMove * cell;
 }
 
 DiffusionEvaporation::Step DiffusionEvaporation::advance(const Model& model, const SphConstants& k,

@@ -37,9 +37,12 @@ class DiffusionEvaporation {
  public:
   DiffusionEvaporation(const Model& model, const SphConstants& k);
 
-  // Whether the vapour field is to be solved before this step's exchange: never solved yet, or
-  // EvaporationParams::vapour_refresh_steps steps since the last solve.
-  bool solve_due(const Model& model) const;
+  // Whether the vapour field is to be solved before this step's exchange: never solved yet;
+  // the liquid's mass or its surface concentration changed by more than
+  // EvaporationParams::vapour_refresh_change since the last solve, or its bounding box moved by
+  // more than a quarter of a grid cell; or
+  // EvaporationParams::vapour_refresh_steps steps since it.
+  bool solve_due(const Model& model, const Particles& p) const;
   // Solves the vapour field (and the still air's heat) for the particles as they are now:
   // writes vapour_flux and air_heat; lays the grid out again when the liquid left its core.
   void solve(const Model& model, const SphConstants& k, const collision::ContactBackend* solids,
@@ -85,6 +88,14 @@ class DiffusionEvaporation {
   std::vector<double> surface_value_;
   std::vector<double> loss_;
   long steps_since_solve_ = 0;
+  // The liquid as the last solve saw it: what solve_due compares with.
+  struct Liquid {
+    double mass = 0.0;        // kg
+    double difference = 0.0;  // kg/m^3: c_sat(mass-weighted mean T) - c_inf
+    Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
+  };
+  Liquid liquid(const Model& model, const Particles& p) const;
+  Liquid at_solve_;
   VapourSolveInfo info_;
 };
 

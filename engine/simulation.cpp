@@ -486,7 +486,7 @@ void Simulation::heat_and_evaporate(double dt) {
     heat_total_.between_particles += flow.between_particles;
   }
   if (diffusion_) {
-    if (diffusion_->solve_due(model_)) {
+    if (diffusion_->solve_due(model_, particles_)) {
       StageTimer timer(profile_.vapour);
       diffusion_->solve(model_, constants_, solids_.get(), particles_);
     }

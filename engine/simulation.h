@@ -1,6 +1,7 @@
 // One simulation: a const Model, the solid surfaces, and the particle state it advances.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <stdexcept>
 #include <vector>
@@ -23,13 +24,36 @@ namespace droplet {
 
 // Wall-clock seconds spent in each stage of step(), summed over all steps.
 struct StageProfile {
-  double integrate = 0, contact = 0, neighbours = 0, density = 0, tension = 0, forces = 0, heat = 0,
-         evaporation = 0;
+  double contact = 0, neighbours = 0, density = 0, tension = 0, forces = 0, heat = 0,
+         evaporation = 0, integrate = 0;
   double pressure = 0;  // the DFSPH solves (fluid.solver: dfsph; WCSPH's pressure is in density)
   double vapour = 0;    // solving the vapour field (EvaporationForm::diffusion)
+
+  // The one list of the stages, in the order run and bench print them.
+  struct Stage {
+    const char* name;
+    double StageProfile::*seconds;
+  };
+  static constexpr std::array<Stage, 10> stages{{{"contact", &StageProfile::contact},
+                                                 {"neighbours", &StageProfile::neighbours},
+                                                 {"density", &StageProfile::density},
+                                                 {"tension", &StageProfile::tension},
+                                                 {"forces", &StageProfile::forces},
+                                                 {"heat", &StageProfile::heat},
+                                                 {"evaporation", &StageProfile::evaporation},
+                                                 {"vapour", &StageProfile::vapour},
+                                                 {"integrate", &StageProfile::integrate},
+                                                 {"pressure", &StageProfile::pressure}}};
   double total() const {
-    return integrate + contact + neighbours + density + tension + forces + heat + evaporation +
-           pressure + vapour;
+    double sum = 0;
+    for (const Stage& s : stages) sum += this->*s.seconds;
+    return sum;
+  }
+  // Each stage's seconds since `earlier`.
+  StageProfile since(const StageProfile& earlier) const {
+    StageProfile d;
+    for (const Stage& s : stages) d.*s.seconds = this->*s.seconds - earlier.*s.seconds;
+    return d;
   }
 };
 

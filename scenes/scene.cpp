@@ -1045,9 +1045,14 @@ const KeyTable<Model>& model_keys() {
       K::number("vapour_cell_size", MEMBER(evaporation.vapour_cell_size), kNonNegative, "m",
                 "`evaporation_form: diffusion`: the vapour grid's cells near the liquid; 0 = "
                 "`fluid.particle_spacing`"),
+      K::number("vapour_refresh_change", MEMBER(evaporation.vapour_refresh_change),
+                Range{0.0, 1.0, true, false}, "",
+                "`evaporation_form: diffusion`: the vapour field is solved again once the "
+                "liquid's mass or its surface concentration has changed by this fraction since "
+                "the last solve (or its bounding box moved by a quarter cell)"),
       K::whole("vapour_refresh_steps", MEMBER(evaporation.vapour_refresh_steps), 1,
-               "`evaporation_form: diffusion`: flow steps between two solves of the vapour "
-               "field"),
+               "`evaporation_form: diffusion`: at most this many flow steps between two solves "
+               "of the vapour field"),
   };
   return table;
 }

@@ -43,8 +43,8 @@ class CliBench : public CliTest {
   }
 };
 
-const char* kStages[] = {"neighbours", "density",     "tension",   "forces", "contact",
-                         "heat",       "evaporation", "integrate", "output", "other"};
+const char* kStages[] = {"contact",     "neighbours", "density",   "tension",  "forces", "heat",
+                         "evaporation", "vapour",     "integrate", "pressure", "output", "other"};
 
 void check_run(const json& run, const std::string& scene, int threads, int steps) {
   SCOPED_TRACE(run.dump());
