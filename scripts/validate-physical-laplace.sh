@@ -24,6 +24,7 @@ time: { end: 0.05, output_interval: 0.005 }
 domain: { min: [-0.01, -0.01, -0.01], max: [0.01, 0.01, 0.01] }
 fluid: { particle_spacing: $dx, gravity: [0, 0, 0] }
 model: { tension_form: physical, surface_tension: 0.072, evaporation_temperature: 100 }
+output: { frames: ascii }          # read back below as text
 air: { temperature: 20 }
 drops: [ { radius: 1.00001e-3, position: [0, 0, 0], temperature: 20 } ]
 YAML

@@ -300,7 +300,7 @@ namespace {
 // A free drop of R = 6 dx given the l = 2 mode's potential flow (tools/rayleigh_mode2.h)
 // oscillates at Rayleigh's f = (1/2 pi) sqrt(8 gamma / (rho R^3)) within the 10 % issue 14
 // asks, over its first three half periods (measured 0.918 here, 0.932 over 0.03 s, 1.006 at
-// R/dx = 9; scripts/validate-physical-rayleigh.sh remakes R/dx = 6, 9, 13), and it is damped,
+// R/dx = 9, 1.023 at 13; scripts/validate-physical-rayleigh.sh remakes them), and it is damped,
 // not driven: the last half period's amplitude is below the second's.
 TEST(PhysicalTension, FreeDropOscillatesAtRayleighsFrequency) {
   rayleigh::DropSpec spec;
