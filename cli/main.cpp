@@ -221,6 +221,7 @@ int sweep_command(droplet::SweepOptions options, const std::vector<std::string>&
       return kUsage;
     }
     options.emit_parallel = emit == "parallel";
+    options.emit_slurm = emit == "slurm";
     std::error_code error;
     options.program = std::filesystem::read_symlink("/proc/self/exe", error);
     if (error) throw OutputError("/proc/self/exe: cannot find this program: " + error.message());
@@ -381,8 +382,9 @@ int main(int argc, char** argv) {
   sweep
       ->add_option("--emit", sweep_emit,
                    "parallel: write DIR/sweep-commands.txt (a droplet run a line) instead of "
-                   "running; then --collect")
-      ->check(CLI::IsMember({"parallel"}));
+                   "running; slurm: that and DIR/sweep.sbatch (a job array, a task a run); then "
+                   "--collect")
+      ->check(CLI::IsMember({"parallel", "slurm"}));
   sweep->add_option("--collect", sweep_collect,
                     "Build DIR/sweep.csv from the finished runs of a sweep folder");
 

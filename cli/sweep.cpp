@@ -296,7 +296,7 @@ int run_sweep(const SweepOptions& o, const std::vector<SweepAxis>& axes, std::os
   }
   write_file_atomically(o.dir / kCasesFile, list);
 
-  if (o.emit_parallel) {
+  if (o.emit_parallel || o.emit_slurm) {
     std::string commands;
     for (const SweepCase& c : cases) {
       std::string line;
@@ -305,6 +305,26 @@ int run_sweep(const SweepOptions& o, const std::vector<SweepAxis>& axes, std::os
       commands += line + " > " + shell_quote((o.dir / (c.name + ".log")).string()) + " 2>&1\n";
     }
     write_file_atomically(o.dir / kCommandsFile, commands);
+    if (o.emit_slurm) {
+      const std::filesystem::path script = o.dir / "sweep.sbatch";
+      write_file_atomically(
+          script, "#!/bin/bash\n#SBATCH --job-name=droplet-sweep\n#SBATCH --array=0-" +
+                      std::to_string(cases.size() - 1) +
+                      "\n#SBATCH --output=" + (o.dir / "slurm-%A_%a.out").string() +
+                      "\n# One array task a case of the sweep: task i runs line i + 1 of\n# " +
+                      (o.dir / kCommandsFile).string() +
+                      " (a droplet run, its output in CASE.log).\n"
+                      "# Then: droplet sweep --collect " +
+                      o.dir.string() +
+                      "\nset -eu\nline=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " +
+                      shell_quote((o.dir / kCommandsFile).string()) + ")\neval \"$line\"\n");
+      std::filesystem::permissions(script, std::filesystem::perms::owner_exec,
+                                   std::filesystem::perm_options::add, error);
+      log << cases.size() << " runs as a Slurm job array: sbatch " << script.string()
+          << " (one task a run, lines of " << (o.dir / kCommandsFile).string()
+          << "), then: droplet sweep --collect " << o.dir.string() << "\n";
+      return 0;
+    }
     log << cases.size() << " runs written to " << (o.dir / kCommandsFile).string()
         << ", one a line; run them, e.g. parallel -j " << std::max(1, o.jobs) << " < "
         << (o.dir / kCommandsFile).string() << ", then: droplet sweep --collect " << o.dir.string()

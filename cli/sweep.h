@@ -2,8 +2,10 @@
 // combination of the varied values (the product, the first --vary slowest) as an independent
 // run of `droplet run`, each in a folder of its own under DIR, then DIR/sweep.csv with a row a
 // run. `--emit parallel` writes the runs as a command list instead (DIR/sweep-commands.txt, one
-// `droplet run` a line, for GNU parallel or any scheduler), and `droplet sweep --collect DIR`
-// builds sweep.csv from the runs once they are done.
+// `droplet run` a line, for GNU parallel or any scheduler), `--emit slurm` that and
+// DIR/sweep.sbatch, a Slurm job array of one task a case (`sbatch DIR/sweep.sbatch`; task i runs
+// line i + 1), and `droplet sweep --collect DIR` builds sweep.csv from the runs once they are
+// done (scripts/test-slurm.sh does all of it on a one-node Slurm).
 //
 // DIR/sweep-cases.csv, written first, names each case's folder and its values (case,KEY...):
 // what --collect reads. Each case is run as a child process of this executable with the
@@ -52,6 +54,7 @@ struct SweepOptions {
   int jobs = 1;                   // runs at once
   bool overwrite = false;         // replace an earlier sweep in DIR (and its runs)
   bool emit_parallel = false;     // write DIR/sweep-commands.txt instead of running
+  bool emit_slurm = false;        // ... and DIR/sweep.sbatch, a Slurm job array over it
   std::filesystem::path program;  // this executable (the runs' `droplet`)
 };
 

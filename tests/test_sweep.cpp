@@ -1,8 +1,8 @@
 // cli/sweep: `droplet sweep` runs the product of the --vary values as independent runs, each
 // the same, to the bit, as the `droplet run` it stands for; sweep.csv has a row a run (the
 // varied values, status, last time and particles, lifetime, the final drop measures);
-// `--emit parallel` writes the same runs as shell commands and `--collect` builds the same
-// sweep.csv from them.
+// `--emit parallel` writes the same runs as shell commands, `--emit slurm` a job array over them,
+// and `--collect` builds the same sweep.csv from them.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -185,17 +185,34 @@ TEST_F(Sweep, TwoByTwoRunsAsTheRunsTheyStandForAndCollectsTheSame) {
   EXPECT_EQ(again.exit_code, 5) << again;
   EXPECT_NE(again.err.find("holds an earlier sweep"), std::string::npos) << again;
 
-  // --emit parallel: the same runs as shell commands, run here by sh one after the other.
-  const fs::path emitted = dir_ / "emitted";
+  // --emit parallel: the same runs as shell commands, one a line, nothing run.
+  const fs::path listed = dir_ / "listed";
   std::vector<std::string> emit = args;
-  emit[2] = emitted.string();
+  emit[2] = listed.string();
   emit.insert(emit.end(), {"--emit", "parallel"});
+  const Result p = droplet(emit);
+  ASSERT_EQ(p.exit_code, 0) << p;
+  EXPECT_EQ(lines_of(listed / "sweep-commands.txt").size(), 4u);
+  EXPECT_FALSE(fs::exists(listed / "sweep.sbatch"));
+  EXPECT_FALSE(fs::exists(listed / "000-air.temperature_30-model.drag_kr_0")) << "nothing run";
+
+  // --emit slurm: a job array over the same lines; each task run here as Slurm would (its
+  // SLURM_ARRAY_TASK_ID), then --collect gives the same sweep.csv (scripts/test-slurm.sh
+  // submits it to a real one-node Slurm).
+  const fs::path emitted = dir_ / "emitted";
+  emit[2] = emitted.string();
+  emit.back() = "slurm";
   const Result e = droplet(emit);
   ASSERT_EQ(e.exit_code, 0) << e;
   EXPECT_FALSE(fs::exists(emitted / "sweep.csv")) << "nothing run yet";
-  ASSERT_EQ(lines_of(emitted / "sweep-commands.txt").size(), 4u);
-  ASSERT_EQ(std::system(("sh " + shell_quote((emitted / "sweep-commands.txt").string())).c_str()),
-            0);
+  EXPECT_EQ(lines_of(emitted / "sweep-commands.txt").size(), 4u);
+  const std::string script = read_text(emitted / "sweep.sbatch");
+  EXPECT_NE(script.find("#SBATCH --array=0-3\n"), std::string::npos) << script;
+  for (int task = 0; task < 4; ++task) {
+    const std::string command = "SLURM_ARRAY_TASK_ID=" + std::to_string(task) + " bash " +
+                                shell_quote((emitted / "sweep.sbatch").string());
+    ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  }
   ASSERT_EQ(droplet({"sweep", "--collect", emitted.string()}).exit_code, 0);
   EXPECT_EQ(read_text(emitted / "sweep.csv"), swept);
 }
