@@ -6,13 +6,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <numbers>
 #include <numeric>
+#include <sstream>
 #include <string>
 
 #include "cli/setup.h"
 #include "engine/evaporation_reference.h"
+#include "engine/measure.h"
 #include "engine/vapour_properties.h"
 #include "scenes/scene.h"
 
@@ -130,6 +134,96 @@ TEST(DiffusionEvaporation, PhysicalHeatSettlesAtTheStillAirWetBulb) {
       << "after " << sim.physical_time() << " s of physical time";
   EXPECT_GT(sim.physical_heat_total().latent, 0.0);
   EXPECT_GT(sim.physical_heat_total().from_air, 0.0);
+}
+
+// A drop's whole life against the diffusion-limited rate of the shape it has: at each sample
+// the cap of the liquid's volume and the fitted contact angle evaporates at Popov's exact total
+// (Hu & Larson's fit within 2.3 % of it below 90 deg), so the reference lifetime is the sum of
+// the mass lost over that rate. `time_scale` S; the drop is seeded as a sphere and spreads
+// while it evaporates (the paper's tension, c per length fixed), which the reference follows.
+struct Lifetime {
+  double measured = 0.0;   // s, physical: until 90 % of the mass has gone
+  double reference = 0.0;  // s, physical: sum of the mass lost / Popov's rate of that shape
+  double mean_angle_deg = 0.0;
+  int samples = 0;
+};
+
+Lifetime lifetime(double radius, double spacing, double time_scale) {
+  const double lift = radius + 0.5 * spacing;
+  const std::string yaml =
+      "name: lifetime\nthreads: 1\ntime: { end: 100, output_interval: 1 }\n"
+      "domain: { min: [-0.01, -0.01, -0.005], max: [0.01, 0.01, 0.01] }\n"
+      "fluid: { particle_spacing: " +
+      std::to_string(spacing) +
+      " }\n"
+      "model: { tension_c_per_length: 0.05, tension_threshold_ramp: 15, remove_net_tension: true,\n"
+      "         evaporation_temperature: 100, evaporation_form: diffusion, heat_form: paper,\n"
+      "         evaporation_time_scale: " +
+      std::to_string(time_scale) +
+      " }\n"
+      "air: { temperature: 25, relative_humidity: 0.5 }\n"
+      "drops: [ { radius: " +
+      std::to_string(radius) + ", position: [0, 0, " + std::to_string(lift) +
+      "], temperature: 25 } ]\n"
+      "surfaces: [ { slope_deg: 0, length: 0.01, width: 0.01, temperature: 25 } ]\n";
+  BuiltScene built = build_scene(scenes::parse_scene(yaml, "lifetime.yaml"));
+  Simulation& sim = *built.simulation;
+  const MeasureSettings settings = measure_settings(sim.model(), sim.constants());
+  const double rho = sim.model().fluid.rest_density;
+  const double unit = water::vapour_diffusivity(kAir) * (1.0 - kHumidity) *
+                      water::saturation_concentration(kAir);  // D dc, kg/(m s)
+  const double start = liquid_mass(sim.particles());
+  Lifetime out;
+  double mass = start, time = 0.0, angle_sum = 0.0, angle = 180.0;
+  while (mass > 0.1 * start) {
+    const DropMeasures m = measure_drop(sim.particles(), settings);
+    // The fit reads 180 deg for a ball on the plate (freshly seeded, or balled up when small):
+    // then the sphere touching the plane, 4 pi R ln 2; a failed fit keeps the last angle.
+    if (std::isfinite(m.contact_angle_deg)) angle = m.contact_angle_deg;
+    const double theta = angle * std::numbers::pi / 180.0;
+    const double rate =
+        angle >= 179.0 ? unit * 4.0 * std::numbers::pi *
+                             std::cbrt(3.0 * mass / (4.0 * std::numbers::pi * rho)) * std::log(2.0)
+                       : unit * reference::popov_cap_flux(
+                                    reference::cap_contact_radius(mass / rho, theta), theta);
+    for (int s = 0; s < 20 && sim.particles().size() > 0; ++s) sim.step();
+    const double now = liquid_mass(sim.particles());
+    out.reference += (mass - now) / rate;
+    mass = now, time = sim.physical_time();
+    angle_sum += angle, ++out.samples;
+  }
+  out.measured = time;
+  out.mean_angle_deg = angle_sum / out.samples;
+  std::cout << "vapour-sim lifetime radius=" << radius << " dx=" << spacing << " S=" << time_scale
+            << " measured=" << out.measured << " reference=" << out.reference
+            << " ratio=" << out.measured / out.reference << " mean_angle=" << out.mean_angle_deg
+            << " samples=" << out.samples << " steps=" << sim.steps() << "\n";
+  return out;
+}
+
+TEST(DiffusionEvaporation, ADropsLifeFollowsTheDiffusionLimitedRateOfItsShape) {
+  // 0.5 mm at R/5, about 500 particles; S = 2e4: some 0.024 s of flow for the 90 %.
+  const Lifetime fast = lifetime(0.5e-3, 1.0e-4, 2.0e4);
+  EXPECT_NEAR(fast.measured / fast.reference, 1.0, 0.15);  // the 15 %
+  // Independence of S: half of it, the drop has twice the flow time to spread (a mean angle of
+  // 108 instead of 132 deg); its life in physical time stays within the 5 %.
+  const Lifetime slow = lifetime(0.5e-3, 1.0e-4, 1.0e4);
+  EXPECT_NEAR(slow.measured / slow.reference, 1.0, 0.15);
+  EXPECT_NEAR(slow.measured / fast.measured, 1.0, 0.05);
+}
+
+// scripts/validate-lifetime.sh: LIFETIME_CASES="radius,spacing,S;..." (m, m, -), one
+// "vapour-sim lifetime" line per case.
+TEST(DiffusionEvaporation, DISABLED_LifetimeSweep) {
+  const char* cases = std::getenv("LIFETIME_CASES");
+  ASSERT_NE(cases, nullptr) << "set LIFETIME_CASES";
+  std::stringstream list(cases);
+  std::string item;
+  while (std::getline(list, item, ';')) {
+    double radius = 0, spacing = 0, time_scale = 0;
+    ASSERT_EQ(std::sscanf(item.c_str(), "%lf,%lf,%lf", &radius, &spacing, &time_scale), 3) << item;
+    lifetime(radius, spacing, time_scale);
+  }
 }
 
 TEST(DiffusionEvaporation, PhysicalHeatNeedsTheDiffusionForm) {
