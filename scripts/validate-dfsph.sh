@@ -46,7 +46,8 @@ surfaces:
   - { slope_deg: 0, length: 0.018, width: 0.02, position: [0.005, 0.010001, 0.008], rotation_deg: [90, 0, 0], conductivity_l: 0 }
 YAML
     start=$(date +%s.%N)
-    OMP_WAIT_POLICY=PASSIVE "$droplet" run "$dir.yaml" -q --overwrite -o "$dir" --set threads=1 ${SETS:-} > "$dir.log" 2>&1 ||
+    # ascii frames: the Python below reads them as text (binary is the default).
+    OMP_WAIT_POLICY=PASSIVE "$droplet" run "$dir.yaml" -q --overwrite -o "$dir" --set threads=1 --set output.frames=ascii ${SETS:-} > "$dir.log" 2>&1 ||
       { echo "| $solver | $dx | run failed: $(tail -1 "$dir.log") |"; continue; }
     wall=$(echo "$(date +%s.%N) - $start" | bc)
     python3 - "$dir" "$dx" "$solver" "$t_settle" "$wall" <<'PY'

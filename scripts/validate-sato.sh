@@ -104,7 +104,8 @@ run() {
   for s in "$@"; do sets+=(--set "$s"); done
   if [ ! -s "$dir/series.csv" ] || [ ! -f "$dir.done" ]; then
     ${SCENE:-scene} "$out/$name.yaml" "$slope" "$dx"
-    OMP_WAIT_POLICY=PASSIVE "$droplet" run "$out/$name.yaml" -q -o "$dir" "${sets[@]}" \
+    # ascii frames: stats_g reads drop_label from the frame's text (binary is the default).
+    OMP_WAIT_POLICY=PASSIVE "$droplet" run "$out/$name.yaml" -q -o "$dir" --set output.frames=ascii "${sets[@]}" \
       > "$dir.log" 2>&1 || { echo "run $name failed: $(tail -1 "$dir.log")" >&2; return 1; }
     touch "$dir.done"
   fi
