@@ -37,9 +37,11 @@ void DiffusionEvaporation::build_grid(const Model& model, const SphConstants& k,
   Vec3 lo = p.position[0], hi = p.position[0];
   for (const Vec3& x : p.position) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
   const double extent = (hi - lo).maxCoeff();
-  // Room to move and spread before the grid has to be laid out again.
-  const double slack = k.kernel.support() + std::max(2.0 * cell, 0.25 * extent);
-  const Vec3 core_lo = lo - Vec3::Constant(slack), core_hi = hi + Vec3::Constant(slack);
+  // Room to move and spread before the grid has to be laid out again, per axis: a drop that
+  // spreads into a film needs room along the plate, not above it, and the core's fine cells
+  // over the whole box are most of the solve's cost.
+  const Vec3 slack = (0.25 * (hi - lo)).cwiseMax(2.0 * cell) + Vec3::Constant(k.kernel.support());
+  const Vec3 core_lo = lo - slack, core_hi = hi + slack;
   VapourGridLayout layout;
   layout.cell_size = cell;
   layout.stretch = kStretch;
