@@ -30,14 +30,16 @@ void compute_abe_tension(const TensionParams& params, int neighbour_threshold,
     // per instruction (a coincident neighbour, r = 0, adds nothing).
     double ux = 0.0, uy = 0.0, uz = 0.0;
     const Vec3 xi = p.position[i];
-    const std::span<const std::uint32_t> list = nl.of(i);
+    const NeighbourList list = nl.of(i);
     for (std::size_t begin = 0; begin < list.size(); begin += kPairBlock) {
       const std::size_t n_block = std::min(kPairBlock, list.size() - begin);
       double dx[kPairBlock], dy[kPairBlock], dz[kPairBlock];
-      for (std::size_t s = 0; s < n_block; ++s) {
-        const Vec3& xj = p.position[list[begin + s]];
-        dx[s] = xj[0] - xi[0], dy[s] = xj[1] - xi[1], dz[s] = xj[2] - xi[2];
-      }
+      list.with_entries([&](const auto* entries, std::uint32_t origin) {
+        for (std::size_t s = 0; s < n_block; ++s) {
+          const Vec3& xj = p.position[origin + static_cast<std::uint32_t>(entries[begin + s])];
+          dx[s] = xj[0] - xi[0], dy[s] = xj[1] - xi[1], dz[s] = xj[2] - xi[2];
+        }
+      });
 #pragma omp simd reduction(+ : ux, uy, uz)
       for (std::size_t s = 0; s < n_block; ++s) {
         const double r2 = dx[s] * dx[s] + dy[s] * dy[s] + dz[s] * dz[s];
@@ -84,10 +86,10 @@ int label_drops(const NeighbourLists& nl, Particles& p) {
     // thread links it; the compare-exchange below only ever links a root that still is one,
     // and under a lower index, so a stale value costs a retry, never a wrong tree.
     std::uint32_t a = find(i);
-    for (std::uint32_t j : nl.of(i)) {
-      if (j < i) continue;
+    nl.of(i).for_each([&](std::uint32_t j) {
+      if (j < i) return;
       // Most neighbours already hang right under i's root: no walk, no join.
-      if (parent_ref(j).load(std::memory_order_relaxed) == a) continue;
+      if (parent_ref(j).load(std::memory_order_relaxed) == a) return;
       std::uint32_t b = find(j);
       while (a != b) {
         if (a < b) {  // b goes under a
@@ -103,7 +105,7 @@ int label_drops(const NeighbourLists& nl, Particles& p) {
           a = find(a);
         }
       }
-    }
+    });
   }
   // Labels by ascending root, that is by the lowest index of each drop.
   std::vector<int> label_of_root(n);

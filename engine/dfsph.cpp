@@ -117,7 +117,7 @@ struct PairKernel4 {
 // The last one to three pairs of a list, padded to four with entries that add exactly zero:
 // lane l holds entry s + l, or zeros.
 [[gnu::target("avx2"), gnu::always_inline]] inline void gather3_tail(
-    const double* base, const std::uint32_t* list, std::size_t s, std::size_t n, __m256d& x,
+    const double* base, const NeighbourList& list, std::size_t s, std::size_t n, __m256d& x,
     __m256d& y, __m256d& z, const Vec3& origin) {
   alignas(32) double d[3][4];
   for (std::size_t l = 0; l < 4; ++l) {
@@ -163,7 +163,7 @@ RateSums rate_baseline(const Pass& f, std::size_t i) {
   const Vec3 xi = f.p.position[i];
   const double* own = f.velocity + 3 * i;
   const Vec3 vi(own[0], own[1], own[2]);
-  const std::span<const std::uint32_t> list = f.nl.of(i);
+  const NeighbourList list = f.nl.of(i);
   float* const cache = f.gradient + f.nl.offset[i];
   double d[kLanes] = {}, sx[kLanes] = {}, sy[kLanes] = {}, sz[kLanes] = {}, q[kLanes] = {};
   for (std::size_t e = 0; e < list.size(); ++e) {
@@ -200,7 +200,7 @@ template <bool kFactors>
   const Vec3 xi = f.p.position[i];
   const double* own = f.velocity + 3 * i;
   const Vec3 vi(own[0], own[1], own[2]);
-  const std::span<const std::uint32_t> list = f.nl.of(i);
+  const NeighbourList list = f.nl.of(i);
   float* const cache = f.gradient + f.nl.offset[i];
   const PairKernel4 k(f.kernel);
   const __m256d x_i = _mm256_set1_pd(xi[0]), y_i = _mm256_set1_pd(xi[1]),
@@ -235,17 +235,21 @@ template <bool kFactors>
     }
   };
   std::size_t s = 0;
+  alignas(16) std::uint32_t chunk[NeighbourList::kChunk];
   for (; s + 4 <= n; s += 4) {
     __m256d xj, yj, zj, uj, vj, wj;
-    gather3(f.position, list.data() + s, xj, yj, zj);
-    gather3(f.velocity, list.data() + s, uj, vj, wj);
+    if (s % NeighbourList::kChunk == 0)
+      list.copy_indices(s, std::min(NeighbourList::kChunk, n - s), chunk);
+    const std::uint32_t* const j = chunk + s % NeighbourList::kChunk;
+    gather3(f.position, j, xj, yj, zj);
+    gather3(f.velocity, j, uj, vj, wj);
     pairs(s, _mm256_sub_pd(x_i, xj), _mm256_sub_pd(y_i, yj), _mm256_sub_pd(z_i, zj),
           _mm256_sub_pd(u_i, uj), _mm256_sub_pd(v_i, vj), _mm256_sub_pd(w_i, wj));
   }
   if (s < n) {
     __m256d dx, dy, dz, du, dv, dw;
-    gather3_tail(f.position, list.data(), s, n, dx, dy, dz, xi);
-    gather3_tail(f.velocity, list.data(), s, n, du, dv, dw, vi);
+    gather3_tail(f.position, list, s, n, dx, dy, dz, xi);
+    gather3_tail(f.velocity, list, s, n, du, dv, dw, vi);
     pairs(s, dx, dy, dz, du, dv, dw);
   }
   return {lanes_sum(d), Vec3(lanes_sum(sx), lanes_sum(sy), lanes_sum(sz)), lanes_sum(q)};
@@ -254,7 +258,7 @@ template <bool kFactors>
 // ---- the pressure acceleration's pair sum: sum_j g_ij (pi_i + pi_j) x_ij, g from the cache.
 Vec3 pressure_baseline(const Pass& f, const double* pi, std::size_t i) {
   const Vec3 xi = f.p.position[i];
-  const std::span<const std::uint32_t> list = f.nl.of(i);
+  const NeighbourList list = f.nl.of(i);
   const float* const cache = f.gradient + f.nl.offset[i];
   double ax[kLanes] = {}, ay[kLanes] = {}, az[kLanes] = {};
   for (std::size_t e = 0; e < list.size(); ++e) {
@@ -270,7 +274,7 @@ Vec3 pressure_baseline(const Pass& f, const double* pi, std::size_t i) {
 
 [[gnu::target("avx2")]] Vec3 pressure_avx2(const Pass& f, const double* pi, std::size_t i) {
   const Vec3 xi = f.p.position[i];
-  const std::span<const std::uint32_t> list = f.nl.of(i);
+  const NeighbourList list = f.nl.of(i);
   const float* const cache = f.gradient + f.nl.offset[i];
   const __m256d zero = _mm256_setzero_pd();
   const __m256d x_i = _mm256_set1_pd(xi[0]), y_i = _mm256_set1_pd(xi[1]),
@@ -286,8 +290,11 @@ Vec3 pressure_baseline(const Pass& f, const double* pi, std::size_t i) {
     az = _mm256_add_pd(az, _mm256_mul_pd(scalar, dz));
   };
   std::size_t s = 0;
+  alignas(16) std::uint32_t chunk[NeighbourList::kChunk];
   for (; s + 4 <= n; s += 4) {
-    const std::uint32_t* j = list.data() + s;
+    if (s % NeighbourList::kChunk == 0)
+      list.copy_indices(s, std::min(NeighbourList::kChunk, n - s), chunk);
+    const std::uint32_t* const j = chunk + s % NeighbourList::kChunk;
     __m256d xj, yj, zj;
     gather3(f.position, j, xj, yj, zj);
     pairs(s, _mm256_sub_pd(x_i, xj), _mm256_sub_pd(y_i, yj), _mm256_sub_pd(z_i, zj),
@@ -295,7 +302,7 @@ Vec3 pressure_baseline(const Pass& f, const double* pi, std::size_t i) {
   }
   if (s < n) {
     __m256d dx, dy, dz;
-    gather3_tail(f.position, list.data(), s, n, dx, dy, dz, xi);
+    gather3_tail(f.position, list, s, n, dx, dy, dz, xi);
     alignas(32) double pj[4];  // padding lanes: g = 0 and x_ij = 0, any finite pi_j adds nothing
     for (std::size_t l = 0; l < 4; ++l) pj[l] = s + l < n ? pi[list[s + l]] : 0.0;
     pairs(s, dx, dy, dz, _mm256_load_pd(pj));

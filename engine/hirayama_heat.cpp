@@ -49,17 +49,20 @@ HeatFlow apply_hirayama_heat(const HeatParams& params, std::span<const SurfaceMa
     if (count > 0) {
       double sum = 0.0;
       if (symmetric) {
-        for (std::uint32_t j : nl.of(i)) {
+        nl.of(i).for_each([&](std::uint32_t j) {
           sum += 2.0 * (p.temperature[j] - ti) / (count + p.neighbour_count[j]);
-        }
+        });
       } else {
         // Only from hotter neighbours (max, not a branch: it would be mispredicted half the
         // time); gathered in blocks, then two neighbours per instruction.
-        const std::span<const std::uint32_t> list = nl.of(i);
+        const NeighbourList list = nl.of(i);
         for (std::size_t begin = 0; begin < list.size(); begin += kPairBlock) {
           const std::size_t n_block = std::min(kPairBlock, list.size() - begin);
           double tj[kPairBlock];
-          for (std::size_t s = 0; s < n_block; ++s) tj[s] = p.temperature[list[begin + s]];
+          list.with_entries([&](const auto* entries, std::uint32_t origin) {
+            for (std::size_t s = 0; s < n_block; ++s)
+              tj[s] = p.temperature[origin + static_cast<std::uint32_t>(entries[begin + s])];
+          });
 #pragma omp simd reduction(+ : sum)
           for (std::size_t s = 0; s < n_block; ++s) sum += std::max(tj[s] - ti, 0.0);
         }

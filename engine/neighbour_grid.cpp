@@ -4,6 +4,9 @@
 #include <array>
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
+
+#include "engine/parallel.h"
 
 #include <omp.h>
 
@@ -11,15 +14,41 @@ namespace droplet {
 
 namespace {
 
-// Writes the lists of n particles in one parallel region: each thread calls
-// fill(its block of the lists, first, end) for its own run of consecutive particles, which
-// writes their lists into the block (kept, with its room, from the last call) and their counts
-// into out.offset[i + 1]; the counts are then summed into offsets. No thread copies its lists
-// into one array: that copy held the lists twice over at the memory peak of a step.
-template <class Fill>
-void fill_in_blocks(std::size_t n, NeighbourLists& out, Fill&& fill) {
+// The buffer of a block that holds entries of this form, and the one of the other form.
+EntryBuffer<std::int16_t>& entries_of(NeighbourLists::Block& b, std::int16_t*) { return b.narrow; }
+EntryBuffer<std::uint32_t>& entries_of(NeighbourLists::Block& b, std::uint32_t*) { return b.wide; }
+EntryBuffer<std::uint32_t>& other_of(NeighbourLists::Block& b, std::int16_t*) { return b.wide; }
+EntryBuffer<std::int16_t>& other_of(NeighbourLists::Block& b, std::uint32_t*) { return b.narrow; }
+
+// The stored entry for a neighbour j of i, and whether it stands for j (a narrow entry only for
+// |j - i| < 2^15). The test is branch-free: it runs for every candidate slot of a build.
+template <class Entry>
+Entry entry_for(std::uint32_t i, std::uint32_t j) {
+  if constexpr (std::is_same_v<Entry, std::int16_t>) {
+    return static_cast<std::int16_t>(static_cast<std::int64_t>(j) - static_cast<std::int64_t>(i));
+  } else {
+    return j;
+  }
+}
+inline int too_far_for_narrow(std::uint32_t i, std::uint32_t j) {
+  const std::int64_t d = static_cast<std::int64_t>(j) - static_cast<std::int64_t>(i);
+  return static_cast<int>(static_cast<std::uint64_t>(d + 32768) > 65535);
+}
+
+// Writes the lists of n particles in one parallel region, in the form Entry (std::int16_t:
+// narrow, std::uint32_t: wide): each thread calls fill(its block of the lists, first, end) for
+// its own run of consecutive particles, which writes their lists into the block (kept, with its
+// room, from the last call) and their counts into out.offset[i + 1], and returns whether every
+// entry it listed fits a narrow one; the counts are then summed into offsets. No thread copies
+// its lists into one array: that copy held the lists twice over at the memory peak of a step.
+// Returns whether all entries fit narrow ones (for Entry = std::int16_t: whether the lists are
+// right).
+template <class Entry, class Fill>
+bool fill_in_blocks(std::size_t n, NeighbourLists& out, Fill&& fill) {
   out.offset.assign(n + 1, 0);
-#pragma omp parallel
+  out.narrow = std::is_same_v<Entry, std::int16_t>;
+  bool fits = true;  // an and: the same whatever the thread count
+#pragma omp parallel reduction(&& : fits)
   {
 #pragma omp single
     {
@@ -29,10 +58,28 @@ void fill_in_blocks(std::size_t n, NeighbourLists& out, Fill&& fill) {
       for (std::size_t b = 0; b <= threads; ++b) out.first[b] = n * b / threads;
     }
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    fill(out.blocks[t], out.first[t], out.first[t + 1]);
+    // A block holds one form at a time: the room of the other goes back.
+    other_of(out.blocks[t], static_cast<Entry*>(nullptr)).release();
+    fits = fill(entries_of(out.blocks[t], static_cast<Entry*>(nullptr)), out.first[t],
+                out.first[t + 1]);
 #pragma omp barrier
 #pragma omp single
     for (std::size_t i = 0; i < n; ++i) out.offset[i + 1] += out.offset[i];
+  }
+  return fits;
+}
+
+// Entries of the list of i in the form Entry, in its block.
+template <class Entry>
+const Entry* raw_list(const NeighbourLists& nl, std::size_t i) {
+  std::size_t b = 0;
+  while (i >= nl.first[b + 1]) ++b;
+  const NeighbourLists::Block& block = nl.blocks[b];
+  const std::size_t at = nl.offset[i] - nl.offset[nl.first[b]];
+  if constexpr (std::is_same_v<Entry, std::int16_t>) {
+    return block.narrow.data() + at;
+  } else {
+    return block.wide.data() + at;
   }
 }
 
@@ -41,8 +88,8 @@ void fill_in_blocks(std::size_t n, NeighbourLists& out, Fill&& fill) {
 std::vector<std::uint32_t> NeighbourLists::joined() const {
   std::vector<std::uint32_t> all;
   all.reserve(total());
-  for (const std::vector<std::uint32_t>& block : blocks) {
-    all.insert(all.end(), block.begin(), block.end());
+  for (std::size_t i = 0; i + 1 < offset.size(); ++i) {
+    for (const std::uint32_t j : of(i)) all.push_back(j);
   }
   return all;
 }
@@ -50,15 +97,54 @@ std::vector<std::uint32_t> NeighbourLists::joined() const {
 void NeighbourLists::assign(std::vector<std::uint32_t> joined_offset,
                             std::vector<std::uint32_t> joined_index) {
   offset = std::move(joined_offset);
-  blocks.assign(1, std::move(joined_index));
-  first = {0, offset.empty() ? 0 : offset.size() - 1};
+  const std::size_t n = offset.empty() ? 0 : offset.size() - 1;
+  int too_far = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t e = offset[i]; e < offset[i + 1]; ++e)
+      too_far |= too_far_for_narrow(static_cast<std::uint32_t>(i), joined_index[e]);
+  narrow = too_far == 0;
+  blocks.clear();
+  blocks.emplace_back();
+  Block& block = blocks[0];
+  if (narrow) {
+    block.narrow.reserve(joined_index.size());
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::uint32_t e = offset[i]; e < offset[i + 1]; ++e)
+        block.narrow.data()[e] =
+            entry_for<std::int16_t>(static_cast<std::uint32_t>(i), joined_index[e]);
+    block.narrow.set_size(joined_index.size());
+  } else {
+    block.wide.reserve(joined_index.size());
+    std::copy(joined_index.begin(), joined_index.end(), block.wide.data());
+    block.wide.set_size(joined_index.size());
+  }
+  first = {0, n};
+}
+
+double NeighbourGrid::largest_move2(std::span<const Vec3> now) const {
+  double moved2 = 0.0;  // a max: the same whatever the thread count
+  const auto n = static_cast<std::int64_t>(sorted_.size());
+#pragma omp parallel for schedule(static) reduction(max : moved2) if (n >= kLightLoopParallelMin)
+  for (std::int64_t s = 0; s < n; ++s) {
+    const auto k = static_cast<std::size_t>(s);
+    moved2 = std::max(moved2, (now[sorted_[k]] - sorted_position_[k]).squaredNorm());
+  }
+  return moved2;
+}
+
+std::vector<Vec3> NeighbourGrid::built_positions() const {
+  std::vector<Vec3> x(sorted_.size());
+  for (std::size_t s = 0; s < sorted_.size(); ++s) x[sorted_[s]] = sorted_position_[s];
+  return x;
 }
 
 void NeighbourGrid::build(std::span<const Vec3> positions, double radius, NeighbourLists& out) {
   const std::size_t n = positions.size();
-  out.offset.assign(n + 1, 0);
+  sorted_.resize(n);
+  sorted_position_.resize(n);
   // The blocks keep their room from the last build: each thread writes into its own again.
   if (n == 0) {
+    out.offset.assign(1, 0);
     out.blocks.clear();
     out.first = {0, 0};
     return;
@@ -87,25 +173,22 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
     return std::min<std::int64_t>(static_cast<std::int64_t>((x[a] - lo[a]) * inv_cell),
                                   dims[a] - 1);
   };
+  // Computed twice, to count and to place, rather than kept: 4 bytes a particle less at the
+  // memory peak.
+  auto cell_of = [&](const Vec3& x) {
+    return static_cast<std::uint32_t>((cell_coord(x, 2) * dims[1] + cell_coord(x, 1)) * dims[0] +
+                                      cell_coord(x, 0));
+  };
 
   // Counting sort by cell: stable, so each cell lists its particles by ascending index.
-  cell_of_.resize(n);
   cell_start_.assign(static_cast<std::size_t>(cells) + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3& x = positions[i];
-    const auto c = static_cast<std::uint32_t>(
-        (cell_coord(x, 2) * dims[1] + cell_coord(x, 1)) * dims[0] + cell_coord(x, 0));
-    cell_of_[i] = c;
-    ++cell_start_[c + 1];
-  }
+  for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of(positions[i]) + 1];
   for (std::size_t c = 0; c < static_cast<std::size_t>(cells); ++c)
     cell_start_[c + 1] += cell_start_[c];
-  sorted_.resize(n);
-  sorted_position_.resize(n);
   {
     fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
     for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t slot = fill_[cell_of_[i]]++;
+      const std::uint32_t slot = fill_[cell_of(positions[i])]++;
       sorted_[slot] = static_cast<std::uint32_t>(i);
       sorted_position_[slot] = positions[i];  // a cell's positions side by side for the scan
     }
@@ -113,7 +196,8 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
 
   const double r2 = radius * radius;
   // Visits the neighbours of i in a fixed order: cell by cell, ascending index within a cell.
-  // Appends them to buf[used..], growing buf as needed (it is kept from build to build).
+  // Appends them to buf[used..] as entries of buf's form, growing buf as needed (it is kept from
+  // build to build). Returns 1 if one of them is too far from i for a narrow entry, else 0.
   //
   // Rows of cells and end cells of a row that lie wholly beyond the radius are skipped; that
   // skips only slots the distance test would reject, so the lists are the same. The gap from
@@ -121,7 +205,7 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
   // round-off in the cell coordinates is below 1e-9 cells (up to 2^30 cells), so a skipped
   // slot is truly farther than the radius by far more than the round-off of its distance.
   constexpr double kGapMargin = 1e-6;
-  auto visit = [&](std::size_t i, std::vector<std::uint32_t>& buf, std::size_t& used) {
+  auto visit = [&]<class Entry>(std::size_t i, EntryBuffer<Entry>& buf, std::size_t& used) {
     const Vec3& xi = positions[i];
     const std::int64_t c[3] = {cell_coord(xi, 0), cell_coord(xi, 1), cell_coord(xi, 2)};
     double below[3], above[3];  // squared gaps to the lower and upper faces of i's cell
@@ -136,6 +220,7 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
       return cell < c[a] ? below[a] : cell > c[a] ? above[a] : 0.0;
     };
     const std::uint32_t self = static_cast<std::uint32_t>(i);
+    int too_far = 0;
     for (std::int64_t z = std::max<std::int64_t>(c[2] - 1, 0); z <= std::min(c[2] + 1, dims[2] - 1);
          ++z)
       for (std::int64_t y = std::max<std::int64_t>(c[1] - 1, 0);
@@ -149,33 +234,54 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
         const std::size_t row = static_cast<std::size_t>((z * dims[1] + y) * dims[0]);
         const std::uint32_t begin = cell_start_[row + static_cast<std::size_t>(x0)];
         const std::uint32_t stop = cell_start_[row + static_cast<std::size_t>(x1) + 1];
-        if (buf.size() < used + (stop - begin)) {
-          // Into the room the buffer already has (the lists of the last build were shorter),
-          // else a quarter more: while it grows the old and the new buffer are held at once,
-          // the memory peak of a run, and the lists rarely grow by more than that.
-          const std::size_t want = used + (stop - begin);
-          const std::size_t grown = std::max(buf.size() + buf.size() / 4, want + 4096);
-          buf.resize(want <= buf.capacity() ? buf.capacity() : grown);
+        if (buf.capacity() < used + (stop - begin)) {
+          // A quarter more: while it grows the old and the new buffer are held at once, the
+          // memory peak of a run, and the lists rarely grow by more than that. The room is not
+          // written, so it costs no memory until it is used.
+          buf.set_size(used);
+          buf.reserve(std::max(buf.capacity() + buf.capacity() / 4, used + (stop - begin) + 4096));
+        }
+        // Whether some candidate of the run may be too far from i for a narrow entry, from the
+        // first (lowest) and last (highest) index of each of its cells: only then does each
+        // slot take the test.
+        int run_too_far = 0;
+        for (std::int64_t x = x0; x <= x1; ++x) {
+          const std::size_t cell = row + static_cast<std::size_t>(x);
+          if (cell_start_[cell] == cell_start_[cell + 1]) continue;
+          run_too_far |= too_far_for_narrow(self, sorted_[cell_start_[cell]]) |
+                         too_far_for_narrow(self, sorted_[cell_start_[cell + 1] - 1]);
         }
         // Branch-free: every slot is written, the count only advances for a neighbour (about
         // one slot in six is, too many for the branch predictor).
-        std::uint32_t* write = buf.data() + used;
-        for (std::uint32_t s = begin; s < stop; ++s) {
-          const std::uint32_t j = sorted_[s];
-          *write = j;
-          write += static_cast<int>(j != self) &
-                   static_cast<int>((sorted_position_[s] - xi).squaredNorm() < r2);
+        Entry* write = buf.data() + used;
+        const auto scan = [&](auto track) {
+          for (std::uint32_t s = begin; s < stop; ++s) {
+            const std::uint32_t j = sorted_[s];
+            *write = entry_for<Entry>(self, j);
+            const int keep = static_cast<int>(j != self) &
+                             static_cast<int>((sorted_position_[s] - xi).squaredNorm() < r2);
+            if constexpr (decltype(track)::value) too_far |= keep & too_far_for_narrow(self, j);
+            write += keep;
+          }
+        };
+        if (run_too_far != 0) {
+          scan(std::true_type{});
+        } else {
+          scan(std::false_type{});
         }
         used = static_cast<std::size_t>(write - buf.data());
       }
+    return too_far;
   };
 
   // Room for the lists before the first build grows it step by step (each growth would hold
   // the old and the new buffer at once, the peak of a run): the slots of the cells around each
   // particle, times the share of them a drop lists. Later builds start from the size of the
-  // last lists.
+  // last lists. Room never written costs no memory.
   std::size_t expected = 0;
-  const auto never_used = [](const std::vector<std::uint32_t>& b) { return b.capacity() == 0; };
+  const auto never_used = [](const NeighbourLists::Block& b) {
+    return b.narrow.capacity() == 0 && b.wide.capacity() == 0;
+  };
   const bool first_build = std::all_of(out.blocks.begin(), out.blocks.end(), never_used);
   if (first_build) {
     std::uint64_t slots = 0;
@@ -204,43 +310,65 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
 
   // One pass: each thread lists the neighbours of its own block of consecutive particles into
   // its own block of the lists; each list is the same whatever the thread count.
-  fill_in_blocks(
-      n, out, [&](std::vector<std::uint32_t>& found, std::size_t begin, std::size_t end) {
-        const double share = static_cast<double>(end - begin) / static_cast<double>(n);
-        const auto room = static_cast<std::size_t>(static_cast<double>(expected) * share);
-        if (found.size() < room) found.resize(room);
-        std::size_t used = 0;
-        for (std::size_t i = begin; i < end; ++i) {
-          const std::size_t before = used;
-          visit(i, found, used);
-          out.offset[i + 1] = static_cast<std::uint32_t>(used - before);
-        }
-        found.resize(used);  // keeps its capacity for the next build
-      });
+  const auto fill = [&](auto& found, std::size_t begin, std::size_t end) {
+    const double share = static_cast<double>(end - begin) / static_cast<double>(n);
+    found.reserve(static_cast<std::size_t>(static_cast<double>(expected) * share));
+    std::size_t used = 0;
+    int too_far = 0;
+    for (std::size_t i = begin; i < end; ++i) {
+      const std::size_t before = used;
+      too_far |= visit(i, found, used);
+      out.offset[i + 1] = static_cast<std::uint32_t>(used - before);
+    }
+    found.set_size(used);  // keeps its room for the next build
+    return too_far == 0;
+  };
+  // In the form of the last build's lists; narrow lists that do not fit are made again wide, and
+  // wide lists that would fit make the next build try narrow ones. The form changes no entry.
+  if (!wide_last_) {
+    if (fill_in_blocks<std::int16_t>(n, out, fill)) return;
+    wide_last_ = true;
+  }
+  wide_last_ = !fill_in_blocks<std::uint32_t>(n, out, fill);
 }
 
 void filter_neighbours(const NeighbourLists& wide, std::span<const Vec3> positions, double radius,
                        NeighbourLists& out) {
   const double r2 = radius * radius;
-  fill_in_blocks(
-      positions.size(), out,
-      [&](std::vector<std::uint32_t>& kept, std::size_t begin, std::size_t end) {
-        // Never more than the wide lists of the block hold.
-        const std::size_t most = end > begin ? wide.offset[end] - wide.offset[begin] : 0;
-        if (kept.size() < most) kept.resize(most);
-        std::uint32_t* write = kept.data();
-        for (std::size_t i = begin; i < end; ++i) {
-          const Vec3 xi = positions[i];
-          const std::uint32_t* const before = write;
-          // Branch-free, as in the build: most pairs are kept, but which ones is not predictable.
-          for (const std::uint32_t j : wide.of(i)) {
-            *write = j;
-            write += static_cast<int>((positions[j] - xi).squaredNorm() < r2);
-          }
-          out.offset[i + 1] = static_cast<std::uint32_t>(write - before);
+  const auto filter = [&]<class Entry>(EntryBuffer<Entry>& kept, std::size_t begin,
+                                       std::size_t end) {
+    // Never more than the wide lists of the block hold (room not written costs no memory).
+    kept.reserve(end > begin ? wide.offset[end] - wide.offset[begin] : 0);
+    Entry* write = kept.data();
+    for (std::size_t i = begin; i < end; ++i) {
+      const Vec3 xi = positions[i];
+      const Entry* const before = write;
+      const Entry* const from = raw_list<Entry>(wide, i);
+      const std::size_t count = wide.count(i);
+      const auto self = static_cast<std::uint32_t>(i);
+      // Branch-free, as in the build: most pairs are kept, but which ones is not predictable.
+      for (std::size_t k = 0; k < count; ++k) {
+        const Entry e = from[k];
+        *write = e;
+        std::uint32_t j = 0;
+        if constexpr (std::is_same_v<Entry, std::int16_t>) {
+          j = self + static_cast<std::uint32_t>(std::int32_t{e});
+        } else {
+          j = e;
         }
-        kept.resize(static_cast<std::size_t>(write - kept.data()));  // keeps its capacity
-      });
+        write += static_cast<int>((positions[j] - xi).squaredNorm() < r2);
+      }
+      out.offset[i + 1] = static_cast<std::uint32_t>(write - before);
+    }
+    kept.set_size(static_cast<std::size_t>(write - kept.data()));  // keeps its room
+    return true;
+  };
+  // A subset of lists keeps their form.
+  if (wide.narrow) {
+    fill_in_blocks<std::int16_t>(positions.size(), out, filter);
+  } else {
+    fill_in_blocks<std::uint32_t>(positions.size(), out, filter);
+  }
 }
 
 void brute_force_neighbours(std::span<const Vec3> positions, double radius, NeighbourLists& out) {

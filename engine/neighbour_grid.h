@@ -6,6 +6,8 @@
 #pragma once
 
 #include <cstdint>
+#include <iterator>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -13,28 +15,160 @@
 
 namespace droplet {
 
+// An array of list entries that grows without writing its room: the room a block keeps for
+// longer lists is not resident until a build writes into it, so it costs no memory (a
+// std::vector writes zeros into all of it). Moves, never copies.
+template <class T>
+class EntryBuffer {
+ public:
+  T* data() { return data_.get(); }
+  const T* data() const { return data_.get(); }
+  std::size_t size() const { return size_; }
+  std::size_t capacity() const { return capacity_; }
+  // Room for at least `want` entries, the first size() kept.
+  void reserve(std::size_t want) {
+    if (want <= capacity_) return;
+    std::unique_ptr<T[]> grown = std::make_unique_for_overwrite<T[]>(want);
+    for (std::size_t k = 0; k < size_; ++k) grown[k] = data_[k];
+    data_ = std::move(grown);
+    capacity_ = want;
+  }
+  void set_size(std::size_t n) { size_ = n; }  // n <= capacity()
+  void release() {
+    data_.reset();
+    size_ = capacity_ = 0;
+  }
+
+ private:
+  std::unique_ptr<T[]> data_;
+  std::size_t size_ = 0, capacity_ = 0;
+};
+
+// The neighbours of one particle i, as NeighbourLists stores them: each j as j - i in 16 bits
+// when every entry of the lists fits (narrow), else as j in 32 bits.
+class NeighbourList {
+ public:
+  // How many entries copy_indices takes at a time in the pair passes (whole groups of 4).
+  static constexpr std::size_t kChunk = 64;
+
+  NeighbourList(const std::int16_t* narrow, const std::uint32_t* wide, std::uint32_t i,
+                std::size_t size)
+      : narrow_(narrow), wide_(wide), base_(i), size_(size) {}
+
+  std::size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  std::uint32_t operator[](std::size_t k) const { return entry(narrow_, wide_, base_, k); }
+  // f(entries, origin) with the entries as stored, so that a loop over them tests the form once,
+  // not per entry: j = origin + static_cast<std::uint32_t>(entries[k]) (unsigned, so a narrow
+  // entry's negative j - i wraps to j), with entries a const std::int16_t* and origin i, or a
+  // const std::uint32_t* and origin 0.
+  template <class F>
+  decltype(auto) with_entries(F&& f) const {
+    return wide_ != nullptr ? f(wide_, std::uint32_t{0}) : f(narrow_, base_);
+  }
+  // The same by hand, for code built for another instruction set (which with_entries cannot
+  // inline): the narrow entries (null when wide) with origin i, else the wide ones with origin 0.
+  const std::int16_t* narrow_entries() const { return narrow_; }
+  const std::uint32_t* wide_entries() const { return wide_; }
+  std::uint32_t origin() const { return wide_ != nullptr ? 0 : base_; }
+  // f(j) for each neighbour j in order.
+  template <class F>
+  void for_each(F&& f) const {
+    with_entries([&](const auto* entries, std::uint32_t origin) {
+      for (std::size_t k = 0; k < size_; ++k) f(origin + static_cast<std::uint32_t>(entries[k]));
+    });
+  }
+  // Entries s .. s + count - 1 as indices j into out: the pair passes take them a chunk at a
+  // time, with the form's branch outside the loop (which then vectorises).
+  void copy_indices(std::size_t s, std::size_t count, std::uint32_t* out) const {
+    if (wide_ != nullptr) {
+      for (std::size_t k = 0; k < count; ++k) out[k] = wide_[s + k];
+    } else {
+      for (std::size_t k = 0; k < count; ++k)
+        out[k] = base_ + static_cast<std::uint32_t>(std::int32_t{narrow_[s + k]});
+    }
+  }
+  // Entry k of a list (unsigned arithmetic: i + (j - i) wraps to j).
+  static std::uint32_t entry(const std::int16_t* narrow, const std::uint32_t* wide, std::uint32_t i,
+                             std::size_t k) {
+    return wide != nullptr ? wide[k] : i + static_cast<std::uint32_t>(std::int32_t{narrow[k]});
+  }
+
+  // Holds the view's pointers by value: valid while the lists are, not only the view.
+  class iterator {
+   public:
+    using iterator_category = std::input_iterator_tag;
+    using value_type = std::uint32_t;
+    using difference_type = std::ptrdiff_t;
+    using pointer = void;
+    using reference = std::uint32_t;
+    iterator() = default;
+    iterator(const std::int16_t* narrow, const std::uint32_t* wide, std::uint32_t base,
+             std::size_t k)
+        : narrow_(narrow), wide_(wide), base_(base), k_(k) {}
+    std::uint32_t operator*() const { return entry(narrow_, wide_, base_, k_); }
+    iterator& operator++() {
+      ++k_;
+      return *this;
+    }
+    iterator operator++(int) {
+      iterator before = *this;
+      ++k_;
+      return before;
+    }
+    bool operator==(const iterator& other) const { return k_ == other.k_; }
+
+   private:
+    const std::int16_t* narrow_ = nullptr;
+    const std::uint32_t* wide_ = nullptr;
+    std::uint32_t base_ = 0;
+    std::size_t k_ = 0;
+  };
+  iterator begin() const { return {narrow_, wide_, base_, 0}; }
+  iterator end() const { return {narrow_, wide_, base_, size_}; }
+
+ private:
+  const std::int16_t* narrow_;
+  const std::uint32_t* wide_;
+  std::uint32_t base_;
+  std::size_t size_;
+};
+
 // Neighbour lists in compressed rows: offset[i] .. offset[i + 1] is where the list of i lies in
 // the lists of all particles taken in order; i itself is never listed. They are stored in blocks
 // of consecutive particles, one per thread of the build (block b holds the lists of particles
 // first[b] .. first[b + 1] - 1), so that no thread has to copy its lists into one array: that
 // copy held the lists twice over at the memory peak of a step.
+//
+// The entries are j - i in 16 bits (narrow) when every pair of the lists has |j - i| < 2^15,
+// else j in 32 bits: half the bytes of the largest arrays of a step, and of what the pair passes
+// stream from memory. A drop seeded in lattice order lists neighbours a few planes of sites away
+// (about 25,000 indices at 10^6 particles), so only much larger or much mixed drops are wide.
+// Which form a build takes depends on the lists alone, never on the thread count.
 struct NeighbourLists {
+  struct Block {
+    EntryBuffer<std::int16_t> narrow;  // used when NeighbourLists::narrow
+    EntryBuffer<std::uint32_t> wide;   // used otherwise
+  };
   std::vector<std::uint32_t> offset;  // size n + 1
-  std::vector<std::vector<std::uint32_t>> blocks;
+  std::vector<Block> blocks;
   std::vector<std::size_t> first;  // size blocks + 1
+  bool narrow = true;
 
-  std::span<const std::uint32_t> of(std::size_t i) const {
+  NeighbourList of(std::size_t i) const {
     std::size_t b = 0;
     while (i >= first[b + 1]) ++b;
-    const std::uint32_t* list = blocks[b].data() + (offset[i] - offset[first[b]]);
-    return {list, list + count(i)};
+    const std::size_t at = offset[i] - offset[first[b]];
+    const auto self = static_cast<std::uint32_t>(i);
+    return narrow ? NeighbourList(blocks[b].narrow.data() + at, nullptr, self, count(i))
+                  : NeighbourList(nullptr, blocks[b].wide.data() + at, self, count(i));
   }
   std::size_t count(std::size_t i) const { return offset[i + 1] - offset[i]; }
   std::size_t total() const { return offset.empty() ? 0 : offset.back(); }
 
-  // All lists in one array, in particle order (for tests and tools).
+  // All lists in one array of indices j, in particle order (for tests and tools).
   std::vector<std::uint32_t> joined() const;
-  // Sets the lists from one joined array (one block).
+  // Sets the lists from one joined array of indices j (one block; narrow if they fit).
   void assign(std::vector<std::uint32_t> joined_offset, std::vector<std::uint32_t> joined_index);
 };
 
@@ -43,17 +177,25 @@ class NeighbourGrid {
   // Finds, for every position, all other positions closer than `radius` (m, strictly less).
   void build(std::span<const Vec3> positions, double radius, NeighbourLists& out);
 
+  // The largest squared distance (m^2) from a particle's position at the last build to its
+  // position in `now` (the same particles, as many); 0 before any build. A max: the same bits
+  // whatever the order.
+  double largest_move2(std::span<const Vec3> now) const;
+  // The positions of the last build, in particle order (a checkpoint keeps them).
+  std::vector<Vec3> built_positions() const;
+  std::size_t built_count() const { return sorted_.size(); }
+
  private:
-  std::vector<std::uint32_t> cell_of_;     // cell index of each particle
   std::vector<std::uint32_t> cell_start_;  // first sorted slot of each cell, size cells + 1
   std::vector<std::uint32_t> sorted_;      // particle indices sorted by cell
-  std::vector<Vec3> sorted_position_;      // their positions, in the same order
+  std::vector<Vec3> sorted_position_;      // their positions at the build, in the same order
   std::vector<std::uint32_t> fill_;        // next free slot of each cell while sorting
+  bool wide_last_ = false;                 // the last build's lists did not fit narrow entries
 };
 
 // The pairs of `wide` closer than `radius` (m, strictly less), each list in the order of
-// `wide`'s: Verlet lists, built with a larger radius, cut down to the one a step needs
-// (FluidParams::neighbour_skin). `positions` are the current ones.
+// `wide`'s and in its form (narrow or not): Verlet lists, built with a larger radius, cut down to
+// the one a step needs (FluidParams::neighbour_skin). `positions` are the current ones.
 void filter_neighbours(const NeighbourLists& wide, std::span<const Vec3> positions, double radius,
                        NeighbourLists& out);
 

@@ -88,7 +88,7 @@ Simulation::Simulation(Model model, std::unique_ptr<collision::ContactBackend> s
   for (const SurfaceMaterial& m : model_.surfaces)
     contact_cos_.push_back(std::cos(m.contact_angle_deg * std::numbers::pi / 180.0));
   // Forces of the initial state, so the first half kick has an acceleration to use.
-  previous_position_ = particles_.position;
+  if (solids_ && solids_->has_open_surfaces()) previous_position_ = particles_.position;
   resolve_contacts(0.0);
   remove_outside_domain();
   find_neighbours();
@@ -143,7 +143,8 @@ void Simulation::save_state(StateWriter& out) const {
   out.value(last_limit_);
   out.value(limit_counts_);
   out.value(lists_valid_);
-  out.array(listed_position_);
+  // The positions of the wide lists' build (kept by the grid, in cell order): none without a skin.
+  out.array(model_.fluid.neighbour_skin > 0.0 ? grid_.built_positions() : std::vector<Vec3>{});
   // DFSPH's iteration counts (reported by run and bench); its factors and pair-gradient cache
   // are made again by the first step after a restore (the lists are empty then), from the
   // same positions, so they need not be kept. Only with dfsph: a wcsph checkpoint is unchanged.
@@ -171,7 +172,8 @@ void Simulation::restore_state(StateReader& in) {
   in.value(last_limit_);
   in.value(limit_counts_);
   in.value(lists_valid_);
-  in.array(listed_position_);
+  std::vector<Vec3> listed_position;
+  in.array(listed_position);
   if (model_.fluid.solver == PressureSolver::dfsph) {
     DfsphCounts counts;
     in.value(counts);
@@ -187,16 +189,16 @@ void Simulation::restore_state(StateReader& in) {
   in.value(physical_heat_total_.latent);
   in.value(physical_heat_total_.conduction_steps);
   if (diffusion_) diffusion_->restore_state(in, solids_.get());
-  if (lists_valid_ && listed_position_.size() != particles_.size())
+  if (lists_valid_ && listed_position.size() != particles_.size())
     in.fail("Verlet list positions for another number of particles");
-  // The wide lists again, from the positions they were built at: NeighbourGrid::build is a
-  // function of the positions and the radius alone (its list order does not depend on the
+  // The grid and the wide lists again, from the positions they were built at: NeighbourGrid::build
+  // is a function of the positions and the radius alone (its list order does not depend on the
   // thread count), so these are the lists the run had, pair for pair and in the same order.
-  // Not counted in neighbour_builds_: the run being resumed counted them.
-  if (lists_valid_ && model_.fluid.neighbour_skin > 0.0) {
+  // Not counted in neighbour_builds_: the run being resumed counted them. Also when they no longer
+  // stand (particles were erased since): the grid keeps the positions a checkpoint saves.
+  if (!listed_position.empty() && model_.fluid.neighbour_skin > 0.0) {
     const double support = constants_.kernel.support();
-    grid_.build(listed_position_, support + model_.fluid.neighbour_skin * support,
-                wide_neighbours_);
+    grid_.build(listed_position, support + model_.fluid.neighbour_skin * support, wide_neighbours_);
   }
   if (solids_ && solids_->surface_count() != model_.surfaces.size())
     in.fail("another set of surfaces");
@@ -259,11 +261,13 @@ void Simulation::apply_drag(double dt, DragUpdate update) {
 void Simulation::drift(double dt) {
   StageTimer timer(profile_.integrate);
   const auto n = static_cast<std::int64_t>(particles_.size());
-  previous_position_.resize(particles_.size());
+  // Only the open-surface sweep reads where a particle was: 24 bytes a particle otherwise.
+  const bool keep = solids_ && solids_->has_open_surfaces();
+  if (keep) previous_position_.resize(particles_.size());
 #pragma omp parallel for schedule(static) if (n >= kLightLoopParallelMin)
   for (std::int64_t i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    previous_position_[k] = particles_.position[k];
+    if (keep) previous_position_[k] = particles_.position[k];
     particles_.position[k] += dt * particles_.velocity[k];
   }
 }
@@ -300,8 +304,8 @@ void Simulation::resolve_contacts(double dt) {
     p.wall_surface[i] = -1;
     p.wall_distance[i] = std::numeric_limits<double>::infinity();
     if (!solids_) continue;
-    const Vec3 from = previous_position_[i];
-    if (sweep && p.position[i] != from) {
+    if (sweep && p.position[i] != previous_position_[i]) {
+      const Vec3 from = previous_position_[i];
       const collision::SegmentCrossing hit = crossing(i, from, p.position[i]);
       if (hit.surface >= 0) {
         // Back along the step to the contact radius from the crossed plane (or to where it
@@ -419,21 +423,12 @@ void Simulation::find_neighbours() {
   // within the support while no particle has moved half the skin since (two particles closing
   // in on each other). Each step takes the pairs within the support out of them: about 90
   // distance tests per particle, against about 400 slots of a grid scan (docs/performance.md).
-  bool rebuild = !lists_valid_ || listed_position_.size() != x.size();
-  if (!rebuild) {
-    double moved2 = 0.0;  // a max: the same whatever the thread count
-    const auto n = static_cast<std::int64_t>(x.size());
-#pragma omp parallel for schedule(static) reduction(max : moved2) if (n >= kLightLoopParallelMin)
-    for (std::int64_t i = 0; i < n; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      moved2 = std::max(moved2, (x[k] - listed_position_[k]).squaredNorm());
-    }
-    rebuild = 4.0 * moved2 >= skin * skin;
-  }
+  // The grid keeps the positions of the build (NeighbourGrid::largest_move2).
+  bool rebuild = !lists_valid_ || grid_.built_count() != x.size();
+  if (!rebuild) rebuild = 4.0 * grid_.largest_move2(x) >= skin * skin;
   if (rebuild) {
     grid_.build(x, support + skin, wide_neighbours_);
     ++neighbour_builds_;
-    listed_position_ = x;
     lists_valid_ = true;
   }
   filter_neighbours(wide_neighbours_, x, support, neighbours_);

@@ -143,10 +143,10 @@ class Simulation {
   Particles particles_;
   NeighbourGrid grid_;
   NeighbourLists neighbours_;
-  // Verlet lists (FluidParams::neighbour_skin): the pairs within support + skin, the positions
-  // at their build, and whether they still stand for these particles (erasing renumbers them).
+  // Verlet lists (FluidParams::neighbour_skin): the pairs within support + skin (grid_ keeps the
+  // positions at their build), and whether they still stand for these particles (erasing
+  // renumbers them).
   NeighbourLists wide_neighbours_;
-  std::vector<Vec3> listed_position_;
   bool lists_valid_ = false;
   long neighbour_builds_ = 0;
   std::vector<Vec3> net_tension_;
@@ -156,7 +156,8 @@ class Simulation {
   // N, Abe's c near each surface (SurfaceMaterial::tension_c); empty when no surface sets one
   std::vector<double> surface_tension_c_;
   std::vector<std::uint8_t> erase_flags_;
-  std::vector<Vec3> previous_position_;  // m, before the last drift: the side of open surfaces
+  // m, before the last drift: the side of open surfaces (kept only when there are some)
+  std::vector<Vec3> previous_position_;
   double time_ = 0.0;
   double last_dt_ = 0.0;
   double surface_tension_ = 0.0;

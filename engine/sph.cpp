@@ -126,7 +126,7 @@ struct DensityPass {
   template <bool kScaled>
   [[gnu::always_inline]] inline void particle(std::size_t i) const {
     const Vec3 xi = p.position[i];
-    const std::span<const std::uint32_t> list = nl.of(i);
+    const NeighbourList list = nl.of(i);
     double w_lane[kLanes] = {};
     // Gathered in blocks, then the kernel (a square root each) several pairs per instruction.
     for (std::size_t begin = 0; begin < list.size(); begin += kPairBlock) {
@@ -210,7 +210,7 @@ struct ForcePass {
     // with s_j = m_j / particle_mass (1 for a particle of the seeded mass).
     double px[kLanes] = {}, py[kLanes] = {}, pz[kLanes] = {};
     double lx[kLanes] = {}, ly[kLanes] = {}, lz[kLanes] = {};
-    const std::span<const std::uint32_t> list = nl.of(i);
+    const NeighbourList list = nl.of(i);
     // Gathered in blocks, then evaluated several pairs per instruction. The block is padded
     // to whole lanes with pairs at r = 0 and v_ij = 0, which add exactly zero (every term
     // carries a factor x_ij or v_ij).
@@ -329,7 +329,7 @@ template <bool kScaled>
   const Particles& p = pass.p;
   const CubicSplineKernel& kernel = pass.k.kernel;
   const Vec3 xi = p.position[i];
-  const std::span<const std::uint32_t> list = pass.nl.of(i);
+  const NeighbourList list = pass.nl.of(i);
   const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), two = _mm256_set1_pd(2.0);
   const __m256d quarter = _mm256_set1_pd(0.25), inv_h = _mm256_set1_pd(kernel.inv_h());
   const __m256d sigma = _mm256_set1_pd(kernel.sigma());
@@ -354,20 +354,32 @@ template <bool kScaled>
   const double* const mass_scale = pass.mass_scale;
   const std::size_t n = list.size();
   std::size_t s = 0;
-  for (; s + 4 <= n; s += 4) {
-    const std::uint32_t* j = list.data() + s;
-    __m256d xj, yj, zj;
-    gather_coordinates(pass.position, j, xj, yj, zj);
-    const __m256d dx = _mm256_sub_pd(x_i, xj), dy = _mm256_sub_pd(y_i, yj),
-                  dz = _mm256_sub_pd(z_i, zj);
-    const __m256d r2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
-                                     _mm256_mul_pd(dz, dz));
-    if constexpr (kScaled) {
-      add_kernel(r2, _mm256_setr_pd(mass_scale[j[0]], mass_scale[j[1]], mass_scale[j[2]],
-                                    mass_scale[j[3]]));
-    } else {
-      add_kernel(r2, one);
+  // The entries as stored (one test of their form per list, not per entry).
+  const auto groups = [&](const auto* entries, std::uint32_t origin)
+      __attribute__((always_inline, target("avx2"))) {
+    for (; s + 4 <= n; s += 4) {
+      const std::uint32_t j[4] = {origin + static_cast<std::uint32_t>(entries[s]),
+                                  origin + static_cast<std::uint32_t>(entries[s + 1]),
+                                  origin + static_cast<std::uint32_t>(entries[s + 2]),
+                                  origin + static_cast<std::uint32_t>(entries[s + 3])};
+      __m256d xj, yj, zj;
+      gather_coordinates(pass.position, j, xj, yj, zj);
+      const __m256d dx = _mm256_sub_pd(x_i, xj), dy = _mm256_sub_pd(y_i, yj),
+                    dz = _mm256_sub_pd(z_i, zj);
+      const __m256d r2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
+                                       _mm256_mul_pd(dz, dz));
+      if constexpr (kScaled) {
+        add_kernel(r2, _mm256_setr_pd(mass_scale[j[0]], mass_scale[j[1]], mass_scale[j[2]],
+                                      mass_scale[j[3]]));
+      } else {
+        add_kernel(r2, one);
+      }
     }
+  };
+  if (list.narrow_entries() != nullptr) {
+    groups(list.narrow_entries(), list.origin());
+  } else {
+    groups(list.wide_entries(), list.origin());
   }
   if (s < n) {  // the last one to three pairs, padded as in DensityPass::particle
     alignas(32) double r2[4], scale[4];
@@ -399,7 +411,7 @@ template <bool kScaled>
   const Vec3 xi = p.position[i];
   const Vec3 vi = p.velocity[i];
   const double rhoi = p.density[i];
-  const std::span<const std::uint32_t> list = f.nl.of(i);
+  const NeighbourList list = f.nl.of(i);
   const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0), two = _mm256_set1_pd(2.0);
   const __m256d three = _mm256_set1_pd(3.0), three_quarters = _mm256_set1_pd(0.75);
   const __m256d eta2 = _mm256_set1_pd(f.eta2), inv_h = _mm256_set1_pd(f.k.kernel.inv_h());
@@ -456,21 +468,33 @@ template <bool kScaled>
   const std::size_t n = list.size();
   const double* const density = p.density.data();
   std::size_t s = 0;
-  for (; s + 4 <= n; s += 4) {
-    const std::uint32_t* j = list.data() + s;
-    __m256d xj, yj, zj, vxj, vyj, vzj;
-    gather_coordinates(f.position, j, xj, yj, zj);
-    gather_coordinates(f.velocity, j, vxj, vyj, vzj);
-    pairs(_mm256_sub_pd(x_i, xj), _mm256_sub_pd(y_i, yj), _mm256_sub_pd(z_i, zj),
-          _mm256_sub_pd(vx_i, vxj), _mm256_sub_pd(vy_i, vyj), _mm256_sub_pd(vz_i, vzj),
-          _mm256_setr_pd(density[j[0]], density[j[1]], density[j[2]], density[j[3]]),
-          _mm256_setr_pd(f.pressure_term[j[0]], f.pressure_term[j[1]], f.pressure_term[j[2]],
-                         f.pressure_term[j[3]]),
-          _mm256_setr_pd(f.inv_density[j[0]], f.inv_density[j[1]], f.inv_density[j[2]],
-                         f.inv_density[j[3]]),
-          kScaled ? _mm256_setr_pd(f.mass_scale[j[0]], f.mass_scale[j[1]], f.mass_scale[j[2]],
-                                   f.mass_scale[j[3]])
-                  : one);
+  // The entries as stored (one test of their form per list, not per entry).
+  const auto groups = [&](const auto* entries, std::uint32_t origin)
+      __attribute__((always_inline, target("avx2"))) {
+    for (; s + 4 <= n; s += 4) {
+      const std::uint32_t j[4] = {origin + static_cast<std::uint32_t>(entries[s]),
+                                  origin + static_cast<std::uint32_t>(entries[s + 1]),
+                                  origin + static_cast<std::uint32_t>(entries[s + 2]),
+                                  origin + static_cast<std::uint32_t>(entries[s + 3])};
+      __m256d xj, yj, zj, vxj, vyj, vzj;
+      gather_coordinates(f.position, j, xj, yj, zj);
+      gather_coordinates(f.velocity, j, vxj, vyj, vzj);
+      pairs(_mm256_sub_pd(x_i, xj), _mm256_sub_pd(y_i, yj), _mm256_sub_pd(z_i, zj),
+            _mm256_sub_pd(vx_i, vxj), _mm256_sub_pd(vy_i, vyj), _mm256_sub_pd(vz_i, vzj),
+            _mm256_setr_pd(density[j[0]], density[j[1]], density[j[2]], density[j[3]]),
+            _mm256_setr_pd(f.pressure_term[j[0]], f.pressure_term[j[1]], f.pressure_term[j[2]],
+                           f.pressure_term[j[3]]),
+            _mm256_setr_pd(f.inv_density[j[0]], f.inv_density[j[1]], f.inv_density[j[2]],
+                           f.inv_density[j[3]]),
+            kScaled ? _mm256_setr_pd(f.mass_scale[j[0]], f.mass_scale[j[1]], f.mass_scale[j[2]],
+                                     f.mass_scale[j[3]])
+                    : one);
+    }
+  };
+  if (list.narrow_entries() != nullptr) {
+    groups(list.narrow_entries(), list.origin());
+  } else {
+    groups(list.wide_entries(), list.origin());
   }
   if (s < n) {  // the last one to three pairs, padded as in ForcePass::particle
     alignas(32) double d[10][4];

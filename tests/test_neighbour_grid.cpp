@@ -139,6 +139,55 @@ TEST(NeighbourGrid, ListsComeInCellOrderExactly) {
   }
 }
 
+// Lists hold j - i in 16 bits while every pair fits, else j in 32 bits (NeighbourLists::narrow):
+// a clump of points whose indices lie up to 69,000 apart among points in a row that have no
+// neighbours must come out wide with the right entries, filter to wide lists, and a build of
+// points that fit goes back to narrow entries.
+TEST(NeighbourGrid, IndicesFarApartAreListedWholeAndRight) {
+  const double radius = 1.0;
+  constexpr std::size_t n = 70000, clump = 300, stride = 233;  // clump k at index k * stride
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(0.0, 2.5 * radius);
+  std::vector<Vec3> x(n);
+  std::vector<Vec3> clumped;
+  for (std::size_t i = 0; i < n; ++i) x[i] = Vec3(10.0 + 3.0 * radius * i, 0.0, 0.0);
+  for (std::size_t k = 0; k < clump; ++k) {
+    x[k * stride] = Vec3(u(rng), u(rng), u(rng));
+    clumped.push_back(x[k * stride]);
+  }
+  NeighbourLists clump_lists;
+  brute_force_neighbours(clumped, radius, clump_lists);
+  std::vector<std::vector<std::uint32_t>> want(n);
+  for (std::size_t k = 0; k < clump; ++k)
+    for (const std::uint32_t m : clump_lists.of(k))
+      want[k * stride].push_back(static_cast<std::uint32_t>(m * stride));
+  for (auto& list : want) std::sort(list.begin(), list.end());
+  ASSERT_GT(clump_lists.total(), 4 * clump);  // the clump has neighbours
+  ASSERT_GT(want[0].back(), 40000u);          // beyond 16 bits of j - i
+
+  for (int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    NeighbourGrid grid;
+    NeighbourLists wide, filtered;
+    grid.build(x, radius, wide);
+    EXPECT_FALSE(wide.narrow) << "threads " << threads;
+    EXPECT_EQ(as_sets(wide, n), want) << "threads " << threads;
+    filter_neighbours(wide, x, 0.5 * radius, filtered);
+    NeighbourLists exact;
+    grid.build(x, 0.5 * radius, exact);
+    EXPECT_FALSE(filtered.narrow);
+    EXPECT_EQ(as_sets(filtered, n), as_sets(exact, n)) << "threads " << threads;
+    // The clump alone fits: right at once, narrow from the build after.
+    NeighbourLists again;
+    grid.build(clumped, radius, again);
+    EXPECT_EQ(as_sets(again, clump), as_sets(clump_lists, clump));
+    grid.build(clumped, radius, again);
+    EXPECT_TRUE(again.narrow);
+    EXPECT_EQ(as_sets(again, clump), as_sets(clump_lists, clump));
+  }
+  omp_set_num_threads(omp_get_num_procs());
+}
+
 // Verlet lists: the lists of a larger radius, cut down to the pairs now within the radius after
 // the points moved less than half the difference, are the grid's lists at the radius (as sets),
 // in the order of the wider lists, whatever the thread count.
@@ -171,6 +220,7 @@ TEST(NeighbourGrid, FilteredWideListsAreTheListsOfTheRadius) {
   }
   omp_set_num_threads(omp_get_num_procs());
   EXPECT_GT(exact.total(), 20 * p.size());  // the test must find neighbours
+  EXPECT_TRUE(wide.narrow);                 // 3000 points: every j - i fits 16 bits
 }
 
 // What N_i counts: neighbours strictly closer than the radius (docs/model.md section 1). Pairs
