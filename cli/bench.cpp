@@ -14,8 +14,8 @@
 #include <numbers>
 #include <sstream>
 
-#include "cli/setup.h"
 #include "engine/simulation.h"
+#include "setup/setup.h"
 
 namespace droplet {
 

@@ -15,9 +15,9 @@
 #include <sstream>
 
 #include "cli/frame_io.h"
-#include "cli/setup.h"
 #include "engine/measure.h"
 #include "engine/simulation.h"
+#include "setup/setup.h"
 
 namespace droplet {
 

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "cli/setup.h"
 #include "collision/triangle_mesh.h"
 #include "scenes/scene.h"
+#include "setup/setup.h"
 
 namespace droplet {
 

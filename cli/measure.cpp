@@ -17,7 +17,7 @@ namespace droplet {
 namespace {
 
 // The largest drop size the run gave the Simulation, computed as build_scene does
-// (cli/setup.cpp). It only feeds the automatic sound speed, which the measures do not use; it is
+// (setup/setup.cpp). It only feeds the automatic sound speed, which the measures do not use; it is
 // here so that the SphConstants are the run's throughout.
 double largest_drop_size(const scenes::Scene& scene) {
   double largest = 0.0;

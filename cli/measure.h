@@ -2,7 +2,7 @@
 // run saved, written to OUTDIR/measures.csv with a short table on `out`.
 //
 // The settings are those of the run: OUTDIR/scene.yaml gives the model, and the SphConstants are
-// built from it as the Simulation builds them (cli/setup.cpp), so the neighbour threshold N and
+// built from it as the Simulation builds them (setup/setup.cpp), so the neighbour threshold N and
 // the spacing dx are the run's. The frames hold every field measure_drop reads, so the values
 // equal series.csv's, to the bit.
 //

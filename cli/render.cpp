@@ -16,7 +16,6 @@
 #include <sstream>
 
 #include "cli/frame_io.h"
-#include "cli/setup.h"
 #include "engine/simulation.h"
 #include "render/colormap.h"
 #include "render/image.h"
@@ -24,6 +23,7 @@
 #include "render/plot.h"
 #include "render/povray.h"
 #include "render/surface.h"
+#include "setup/setup.h"
 
 extern char** environ;
 

@@ -14,8 +14,8 @@
 #include "cli/checkpoint.h"
 #include "cli/inspect.h"
 #include "cli/output_folder.h"
-#include "cli/setup.h"
 #include "engine/time_step.h"
+#include "setup/setup.h"
 
 namespace droplet {
 

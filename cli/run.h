@@ -18,7 +18,7 @@ struct RunOptions {
   std::filesystem::path output_dir;
   bool progress = true;           // a progress line on stderr
   bool overwrite = false;         // replace an earlier run in output_dir (else it is refused)
-  std::size_t max_particles = 0;  // refuse scenes seeding more (0: half the memory, cli/setup.h)
+  std::size_t max_particles = 0;  // refuse scenes seeding more (0: half the memory, setup/setup.h)
   std::optional<ImageOptions> images;  // a PNG of each frame as it is written (cli/render.h)
 };
 

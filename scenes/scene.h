@@ -44,7 +44,7 @@ struct SurfaceSpec {
   SurfaceMaterial material;            // temperature, conductivity_l, friction, restitution
   // Mesh only: materials of the file (by name) with surface parameters of their own; each
   // starts as a copy of `material`. At load the file is split into one collision surface for
-  // the triangles of the other materials plus one per entry here (cli/setup.h).
+  // the triangles of the other materials plus one per entry here (setup/setup.h).
   struct MaterialOverride {
     std::string name;
     SurfaceMaterial material;

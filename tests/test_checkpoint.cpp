@@ -14,9 +14,9 @@
 #include <string>
 
 #include "cli/checkpoint.h"
-#include "cli/setup.h"
 #include "engine/state_io.h"
 #include "scenes/scene.h"
+#include "setup/setup.h"
 
 namespace {
 

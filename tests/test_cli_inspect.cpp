@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "cli/setup.h"
 #include "scenes/scene.h"
+#include "setup/setup.h"
 #include "tests/cli_process.h"
 
 namespace {

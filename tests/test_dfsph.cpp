@@ -10,11 +10,11 @@
 #include <map>
 #include <random>
 
-#include "cli/setup.h"
 #include "engine/dfsph.h"
 #include "engine/neighbour_grid.h"
 #include "engine/sph.h"
 #include "scenes/scene.h"
+#include "setup/setup.h"
 
 namespace droplet {
 namespace {

@@ -14,11 +14,11 @@
 #include <sstream>
 #include <string>
 
-#include "cli/setup.h"
 #include "engine/evaporation_reference.h"
 #include "engine/measure.h"
 #include "engine/vapour_properties.h"
 #include "scenes/scene.h"
+#include "setup/setup.h"
 
 namespace droplet {
 namespace {

@@ -11,10 +11,10 @@
 
 #include <cstdio>
 #include <string>
-#include "cli/setup.h"
 #include "engine/neighbour_grid.h"
 #include "engine/physical_tension.h"
 #include "scenes/scene.h"
+#include "setup/setup.h"
 #include "tools/rayleigh_mode2.h"
 
 namespace droplet {

@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "cli/setup.h"
 #include "engine/measure.h"
 #include "scenes/scene.h"
+#include "setup/setup.h"
 
 namespace droplet {
 namespace {

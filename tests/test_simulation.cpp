@@ -10,10 +10,10 @@
 #include <numeric>
 #include <set>
 
-#include "cli/setup.h"
 #include "engine/measure.h"
 #include "engine/neighbour_grid.h"
 #include "scenes/scene.h"
+#include "setup/setup.h"
 
 namespace droplet {
 namespace {

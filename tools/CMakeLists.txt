@@ -8,7 +8,7 @@ target_link_libraries(young_laplace PRIVATE droplet_young_laplace droplet_flags 
 
 add_library(droplet_rayleigh rayleigh_mode2.cpp)
 target_include_directories(droplet_rayleigh PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(droplet_rayleigh PUBLIC droplet_app PRIVATE droplet_flags)
+target_link_libraries(droplet_rayleigh PUBLIC droplet_setup PRIVATE droplet_flags)
 
 add_executable(rayleigh_mode2 rayleigh_mode2_main.cpp)
 target_link_libraries(rayleigh_mode2 PRIVATE droplet_rayleigh droplet_flags CLI11::CLI11)

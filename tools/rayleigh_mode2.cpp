@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "cli/setup.h"
 #include "scenes/scene.h"
+#include "setup/setup.h"
 
 namespace droplet::rayleigh {
 

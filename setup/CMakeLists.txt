@@ -1,0 +1,7 @@
+# From a scene (scenes/) to a ready simulation (engine/): surfaces built or imported, drops
+# seeded, the guards of the set-up. The droplet executable (cli/) and the Python module
+# (python/) both call it, so that both start from the same state.
+add_library(droplet_setup setup.cpp)
+target_include_directories(droplet_setup PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(droplet_setup PUBLIC droplet_engine droplet_scenes droplet_collision
+                                     PRIVATE droplet_flags)
