@@ -1,7 +1,9 @@
-// The cubic-spline kernel and the wall's half-space integrals.
+// The cubic-spline kernel (lattice sums, normalisation, the gradient's sign and first moment,
+// the piecewise form) and the wall's half-space integrals.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "engine/kernel.h"
@@ -67,6 +69,35 @@ TEST(Kernel, IntegratesToOneAndVanishesAtSupport) {
   for (double r : {0.1, 0.5, 0.9, 1.2, 1.3}) {
     const double e = 1e-6;
     EXPECT_NEAR(kernel.derivative(r), (kernel.value(r + e) - kernel.value(r - e)) / (2 * e), 1e-6);
+  }
+}
+
+// Normalisation and the gradient's sign at three smoothing lengths: int W dV = 1; dW/dr < 0 inside
+// the support (grad_i W_ij = W' x_ij / r points from i towards j, so a positive pressure pushes i
+// away from j), 0 at r = 0 and from 2h on; and the gradient's first moment is the identity,
+// -int x (x) grad W dV = I, that is -(4 pi / 3) int_0^2h r^3 W'(r) dr = 1 (int W dV = 1 by parts),
+// which an SPH gradient needs to be exact for linear fields. Midpoint rule over 20000 steps: W is
+// twice differentiable, so its error is of order (2h / 20000)^2 / h^2 = 1e-8, below the 1e-6.
+TEST(Kernel, NormalisedWithAnInwardGradientOfUnitFirstMoment) {
+  for (const double h : {1e-4, 4.29e-4, 0.7}) {
+    const CubicSplineKernel kernel(h);
+    const int steps = 20000;
+    const double dr = kernel.support() / steps;
+    double integral = 0.0, moment = 0.0;
+    for (int k = 0; k < steps; ++k) {
+      const double r = (k + 0.5) * dr;
+      integral += 4.0 * std::numbers::pi * r * r * kernel.value(r) * dr;
+      moment += 4.0 / 3.0 * std::numbers::pi * r * r * r * kernel.derivative(r) * dr;
+    }
+    EXPECT_NEAR(integral, 1.0, 1e-6) << "h " << h;
+    EXPECT_NEAR(-moment, 1.0, 1e-6) << "h " << h;
+    EXPECT_EQ(kernel.derivative(0.0), 0.0);
+    for (int k = 1; k < 1000; ++k) {
+      const double r = k * kernel.support() / 1000.0;
+      EXPECT_LT(kernel.derivative(r), 0.0) << "h " << h << ", r / h " << r / h;
+    }
+    EXPECT_EQ(kernel.derivative(1.5 * kernel.support()), 0.0);
+    EXPECT_EQ(kernel.value(1.5 * kernel.support()), 0.0);
   }
 }
 

@@ -1,13 +1,20 @@
 // The SPH density and force passes against the equations of docs/model.md section 1 (one
-// particle, one pair, momentum), and the AVX2 code against the baseline x86-64 code: the same
-// bits (engine/sph.cpp splits every pair sum into the same partial sums for any vector width).
+// particle, one pair, momentum), their physics on lattices and random clouds (the interior
+// density is rho0 times the kernel's lattice sum, a uniform pressure and a linear velocity field
+// push no interior particle, momentum and angular momentum are conserved), the automatic sound
+// speed, and the AVX2 code against the baseline x86-64 code: the same bits (engine/sph.cpp
+// splits every pair sum into the same partial sums for any vector width).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <numbers>
 #include <random>
+#include <string>
 #include <vector>
+
+#include <Eigen/Geometry>
 
 #include "engine/neighbour_grid.h"
 #include "engine/sph.h"
@@ -368,6 +375,251 @@ TEST(SphPasses, PairForcesConserveMomentumWithUnequalMasses) {
   }
   EXPECT_GT(scale, 0.0);
   EXPECT_LT(total.norm(), 1e-12 * scale);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The passes on the seeding lattice and on a random cloud: what the equations of docs/model.md
+// section 1 give there whatever the implementation.
+
+// Monaghan's M4 spline times h^3, and its slope d(W h^3)/dq, written out here from the
+// piecewise form of docs/model.md rather than taken from engine/kernel.h, so that the expected
+// sums do not rest on the code under test.
+double m4_spline(double q) {
+  if (q < 1.0) return (1.0 - 1.5 * q * q + 0.75 * q * q * q) / std::numbers::pi;
+  if (q < 2.0) return 0.25 * (2.0 - q) * (2.0 - q) * (2.0 - q) / std::numbers::pi;
+  return 0.0;
+}
+double m4_slope(double q) {
+  if (q < 1.0) return (-3.0 * q + 2.25 * q * q) / std::numbers::pi;
+  if (q < 2.0) return -0.75 * (2.0 - q) * (2.0 - q) / std::numbers::pi;
+  return 0.0;
+}
+
+// A cube of n^3 particles of the seeded mass on the lattice of spacing dx, at rest; particle
+// x + n (y + n z) at dx (x, y, z).
+constexpr int kCube = 10;
+Particles lattice_cube(const Model& model) {
+  const double dx = model.fluid.particle_spacing;
+  Particles p;
+  for (int z = 0; z < kCube; ++z)
+    for (int y = 0; y < kCube; ++y)
+      for (int x = 0; x < kCube; ++x)
+        p.add(dx * Vec3(x, y, z), Vec3::Zero(), 20.0, lattice_particle_mass(model.fluid));
+  return p;
+}
+
+// Whether the site of particle i has its whole kernel support inside the cube: every site within
+// 2h < 3 dx of it (h/dx < 1.5) is at most 2 sites away along each axis.
+constexpr int kSupportSites = 2;
+bool inside_cube(std::size_t i) {
+  const int c[3] = {static_cast<int>(i % kCube), static_cast<int>(i / kCube % kCube),
+                    static_cast<int>(i / (kCube * kCube))};
+  for (int a : c)
+    if (a < kSupportSites || a >= kCube - kSupportSites) return false;
+  return true;
+}
+
+// Inside a lattice of spacing dx, rho_i = m sum_j W(|x_i - x_j|) with m = rho0 dx^3, that is
+// rho0 times the lattice sum S = sum_n dx^3 W(|n| dx) over the integer sites n (self included),
+// which is the kernel's integral, 1, only to the lattice's discretisation of it. S is summed here
+// from the spline of docs/model.md; the pass must give rho0 S to rounding, for three smoothing
+// ratios and at three spacings a factor 10 apart overall (S does not depend on dx, so neither
+// must rho), with the full lattice's neighbour count.
+TEST(SphLattice, InteriorDensityIsRho0TimesTheKernelsLatticeSum) {
+  for (const double ratio : {1.2, 1.3, 1.45}) {
+    double lattice_sum = 0.0;  // S, dimensionless
+    for (int z = -3; z <= 3; ++z)
+      for (int y = -3; y <= 3; ++y)
+        for (int x = -3; x <= 3; ++x)
+          lattice_sum += m4_spline(std::sqrt(x * x + y * y + z * z) / ratio) / std::pow(ratio, 3);
+    std::printf("h/dx %.2f: sum of W dx^3 over the lattice %.6f\n", ratio, lattice_sum);
+    for (const double dx : {1e-4, 3.3e-4, 1e-3}) {
+      Model model;
+      model.fluid.particle_spacing = dx;
+      model.fluid.smoothing_ratio = ratio;
+      const SphConstants k(model, 2e-3);
+      for (PairCode code : pair_codes()) {
+        Particles p = lattice_cube(model);
+        NeighbourLists nl;
+        NeighbourGrid().build(p.position, k.kernel.support(), nl);
+        std::vector<double> scratch;
+        compute_density(model, k, nl, p, scratch, code);
+        int inside = 0;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+          if (!inside_cube(i)) continue;
+          ++inside;
+          EXPECT_NEAR(p.density[i], 1000.0 * lattice_sum, 1e-12 * 1000.0)
+              << "h/dx " << ratio << ", dx " << dx << ", particle " << i;
+          EXPECT_EQ(p.neighbour_count[i], lattice_neighbour_count(ratio));
+        }
+        EXPECT_EQ(inside, (kCube - 2 * kSupportSites) * (kCube - 2 * kSupportSites) *
+                              (kCube - 2 * kSupportSites));
+      }
+    }
+  }
+}
+
+// A lattice at one density and one pressure, moving with a linear velocity field v = v0 + A x
+// (translation, rotation, shear and expansion at once): grad p = 0 and lap v = 0, so in the
+// continuum neither the pressure nor a viscosity pushes. On the lattice each pair term of
+// j = i + n is cancelled by that of j = i - n (x_ij and v_ij change sign, v_ij . x_ij does not),
+// so no interior particle is pushed, to rounding: 1e-12 of the sum of the magnitudes of its pair
+// terms (summed here from the equations). On a face the pressure has nothing to push against and
+// pushes the particle out of the cube; the forces sum to zero.
+TEST(SphLattice, UniformPressureAndLinearVelocityPushNoInteriorParticle) {
+  Model model;
+  model.fluid.gravity = Vec3::Zero();
+  model.fluid.sound_speed = 3.0;
+  model.fluid.kinematic_viscosity = 1e-4;  // large enough that its terms are not lost in rounding
+  const double dx = model.fluid.particle_spacing;
+  const SphConstants k(model, 2e-3);
+  const double h = k.kernel.h(), m = k.particle_mass, eta2 = 0.01 * h * h;
+  const double rho = 1003.0, pressure = 450.0, nu = model.fluid.kinematic_viscosity;
+  const double alpha = model.fluid.viscosity_alpha, c0 = k.sound_speed;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> rate(-20.0, 20.0);  // 1/s
+  Eigen::Matrix3d gradient;                                  // A = dv/dx
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) gradient(r, c) = rate(rng);
+  const Vec3 v0(0.02, -0.01, 0.03);
+
+  // The magnitudes of the terms an interior particle sums (acceleration, m/s^2).
+  double pressure_scale = 0.0, viscous_scale = 0.0;
+  for (int z = -3; z <= 3; ++z)
+    for (int y = -3; y <= 3; ++y)
+      for (int x = -3; x <= 3; ++x) {
+        const Vec3 xij = -dx * Vec3(x, y, z), vij = gradient * xij;
+        const double r = xij.norm();
+        if (r == 0.0 || r >= 2.0 * h) continue;
+        const double slope = std::abs(m4_slope(r / h)) / (h * h * h * h);  // |dW/dr|
+        const double mu = h * std::abs(vij.dot(xij)) / (r * r + eta2);
+        pressure_scale += m * 2.0 * pressure / (rho * rho) * slope;
+        viscous_scale += m * alpha * c0 * mu / rho * slope;
+        viscous_scale += m * nu * 2.0 / rho * r * slope / (r * r + eta2) * vij.norm();
+      }
+  ASSERT_GT(viscous_scale, 1e-6 * pressure_scale);  // the viscous terms are above the rounding
+
+  for (PairCode code : pair_codes()) {
+    Particles p = lattice_cube(model);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      p.velocity[i] = v0 + gradient * p.position[i];
+      p.density[i] = rho;
+      p.pressure[i] = pressure;
+    }
+    NeighbourLists nl;
+    NeighbourGrid().build(p.position, k.kernel.support(), nl);
+    std::vector<double> scratch;
+    compute_fluid_forces(model, k, nl, std::vector<Vec3>{Vec3::Zero()}, p, 1.0, scratch, code);
+    Vec3 total = Vec3::Zero();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      total += m * p.acceleration[i];
+      if (inside_cube(i)) {
+        EXPECT_LT(p.acceleration[i].norm(), 1e-12 * (pressure_scale + viscous_scale))
+            << "particle " << i << " at " << p.position[i].transpose() / dx << " dx";
+      }
+      const int x = static_cast<int>(i % kCube);
+      if (x == 0) {
+        EXPECT_LT(p.acceleration[i].x(), 0.0) << "particle " << i;
+      } else if (x == kCube - 1) {
+        EXPECT_GT(p.acceleration[i].x(), 0.0) << "particle " << i;
+      }
+    }
+    EXPECT_LT(total.norm(), 1e-12 * m * (pressure_scale + viscous_scale) * p.size());
+  }
+}
+
+// A random cloud (uniform in a box: no lattice, no symmetry to lean on) with random masses,
+// densities, pressures and velocities, and no gravity, wall or tension. The pressure and viscous
+// terms of a pair are equal and opposite once weighted by m_i m_j, so sum_i m_i a_i = 0 to
+// rounding (1e-12 of sum_i |m_i a_i|). The pressure and Monaghan's viscosity act along x_ij
+// (central forces), so without Morris's term the torque sum_i (x_i - c) x m_i a_i vanishes too;
+// Morris's term acts along v_ij, not along x_ij, and with it the torque does not vanish (checked
+// as well, so that the torque check is seen to bite: docs/model.md section 1).
+TEST(SphPasses, RandomCloudConservesMomentumAndCentralForcesAngularMomentum) {
+  for (const double nu : {0.0, 1e-3}) {
+    Model model;
+    model.fluid.gravity = Vec3::Zero();
+    model.fluid.sound_speed = 3.0;
+    model.fluid.kinematic_viscosity = nu;
+    const double dx = model.fluid.particle_spacing;
+    const SphConstants k(model, 2e-3);
+    for (const bool seeded_masses : {true, false}) {
+      std::mt19937 rng(11);
+      std::uniform_real_distribution<double> place(0.0, 7.0 * dx), speed(-0.05, 0.05);
+      std::uniform_real_distribution<double> density(950.0, 1080.0), pressure(0.0, 800.0);
+      std::uniform_real_distribution<double> mass(0.3, 1.2);
+      Particles p;
+      for (int i = 0; i < 400; ++i) {
+        p.add(Vec3(place(rng), place(rng), place(rng)), Vec3(speed(rng), speed(rng), speed(rng)),
+              20.0, seeded_masses ? k.particle_mass : mass(rng) * k.particle_mass);
+        p.density.back() = density(rng);
+        p.pressure.back() = pressure(rng);
+      }
+      NeighbourLists nl;
+      NeighbourGrid().build(p.position, k.kernel.support(), nl);
+      Vec3 centre = Vec3::Zero();
+      for (const Vec3& x : p.position) centre += x / static_cast<double>(p.size());
+      for (PairCode code : pair_codes()) {
+        std::vector<double> scratch;
+        compute_fluid_forces(model, k, nl, std::vector<Vec3>{Vec3::Zero()}, p, 1.0, scratch, code);
+        Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+        double force_scale = 0.0, torque_scale = 0.0;  // N and N m, for the rounding
+        for (std::size_t i = 0; i < p.size(); ++i) {
+          const Vec3 f = p.mass[i] * p.acceleration[i], arm = p.position[i] - centre;
+          force += f, torque += arm.cross(f);
+          force_scale += f.norm(), torque_scale += arm.norm() * f.norm();
+        }
+        const std::string what =
+            "nu " + std::to_string(nu) + (seeded_masses ? ", seeded masses" : ", random masses");
+        ASSERT_GT(force_scale / p.size() / k.particle_mass, 10.0) << what;  // m/s^2: not all 0
+        EXPECT_LT(force.norm(), 1e-12 * force_scale) << what;
+        if (nu == 0.0) {
+          EXPECT_LT(torque.norm(), 1e-12 * torque_scale) << what;
+        } else {
+          EXPECT_GT(torque.norm(), 1e-9 * torque_scale) << what;  // Morris's term is not central
+        }
+      }
+    }
+  }
+}
+
+// docs/model.md section 1, when fluid.sound_speed is 0: c0 = max(c_gravity, c_tension, 1e-3 m/s),
+// c_gravity = 10 sqrt(2 |g| max(D, dx)), c_tension = sqrt(100 p_t / rho0), p_t = |c| / (40 dx^2)
+// with c the largest of the model's and its surfaces', or gamma / dx for the physical form.
+TEST(SphConstants, AutomaticSoundSpeedIsTheLargestOfGravityTensionAndTheFloor) {
+  Model model;
+  const double dx = model.fluid.particle_spacing, rho0 = model.fluid.rest_density;
+  // The built-in scene's 4 mm drop: gravity (2.80 m/s, docs/model.md).
+  EXPECT_DOUBLE_EQ(SphConstants(model, 4e-3).sound_speed, 10.0 * std::sqrt(2.0 * 9.81 * 4e-3));
+  EXPECT_NEAR(SphConstants(model, 4e-3).sound_speed, 2.80, 0.005);
+  // Its tension alone would ask for 1.36 m/s (docs/model.md).
+  const double default_tension = std::sqrt(100.0 * 8e-5 / (40.0 * dx * dx) / rho0);
+  EXPECT_NEAR(default_tension, 1.36, 0.005);
+  EXPECT_DOUBLE_EQ(SphConstants(model, 1e-5).sound_speed, default_tension);
+  // A drop smaller than dx counts as dx.
+  model.tension.c = 0.0;
+  EXPECT_DOUBLE_EQ(SphConstants(model, 1e-5).sound_speed, 10.0 * std::sqrt(2.0 * 9.81 * dx));
+  // Weak gravity, strong tension.
+  model.fluid.gravity = Vec3(0.0, 0.0, -0.01);
+  model.tension.c = -1e-3;  // its magnitude counts
+  const double c_tension = std::sqrt(100.0 * 1e-3 / (40.0 * dx * dx) / rho0);
+  EXPECT_DOUBLE_EQ(SphConstants(model, 4e-3).sound_speed, c_tension);
+  // A surface's own c, when larger than the model's.
+  model.surfaces.resize(2);
+  model.surfaces[1].tension_c = 4e-3;
+  EXPECT_DOUBLE_EQ(SphConstants(model, 4e-3).sound_speed, 2.0 * c_tension);
+  // The physical form: gamma / dx, whatever c.
+  model.tension.form = TensionForm::physical;
+  model.tension.surface_tension = 0.072;
+  EXPECT_DOUBLE_EQ(SphConstants(model, 4e-3).sound_speed, std::sqrt(100.0 * 0.072 / dx / rho0));
+  // Neither gravity nor tension: the floor.
+  model = Model{};
+  model.fluid.gravity = Vec3::Zero();
+  model.tension.c = 0.0;
+  EXPECT_EQ(SphConstants(model, 4e-3).sound_speed, 1e-3);
+  // A sound speed the scene sets is used as it is.
+  model.fluid.sound_speed = 12.5;
+  EXPECT_EQ(SphConstants(model, 4e-3).sound_speed, 12.5);
 }
 
 }  // namespace

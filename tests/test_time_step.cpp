@@ -1,12 +1,15 @@
-// The adaptive time step (engine/time_step.h): each limit binds when it is the smallest, the
-// capillary limit is Brackbill's, and eq. 1's equivalent surface tension is the Laplace
-// pressure its force builds on lattice drops.
+// The adaptive time step (engine/time_step.h): each limit binds when it is the smallest, the step
+// is the smallest of the formulas of docs/model.md on random clouds and models, the capillary
+// limit is Brackbill's, and eq. 1's equivalent surface tension is the Laplace pressure its force
+// builds on lattice drops.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <random>
+#include <utility>
 
 #include "engine/abe_tension.h"
 #include "engine/cohesion.h"
@@ -54,6 +57,106 @@ TEST(TimeStep, EachLimitBindsWhenItIsTheSmallest) {
   c = stable_time_step(capped, k, one_particle(Vec3::Zero(), Vec3::Zero()), inf);
   EXPECT_EQ(c.limit, TimeStepLimit::maximum);
   EXPECT_EQ(c.dt, 1e-6);
+}
+
+// docs/model.md section 1, "Time step", on random models and clouds: the step is the smallest of
+//   sound      cfl h / (c0 + v_max)                    (WCSPH)
+//   flow       cfl h / v_max, none at rest             (DFSPH, in place of sound)
+//   force      0.25 sqrt(h / a_max), none for a_max = 0
+//   viscous    0.125 h^2 / (nu + alpha c0 h / 10), none for nu + alpha = 0
+//   capillary  sqrt(rho0 dx^3 / (2 pi gamma)), none for gamma = 0
+//   maximum    fluid.max_time_step
+// with v_max and a_max the largest over the particles, and the first of the smallest in this
+// order names the limit. The formulas are written out here; every limit binds in some cases.
+TEST(TimeStep, TheStepIsTheSmallestOfTheLimitsAsDocsModelWritesThem) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto log_uniform = [&](double lo, double hi) { return lo * std::pow(hi / lo, unit(rng)); };
+  const double inf = std::numeric_limits<double>::infinity();
+  int bound[kTimeStepLimits] = {};
+  for (int trial = 0; trial < 600; ++trial) {
+    Model model;
+    FluidParams& f = model.fluid;
+    f.solver = trial % 2 == 0 ? PressureSolver::wcsph : PressureSolver::dfsph;
+    f.particle_spacing = log_uniform(1e-4, 1e-3);
+    f.smoothing_ratio = 1.0 + 0.5 * unit(rng);
+    f.rest_density = log_uniform(700.0, 1400.0);
+    f.sound_speed = log_uniform(0.3, 30.0);
+    f.cfl = 0.1 + 0.4 * unit(rng);
+    f.viscosity_alpha = trial % 5 == 0 ? 0.0 : log_uniform(0.01, 3.0);
+    f.kinematic_viscosity = trial % 7 == 0 ? 0.0 : log_uniform(1e-7, 1e-2);
+    f.max_time_step = log_uniform(1e-6, 1e-3);
+    const SphConstants k(model, 2e-3);
+    const double h = f.smoothing_ratio * f.particle_spacing, dx = f.particle_spacing;
+    const double gamma =
+        trial % 3 == 0 ? 0.0 : log_uniform(1e-3, 1e2);  // N/m, up to where it binds
+
+    Particles p;
+    const int n = 1 + static_cast<int>(rng() % 40);
+    double v_max = 0.0, a_max = 0.0;
+    const bool at_rest = trial % 11 == 0, unforced = trial % 13 == 0;
+    for (int i = 0; i < n; ++i) {
+      const Vec3 direction = Vec3(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5).normalized();
+      const Vec3 v = at_rest ? Vec3(Vec3::Zero()) : Vec3(log_uniform(1e-4, 3.0) * direction);
+      const Vec3 a =
+          unforced ? Vec3(Vec3::Zero()) : Vec3(log_uniform(1e-2, 1e4) * direction.reverse());
+      p.add(Vec3::Zero(), v, 20.0, k.particle_mass);
+      p.acceleration.back() = a;
+      v_max = std::max(v_max, v.norm());
+      a_max = std::max(a_max, a.norm());
+    }
+
+    const double capillary =
+        gamma > 0.0 ? std::sqrt(f.rest_density * dx * dx * dx / (2.0 * std::numbers::pi * gamma))
+                    : inf;
+    const double capillary_dt = capillary_time_step(model, gamma);
+    if (gamma > 0.0) {
+      EXPECT_NEAR(capillary_dt, capillary, 1e-14 * capillary);
+    } else {
+      EXPECT_EQ(capillary_dt, inf);
+    }
+    const double nu = f.kinematic_viscosity + f.viscosity_alpha * f.sound_speed * h / 10.0;
+    const std::pair<double, TimeStepLimit> limits[] = {
+        f.solver == PressureSolver::wcsph
+            ? std::pair{f.cfl * h / (f.sound_speed + v_max), TimeStepLimit::sound}
+            : std::pair{v_max > 0.0 ? f.cfl * h / v_max : inf, TimeStepLimit::flow},
+        {a_max > 0.0 ? 0.25 * std::sqrt(h / a_max) : inf, TimeStepLimit::force},
+        {nu > 0.0 ? 0.125 * h * h / nu : inf, TimeStepLimit::viscous},
+        {capillary, TimeStepLimit::capillary},
+        {f.max_time_step, TimeStepLimit::maximum}};
+    std::pair<double, TimeStepLimit> want = limits[0];
+    for (const auto& limit : limits)
+      if (limit.first < want.first) want = limit;
+
+    const TimeStepChoice c = stable_time_step(model, k, p, capillary_dt);
+    EXPECT_EQ(c.limit, want.second) << "trial " << trial << ": " << time_step_limit_name(c.limit)
+                                    << " instead of " << time_step_limit_name(want.second);
+    EXPECT_NEAR(c.dt, want.first, 1e-14 * want.first) << "trial " << trial;
+    ++bound[static_cast<std::size_t>(c.limit)];
+  }
+  for (std::size_t l = 0; l < kTimeStepLimits; ++l) {
+    EXPECT_GT(bound[l], 0) << time_step_limit_name(static_cast<TimeStepLimit>(l))
+                           << " never set the step";
+  }
+}
+
+// The largest speed and acceleration are found over every particle, also where the scan runs in
+// parallel (from kLightLoopParallelMin particles on): the fastest one last of 20000.
+TEST(TimeStep, TheLargestSpeedIsFoundAmongManyParticles) {
+  Model model;
+  const SphConstants k(model, 2.0e-3);
+  const double h = k.kernel.h();
+  Particles p;
+  for (int i = 0; i < 20000; ++i) p.add(Vec3::Zero(), Vec3(0.01, 0, 0), 20.0, k.particle_mass);
+  p.velocity.back() = Vec3(0, 0, -3.0);
+  const double inf = std::numeric_limits<double>::infinity();
+  TimeStepChoice c = stable_time_step(model, k, p, inf);
+  EXPECT_EQ(c.limit, TimeStepLimit::sound);
+  EXPECT_DOUBLE_EQ(c.dt, model.fluid.cfl * h / (k.sound_speed + 3.0));
+  p.acceleration.back() = Vec3(1e6, 0, 0);
+  c = stable_time_step(model, k, p, inf);
+  EXPECT_EQ(c.limit, TimeStepLimit::force);
+  EXPECT_DOUBLE_EQ(c.dt, 0.25 * std::sqrt(h / 1e6));
 }
 
 TEST(TimeStep, CapillaryLimitIsBrackbills) {
