@@ -121,55 +121,42 @@ void DiffusionEvaporation::solve(const Model& model, const SphConstants& k,
   }
 }
 
+// Every member a checkpoint keeps, in the order it keeps them, for both directions: `io` is a
+// StateWriter (`self` const) or a StateReader, whose value() and array() take the same
+// arguments. Field by field: padding holds no defined bytes.
+template <typename Io, typename Self>
+void DiffusionEvaporation::state_fields(Io& io, Self& self) {
+  for (int a = 0; a < 3; ++a) io.value(self.built_.core_lo[a]), io.value(self.built_.core_hi[a]);
+  io.value(self.built_.layout.cell_size);
+  io.value(self.built_.layout.stretch);
+  io.value(self.built_.layout.far_distance);
+  io.value(self.built_.layout.far_field);
+  io.value(self.built_.has_plane);
+  io.value(self.built_.plane.axis);
+  io.value(self.built_.plane.coordinate);
+  io.array(self.vapour_field_);
+  io.array(self.heat_field_);
+  io.value(self.steps_since_solve_);
+  io.value(self.at_solve_.mass);
+  io.value(self.at_solve_.difference);
+  for (int a = 0; a < 3; ++a) io.value(self.at_solve_.lo[a]), io.value(self.at_solve_.hi[a]);
+  io.value(self.info_.total_flux);
+  io.value(self.info_.air_heat);
+  io.value(self.info_.iterations);
+  io.value(self.info_.air_cells);
+  io.value(self.info_.interfaces);
+  io.value(self.info_.solves);
+  io.value(self.info_.grid_builds);
+}
+
 void DiffusionEvaporation::save_state(StateWriter& out) const {
   out.value(grid_.has_value());
-  for (int a = 0; a < 3; ++a) out.value(built_.core_lo[a]), out.value(built_.core_hi[a]);
-  // Field by field: padding holds no defined bytes.
-  out.value(built_.layout.cell_size);
-  out.value(built_.layout.stretch);
-  out.value(built_.layout.far_distance);
-  out.value(built_.layout.far_field);
-  out.value(built_.has_plane);
-  out.value(built_.plane.axis);
-  out.value(built_.plane.coordinate);
-  out.array(vapour_field_);
-  out.array(heat_field_);
-  out.value(steps_since_solve_);
-  out.value(at_solve_.mass);
-  out.value(at_solve_.difference);
-  for (int a = 0; a < 3; ++a) out.value(at_solve_.lo[a]), out.value(at_solve_.hi[a]);
-  out.value(info_.total_flux);
-  out.value(info_.air_heat);
-  out.value(info_.iterations);
-  out.value(info_.air_cells);
-  out.value(info_.interfaces);
-  out.value(info_.solves);
-  out.value(info_.grid_builds);
+  state_fields(out, *this);
 }
 
 void DiffusionEvaporation::restore_state(StateReader& in, const collision::ContactBackend* solids) {
   const bool has_grid = in.value<bool>();
-  for (int a = 0; a < 3; ++a) in.value(built_.core_lo[a]), in.value(built_.core_hi[a]);
-  in.value(built_.layout.cell_size);
-  in.value(built_.layout.stretch);
-  in.value(built_.layout.far_distance);
-  in.value(built_.layout.far_field);
-  in.value(built_.has_plane);
-  in.value(built_.plane.axis);
-  in.value(built_.plane.coordinate);
-  in.array(vapour_field_);
-  in.array(heat_field_);
-  in.value(steps_since_solve_);
-  in.value(at_solve_.mass);
-  in.value(at_solve_.difference);
-  for (int a = 0; a < 3; ++a) in.value(at_solve_.lo[a]), in.value(at_solve_.hi[a]);
-  in.value(info_.total_flux);
-  in.value(info_.air_heat);
-  in.value(info_.iterations);
-  in.value(info_.air_cells);
-  in.value(info_.interfaces);
-  in.value(info_.solves);
-  in.value(info_.grid_builds);
+  state_fields(in, *this);
   grid_.reset();
   if (has_grid) {
     // The same grid as the run had: its classification is a function of these and the solids;

@@ -68,6 +68,10 @@ class DiffusionEvaporation {
   double removal_mass() const { return removal_mass_; }  // kg
 
  private:
+  // The members save_state and restore_state keep, written once for both (engine/state_io.h).
+  template <typename Io, typename Self>
+  static void state_fields(Io& io, Self& self);
+
   void build_grid(const Model& model, const SphConstants& k,
                   const collision::ContactBackend* solids, const Particles& p);
 

@@ -6,44 +6,24 @@
 
 #include <omp.h>
 
-#include <cstring>
 #include <map>
-#include <random>
+#include <string>
 
 #include "engine/dfsph.h"
 #include "engine/neighbour_grid.h"
 #include "engine/sph.h"
 #include "scenes/scene.h"
 #include "setup/setup.h"
+#include "tests/sph_particles.h"
 
 namespace droplet {
 namespace {
 
-// A ball on the seeding lattice, jittered, moving at random, its lower part near a wall (as in
-// test_sph.cpp): bulk, surface and wall particles, and every list length modulo 4.
-Particles moving_ball(const Model& model, double mass) {
-  const double dx = model.fluid.particle_spacing;
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> jitter(-0.2 * dx, 0.2 * dx), speed(-0.05, 0.05);
-  Particles p;
-  for (int z = -6; z <= 6; ++z)
-    for (int y = -6; y <= 6; ++y)
-      for (int x = -6; x <= 6; ++x)
-        if (x * x + y * y + z * z <= 36)
-          p.add(Vec3(x * dx + jitter(rng), y * dx + jitter(rng), z * dx + jitter(rng)),
-                Vec3(speed(rng), speed(rng), speed(rng)), 20.0, mass);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.position[i].z() < -5 * dx) {
-      p.wall_surface[i] = 0;
-      p.wall_distance[i] = p.position[i].z() + 7 * dx;
-      p.wall_normal[i] = Vec3::UnitZ();
-    }
-  }
-  return p;
-}
+using sph_test::same_bits;
 
-bool same_bits(const void* a, const void* b, std::size_t bytes) {
-  return std::memcmp(a, b, bytes) == 0;
+// The ball of tests/sph_particles.h: bulk, surface and wall particles, every list length modulo 4.
+Particles moving_ball(const Model& model, double mass) {
+  return sph_test::moving_ball(model, mass, 5);
 }
 
 // pi_i (only) on one particle changes the density change of that particle by exactly

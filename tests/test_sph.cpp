@@ -8,7 +8,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <numbers>
 #include <random>
 #include <string>
@@ -18,35 +17,17 @@
 
 #include "engine/neighbour_grid.h"
 #include "engine/sph.h"
+#include "tests/sph_particles.h"
 
 namespace droplet {
 namespace {
 
-// A ball on the seeding lattice, jittered, moving at random: inside, surface and every list
-// length modulo the lane count; a few particles near a wall.
-Particles moving_ball(const Model& model) {
-  const double dx = model.fluid.particle_spacing;
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> jitter(-0.2 * dx, 0.2 * dx), speed(-0.05, 0.05);
-  Particles p;
-  for (int z = -6; z <= 6; ++z)
-    for (int y = -6; y <= 6; ++y)
-      for (int x = -6; x <= 6; ++x)
-        if (x * x + y * y + z * z <= 36)
-          p.add(Vec3(x * dx + jitter(rng), y * dx + jitter(rng), z * dx + jitter(rng)),
-                Vec3(speed(rng), speed(rng), speed(rng)), 20.0, lattice_particle_mass(model.fluid));
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.position[i].z() < -5 * dx) {
-      p.wall_surface[i] = 0;
-      p.wall_distance[i] = p.position[i].z() + 7 * dx;
-      p.wall_normal[i] = Vec3::UnitZ();
-    }
-  }
-  return p;
-}
+using sph_test::pair_codes;
+using sph_test::same_bits;
 
-bool same_bits(const void* a, const void* b, std::size_t bytes) {
-  return std::memcmp(a, b, bytes) == 0;
+// The ball of tests/sph_particles.h, of the seeded mass.
+Particles moving_ball(const Model& model) {
+  return sph_test::moving_ball(model, lattice_particle_mass(model.fluid), 3);
 }
 
 TEST(SphPasses, Avx2AndBaselineGiveTheSameBits) {
@@ -81,13 +62,6 @@ TEST(SphPasses, Avx2AndBaselineGiveTheSameBits) {
   for (std::size_t i = 0; i < n; ++i)
     largest = std::max(largest, (base.acceleration[i] - model.fluid.gravity).norm());
   EXPECT_GT(largest, 1.0);  // m/s^2
-}
-
-// Every instruction set this CPU runs: each must follow the equations on its own.
-std::vector<PairCode> pair_codes() {
-  std::vector<PairCode> codes{PairCode::baseline};
-  if (__builtin_cpu_supports("avx2")) codes.push_back(PairCode::avx2);
-  return codes;
 }
 
 // The constants of docs/model.md: N = round(0.75 x the full-lattice count), contact within dx,
