@@ -57,6 +57,35 @@ if(DROPLET_MARCH)
                                                  -Wno-error=maybe-uninitialized)
 endif()
 
+# The Python module (python/, pybind11): on by default where pybind11 and Python 3's headers are
+# found (Debian: pybind11-dev, python3-dev). Debian's own interpreter, for which python3-numpy
+# and python3-pytest are installed, unless -DPython3_EXECUTABLE=... says otherwise.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+if(Python3_FOUND)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+if(Python3_FOUND AND pybind11_FOUND)
+  set(droplet_python_default ON)
+else()
+  set(droplet_python_default OFF)
+endif()
+option(DROPLET_BUILD_PYTHON "Build the Python module (python/; needs pybind11 and Python 3 headers)"
+       ${droplet_python_default})
+if(DROPLET_BUILD_PYTHON)
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "DROPLET_BUILD_PYTHON is on, but pybind11 or Python 3's headers were not "
+                        "found (Debian: pybind11-dev python3-dev; scripts/install-deps.sh)")
+  endif()
+  # The module is a shared object, so the static libraries it links in are position-independent
+  # code; -fno-semantic-interposition lets the compiler inline and optimise across functions of
+  # one file as it does for an executable. Neither changes a floating-point result.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(droplet_flags INTERFACE -fno-semantic-interposition)
+endif()
+
 add_subdirectory(engine)
 add_subdirectory(collision)
 add_subdirectory(scenes)
@@ -64,6 +93,9 @@ add_subdirectory(setup)
 add_subdirectory(render)
 add_subdirectory(cli)
 add_subdirectory(tools)
+if(DROPLET_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(DROPLET_BUILD_TESTS)
   enable_testing()

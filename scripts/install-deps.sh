@@ -12,6 +12,7 @@ packages=(
   libpng-dev
   zlib1g-dev  # binary frames: VTK XML's zlib-compressed appended data
   python3-vtk9 python3-numpy  # tests/test_vtk_frames.py: VTK itself reads the frames and exports
+  pybind11-dev python3-dev python3-pytest  # the Python module (python/) and its pytest (tests/python)
   slurm-wlm munge  # scripts/test-slurm.sh: a droplet sweep through a one-node Slurm
   povray  # optional for the build: `droplet render --povray` renders with it (15 small packages)
 )

@@ -7,6 +7,8 @@
 # sanitizers' -O0 would take most of the CI's half hour; the release pass runs them.
 # Also left out: test_collision's brute-force agreement sweeps (thousands of probes through both
 # backends; their code paths are run by the smaller collision tests kept here).
+# The debug preset leaves the Python module out (DROPLET_BUILD_PYTHON OFF, CMakePresets.json): a
+# sanitized module loads only into a Python started with the sanitizer runtime preloaded.
 # Called by scripts/test.sh (.ci/run) after the release suite.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -74,3 +74,13 @@ endif()
 # of a line the list targets shows here at once, not only when scripts/mutate.sh runs. Fix: bring
 # the mutant's `from` (and `to`) in line with the new code (docs/testing.md).
 add_test(NAME MutantList.EveryMutantApplies COMMAND ${PROJECT_SOURCE_DIR}/scripts/mutate.sh --check)
+
+# The Python module (python/): pytest runs tests/python with the module and the executable of
+# this build (DROPLET_BUILD_PYTHON; python3-pytest and python3-numpy).
+if(DROPLET_BUILD_PYTHON)
+  add_test(NAME PythonModule
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${PROJECT_SOURCE_DIR}/tests/python)
+  set_tests_properties(PythonModule PROPERTIES TIMEOUT 300 ENVIRONMENT
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;DROPLET_BINARY=$<TARGET_FILE:droplet>;OMP_WAIT_POLICY=PASSIVE;PYTHONDONTWRITEBYTECODE=1")
+endif()
