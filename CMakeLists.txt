@@ -33,7 +33,7 @@ target_compile_options(droplet_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow
 # errno for negative arguments (the engine never reads errno), and branch-free selects in the
 # pair loops may be vectorised (nothing here enables floating-point traps); results are the same.
 # No fused multiply-adds anywhere (-ffp-contract=off): code built for a wider instruction set
-# (the AVX2 pair passes of engine/sph.cpp, DROPLET_MARCH) must round every product as the
+# (the AVX2 pair passes of engine/pair_lanes.h, DROPLET_MARCH) must round every product as the
 # baseline does, to give the same bits. (An AVX-512 version of the pair passes, 8 partial
 # sums, gave the same bits but no measurable gain over AVX2, docs/performance.md.)
 target_compile_options(droplet_flags INTERFACE -fno-math-errno -fno-trapping-math -ffp-contract=off)

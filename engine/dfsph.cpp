@@ -4,21 +4,15 @@
 #include <array>
 #include <cmath>
 
-#include <immintrin.h>
-
+#include "engine/pair_lanes.h"
 #include "engine/parallel.h"
 
 namespace droplet {
 
 namespace {
 
-// Each pair sum in kLanes partial sums, entry e of a list into partial e % kLanes, added in a
-// fixed order (as engine/sph.cpp): the baseline code (one pair at a time) and the AVX2 code
-// (four at a time) do the same operations in the same order, so they give the same bits
-// (DfsphPasses.Avx2AndBaselineGiveTheSameBits). No build fuses multiply-adds.
-constexpr std::size_t kLanes = 4;
-
-double sum_lanes(const double (&lane)[kLanes]) { return (lane[0] + lane[1]) + (lane[2] + lane[3]); }
+// The pair loops are written once (engine/dfsph_pairs.inl) and built for baseline x86-64 and
+// for AVX2, with the same bits (engine/pair_lanes.h, DfsphPasses.Avx2AndBaselineGiveTheSameBits).
 
 // Every solve takes at least one step: without it a small time step would leave each step's
 // compression uncorrected until the mean reached the tolerance, and a steady load (gravity,
@@ -55,86 +49,26 @@ std::array<double, K> fixed_sums(std::size_t n, Term term) {
 
 // What a pair pass needs of the kernel: grad_i W = g(r) x_ij with
 // g = dW/dr / r = sigma / h (3 s^2 - 0.75 t^2) / r, t = (2 - q)+, s = (1 - q)+, q = r / h
-// (CubicSplineKernel::derivative, the same operations). r = 0 is taken as r = h: then x_ij = 0
-// and the pair adds nothing.
+// (CubicSplineKernel::derivative, the same operations; engine/dfsph_pairs.inl). r = 0 is taken
+// as r = h: then x_ij = 0 and the pair adds nothing.
 struct PairKernel {
   double inv_h, sigma_inv_h, h2;
   explicit PairKernel(const CubicSplineKernel& k)
       : inv_h(k.inv_h()), sigma_inv_h(k.sigma() * k.inv_h()), h2(k.h() * k.h()) {}
-
-  double gradient_over_r(double r2) const {
-    const double r = std::sqrt(r2 > 0.0 ? r2 : h2);
-    const double q = r * inv_h;
-    const double t = std::max(0.0, 2.0 - q);
-    const double s = std::max(0.0, 1.0 - q);
-    return sigma_inv_h * (3.0 * s * s - 0.75 * t * t) / r;
-  }
 };
 
-// The same with AVX2, four pairs at once.
-struct PairKernel4 {
-  __m256d inv_h, sigma_inv_h, h2, zero, one, two, three, three_quarters;
-  [[gnu::target("avx2")]] explicit PairKernel4(const PairKernel& k)
-      : inv_h(_mm256_set1_pd(k.inv_h)),
-        sigma_inv_h(_mm256_set1_pd(k.sigma_inv_h)),
-        h2(_mm256_set1_pd(k.h2)),
-        zero(_mm256_setzero_pd()),
-        one(_mm256_set1_pd(1.0)),
-        two(_mm256_set1_pd(2.0)),
-        three(_mm256_set1_pd(3.0)),
-        three_quarters(_mm256_set1_pd(0.75)) {}
-
-  [[gnu::target("avx2"), gnu::always_inline]] inline __m256d gradient_over_r(__m256d r2) const {
-    const __m256d r = _mm256_sqrt_pd(_mm256_blendv_pd(h2, r2, _mm256_cmp_pd(r2, zero, _CMP_GT_OQ)));
-    const __m256d q = _mm256_mul_pd(r, inv_h);
-    const __m256d t = _mm256_max_pd(_mm256_sub_pd(two, q), zero);
-    const __m256d s = _mm256_max_pd(_mm256_sub_pd(one, q), zero);
-    return _mm256_div_pd(
-        _mm256_mul_pd(sigma_inv_h,
-                      _mm256_sub_pd(_mm256_mul_pd(_mm256_mul_pd(three, s), s),
-                                    _mm256_mul_pd(_mm256_mul_pd(three_quarters, t), t))),
-        r);
-  }
-};
-
-// x, y, z of particles j[0..3] (Vec3 arrays as doubles; a masked load, so the double after the
-// third is not read) into three vectors, one coordinate each (as engine/sph.cpp).
-[[gnu::target("avx2"), gnu::always_inline]] inline void gather3(const double* base,
-                                                                const std::uint32_t* j, __m256d& x,
-                                                                __m256d& y, __m256d& z) {
-  const __m256i first_three = _mm256_setr_epi64x(-1, -1, -1, 0);
-  const __m256d a = _mm256_maskload_pd(base + 3 * std::size_t{j[0]}, first_three);
-  const __m256d b = _mm256_maskload_pd(base + 3 * std::size_t{j[1]}, first_three);
-  const __m256d c = _mm256_maskload_pd(base + 3 * std::size_t{j[2]}, first_three);
-  const __m256d d = _mm256_maskload_pd(base + 3 * std::size_t{j[3]}, first_three);
-  const __m256d ab_even = _mm256_unpacklo_pd(a, b), ab_odd = _mm256_unpackhi_pd(a, b);
-  const __m256d cd_even = _mm256_unpacklo_pd(c, d), cd_odd = _mm256_unpackhi_pd(c, d);
-  x = _mm256_permute2f128_pd(ab_even, cd_even, 0x20);
-  y = _mm256_permute2f128_pd(ab_odd, cd_odd, 0x20);
-  z = _mm256_permute2f128_pd(ab_even, cd_even, 0x31);
-}
-
-// The last one to three pairs of a list, padded to four with entries that add exactly zero:
-// lane l holds entry s + l, or zeros.
-[[gnu::target("avx2"), gnu::always_inline]] inline void gather3_tail(
-    const double* base, const NeighbourList& list, std::size_t s, std::size_t n, __m256d& x,
-    __m256d& y, __m256d& z, const Vec3& origin) {
-  alignas(32) double d[3][4];
-  for (std::size_t l = 0; l < 4; ++l) {
-    if (s + l < n) {
-      const double* xj = base + 3 * std::size_t{list[s + l]};
+// The last one to three pairs of a list from entry s: d[c][l] = origin[c] - xyz_j[c] for
+// entry s + l, zeros past the end of the list.
+void tail_differences(const double* xyz, const NeighbourList& list, std::size_t s,
+                      const Vec3& origin, double (*d)[kLanes]) {
+  for (std::size_t l = 0; l < kLanes; ++l) {
+    if (s + l < list.size()) {
+      const double* xj = xyz + 3 * std::size_t{list[s + l]};
       d[0][l] = origin[0] - xj[0], d[1][l] = origin[1] - xj[1], d[2][l] = origin[2] - xj[2];
     } else {
       d[0][l] = d[1][l] = d[2][l] = 0.0;
     }
   }
-  x = _mm256_load_pd(d[0]), y = _mm256_load_pd(d[1]), z = _mm256_load_pd(d[2]);
-}
-
-[[gnu::target("avx2"), gnu::always_inline]] inline double lanes_sum(__m256d v) {
-  alignas(32) double lane[kLanes];
-  _mm256_store_pd(lane, v);
-  return sum_lanes(lane);
 }
 
 // What one pass reads. `gradient` holds g_ij (as float) for every entry of the lists, at the
@@ -149,166 +83,24 @@ struct Pass {
   float* gradient;
 };
 
-// ---- the density change D_i(v) = m sum_j g_ij (v_i - v_j) . x_ij (the wall term apart),
-// and with `factors` also S_i = m sum_j g_ij x_ij and Q_i = m^2 sum_j |g_ij x_ij|^2 (and g_ij
-// into the cache; without, g_ij from it).
+// What the density change pass sums for a particle (engine/dfsph_pairs.inl, rate).
 struct RateSums {
   double rate;
   Vec3 s;
   double q;
 };
 
-template <bool kFactors>
-RateSums rate_baseline(const Pass& f, std::size_t i) {
-  const Vec3 xi = f.p.position[i];
-  const double* own = f.velocity + 3 * i;
-  const Vec3 vi(own[0], own[1], own[2]);
-  const NeighbourList list = f.nl.of(i);
-  float* const cache = f.gradient + f.nl.offset[i];
-  double d[kLanes] = {}, sx[kLanes] = {}, sy[kLanes] = {}, sz[kLanes] = {}, q[kLanes] = {};
-  for (std::size_t e = 0; e < list.size(); ++e) {
-    const std::size_t l = e % kLanes;
-    const double* xj = f.position + 3 * std::size_t{list[e]};
-    const double* vj = f.velocity + 3 * std::size_t{list[e]};
-    const double dx = xi[0] - xj[0], dy = xi[1] - xj[1], dz = xi[2] - xj[2];
-    const double u = (vi[0] - vj[0]) * dx + (vi[1] - vj[1]) * dy + (vi[2] - vj[2]) * dz;
-    if constexpr (kFactors) {
-      const double r2 = dx * dx + dy * dy + dz * dz;
-      const double g = f.kernel.gradient_over_r(r2);
-      cache[e] = static_cast<float>(g);
-      d[l] += g * u;
-      sx[l] += g * dx, sy[l] += g * dy, sz[l] += g * dz;
-      q[l] += g * g * r2;
-    } else {
-      d[l] += static_cast<double>(cache[e]) * u;
-    }
-  }
-  return {sum_lanes(d), Vec3(sum_lanes(sx), sum_lanes(sy), sum_lanes(sz)), sum_lanes(q)};
-}
+namespace baseline {
+using Lanes = Lanes2;
+#include "engine/dfsph_pairs.inl"
+}  // namespace baseline
 
-// Four cached g's (the last group of a list padded with zeros, which add nothing).
-[[gnu::target("avx2"), gnu::always_inline]] inline __m256d cached4(const float* cache,
-                                                                   std::size_t s, std::size_t n) {
-  if (s + 4 <= n) return _mm256_cvtps_pd(_mm_loadu_ps(cache + s));
-  alignas(16) float g[4];
-  for (std::size_t l = 0; l < 4; ++l) g[l] = s + l < n ? cache[s + l] : 0.0f;
-  return _mm256_cvtps_pd(_mm_load_ps(g));
-}
-
-template <bool kFactors>
-[[gnu::target("avx2")]] RateSums rate_avx2(const Pass& f, std::size_t i) {
-  const Vec3 xi = f.p.position[i];
-  const double* own = f.velocity + 3 * i;
-  const Vec3 vi(own[0], own[1], own[2]);
-  const NeighbourList list = f.nl.of(i);
-  float* const cache = f.gradient + f.nl.offset[i];
-  const PairKernel4 k(f.kernel);
-  const __m256d x_i = _mm256_set1_pd(xi[0]), y_i = _mm256_set1_pd(xi[1]),
-                z_i = _mm256_set1_pd(xi[2]);
-  const __m256d u_i = _mm256_set1_pd(vi[0]), v_i = _mm256_set1_pd(vi[1]),
-                w_i = _mm256_set1_pd(vi[2]);
-  __m256d d = k.zero, sx = k.zero, sy = k.zero, sz = k.zero, q = k.zero;
-  const std::size_t n = list.size();
-  // dx.. are x_i - x_j, du.. are v_i - v_j (zero in padding lanes); s the first entry.
-  auto pairs = [&](std::size_t s, __m256d dx, __m256d dy, __m256d dz, __m256d du, __m256d dv,
-                   __m256d dw) __attribute__((always_inline, target("avx2"))) {
-    const __m256d u = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(du, dx), _mm256_mul_pd(dv, dy)),
-                                    _mm256_mul_pd(dw, dz));
-    if constexpr (kFactors) {
-      const __m256d r2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)),
-                                       _mm256_mul_pd(dz, dz));
-      const __m256d g = k.gradient_over_r(r2);
-      if (s + 4 <= n) {
-        _mm_storeu_ps(cache + s, _mm256_cvtpd_ps(g));
-      } else {
-        alignas(16) float g4[4];
-        _mm_store_ps(g4, _mm256_cvtpd_ps(g));
-        for (std::size_t l = 0; s + l < n; ++l) cache[s + l] = g4[l];
-      }
-      d = _mm256_add_pd(d, _mm256_mul_pd(g, u));
-      sx = _mm256_add_pd(sx, _mm256_mul_pd(g, dx));
-      sy = _mm256_add_pd(sy, _mm256_mul_pd(g, dy));
-      sz = _mm256_add_pd(sz, _mm256_mul_pd(g, dz));
-      q = _mm256_add_pd(q, _mm256_mul_pd(_mm256_mul_pd(g, g), r2));
-    } else {
-      d = _mm256_add_pd(d, _mm256_mul_pd(cached4(cache, s, n), u));
-    }
-  };
-  std::size_t s = 0;
-  alignas(16) std::uint32_t chunk[NeighbourList::kChunk];
-  for (; s + 4 <= n; s += 4) {
-    __m256d xj, yj, zj, uj, vj, wj;
-    if (s % NeighbourList::kChunk == 0)
-      list.copy_indices(s, std::min(NeighbourList::kChunk, n - s), chunk);
-    const std::uint32_t* const j = chunk + s % NeighbourList::kChunk;
-    gather3(f.position, j, xj, yj, zj);
-    gather3(f.velocity, j, uj, vj, wj);
-    pairs(s, _mm256_sub_pd(x_i, xj), _mm256_sub_pd(y_i, yj), _mm256_sub_pd(z_i, zj),
-          _mm256_sub_pd(u_i, uj), _mm256_sub_pd(v_i, vj), _mm256_sub_pd(w_i, wj));
-  }
-  if (s < n) {
-    __m256d dx, dy, dz, du, dv, dw;
-    gather3_tail(f.position, list, s, n, dx, dy, dz, xi);
-    gather3_tail(f.velocity, list, s, n, du, dv, dw, vi);
-    pairs(s, dx, dy, dz, du, dv, dw);
-  }
-  return {lanes_sum(d), Vec3(lanes_sum(sx), lanes_sum(sy), lanes_sum(sz)), lanes_sum(q)};
-}
-
-// ---- the pressure acceleration's pair sum: sum_j g_ij (pi_i + pi_j) x_ij, g from the cache.
-Vec3 pressure_baseline(const Pass& f, const double* pi, std::size_t i) {
-  const Vec3 xi = f.p.position[i];
-  const NeighbourList list = f.nl.of(i);
-  const float* const cache = f.gradient + f.nl.offset[i];
-  double ax[kLanes] = {}, ay[kLanes] = {}, az[kLanes] = {};
-  for (std::size_t e = 0; e < list.size(); ++e) {
-    const std::size_t l = e % kLanes;
-    const std::size_t j = list[e];
-    const double* xj = f.position + 3 * j;
-    const double dx = xi[0] - xj[0], dy = xi[1] - xj[1], dz = xi[2] - xj[2];
-    const double scalar = static_cast<double>(cache[e]) * (pi[i] + pi[j]);
-    ax[l] += scalar * dx, ay[l] += scalar * dy, az[l] += scalar * dz;
-  }
-  return Vec3(sum_lanes(ax), sum_lanes(ay), sum_lanes(az));
-}
-
-[[gnu::target("avx2")]] Vec3 pressure_avx2(const Pass& f, const double* pi, std::size_t i) {
-  const Vec3 xi = f.p.position[i];
-  const NeighbourList list = f.nl.of(i);
-  const float* const cache = f.gradient + f.nl.offset[i];
-  const __m256d zero = _mm256_setzero_pd();
-  const __m256d x_i = _mm256_set1_pd(xi[0]), y_i = _mm256_set1_pd(xi[1]),
-                z_i = _mm256_set1_pd(xi[2]);
-  const __m256d pi_i = _mm256_set1_pd(pi[i]);
-  __m256d ax = zero, ay = zero, az = zero;
-  const std::size_t n = list.size();
-  auto pairs = [&](std::size_t s, __m256d dx, __m256d dy, __m256d dz, __m256d pi_j)
-      __attribute__((always_inline, target("avx2"))) {
-    const __m256d scalar = _mm256_mul_pd(cached4(cache, s, n), _mm256_add_pd(pi_i, pi_j));
-    ax = _mm256_add_pd(ax, _mm256_mul_pd(scalar, dx));
-    ay = _mm256_add_pd(ay, _mm256_mul_pd(scalar, dy));
-    az = _mm256_add_pd(az, _mm256_mul_pd(scalar, dz));
-  };
-  std::size_t s = 0;
-  alignas(16) std::uint32_t chunk[NeighbourList::kChunk];
-  for (; s + 4 <= n; s += 4) {
-    if (s % NeighbourList::kChunk == 0)
-      list.copy_indices(s, std::min(NeighbourList::kChunk, n - s), chunk);
-    const std::uint32_t* const j = chunk + s % NeighbourList::kChunk;
-    __m256d xj, yj, zj;
-    gather3(f.position, j, xj, yj, zj);
-    pairs(s, _mm256_sub_pd(x_i, xj), _mm256_sub_pd(y_i, yj), _mm256_sub_pd(z_i, zj),
-          _mm256_setr_pd(pi[j[0]], pi[j[1]], pi[j[2]], pi[j[3]]));
-  }
-  if (s < n) {
-    __m256d dx, dy, dz;
-    gather3_tail(f.position, list, s, n, dx, dy, dz, xi);
-    alignas(32) double pj[4];  // padding lanes: g = 0 and x_ij = 0, any finite pi_j adds nothing
-    for (std::size_t l = 0; l < 4; ++l) pj[l] = s + l < n ? pi[list[s + l]] : 0.0;
-    pairs(s, dx, dy, dz, _mm256_load_pd(pj));
-  }
-  return Vec3(lanes_sum(ax), lanes_sum(ay), lanes_sum(az));
-}
+DROPLET_AVX2_BEGIN
+namespace avx2 {
+using Lanes = Lanes4;
+#include "engine/dfsph_pairs.inl"
+}  // namespace avx2
+DROPLET_AVX2_END
 
 }  // namespace
 
@@ -347,13 +139,13 @@ void DfsphSolver::rates(const NeighbourLists& nl, const Particles& p, const Vec3
     const auto i = static_cast<std::size_t>(ii);
     const Vec3 w = wall_gradient(p, i);
     if (factors) {
-      const RateSums sums = avx2 ? rate_avx2<true>(pass, i) : rate_baseline<true>(pass, i);
+      const RateSums sums = avx2 ? avx2::rate<true>(pass, i) : baseline::rate<true>(pass, i);
       rate_[i] = m * sums.rate + w.dot(field[i]);
       const Vec3 S = m * sums.s;
       const double denominator = (S + f * w).dot(S + w) + m * m * sums.q;
       factor_[i] = denominator > tiny ? 1.0 / denominator : 0.0;
     } else {
-      const RateSums sums = avx2 ? rate_avx2<false>(pass, i) : rate_baseline<false>(pass, i);
+      const RateSums sums = avx2 ? avx2::rate<false>(pass, i) : baseline::rate<false>(pass, i);
       rate_[i] = m * sums.rate + w.dot(field[i]);
     }
   }
@@ -370,7 +162,7 @@ void DfsphSolver::accelerations(const NeighbourLists& nl, const Particles& p) {
 #pragma omp parallel for schedule(static)
   for (std::int64_t ii = 0; ii < static_cast<std::int64_t>(n); ++ii) {
     const auto i = static_cast<std::size_t>(ii);
-    const Vec3 sum = avx2 ? pressure_avx2(pass, pi, i) : pressure_baseline(pass, pi, i);
+    const Vec3 sum = avx2 ? avx2::pressure(pass, pi, i) : baseline::pressure(pass, pi, i);
     trial_[i] = -m * sum - f * pi[i] * wall_gradient(p, i);
   }
 }

@@ -38,7 +38,7 @@ int lattice_neighbour_count(double smoothing_ratio);
 
 // Which instructions the density and force passes run on: AVX2 where the CPU has it, else
 // baseline x86-64; DROPLET_BASELINE_X86=1 in the environment forces the baseline. Both give
-// the same bits (engine/sph.cpp), which `SphPasses.Avx2AndBaselineGiveTheSameBits` checks.
+// the same bits (engine/pair_lanes.h), which `SphPasses.Avx2AndBaselineGiveTheSameBits` checks.
 enum class PairCode { baseline, avx2 };
 PairCode pair_code();
 

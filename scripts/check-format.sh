@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 format=$(command -v clang-format-14 || command -v clang-format || true)
 [ -n "$format" ] || { echo "check-format: clang-format not found (scripts/install-deps.sh installs it)"; exit 1; }
-mapfile -t files < <(git ls-files '*.cpp' '*.h')
+mapfile -t files < <(git ls-files '*.cpp' '*.h' '*.inl')
 if [ "${1:-}" = --fix ]; then
   "$format" -i "${files[@]}"
   exit 0

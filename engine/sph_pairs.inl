@@ -1,0 +1,187 @@
+// The pair loops of the density and force passes, written once for the lane type `Lanes` of the
+// namespace that includes this file: engine/sph.cpp includes it once with Lanes2 (baseline
+// x86-64) and once with Lanes4 (AVX2). A list is taken a group of kLanes entries at a time, as
+// kVectors vectors of Lanes::width pairs: entry s + l goes to partial sum l (engine/pair_lanes.h).
+// The last group of a list is padded to kLanes with pairs that add exactly zero.
+
+constexpr std::size_t kVectors = kLanes / Lanes::width;
+
+// DensityPass::finish's kernel sum: sum_j s_j W(r_ij), s_j = m_j / particle_mass.
+template <bool kScaled>
+void density(const DensityPass& pass, std::size_t i) {
+  const CubicSplineKernel& kernel = pass.k.kernel;
+  const Vec3 xi = pass.p.position[i];
+  const NeighbourList list = pass.nl.of(i);
+  const Lanes zero = Lanes::all(0.0), one = Lanes::all(1.0), two = Lanes::all(2.0);
+  const Lanes quarter = Lanes::all(0.25), inv_h = Lanes::all(kernel.inv_h());
+  const Lanes sigma = Lanes::all(kernel.sigma());
+  const Lanes x_i = Lanes::all(xi[0]), y_i = Lanes::all(xi[1]), z_i = Lanes::all(xi[2]);
+  Lanes w[kVectors];
+  for (Lanes& partial : w) partial = zero;
+  // s_j times CubicSplineKernel::value: sigma (t^3 / 4 - s^3), t = (2 - q)+, s = (1 - q)+.
+  const auto add_kernel = [&](Lanes& partial, Lanes r2, Lanes scale_j) {
+    const Lanes q = sqrt(r2) * inv_h;
+    const Lanes t = max(two - q, zero), s = max(one - q, zero);
+    const Lanes value = sigma * (quarter * t * t * t - s * s * s);
+    if constexpr (kScaled) {
+      partial = partial + scale_j * value;
+    } else {
+      partial = partial + value;
+    }
+  };
+  const double* const mass_scale = pass.mass_scale;
+  const std::size_t n = list.size();
+  std::size_t s = 0;
+  // The entries as stored (one test of their form per list, not per entry).
+  const auto groups = [&](const auto* entries, std::uint32_t origin) {
+    for (; s + kLanes <= n; s += kLanes) {
+      std::uint32_t j[kLanes];
+      for (std::size_t l = 0; l < kLanes; ++l)
+        j[l] = origin + static_cast<std::uint32_t>(entries[s + l]);
+      for (std::size_t g = 0; g < kVectors; ++g) {
+        const std::uint32_t* const jg = j + g * Lanes::width;
+        Lanes xj, yj, zj;
+        Lanes::gather3(pass.position, jg, xj, yj, zj);
+        const Lanes dx = x_i - xj, dy = y_i - yj, dz = z_i - zj;
+        add_kernel(w[g], dx * dx + dy * dy + dz * dz,
+                   kScaled ? Lanes::gather(mass_scale, jg) : one);
+      }
+    }
+  };
+  if (list.narrow_entries() != nullptr) {
+    groups(list.narrow_entries(), list.origin());
+  } else {
+    groups(list.wide_entries(), list.origin());
+  }
+  if (s < n) {  // the last one to three pairs, padded with pairs at r = 4h, where W = 0
+    double r2[kLanes], scale[kLanes];
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      if (s + l < n) {
+        const std::size_t j = list[s + l];
+        const double* xj = pass.position + 3 * j;
+        const double dx = xi[0] - xj[0], dy = xi[1] - xj[1], dz = xi[2] - xj[2];
+        r2[l] = dx * dx + dy * dy + dz * dz;
+        scale[l] = kScaled ? mass_scale[j] : 1.0;
+      } else {
+        r2[l] = pass.pad_r2;
+        scale[l] = 1.0;
+      }
+    }
+    for (std::size_t g = 0; g < kVectors; ++g)
+      add_kernel(w[g], Lanes::load(r2 + g * Lanes::width), Lanes::load(scale + g * Lanes::width));
+  }
+  pass.finish(i, Lanes::sum(w), n);
+}
+
+// ForcePass::finish's two pair sums, mass and m nu factored out:
+//   pressure_sum = sum s_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) grad_i W_ij
+//   laminar_sum  = sum s_j (1/rho_i + 1/rho_j) x_ij.grad_i W_ij / (r^2 + eta^2) v_ij
+// with s_j = m_j / particle_mass (1 for a particle of the seeded mass).
+template <bool kScaled>
+void forces(const ForcePass& f, std::size_t i) {
+  const Particles& p = f.p;
+  const CubicSplineKernel& kernel = f.k.kernel;
+  const Vec3 xi = p.position[i];
+  const Vec3 vi = p.velocity[i];
+  const double rhoi = p.density[i];
+  const NeighbourList list = f.nl.of(i);
+  const Lanes zero = Lanes::all(0.0), one = Lanes::all(1.0), two = Lanes::all(2.0);
+  const Lanes three = Lanes::all(3.0), three_quarters = Lanes::all(0.75);
+  const Lanes eta2 = Lanes::all(f.eta2), inv_h = Lanes::all(kernel.inv_h());
+  const Lanes sigma_inv_h = Lanes::all(kernel.sigma() * kernel.inv_h());
+  const Lanes viscosity = Lanes::all(f.viscosity_scale);
+  const Lanes rho_i = Lanes::all(rhoi), pi_term = Lanes::all(f.pressure_term[i]);
+  const Lanes inv_rho_i = Lanes::all(f.inv_density[i]);
+  const Lanes x_i = Lanes::all(xi[0]), y_i = Lanes::all(xi[1]), z_i = Lanes::all(xi[2]);
+  const Lanes vx_i = Lanes::all(vi[0]), vy_i = Lanes::all(vi[1]), vz_i = Lanes::all(vi[2]);
+  struct Sums {
+    Lanes px, py, pz, lx, ly, lz;
+  } sums[kVectors];
+  for (Sums& a : sums) a = {zero, zero, zero, zero, zero, zero};
+
+  // Pairs into partials a; dx.. are x_i - x_j, dvx.. v_i - v_j.
+  const auto pairs = [&](Sums& a, Lanes dx, Lanes dy, Lanes dz, Lanes dvx, Lanes dvy, Lanes dvz,
+                         Lanes rho_j, Lanes pressure_term_j, Lanes inv_density_j, Lanes scale_j) {
+    const Lanes r2 = dx * dx + dy * dy + dz * dz;
+    // Two particles at the same point (r = 0) exert nothing on each other: every term below
+    // carries a factor x_ij or r^2, and r is taken positive to keep them finite.
+    const Lanes r = sqrt(positive_or(r2, eta2));
+    const Lanes rho_sum = rho_i + rho_j;
+    // One division for the three quotients of a pair: 1/r, 1/(r^2 + eta^2), 1/(rho_i + rho_j).
+    const Lanes r2eta = r2 + eta2;
+    const Lanes inv_all = one / (r * r2eta * rho_sum);
+    const Lanes inv_r2eta_rho = inv_all * r;
+    // CubicSplineKernel::derivative: sigma / h (3 s^2 - 0.75 t^2), t = (2 - q)+, s = (1 - q)+.
+    const Lanes q = r * inv_h;
+    const Lanes t = max(two - q, zero), s = max(one - q, zero);
+    const Lanes derivative = sigma_inv_h * (three * s * s - three_quarters * t * t);
+    const Lanes gradient_over_r = derivative * (inv_all * r2eta * rho_sum);
+    // Monaghan's artificial viscosity on approaching pairs only (v.x < 0), without a branch.
+    const Lanes approach = min(dvx * dx + dvy * dy + dvz * dz, zero);
+    Lanes scalar =
+        (pi_term + pressure_term_j + viscosity * approach * inv_r2eta_rho) * gradient_over_r;
+    if constexpr (kScaled) scalar = scale_j * scalar;
+    a.px = a.px + scalar * dx, a.py = a.py + scalar * dy, a.pz = a.pz + scalar * dz;
+    // Morris et al. (1997) with mu = rho nu: nu (rho_i + rho_j) / (rho_i rho_j).
+    Lanes laminar = (inv_rho_i + inv_density_j) * gradient_over_r * r2 * (inv_r2eta_rho * rho_sum);
+    if constexpr (kScaled) laminar = scale_j * laminar;
+    a.lx = a.lx + laminar * dvx, a.ly = a.ly + laminar * dvy, a.lz = a.lz + laminar * dvz;
+  };
+
+  const std::size_t n = list.size();
+  const double* const density = p.density.data();
+  std::size_t s = 0;
+  // The entries as stored (one test of their form per list, not per entry).
+  const auto groups = [&](const auto* entries, std::uint32_t origin) {
+    for (; s + kLanes <= n; s += kLanes) {
+      std::uint32_t j[kLanes];
+      for (std::size_t l = 0; l < kLanes; ++l)
+        j[l] = origin + static_cast<std::uint32_t>(entries[s + l]);
+      for (std::size_t g = 0; g < kVectors; ++g) {
+        const std::uint32_t* const jg = j + g * Lanes::width;
+        Lanes xj, yj, zj, vxj, vyj, vzj;
+        Lanes::gather3(f.position, jg, xj, yj, zj);
+        Lanes::gather3(f.velocity, jg, vxj, vyj, vzj);
+        pairs(sums[g], x_i - xj, y_i - yj, z_i - zj, vx_i - vxj, vy_i - vyj, vz_i - vzj,
+              Lanes::gather(density, jg), Lanes::gather(f.pressure_term, jg),
+              Lanes::gather(f.inv_density, jg), kScaled ? Lanes::gather(f.mass_scale, jg) : one);
+      }
+    }
+  };
+  if (list.narrow_entries() != nullptr) {
+    groups(list.narrow_entries(), list.origin());
+  } else {
+    groups(list.wide_entries(), list.origin());
+  }
+  // The last one to three pairs, padded with pairs at r = 0 and v_ij = 0, which add exactly
+  // zero (every term carries a factor x_ij or v_ij).
+  if (s < n) {
+    double d[10][kLanes];
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      if (s + l < n) {
+        const std::size_t j = list[s + l];
+        const double* xj = f.position + 3 * j;
+        const double* vj = f.velocity + 3 * j;
+        d[0][l] = xi[0] - xj[0], d[1][l] = xi[1] - xj[1], d[2][l] = xi[2] - xj[2];
+        d[3][l] = vi[0] - vj[0], d[4][l] = vi[1] - vj[1], d[5][l] = vi[2] - vj[2];
+        d[6][l] = density[j], d[7][l] = f.pressure_term[j], d[8][l] = f.inv_density[j];
+        d[9][l] = kScaled ? f.mass_scale[j] : 1.0;
+      } else {
+        for (int c = 0; c < 6; ++c) d[c][l] = 0.0;
+        d[6][l] = rhoi, d[7][l] = 0.0, d[8][l] = 0.0, d[9][l] = 1.0;
+      }
+    }
+    for (std::size_t g = 0; g < kVectors; ++g) {
+      Lanes c[10];
+      for (int k = 0; k < 10; ++k) c[k] = Lanes::load(d[k] + g * Lanes::width);
+      pairs(sums[g], c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8], c[9]);
+    }
+  }
+  const auto total = [&](Lanes Sums::*member) {
+    Lanes partial[kVectors];
+    for (std::size_t g = 0; g < kVectors; ++g) partial[g] = sums[g].*member;
+    return Lanes::sum(partial);
+  };
+  f.finish(i, Vec3(total(&Sums::px), total(&Sums::py), total(&Sums::pz)),
+           Vec3(total(&Sums::lx), total(&Sums::ly), total(&Sums::lz)));
+}
