@@ -297,6 +297,10 @@ PYBIND11_MODULE(droplet, m) {
            "end time): it stops at the first step that reaches or passes time + duration, so "
            "time ends up at or just past it (steps are adaptive), or earlier when the scene has "
            "stop_when_evaporated and no particle is left. time.end of the scene is not used. "
+           "From t = 0, advance(k * output_interval) ends at the step where `droplet run` "
+           "writes frame k. The steps are the same however the time is split into calls (a "
+           "call's end does not change the step size), but advance(a) then advance(b) may end "
+           "a step or more after advance(a + b): b counts from where the first call ended. "
            "Raises droplet.SimulationError as `droplet run` stops with exit code 3.")
       .def_property_readonly(
           "time", [](const PySimulation& s) { return s.sim().time(); }, "Simulated time, s.")

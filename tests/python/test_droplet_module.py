@@ -78,6 +78,18 @@ def test_advance_is_a_duration():
         sim.advance(-1.0)
 
 
+def test_advance_in_two_calls_takes_the_steps_of_one():
+    # A call's end does not change the step size: advance(a) then advance(b) lands on a step of
+    # the single call's sequence, the one a single call to the time they reached stops at.
+    split = droplet.Simulation(coarse_scene())
+    split.advance(0.005)
+    split.advance(0.005)
+    whole = droplet.Simulation(coarse_scene())
+    whole.advance(split.time)
+    assert whole.steps == split.steps and whole.time == split.time
+    assert np.array_equal(whole.positions(), split.positions())
+
+
 def test_a_drop_falls_as_g_t2_over_2_before_it_touches_anything():
     # The default drop 2 cm up instead of resting on the plate: it falls about 18 mm before it
     # reaches the plate (0.06 s); 0.02 s is well before. Air and plate at the drop's 20 degC, so
