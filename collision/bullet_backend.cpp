@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "collision/contact.h"
+#include "collision/contact_query.h"
 #include "collision/nearest_triangle.h"
 
 // Headers of one precision with libraries of the other link and crash at run time; the
@@ -22,7 +23,6 @@ namespace droplet::collision {
 
 namespace {
 
-using detail::NearestTriangle;
 using detail::SurfaceGeometry;
 
 // A BVH leaf packs (part, triangle) into one int: 2^21 triangles per part, 2^10 parts.
@@ -105,94 +105,44 @@ class LeafCallback final : public btNodeOverlapCallback {
   F& f_;
 };
 
-class BulletBackend final : public ContactBackend {
+// The broad phase of detail::ContactQuery (collision/contact_query.h): the triangles whose BVH
+// boxes come near a point (a nearest search of our own over Bullet's nodes) or overlap a box.
+class BulletBroadPhase {
  public:
-  explicit BulletBackend(std::vector<TriangleMesh> meshes) {
-    surfaces_.reserve(meshes.size());
-    for (TriangleMesh& m : meshes) {
-      surfaces_.push_back(detail::make_surface_geometry(std::move(m)));
-      open_ = open_ || surfaces_.back().open;
-    }
-    // After every surface is in place: Bullet keeps pointers into the mesh arrays.
-    bullet_.reserve(surfaces_.size());
-    for (const SurfaceGeometry& s : surfaces_)
+  explicit BulletBroadPhase(const std::vector<SurfaceGeometry>& surfaces) {
+    bullet_.reserve(surfaces.size());
+    for (const SurfaceGeometry& s : surfaces)
       bullet_.push_back(std::make_unique<BulletSurface>(s.mesh));
   }
 
-  SurfaceProbe probe(const Vec3& point, double range) const override {
-    NearestTriangle nearest(surfaces_, point, range);
-    if (!(range > 0)) return nearest.result();  // as FCL: nothing lies within such a range
-    // Beyond the range or the nearest triangle so far, no triangle is one `offer` would keep.
-    const double margin = kMargin * range;
+  // Within limit() and a margin for round-off relative to `scale`, re-read as it shrinks.
+  template <typename Limit, typename F>
+  void near(const Vec3& point, double scale, Limit&& limit, F&& f) const {
+    const double margin = kMargin * scale;
     for_each_within(
-        point, [&] { return std::min(range, nearest.distance()) + margin; },
-        [&](int surface, int triangle) { nearest.offer(surface, triangle); });
-    return nearest.result();
+        point, [&] { return limit() + margin; }, f);
   }
 
-  SurfaceProbe probe_near(const Vec3& point, double range, TriangleCandidates& candidates,
-                          Vec3& anchor) const override {
-    return detail::probe_near(surfaces_, point, range, candidates, anchor, [&](double beyond) {
-      return probe_keeping(point, range, beyond, candidates, anchor);
-    });
-  }
-
-  void find_candidates(const Vec3& point, double radius, TriangleCandidates& out) const override {
-    out.count = 0;
-    if (!(radius > 0)) return;  // as FCL: nothing lies within a radius that is not positive
+  void candidates(const std::vector<SurfaceGeometry>& surfaces, const Vec3& point, double radius,
+                  TriangleCandidates& out) const {
     for_each_within(
         point, [&] { return radius * (1 + kMargin); },
         [&](int surface, int triangle) {
           if (out.count < 0) return;
           // Only the triangles the sphere itself touches, as FCL reports them.
-          const Vec3 closest = surfaces_[surface].closest_point(triangle, point).point;
+          const Vec3 closest = surfaces[surface].closest_point(triangle, point).point;
           if ((point - closest).norm() <= radius) detail::add_candidate(out, surface, triangle);
         });
   }
 
-  SurfaceProbe probe_candidates(const Vec3& point, double range,
-                                const TriangleCandidates& candidates) const override {
-    return detail::nearest_among(surfaces_, point, range, candidates);
-  }
-
-  std::size_t surface_count() const override { return surfaces_.size(); }
-
-  bool has_open_surfaces() const override { return open_; }
-
-  SegmentCrossing first_crossing(const Vec3& from, const Vec3& to) const override {
-    detail::FirstCrossing first(surfaces_, from, to);
-    if (!open_ || from == to) return first.result();
-    // The segment's own box; the exact test decides.
-    for_each_box(from.cwiseMin(to), from.cwiseMax(to),
-                 [&](int surface, int triangle) { first.offer(surface, triangle); });
-    return first.result();
-  }
-
-  SegmentCrossing first_crossing_candidates(const Vec3& from, const Vec3& to,
-                                            const TriangleCandidates& candidates) const override {
-    return detail::first_crossing_among(surfaces_, from, to, candidates);
+  // The segment's own box; the exact test decides.
+  template <typename F>
+  void along(const Vec3& from, const Vec3& to, F&& f) const {
+    if (from == to) return;
+    for_each_box(from.cwiseMin(to), from.cwiseMax(to), f);
   }
 
  private:
-  // As probe, and keeps in the overflowed list `out` the triangles nearest to `point`, looked
-  // for out to `beyond` (>= range), with `anchor` moved to `point`.
-  SurfaceProbe probe_keeping(const Vec3& point, double range, double beyond,
-                             TriangleCandidates& out, Vec3& anchor) const {
-    NearestTriangle nearest(surfaces_, point, range);
-    detail::NearestFew few;
-    if (range > 0) {
-      // As probe, but out to the triangle after the ones kept, which holds the nearest too.
-      const double margin = kMargin * range;
-      for_each_within(
-          point, [&] { return std::min(beyond, few.next()) + margin; },
-          [&](int surface, int triangle) {
-            few.add(nearest.offer(surface, triangle), surface, triangle);
-          });
-    }
-    few.store(point, range > 0 ? beyond : 0, out, anchor);
-    return nearest.result();
-  }
-
   // Far above the round-off of the distances (~1e-16 of the coordinates), far below a range.
   static constexpr double kMargin = 1e-6;
 
@@ -270,15 +220,13 @@ class BulletBackend final : public ContactBackend {
     }
   }
 
-  std::vector<SurfaceGeometry> surfaces_;
   std::vector<std::unique_ptr<BulletSurface>> bullet_;  // one per surface
-  bool open_ = false;                                   // some surface is open
 };
 
 }  // namespace
 
 std::unique_ptr<ContactBackend> make_bullet_backend(std::vector<TriangleMesh> surfaces) {
-  return std::make_unique<BulletBackend>(std::move(surfaces));
+  return std::make_unique<detail::ContactQuery<BulletBroadPhase>>(std::move(surfaces));
 }
 
 }  // namespace droplet::collision

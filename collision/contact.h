@@ -65,7 +65,8 @@ struct TriangleCandidates {
 };
 
 // Answers probes against a fixed set of surfaces (one TriangleMesh each). `probe` is const and
-// thread-safe: the engine calls it from several threads at once.
+// thread-safe: the engine calls it from several threads at once. Implemented once, by
+// detail::ContactQuery (collision/contact_query.h), over each backend's broad phase.
 class ContactBackend {
  public:
   virtual ~ContactBackend() = default;

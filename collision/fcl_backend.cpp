@@ -4,13 +4,13 @@
 #include <utility>
 
 #include "collision/contact.h"
+#include "collision/contact_query.h"
 #include "collision/nearest_triangle.h"
 
 namespace droplet::collision {
 
 namespace {
 
-using detail::NearestTriangle;
 using detail::SurfaceGeometry;
 
 // Far more triangles than a probe sphere should touch; FCL stops reporting beyond this.
@@ -27,36 +27,24 @@ std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> make_bvh(const TriangleMesh& mesh) 
   return bvh;
 }
 
-// The broad phase is FCL's; the exact closest point and sign are the shared ones
-// (collision/nearest_triangle.h).
-class FclBackend final : public ContactBackend {
+// The broad phase of detail::ContactQuery (collision/contact_query.h): triangles FCL finds
+// touching a sphere.
+class FclBroadPhase {
  public:
-  explicit FclBackend(std::vector<TriangleMesh> meshes) {
-    surfaces_.reserve(meshes.size());
-    bvhs_.reserve(meshes.size());
-    for (TriangleMesh& m : meshes) {
-      surfaces_.push_back(detail::make_surface_geometry(std::move(m)));
-      bvhs_.push_back(make_bvh(surfaces_.back().mesh));
-      open_ = open_ || surfaces_.back().open;
-    }
+  explicit FclBroadPhase(const std::vector<SurfaceGeometry>& surfaces) {
+    bvhs_.reserve(surfaces.size());
+    for (const SurfaceGeometry& s : surfaces) bvhs_.push_back(make_bvh(s.mesh));
   }
 
-  SurfaceProbe probe(const Vec3& point, double range) const override {
-    NearestTriangle nearest(surfaces_, point, range);
-    for_each_triangle_near(point, range, kMaxContacts,
-                           [&](int surface, int triangle) { nearest.offer(surface, triangle); });
-    return nearest.result();
+  // A sphere of radius limit() as it is at the start (FCL's test decides; the narrow phase
+  // then the exact distance).
+  template <typename Limit, typename F>
+  void near(const Vec3& point, double /*scale*/, Limit&& limit, F&& f) const {
+    for_each_triangle_near(point, limit(), kMaxContacts, f);
   }
 
-  SurfaceProbe probe_near(const Vec3& point, double range, TriangleCandidates& candidates,
-                          Vec3& anchor) const override {
-    return detail::probe_near(surfaces_, point, range, candidates, anchor, [&](double beyond) {
-      return probe_keeping(point, range, beyond, candidates, anchor);
-    });
-  }
-
-  void find_candidates(const Vec3& point, double radius, TriangleCandidates& out) const override {
-    out.count = 0;
+  void candidates(const std::vector<SurfaceGeometry>& /*surfaces*/, const Vec3& point,
+                  double radius, TriangleCandidates& out) const {
     // One more than fits is enough to know the list overflowed; FCL stops there. It reports in
     // traversal order, so the first kCapacity are the ones a longer search would list first.
     for (std::size_t si = 0; si < bvhs_.size() && out.count >= 0; ++si)
@@ -65,47 +53,15 @@ class FclBackend final : public ContactBackend {
           [&](int surface, int triangle) { detail::add_candidate(out, surface, triangle); });
   }
 
-  SurfaceProbe probe_candidates(const Vec3& point, double range,
-                                const TriangleCandidates& candidates) const override {
-    return detail::nearest_among(surfaces_, point, range, candidates);
-  }
-
-  std::size_t surface_count() const override { return surfaces_.size(); }
-
-  bool has_open_surfaces() const override { return open_; }
-
-  SegmentCrossing first_crossing(const Vec3& from, const Vec3& to) const override {
-    detail::FirstCrossing first(surfaces_, from, to);
-    if (!open_) return first.result();
-    // The sphere through both ends about the middle, a little larger so that a triangle
-    // touching an end is not lost to round-off; the exact test decides.
+  // The sphere through both ends about the middle, a little larger so that a triangle
+  // touching an end is not lost to round-off; the exact test decides.
+  template <typename F>
+  void along(const Vec3& from, const Vec3& to, F&& f) const {
     const double radius = 0.5 * (to - from).norm() * (1 + 1e-9);
-    for_each_triangle_near(0.5 * (from + to), radius, kMaxContacts,
-                           [&](int surface, int triangle) { first.offer(surface, triangle); });
-    return first.result();
-  }
-
-  SegmentCrossing first_crossing_candidates(const Vec3& from, const Vec3& to,
-                                            const TriangleCandidates& candidates) const override {
-    return detail::first_crossing_among(surfaces_, from, to, candidates);
+    for_each_triangle_near(0.5 * (from + to), radius, kMaxContacts, f);
   }
 
  private:
-  // As probe, and keeps in the overflowed list `out` the triangles nearest to `point`, looked
-  // for out to `beyond` (>= range), with `anchor` moved to `point`.
-  SurfaceProbe probe_keeping(const Vec3& point, double range, double beyond,
-                             TriangleCandidates& out, Vec3& anchor) const {
-    NearestTriangle nearest(surfaces_, point, range);
-    detail::NearestFew few;
-    // Every triangle FCL leaves out is farther than `beyond`.
-    if (range > 0)
-      for_each_triangle_near(point, beyond, kMaxContacts, [&](int surface, int triangle) {
-        few.add(nearest.offer(surface, triangle), surface, triangle);
-      });
-    few.store(point, range > 0 ? beyond : 0, out, anchor);
-    return nearest.result();
-  }
-
   // Calls f(surface, triangle) for every triangle FCL finds touching a sphere of `radius`
   // (at most `max_triangles` per surface).
   template <typename F>
@@ -136,15 +92,13 @@ class FclBackend final : public ContactBackend {
     }
   }
 
-  std::vector<SurfaceGeometry> surfaces_;
   std::vector<std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>>> bvhs_;  // one per surface
-  bool open_ = false;                                               // some surface is open
 };
 
 }  // namespace
 
 std::unique_ptr<ContactBackend> make_fcl_backend(std::vector<TriangleMesh> surfaces) {
-  return std::make_unique<FclBackend>(std::move(surfaces));
+  return std::make_unique<detail::ContactQuery<FclBroadPhase>>(std::move(surfaces));
 }
 
 }  // namespace droplet::collision
