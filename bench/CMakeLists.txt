@@ -8,3 +8,6 @@ add_executable(bench_engine bench_engine.cpp)
 target_link_libraries(bench_engine PRIVATE droplet_engine droplet_flags benchmark::benchmark)
 # bench_contact reads the committed meshes (meshes/cad_part.stl, meshes/grooved_plate.obj).
 target_compile_definitions(bench_contact PRIVATE DROPLET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(bench_vapour bench_vapour.cpp)
+target_link_libraries(bench_vapour PRIVATE droplet_engine droplet_flags benchmark::benchmark)

@@ -32,8 +32,12 @@ double sphere_flux(double radius) { return 4.0 * kPi * radius; }
 double popov_cap_flux(double contact_radius, double theta) {
   auto integrand = [theta](double t) {
     if (t == 0.0) return (kPi - theta) / kPi;  // the limit: 2 / (2 pi t) * (pi - theta) t
-    return (1.0 + std::cosh(2.0 * theta * t)) / std::sinh(2.0 * kPi * t) *
-           std::tanh((kPi - theta) * t);
+    // (1 + cosh(2 theta t)) / sinh(2 pi t) in exponentials that cannot overflow: near
+    // theta = pi the cutoff reaches t ~ 1000, where cosh and sinh alone are both infinite.
+    const double ratio = (2.0 * std::exp(-2.0 * kPi * t) + std::exp(2.0 * (theta - kPi) * t) +
+                          std::exp(-2.0 * (theta + kPi) * t)) /
+                         -std::expm1(-4.0 * kPi * t);
+    return ratio * std::tanh((kPi - theta) * t);
   };
   const double f = std::sin(theta) / (1.0 + std::cos(theta)) +
                    4.0 * simpson(integrand, 0.0, popov_cutoff(theta, 2.0), 20000);

@@ -71,6 +71,15 @@ TEST(Reference, PopovTotalMeetsItsExactLimits) {
                 1.0, 0.025)
         << deg;
   }
+  // A ball touching the plane (theta -> pi, sphere radius R = a / sin theta): 4 pi R ln 2.
+  // The integrand's cutoff grows as 1 / (pi - theta); at 179 deg it lies past where cosh and
+  // sinh overflow (the lifetime test's reference once came out NaN there).
+  for (double deg : {170.0, 179.0, 179.9}) {
+    const double theta = deg * kPi / 180.0;
+    const double flux = reference::popov_cap_flux(std::sin(theta), theta);
+    ASSERT_TRUE(std::isfinite(flux)) << deg;
+    EXPECT_NEAR(flux / (4.0 * kPi * std::log(2.0)), 1.0, deg < 175.0 ? 0.05 : 0.01) << deg;
+  }
 }
 
 TEST(Reference, PopovProfileIsUniformOnAHemisphereAndIntegratesToTheTotal) {
