@@ -6,9 +6,15 @@
 //                     tolerance, diffusion_evaporation.cpp); counter: iterations
 //   vapour_resolve/n  the same from the converged field of a sphere 1 % smaller (a warm start
 //                     as a run does it after the liquid has changed)
+//   vapour_film/n     a film: a cap of 15 deg and contact radius 3 mm on a plane (the grid's faces
+//                     on it), cells of 0.1 mm, stretched by 1.2 to 6 times its radius; n = 1:
+//                     from zero, n = 0: set-up only. The grid the 1 uL scene reaches as the
+//                     paper's tension spreads the drop (docs/validation.md): flat core cells
+//                     under far cells stretched upwards.
 // One thread (the solve is serial by design).
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <vector>
 
 #include "engine/vapour_field.h"
@@ -56,8 +62,40 @@ void vapour_solve(benchmark::State& state, bool warm) {
   state.counters["unknowns"] = static_cast<double>(grid.air_cells());
 }
 
+void vapour_film(benchmark::State& state) {
+  const double a = 3e-3, theta = 15.0 * 3.141592653589793 / 180.0, cell = 1e-4;
+  const double rs = a / std::sin(theta), zc = -rs * std::cos(theta), top = zc + rs;
+  droplet::VapourGridLayout layout{cell, 1.2, 6 * a, droplet::FarField::robin};
+  auto make = [&] {
+    droplet::VapourGrid grid(Vec3(-a - 2 * cell, -a - 2 * cell, -2 * cell),
+                             Vec3(a + 2 * cell, a + 2 * cell, top + 2 * cell), layout, nullptr,
+                             droplet::GridPlane{2, 0.0});
+    grid.sample_functions(
+        [=](const Vec3& x) {
+          return x.z() > 0.0 ? 0.5 - ((x - Vec3(0, 0, zc)).norm() - rs) / (4.0 * cell) : 0.0;
+        },
+        [](const Vec3&) { return 20.0; }, Vec3::Zero());
+    return grid;
+  };
+  const droplet::VapourGrid grid = make();
+  const std::vector<double> one(grid.interfaces().size(), 1.0);
+  int iterations = 0;
+  for (auto _ : state) {
+    if (state.range(0) == 0) {
+      benchmark::DoNotOptimize(make().air_cells());
+      continue;
+    }
+    std::vector<double> field;
+    iterations = grid.solve(one, field, 1e-6).iterations;
+    benchmark::DoNotOptimize(field.data());
+  }
+  state.counters["iterations"] = iterations;
+  state.counters["unknowns"] = static_cast<double>(grid.air_cells());
+}
+
 }  // namespace
 
+BENCHMARK(vapour_film)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(vapour_sample)->Arg(10)->Arg(20)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(vapour_solve, cold, false)->Arg(10)->Arg(20)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(vapour_solve, warm, true)->Arg(10)->Arg(20)->Unit(benchmark::kMillisecond);

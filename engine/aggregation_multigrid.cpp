@@ -37,13 +37,83 @@ AggregationMultigrid::Matrix AggregationMultigrid::matrix_of(const Rows& rows) {
   return a;
 }
 
-AggregationMultigrid::AggregationMultigrid(Rows rows,
-                                           const std::vector<std::array<std::uint32_t, 3>>& cell)
-    : coarsest_(std::make_unique<Coarsest>()) {
-  if (rows.size() != cell.size() || rows.start.size() != rows.size() + 1) {
-    throw std::invalid_argument("AggregationMultigrid: one cell and one row start per row");
+// One pass of pairwise aggregation: in row order, a free unknown joins the free neighbour it
+// is most strongly coupled to (-a_ij largest), if that coupling is at least a quarter of its
+// strongest; otherwise it stays alone. Returns the aggregate of each unknown.
+std::vector<std::uint32_t> AggregationMultigrid::pair_up(const Rows& a) {
+  const std::size_t n = a.size();
+  constexpr std::uint32_t kFree = 0xFFFFFFFFu;
+  std::vector<std::uint32_t> parent(n, kFree);
+  std::uint32_t next = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (parent[i] != kFree) continue;
+    double strongest = 0.0;
+    for (std::uint32_t e = a.start[i]; e < a.start[i + 1]; ++e)
+      strongest = std::max(strongest, -a.value[e]);
+    std::uint32_t partner = kFree;
+    double best = 0.0;
+    for (std::uint32_t e = a.start[i]; e < a.start[i + 1]; ++e) {
+      const std::uint32_t j = a.column[e];
+      const double strength = -a.value[e];
+      if (parent[j] == kFree && j != i && strength >= 0.25 * strongest && strength > best) {
+        partner = j;  // the first of equals in row order
+        best = strength;
+      }
+    }
+    parent[i] = next;
+    if (partner != kFree) parent[partner] = next;
+    ++next;
   }
-  std::vector<std::array<std::uint32_t, 3>> coordinates = cell;
+  return parent;
+}
+
+// Galerkin's P^T A P with P piecewise constant: every entry lands on its parents' pair; row by
+// coarse row, the children's entries gathered in a dense row marker.
+AggregationMultigrid::Rows AggregationMultigrid::galerkin(const Rows& fine,
+                                                          const std::vector<std::uint32_t>& parent,
+                                                          std::size_t coarse_n) {
+  const std::size_t n = fine.size();
+  std::vector<std::uint32_t> child_start(coarse_n + 1, 0), children(n);
+  for (std::size_t r = 0; r < n; ++r) ++child_start[parent[r] + 1];
+  for (std::size_t c = 0; c < coarse_n; ++c) child_start[c + 1] += child_start[c];
+  {
+    std::vector<std::uint32_t> fill(child_start.begin(), child_start.end() - 1);
+    for (std::size_t r = 0; r < n; ++r) children[fill[parent[r]]++] = static_cast<std::uint32_t>(r);
+  }
+  Rows coarse_rows;
+  coarse_rows.diagonal.assign(coarse_n, 0.0);
+  std::vector<std::int64_t> slot(coarse_n, -1);  // where column J sits in the current row
+  for (std::size_t I = 0; I < coarse_n; ++I) {
+    const std::size_t row_first = coarse_rows.column.size();
+    for (std::uint32_t k = child_start[I]; k < child_start[I + 1]; ++k) {
+      const std::uint32_t i = children[k];
+      coarse_rows.diagonal[I] += fine.diagonal[i];
+      for (std::uint32_t e = fine.start[i]; e < fine.start[i + 1]; ++e) {
+        const std::uint32_t J = parent[fine.column[e]];
+        if (J == I) {
+          coarse_rows.diagonal[I] += fine.value[e];
+        } else if (slot[J] < 0) {
+          slot[J] = static_cast<std::int64_t>(coarse_rows.column.size());
+          coarse_rows.column.push_back(J);
+          coarse_rows.value.push_back(fine.value[e]);
+        } else {
+          coarse_rows.value[static_cast<std::size_t>(slot[J])] += fine.value[e];
+        }
+      }
+    }
+    for (std::size_t e = row_first; e < coarse_rows.column.size(); ++e)
+      slot[coarse_rows.column[e]] = -1;
+    coarse_rows.start.push_back(static_cast<std::uint32_t>(coarse_rows.column.size()));
+  }
+  return coarse_rows;
+}
+
+AggregationMultigrid::AggregationMultigrid(Rows rows) : coarsest_(std::make_unique<Coarsest>()) {
+  if (rows.start.size() != rows.size() + 1 || rows.start.back() != rows.column.size() ||
+      rows.column.size() != rows.value.size()) {
+    throw std::invalid_argument(
+        "AggregationMultigrid: row starts, columns and values do not match");
+  }
   levels_.emplace_back();
   static_cast<Rows&>(levels_.back()) = std::move(rows);
   while (true) {
@@ -52,62 +122,24 @@ AggregationMultigrid::AggregationMultigrid(Rows rows,
     fine.inverse_diagonal.resize(n);
     for (std::size_t i = 0; i < n; ++i) fine.inverse_diagonal[i] = 1.0 / fine.diagonal[i];
     if (n <= kCoarsestUnknowns || static_cast<int>(levels_.size()) >= kMaxLevels) break;
-    // Coarse unknowns: the 2 x 2 x 2 blocks, numbered in the order their first unknown comes.
-    std::array<std::uint32_t, 3> box{0, 0, 0};
-    for (const auto& c : coordinates)
-      for (int a = 0; a < 3; ++a) box[a] = std::max(box[a], c[a] / 2 + 1);
-    std::vector<std::int32_t> block(std::size_t{box[0]} * box[1] * box[2], -1);
-    std::vector<std::uint32_t> parent(n);
-    std::vector<std::array<std::uint32_t, 3>> coarse_coordinates;
-    for (std::size_t r = 0; r < n; ++r) {
-      const std::array<std::uint32_t, 3> c{coordinates[r][0] / 2, coordinates[r][1] / 2,
-                                           coordinates[r][2] / 2};
-      std::int32_t& b = block[c[0] + std::size_t{box[0]} * (c[1] + std::size_t{box[1]} * c[2])];
-      if (b < 0) {
-        b = static_cast<std::int32_t>(coarse_coordinates.size());
-        coarse_coordinates.push_back(c);
-      }
-      parent[r] = static_cast<std::uint32_t>(b);
-    }
-    const std::size_t coarse_n = coarse_coordinates.size();
-    if (2 * coarse_n > n) break;  // not coarsening any more: solve this level exactly
-    // Galerkin's P^T A P with P piecewise constant: each entry lands on its parents' pair;
-    // row by coarse row, the children's entries gathered in a dense row marker.
-    std::vector<std::uint32_t> child_start(coarse_n + 1, 0), children(n);
-    for (std::size_t r = 0; r < n; ++r) ++child_start[parent[r] + 1];
-    for (std::size_t c = 0; c < coarse_n; ++c) child_start[c + 1] += child_start[c];
+    // Coarse unknowns: two passes of pairing each unknown with its most strongly coupled
+    // free neighbour, so that aggregates of up to four follow the strong couplings (Notay
+    // 2010), also where the cells are long and thin.
+    std::vector<std::uint32_t> parent = pair_up(fine);
+    std::size_t coarse_n = 0;
+    for (std::uint32_t q : parent) coarse_n = std::max<std::size_t>(coarse_n, q + 1);
     {
-      std::vector<std::uint32_t> fill(child_start.begin(), child_start.end() - 1);
-      for (std::size_t r = 0; r < n; ++r)
-        children[fill[parent[r]]++] = static_cast<std::uint32_t>(r);
-    }
-    Rows coarse_rows;
-    coarse_rows.diagonal.assign(coarse_n, 0.0);
-    std::vector<std::int64_t> slot(coarse_n, -1);  // where column J sits in the current row
-    for (std::size_t I = 0; I < coarse_n; ++I) {
-      const std::size_t row_first = coarse_rows.column.size();
-      for (std::uint32_t k = child_start[I]; k < child_start[I + 1]; ++k) {
-        const std::uint32_t i = children[k];
-        coarse_rows.diagonal[I] += fine.diagonal[i];
-        for (std::uint32_t e = fine.start[i]; e < fine.start[i + 1]; ++e) {
-          const std::uint32_t J = parent[fine.column[e]];
-          if (J == I) {
-            coarse_rows.diagonal[I] += fine.value[e];
-          } else if (slot[J] < 0) {
-            slot[J] = static_cast<std::int64_t>(coarse_rows.column.size());
-            coarse_rows.column.push_back(J);
-            coarse_rows.value.push_back(fine.value[e]);
-          } else {
-            coarse_rows.value[static_cast<std::size_t>(slot[J])] += fine.value[e];
-          }
-        }
+      const Rows pairs = galerkin(fine, parent, coarse_n);
+      const std::vector<std::uint32_t> second = pair_up(pairs);
+      coarse_n = 0;
+      for (std::uint32_t& q : parent) {
+        q = second[q];
+        coarse_n = std::max<std::size_t>(coarse_n, q + 1);
       }
-      for (std::size_t e = row_first; e < coarse_rows.column.size(); ++e)
-        slot[coarse_rows.column[e]] = -1;
-      coarse_rows.start.push_back(static_cast<std::uint32_t>(coarse_rows.column.size()));
     }
+    if (2 * coarse_n > n) break;  // not coarsening any more: solve this level exactly
+    Rows coarse_rows = galerkin(fine, parent, coarse_n);
     fine.parent = std::move(parent);
-    coordinates = std::move(coarse_coordinates);
     levels_.emplace_back();
     static_cast<Rows&>(levels_.back()) = std::move(coarse_rows);
   }

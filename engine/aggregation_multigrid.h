@@ -1,10 +1,11 @@
 // Conjugate gradients preconditioned by one multigrid V-cycle, for the vapour field's
 // symmetric positive definite operator on a Cartesian grid (engine/vapour_field.*).
 //
-// The hierarchy is geometric aggregation: the unknowns of each 2 x 2 x 2 block of cells form one
-// coarse unknown (piecewise constant prolongation P), the coarse operator is Galerkin's P^T A P,
-// and the blocks of the coarse cells are aggregated again, down to a few thousand unknowns that
-// a sparse Cholesky factor solves exactly. Smoothing is one forward Gauss-Seidel sweep before
+// The hierarchy is pairwise aggregation (Notay 2010, "An aggregation-based algebraic multigrid
+// method"): each unknown is paired with its most strongly coupled free neighbour, twice, so an
+// aggregate of up to four unknowns is one coarse unknown (piecewise constant prolongation P);
+// the coarse operator is Galerkin's P^T A P; and so on down to a few thousand unknowns that a
+// sparse Cholesky factor solves exactly. Smoothing is one forward Gauss-Seidel sweep before
 // the coarse correction and one backward sweep after it, so the cycle is a symmetric operator,
 // as CG needs. Piecewise constant prolongation makes the coarse correction too small by about
 // half on the Laplacian (Braess 1995), but scaling it up did not pay here: on a sphere of
@@ -33,13 +34,13 @@ class AggregationMultigrid {
 
   // A symmetric positive definite operator by rows: row r's diagonal, and its other entries
   // value[e] in column[e] for e in [start[r], start[r + 1]) (both triangles). `cell[r]`: the
-  // integer grid coordinates of unknown r (the aggregation key).
+  // (No geometry: the aggregates follow the matrix.)
   struct Rows {
     std::vector<std::uint32_t> start{0}, column;
     std::vector<double> value, diagonal;
     std::size_t size() const { return diagonal.size(); }
   };
-  AggregationMultigrid(Rows rows, const std::vector<std::array<std::uint32_t, 3>>& cell);
+  explicit AggregationMultigrid(Rows rows);
   ~AggregationMultigrid();
 
   // CG from the guess in x until |b - A x| <= tolerance |b| or max_iterations.
@@ -58,6 +59,9 @@ class AggregationMultigrid {
     std::vector<std::uint32_t> parent;  // the coarse unknown of each unknown (empty: coarsest)
   };
   static Matrix matrix_of(const Rows& rows);
+  static std::vector<std::uint32_t> pair_up(const Rows& a);
+  static Rows galerkin(const Rows& fine, const std::vector<std::uint32_t>& parent,
+                       std::size_t coarse_n);
   void multiply(const Level& l, const Eigen::VectorXd& x, Eigen::VectorXd& y) const;
   void cycle(std::size_t level, const Eigen::VectorXd& b, Eigen::VectorXd& x) const;
 

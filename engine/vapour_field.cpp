@@ -372,16 +372,8 @@ void VapourGrid::finish_sample(const std::vector<double>& colour,
     rows.start.push_back(static_cast<std::uint32_t>(rows.column.size()));
   }
   Solver& s = *solver_;
-  std::vector<std::array<std::uint32_t, 3>> coordinates(unknown_count_);
-  for (std::size_t row = 0; row < unknown_count_; ++row) {
-    const std::size_t c = s.unknown_cell[row];
-    coordinates[row] = {static_cast<std::uint32_t>(c % n_[0]),
-                        static_cast<std::uint32_t>((c / n_[0]) % n_[1]),
-                        static_cast<std::uint32_t>(c / (n_[0] * n_[1]))};
-  }
   s.multigrid.reset();
-  if (unknown_count_ > 0)
-    s.multigrid = std::make_unique<AggregationMultigrid>(std::move(rows), coordinates);
+  if (unknown_count_ > 0) s.multigrid = std::make_unique<AggregationMultigrid>(std::move(rows));
 
   // The particle nearest to each interface point: particles binned in cells of nearest_radius.
   if (p == nullptr || p->size() == 0) return;

@@ -11,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -99,7 +100,7 @@ Eigen::VectorXd random_vector(Eigen::Index n, unsigned seed) {
 }
 
 void expect_solves_faster_than_jacobi(const Problem& p, double tolerance) {
-  const AggregationMultigrid mg(p.rows, p.cell);
+  const AggregationMultigrid mg(p.rows);
   ASSERT_GE(mg.levels(), 3);
   const Eigen::VectorXd b = random_vector(p.matrix.rows(), 3);
   Eigen::VectorXd x = Eigen::VectorXd::Zero(p.matrix.rows());
@@ -113,8 +114,9 @@ void expect_solves_faster_than_jacobi(const Problem& p, double tolerance) {
   const Eigen::VectorXd y = jacobi.solve(b);
   EXPECT_LE((x - y).norm(), 1e-5 * y.norm());
   // A V-cycle costs about four of Jacobi's iterations: it has to take at most a quarter of
-  // them to be worth it (measured: 16 against 145 and 25 against 195; bench/bench_vapour.cpp
+  // them to be worth it (measured: 15 against 145 and 22 against 195; bench/bench_vapour.cpp
   // for the time).
+  std::printf("multigrid %d jacobi %ld\n", s.iterations, static_cast<long>(jacobi.iterations()));
   EXPECT_LT(4 * s.iterations, jacobi.iterations())
       << s.iterations << " against Jacobi's " << jacobi.iterations();
 }
@@ -129,7 +131,7 @@ TEST(AggregationMultigrid, SolvesAStretchedGridWithAHeldBall) {
 
 TEST(AggregationMultigrid, TheCycleIsSymmetricAndPositive) {
   const Problem p = poisson(24, 1.1, 4.0);
-  const AggregationMultigrid mg(p.rows, p.cell);
+  const AggregationMultigrid mg(p.rows);
   const Eigen::VectorXd u = random_vector(p.matrix.rows(), 1),
                         v = random_vector(p.matrix.rows(), 2);
   Eigen::VectorXd mu, mv;
@@ -140,10 +142,10 @@ TEST(AggregationMultigrid, TheCycleIsSymmetricAndPositive) {
   EXPECT_GT(v.dot(mv), 0.0);
 }
 
-TEST(AggregationMultigrid, RejectsRowsAndCellsThatDoNotMatch) {
+TEST(AggregationMultigrid, RejectsRowsThatDoNotMatch) {
   Problem p = poisson(8, 1.0, 0.0);
-  p.cell.pop_back();
-  EXPECT_THROW(AggregationMultigrid(p.rows, p.cell), std::invalid_argument);
+  p.rows.start.pop_back();
+  EXPECT_THROW(AggregationMultigrid{p.rows}, std::invalid_argument);
 }
 
 }  // namespace
