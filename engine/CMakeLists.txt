@@ -10,7 +10,6 @@ add_library(droplet_engine
   physical_tension.cpp
   sato_drag.cpp
   hirayama_heat.cpp
-  aggregation_multigrid.cpp
   vapour_field.cpp
   evaporation.cpp
   evaporation_reference.cpp

@@ -4,8 +4,7 @@
 #define EIGEN_DONT_PARALLELIZE
 #include "engine/vapour_field.h"
 
-#include "engine/aggregation_multigrid.h"
-
+#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/Sparse>
 #include <algorithm>
 #include <cmath>
@@ -25,12 +24,16 @@ constexpr std::uint8_t kBlockedBit[3] = {1, 2, 4};
 
 }  // namespace
 
-// CG preconditioned by an aggregation multigrid cycle (engine/aggregation_multigrid.h). Jacobi
-// took 533 iterations at 1.0M unknowns (the 1 uL scene, docs/validation.md); incomplete
-// Cholesky a third of Jacobi's iterations but three times its CPU time, factorisation included
-// (a sphere at R/10, 75k unknowns, one thread).
+// Jacobi preconditioning: incomplete
+// Cholesky took a third of the iterations but three times the CPU time, its factorisation
+// included (a sphere at R/10, 75k unknowns, one thread).
 struct VapourGrid::Solver {
-  std::unique_ptr<AggregationMultigrid> multigrid;
+  using Matrix = Eigen::SparseMatrix<double>;
+  Matrix matrix;
+  Eigen::ConjugateGradient<Matrix, Eigen::Lower | Eigen::Upper,
+                           Eigen::DiagonalPreconditioner<double>>
+      cg;
+  // Per unknown: what one unit of every interface value adds to its row (filled per solve).
   std::vector<std::uint32_t> unknown_cell;  // the cell of each unknown
 };
 
@@ -309,11 +312,8 @@ void VapourGrid::finish_sample(const std::vector<double>& colour,
   // (interfaces) and its outer faces.
   interfaces_.clear();
   far_conductance_.assign(unknown_count_, 0.0);
-  AggregationMultigrid::Rows rows;
-  rows.start.reserve(unknown_count_ + 1);
-  rows.column.reserve(6 * unknown_count_);
-  rows.value.reserve(6 * unknown_count_);
-  rows.diagonal.reserve(unknown_count_);
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(7 * unknown_count_);
   for (std::size_t row = 0; row < unknown_count_; ++row) {
     const std::size_t c = solver_->unknown_cell[row];
     const std::size_t idx[3] = {c % n_[0], (c / n_[0]) % n_[1], c / (n_[0] * n_[1])};
@@ -364,16 +364,16 @@ void VapourGrid::finish_sample(const std::vector<double>& colour,
         if (unknown_[d] < 0) continue;
         const double g = area / distance;
         diagonal += g;
-        rows.column.push_back(static_cast<std::uint32_t>(unknown_[d]));
-        rows.value.push_back(-g);
+        entries.emplace_back(static_cast<int>(row), unknown_[d], -g);
       }
     }
-    rows.diagonal.push_back(diagonal);
-    rows.start.push_back(static_cast<std::uint32_t>(rows.column.size()));
+    entries.emplace_back(static_cast<int>(row), static_cast<int>(row), diagonal);
   }
   Solver& s = *solver_;
-  s.multigrid.reset();
-  if (unknown_count_ > 0) s.multigrid = std::make_unique<AggregationMultigrid>(std::move(rows));
+  s.matrix.resize(static_cast<Eigen::Index>(unknown_count_),
+                  static_cast<Eigen::Index>(unknown_count_));
+  s.matrix.setFromTriplets(entries.begin(), entries.end());
+  s.cg.compute(s.matrix);
 
   // The particle nearest to each interface point: particles binned in cells of nearest_radius.
   if (p == nullptr || p->size() == 0) return;
@@ -445,12 +445,16 @@ GridSolve VapourGrid::solve(std::span<const double> surface_value, std::vector<d
     const GridInterface& f = interfaces_[k];
     rhs[unknown_[f.air_cell]] += f.conductance * surface_value[k];
   }
-  Eigen::VectorXd u(static_cast<Eigen::Index>(unknown_count_));
+  Eigen::VectorXd guess(static_cast<Eigen::Index>(unknown_count_));
   for (std::size_t row = 0; row < unknown_count_; ++row)
-    u[static_cast<Eigen::Index>(row)] = field[s.unknown_cell[row]];
-  const MultigridSolve solved = s.multigrid->solve(rhs, u, tolerance, 1000);
-  out.iterations = solved.iterations;
-  out.error = solved.error;
+    guess[static_cast<Eigen::Index>(row)] = field[s.unknown_cell[row]];
+  // The CG object is logically const: tolerance and the solution do not change the operator.
+  auto& cg = const_cast<Solver&>(s).cg;
+  cg.setTolerance(tolerance);
+  cg.setMaxIterations(std::max<Eigen::Index>(1000, static_cast<Eigen::Index>(unknown_count_ / 10)));
+  const Eigen::VectorXd u = cg.solveWithGuess(rhs, guess);
+  out.iterations = static_cast<int>(cg.iterations());
+  out.error = cg.error();
   for (std::size_t row = 0; row < unknown_count_; ++row) {
     field[s.unknown_cell[row]] = u[static_cast<Eigen::Index>(row)];
     out.far_total += far_conductance_[row] * u[static_cast<Eigen::Index>(row)];
