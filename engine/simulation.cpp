@@ -114,6 +114,12 @@ void Simulation::step() {
   compute_forces(dt);  // density, pressure, Abe tension, a
   kick(0.5 * dt);
   heat_and_evaporate(dt);  // eqs. (4)-(7) and Step 6, or vapour diffusion (docs/model.md 5)
+  finish_step(dt);
+}
+
+// The clocks and counters after a step, either solver: flow time, and the physical time the
+// state stands for (heat or evaporation exchanged S times faster than the flow).
+void Simulation::finish_step(double dt) {
   time_ += dt;
   physical_time_ += (diffusion_ ? model_.evaporation.time_scale : model_.heat.heat_time_scale) * dt;
   last_dt_ = dt;
@@ -233,10 +239,7 @@ void Simulation::step_dfsph() {
   find_neighbours();
   compute_forces(dt);  // density, factors, divergence solve, tension, a (no pressure)
   heat_and_evaporate(dt);
-  time_ += dt;
-  last_dt_ = dt;
-  ++steps_;
-  check_state();
+  finish_step(dt);
 }
 
 void Simulation::kick(double dt, bool drag) {

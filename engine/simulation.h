@@ -126,6 +126,7 @@ class Simulation {
   void resolve_contacts(double dt);
   void remove_outside_domain();
   void find_neighbours();
+  void finish_step(double dt);
   void step_dfsph();
   // Density, then (DFSPH: the factors and, for dt > 0, the divergence solve over dt), tension, a.
   void compute_forces(double dt);

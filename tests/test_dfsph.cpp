@@ -230,6 +230,7 @@ std::vector<double> state_after(int threads, int steps,
                                p.temperature[i], p.density[i], p.pressure[i]});
   }
   state.push_back(built.simulation->time());
+  state.push_back(built.simulation->physical_time());
   state.push_back(static_cast<double>(built.simulation->solver_counts().density_iterations));
   state.push_back(static_cast<double>(built.simulation->solver_counts().divergence_iterations));
   return state;
@@ -249,6 +250,10 @@ TEST(DfsphDeterminism, EvaporationIsTheSameOnOneAndTwoThreads) {
   const std::vector<double> one = state_after(1, 100, hot);
   EXPECT_EQ(one, state_after(2, 100, hot));
   EXPECT_LT(one.size(), state_after(1, 100, {}).size());  // and particles did evaporate
+  // The state after the flow time t stands for heat_time_scale x t of the paper's heat.
+  const double time = one[one.size() - 4], physical = one[one.size() - 3];
+  EXPECT_GT(time, 0.0);
+  EXPECT_NEAR(physical, 30.0 * time, 1e-12 * physical) << "flow time " << time;  // summed per step
 }
 
 }  // namespace
