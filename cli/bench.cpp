@@ -302,7 +302,6 @@ BenchResult run_bench(BenchScene scene, long particles, int threads, const Bench
   r.steps = options.steps;
   r.warmup = until ? 0 : options.warmup;
   r.until = options.until;
-  omp_set_num_threads(threads);
 
   // The baseline: what the process holds before the scene exists (code, libraries, the
   // previous run's memory handed back by malloc_trim). The peak is then set back to it.
@@ -312,9 +311,10 @@ BenchResult run_bench(BenchScene scene, long particles, int threads, const Bench
   r.baseline_bytes = before.rss;
 
   const auto setup_start = std::chrono::steady_clock::now();
-  const scenes::Scene s = scenes::parse_scene(bench_scene_yaml(scene, particles),
-                                              std::string("<bench ") + r.scene + ">",
-                                              scenes::parse_overrides(options.sets));
+  scenes::Scene s = scenes::parse_scene(bench_scene_yaml(scene, particles),
+                                        std::string("<bench ") + r.scene + ">",
+                                        scenes::parse_overrides(options.sets));
+  s.threads = threads;  // passed to the Simulation, not set for the process
   BuiltScene built = build_scene(s, options.plate_cells);
   Simulation& sim = *built.simulation;
   for (const auto& mesh : built.surfaces) r.triangles += static_cast<long>(mesh.triangles.size());

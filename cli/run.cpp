@@ -301,7 +301,7 @@ void describe_run(const scenes::Scene& scene, const BuiltScene& built, std::ostr
   log << "particles: " << sim.particles().size() << ", spacing "
       << scene.model.fluid.particle_spacing << " m, sound speed " << sim.constants().sound_speed
       << " m/s, neighbour threshold N = " << sim.constants().neighbour_threshold << ", threads "
-      << omp_get_max_threads() << "\n";
+      << (sim.threads() > 0 ? sim.threads() : omp_get_max_threads()) << "\n";
   if (sim.surface_tension() > 0.0) {
     log << "tension: equivalent surface tension " << sim.surface_tension()
         << " N/m, capillary time-step limit " << sim.capillary_time_step() << " s\n";
@@ -369,7 +369,6 @@ RunResult resume_run(const std::vector<scenes::Override>& overrides, const RunOp
           ": resume changes only time.end (any other change would not continue "
           "the same run); start a new run for it");
   scenes::Scene scene = scenes::parse_scene(checkpoint.scene_yaml, scene_file, overrides);
-  if (scene.threads > 0) omp_set_num_threads(scene.threads);
   check_frame_count(scene);
 
   BuiltScene built = build_scene(scene, kSlopePlateCells, options.max_particles);

@@ -33,6 +33,25 @@ class StageTimer {
   std::chrono::steady_clock::time_point start_;
 };
 
+// OpenMP's thread count for the calling thread while one call of a Simulation runs, the one
+// before put back after (omp_set_num_threads sets the caller's count for the parallel regions
+// it starts). 0: left as it is.
+class ThreadCount {
+ public:
+  explicit ThreadCount(int threads) : saved_(omp_get_max_threads()), set_(threads > 0) {
+    if (set_) omp_set_num_threads(threads);
+  }
+  ~ThreadCount() {
+    if (set_) omp_set_num_threads(saved_);
+  }
+  ThreadCount(const ThreadCount&) = delete;
+  ThreadCount& operator=(const ThreadCount&) = delete;
+
+ private:
+  int saved_;
+  bool set_;
+};
+
 // Abe's c in newtons for this spacing (TensionParams::c_per_length).
 Model with_tension_in_newtons(Model model) {
   model.tension.c = model.tension.c_at(model.fluid.particle_spacing);
@@ -58,8 +77,9 @@ double physical_speed_bound(const Model& model, const Particles& initial) {
 }  // namespace
 
 Simulation::Simulation(Model model, std::unique_ptr<collision::ContactBackend> solids,
-                       Particles initial, double largest_drop_size)
-    : model_(with_tension_in_newtons(std::move(model))),
+                       Particles initial, double largest_drop_size, int threads)
+    : threads_(threads),
+      model_(with_tension_in_newtons(std::move(model))),
       constants_(model_, largest_drop_size),
       cohesion_(constants_.kernel.support(), model_.fluid.particle_spacing,
                 constants_.neighbour_threshold,
@@ -73,6 +93,7 @@ Simulation::Simulation(Model model, std::unique_ptr<collision::ContactBackend> s
       capillary_dt_(droplet::capillary_time_step(model_, surface_tension_)),
       initial_count_(particles_.size()),
       speed_bound_(physical_speed_bound(model_, particles_)) {
+  const ThreadCount thread_count(threads_);
   if (solids_ && solids_->surface_count() != model_.surfaces.size()) {
     throw std::invalid_argument("Simulation: one SurfaceMaterial per collision surface expected");
   }
@@ -102,6 +123,7 @@ Simulation::Simulation(Model model, std::unique_ptr<collision::ContactBackend> s
 
 // One step, kick-drift-kick leapfrog (symplectic, second order):
 void Simulation::step() {
+  const ThreadCount thread_count(threads_);
   if (model_.fluid.solver == PressureSolver::dfsph) {
     step_dfsph();
     return;
@@ -170,6 +192,7 @@ void Simulation::save_state(StateWriter& out) const {
 }
 
 void Simulation::restore_state(StateReader& in) {
+  const ThreadCount thread_count(threads_);
   particles_.restore(in);
   in.value(time_);
   in.value(last_dt_);
@@ -233,12 +256,8 @@ void Simulation::step_dfsph() {
     StageTimer timer(profile_.pressure);
     dfsph_.correct_density(neighbours_, particles_, dt);  // so that the density after is rho0
   }
-  {
-    // On the velocity the step moves with, as WCSPH's after its kick with every force.
-    StageTimer timer(profile_.integrate);
-    apply_drag(dt, DragUpdate::exact);
-  }
-  drift(dt);  // x += v dt
+  apply_drag(dt, DragUpdate::exact);  // on the velocity the step moves with, as WCSPH's
+  drift(dt);                          // x += v dt
   resolve_contacts(dt);
   remove_outside_domain();
   find_neighbours();
@@ -248,17 +267,20 @@ void Simulation::step_dfsph() {
 }
 
 void Simulation::kick(double dt, bool drag) {
-  StageTimer timer(profile_.integrate);
-  const auto n = static_cast<std::int64_t>(particles_.size());
+  {
+    StageTimer timer(profile_.integrate);
+    const auto n = static_cast<std::int64_t>(particles_.size());
 #pragma omp parallel for schedule(static) if (n >= kLightLoopParallelMin)
-  for (std::int64_t i = 0; i < n; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    particles_.velocity[k] += dt * particles_.acceleration[k];
+    for (std::int64_t i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      particles_.velocity[k] += dt * particles_.acceleration[k];
+    }
   }
   if (drag) apply_drag(dt);
 }
 
 void Simulation::apply_drag(double dt, DragUpdate update) {
+  StageTimer timer(profile_.drag);
   apply_sato_drag(model_.drag, model_.fluid.particle_spacing, constants_.neighbour_threshold, dt,
                   particles_, update);
   if (model_.tension.form == TensionForm::physical) {

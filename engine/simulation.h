@@ -28,13 +28,14 @@ struct StageProfile {
          evaporation = 0, integrate = 0;
   double pressure = 0;  // the DFSPH solves (fluid.solver: dfsph; WCSPH's pressure is in density)
   double vapour = 0;    // solving the vapour field (EvaporationForm::diffusion)
+  double drag = 0;      // Sato's drag and the contact-line friction, apart from integrate
 
   // The one list of the stages, in the order run and bench print them.
   struct Stage {
     const char* name;
     double StageProfile::*seconds;
   };
-  static constexpr std::array<Stage, 10> stages{{{"contact", &StageProfile::contact},
+  static constexpr std::array<Stage, 11> stages{{{"contact", &StageProfile::contact},
                                                  {"neighbours", &StageProfile::neighbours},
                                                  {"density", &StageProfile::density},
                                                  {"tension", &StageProfile::tension},
@@ -43,6 +44,7 @@ struct StageProfile {
                                                  {"evaporation", &StageProfile::evaporation},
                                                  {"vapour", &StageProfile::vapour},
                                                  {"integrate", &StageProfile::integrate},
+                                                 {"drag", &StageProfile::drag},
                                                  {"pressure", &StageProfile::pressure}}};
   double total() const {
     double sum = 0;
@@ -65,8 +67,12 @@ struct SimulationError : std::runtime_error {
 class Simulation {
  public:
   // `largest_drop_size` (m) only feeds the automatic sound speed. `solids` may be null.
+  // `threads` (> 0) is OpenMP's thread count for this simulation's work: set for the calling
+  // thread while the constructor, step() or restore_state() runs and put back after, so that
+  // nothing else in the process changes and two simulations of one process keep their own
+  // counts (the Python module). 0: OpenMP's count of the caller (OMP_NUM_THREADS, the cores).
   Simulation(Model model, std::unique_ptr<collision::ContactBackend> solids, Particles initial,
-             double largest_drop_size);
+             double largest_drop_size, int threads = 0);
 
   // Advances by one adaptive time step.
   void step();
@@ -109,6 +115,7 @@ class Simulation {
   // The vapour field and its last solve (null unless EvaporationForm::diffusion).
   const DiffusionEvaporation* diffusion() const { return diffusion_.get(); }
   const StageProfile& profile() const { return profile_; }
+  int threads() const { return threads_; }  // as given to the constructor; 0: OpenMP's own
   // N/m, the surface tension the tension form amounts to (0: none), and the capillary limit on
   // the time step it sets, s (+inf: none) (engine/time_step.h).
   double surface_tension() const { return surface_tension_; }
@@ -134,6 +141,7 @@ class Simulation {
   void check_state() const;
   void check_leaving() const;
 
+  int threads_ = 0;
   Model model_;
   SphConstants constants_;
   PairCohesion cohesion_;            // TensionParams::form = conservative

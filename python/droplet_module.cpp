@@ -38,13 +38,10 @@ namespace droplet {
 namespace {
 
 // OpenMP's thread count when the module was imported (OMP_NUM_THREADS, else the hardware's):
-// what a scene with threads: 0 runs with, as `droplet run` does, even after another simulation
-// of this process set its own count (omp_set_num_threads is for the whole process).
+// what a scene with threads: 0 runs with, as `droplet run` does. Each Simulation is given its
+// count (prepare_simulation) and sets it only while it steps, so simulations of one process
+// keep their own counts.
 int g_default_threads = 1;
-
-void use_scene_threads(const scenes::Scene& scene) {
-  omp_set_num_threads(scene.threads > 0 ? scene.threads : g_default_threads);
-}
 
 // A scene as `droplet run [FILE] --set k=v ...` reads it: the file (or the built-in default)
 // and the overrides in order, parsed afresh after each set(), so that a value is checked where
@@ -175,7 +172,6 @@ class PySimulation {
     if (!(duration >= 0.0))
       throw py::value_error("Simulation.advance: expected a duration >= 0 s, got " +
                             format_number(duration));
-    use_scene_threads(scene_);
     Simulation& sim = *built_.simulation;
     const double end = sim.time() + duration;
     while (sim.time() < end) {

@@ -1,6 +1,5 @@
 #include "setup/calibration.h"
 
-#include <omp.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
@@ -57,19 +56,6 @@ double drop_radius(const scenes::DropSpec& d) {
   const double volume = d.box_size.prod();
   return std::cbrt(3.0 * volume / (4.0 * std::numbers::pi));
 }
-
-// OpenMP's thread count for the calibration, restored after it (a `droplet run` with
-// threads: 0 must keep all threads afterwards).
-class OneThread {
- public:
-  OneThread() : saved_(omp_get_max_threads()) { omp_set_num_threads(1); }
-  ~OneThread() { omp_set_num_threads(saved_); }
-  OneThread(const OneThread&) = delete;
-  OneThread& operator=(const OneThread&) = delete;
-
- private:
-  int saved_;
-};
 
 CalibrationTrial run_trial(const Scene& settling, double c, int samples) {
   const auto start = std::chrono::steady_clock::now();
@@ -217,7 +203,7 @@ Scene settling_scene(const Scene& base, const CalibrationOptions& options) {
 
   Scene s;  // every default, then what matters copied from base
   s.name = "contact-angle-calibration";
-  s.threads = 1;
+  s.threads = 1;  // passed to each trial's Simulation (build_scene); the process keeps its count
   s.stop_when_evaporated = true;
   s.collision = base.collision;
   s.model.fluid = base.model.fluid;
@@ -315,7 +301,6 @@ CalibrationResult calibrate_contact_angle(const Scene& base, double target_deg, 
       << " +- " << num(options.tolerance_deg) << " deg\n";
   log.flush();
 
-  const OneThread one_thread;
   const double r_mm = result.drop_radius / 1.0e-3;
   CalibrationSearch search{
       target, options.c0 > 0 ? options.c0 : 3.0e-5 * r_mm * r_mm * r_mm, options, {}};
@@ -640,9 +625,7 @@ std::optional<CalibrationResult> resolve_calibration(Scene& scene, std::ostream&
 BuiltScene prepare_simulation(Scene& scene, std::ostream& log, int default_threads,
                               std::size_t max_particles) {
   resolve_calibration(scene, log);
-  const int threads = scene.threads > 0 ? scene.threads : default_threads;
-  if (threads > 0) omp_set_num_threads(threads);
-  return build_scene(scene, kSlopePlateCells, max_particles);
+  return build_scene(scene, kSlopePlateCells, max_particles, default_threads);
 }
 
 }  // namespace droplet

@@ -166,9 +166,9 @@ std::optional<CalibrationResult> resolve_calibration(scenes::Scene& scene, std::
 
 // What a run does before its first step, written once for `droplet run` (cli/run.cpp) and the
 // Python module (python/): the calibrated c where the scene sets a contact angle
-// (resolve_calibration; `scene` is left holding it, as the run's scene.yaml writes it), OpenMP's
-// thread count for the process (scene.threads; with threads: 0, `default_threads`, or the
-// process's own count when that is 0 too), then build_scene. Throws as both do.
+// (resolve_calibration; `scene` is left holding it, as the run's scene.yaml writes it), then
+// build_scene, whose Simulation gets the thread count (scene.threads; with threads: 0,
+// `default_threads`, or OpenMP's own count when that is 0 too). Throws as both do.
 BuiltScene prepare_simulation(scenes::Scene& scene, std::ostream& log, int default_threads = 0,
                               std::size_t max_particles = 0);
 

@@ -194,7 +194,8 @@ std::vector<std::string> seeding_warnings(std::size_t drop, const SeedingCheck& 
   return lines;
 }
 
-BuiltScene build_scene(const scenes::Scene& scene, int slope_cells, std::size_t max_particles) {
+BuiltScene build_scene(const scenes::Scene& scene, int slope_cells, std::size_t max_particles,
+                       int default_threads) {
   check_particle_budget(scene, max_particles);  // before any allocation
   BuiltScene built;
   Model model = scene.model;  // model.surfaces: one per built surface (material overrides split)
@@ -325,8 +326,9 @@ BuiltScene build_scene(const scenes::Scene& scene, int slope_cells, std::size_t 
                                "fluid.particle_spacing, or entirely inside a surface)");
     }
   }
+  const int threads = scene.threads > 0 ? scene.threads : default_threads;
   built.simulation = std::make_unique<Simulation>(std::move(model), std::move(solids),
-                                                  std::move(particles), largest);
+                                                  std::move(particles), largest, threads);
   return built;
 }
 

@@ -64,9 +64,11 @@ std::size_t default_max_particles();
 // `slope_cells` only changes how finely slope plates are cut (`droplet bench --plate-cells`).
 // Before anything is built or seeded, a scene whose drops would seed more than `max_particles`
 // (0: default_max_particles()) is refused with a SceneError naming the count, the memory, the
-// limit and the override (`--max-particles`).
+// limit and the override (`--max-particles`). The Simulation runs with scene.threads threads,
+// or with `default_threads` for a scene with threads: 0 (0 too: OpenMP's own count), passed to
+// it (Simulation's constructor), not set for the process.
 BuiltScene build_scene(const scenes::Scene& scene, int slope_cells = kSlopePlateCells,
-                       std::size_t max_particles = 0);
+                       std::size_t max_particles = 0, int default_threads = 0);
 
 // The triangle mesh of one surface of a scene, transformed into place, with its report.
 // A mesh error is a collision::MeshError naming the file (a MeshSelectionError for parts /

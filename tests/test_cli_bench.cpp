@@ -43,8 +43,9 @@ class CliBench : public CliTest {
   }
 };
 
-const char* kStages[] = {"contact",     "neighbours", "density",   "tension",  "forces", "heat",
-                         "evaporation", "vapour",     "integrate", "pressure", "output", "other"};
+const char* kStages[] = {"contact",  "neighbours",  "density", "tension",   "forces",
+                         "heat",     "evaporation", "vapour",  "integrate", "drag",
+                         "pressure", "output",      "other"};
 
 void check_run(const json& run, const std::string& scene, int threads, int steps) {
   SCOPED_TRACE(run.dump());

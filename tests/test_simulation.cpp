@@ -235,12 +235,33 @@ struct PlateParticles {
                   velocity, 20.0, lattice_particle_mass(model.fluid));
     return particles.size() - 1;
   }
-  Simulation make() {
+  Simulation make(int threads = 0) {
     std::vector<collision::TriangleMesh> plate{
         collision::make_slope_plate(0, 0.01, 0.01, Vec3::Zero(), 4)};
-    return Simulation(model, collision::make_fcl_backend(std::move(plate)), particles, 2e-3);
+    return Simulation(model, collision::make_fcl_backend(std::move(plate)), particles, 2e-3,
+                      threads);
   }
 };
+
+// The thread count is the Simulation's own (build_scene passes scene.threads): its constructor
+// and steps leave the caller's OpenMP count as it was, whichever count they run with. Each
+// stage has its timer: the drag's is apart from the integration's.
+TEST(SimulationStep, KeepsTheCallersThreadCountAndTimesTheDragApart) {
+  PlateParticles set;
+  set.add(0.75 * set.dx(), Vec3(0.2, -0.1, 0));
+  set.add(3e-3, Vec3(0, 0, -0.1));
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(3);
+  for (const int threads : {0, 1, 2}) {
+    Simulation sim = set.make(threads);
+    EXPECT_EQ(sim.threads(), threads);
+    sim.step();
+    EXPECT_EQ(omp_get_max_threads(), 3) << threads;
+    EXPECT_GT(sim.profile().drag, 0.0);
+    EXPECT_GT(sim.profile().integrate, 0.0);
+  }
+  omp_set_num_threads(before);
+}
 
 // Push-out: a particle closer than dx/2 goes to dx/2 along the normal and loses its inward
 // normal velocity (keeping restitution e of it: v_n -> -e v_n); one at exactly dx/2 is not
