@@ -3,7 +3,7 @@
 # The drop is seeded as a sphere just above the plate; it wets the plate and settles into a
 # cap at rest within about 0.05 s. Measured against the Young-Laplace equation for this volume
 # (docs/validation.md, "Sessile drops against Young-Laplace"): at 90 deg and R0/dx = 9 the angle
-# at the line reads 90-91 deg, the cap as a whole is taller (height +13 %). Change
+# at the line reads 92-94 deg, the cap as a whole is taller (height +16 %, footprint -11 %). Change
 # contact_angle_deg below for another surface (45 and 135 deg measured too).
 # All keys are documented in docs/scene-format.md.
 name: physical-sessile

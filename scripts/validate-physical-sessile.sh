@@ -7,7 +7,9 @@
 # angle and gravity. The Bond number rho g R0^2 / gamma is set by the gravity (GRAVITIES, m/s^2;
 # 9.81 gives 0.136). ANGLES (deg) and SPACINGS (R0/dx) as below. A run whose drop leaves the
 # plate or loses particles says so. Prints a Markdown table (docs/validation.md, "Sessile drops
-# against Young-Laplace"). About 1 min per run at R0/dx = 6, 4 min at 9 (one core).
+# against Young-Laplace"). About 1 min per run at R0/dx = 6, 4 min at 9 (one core). ALPHA sets
+# fluid.viscosity_alpha (0.2, the default): at 0.02 the drop spreads past its angle and stops
+# where it recoils, which measures the pairwise form's static window.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 droplet=${DROPLET:-build/release/cli/droplet}
@@ -19,6 +21,7 @@ gravities=${GRAVITIES:-"9.81"}
 t_end=${T_END:-0.1}
 force=${FORCE:-pairwise}  # physical_force
 wall=${WALL:-consistent}   # fluid.wall_pressure (the pairs need the consistent push, docs/model.md 3b)
+alpha=${ALPHA:-0.2}        # fluid.viscosity_alpha: 0.02 lets the pairwise drop overshoot (its static window, docs/validation.md)
 mkdir -p "$out"
 echo "| θ_e (deg) | Bo | R0/dx | particles | frames on the plate | footprint radius / YL | height / YL | line_angle_deg (frames) | cap fit angle (deg) | KE / (m g R0), last | state at the end |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
@@ -27,13 +30,13 @@ for g in $gravities; do
     for ratio in $spacings; do
       dx=$(awk -v r="$ratio" 'BEGIN { printf "%.17g", 1e-3 / r }')
       lift=$(awk -v d="$dx" 'BEGIN { printf "%.17g", 1.00001e-3 + d / 2 }')
-      dir="$out/a${angle}_g${g}_r${ratio}"
+      dir="$out/a${angle}_g${g}_r${ratio}_al${alpha}"
       cat > "$dir.yaml" <<YAML
 name: physical-sessile
 threads: 1
 time: { end: $t_end, output_interval: 0.005 }
 domain: { min: [-0.012, -0.012, -0.004], max: [0.012, 0.012, 0.012] }
-fluid: { particle_spacing: $dx, gravity: [0, 0, -$g], wall_pressure: $wall }
+fluid: { particle_spacing: $dx, gravity: [0, 0, -$g], wall_pressure: $wall, viscosity_alpha: $alpha }
 model: { tension_form: physical, physical_force: $force, surface_tension: 0.072, evaporation_temperature: 100 }
 air: { temperature: 20 }
 drops: [ { radius: 1.00001e-3, position: [0, 0, $lift], temperature: 20 } ]
