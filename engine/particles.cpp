@@ -2,6 +2,8 @@
 
 #include "engine/state_io.h"
 
+#include <type_traits>
+
 namespace droplet {
 
 const collision::TriangleCandidates CandidateStore::kNone{};
@@ -60,14 +62,34 @@ void CandidateStore::restore(StateReader& in) {
 }
 
 void Particles::resize(std::size_t n) {
-  for_each_field(
-      *this, [n](const ParticleField&, auto& array, const auto& fresh) { array.resize(n, fresh); });
+  for_each_field(*this, [n](const ParticleField& f, auto& array, const auto& fresh) {
+    if (f.stored) array.resize(n, fresh);
+  });
   probe_candidates.resize(n);
 }
 
 void Particles::reserve(std::size_t n) {
-  for_each_field(*this, [n](const ParticleField&, auto& array, const auto&) { array.reserve(n); });
+  for_each_field(*this, [n](const ParticleField& f, auto& array, const auto&) {
+    if (f.stored) array.reserve(n);
+  });
   probe_candidates.reserve(n);
+}
+
+Particles::InUse arrays_used(const Model& model) {
+  return {.vapour = model.evaporation.form == EvaporationForm::diffusion,
+          .line_friction = model.drag.contact_line_friction > 0.0};
+}
+
+void Particles::use(const InUse& use) {
+  const std::size_t n = size();
+  in_use = use;
+  for_each_field(*this, [n](const ParticleField& f, auto& array, const auto& fresh) {
+    if (!f.stored) {
+      std::remove_cvref_t<decltype(array)>().swap(array);  // its memory back
+    } else if (array.size() != n) {
+      array.assign(n, fresh);  // was not stored: every particle had the fresh value
+    }
+  });
 }
 
 void Particles::add(const Vec3& x, const Vec3& v, double temperature_c, double mass_kg) {
@@ -92,8 +114,8 @@ void Particles::restore(StateReader& in) {
   probe_candidates.restore(in);
   in.value(next_id);
   bool same_length = true;
-  for_each_field(*this, [&](const ParticleField&, const auto& array, const auto&) {
-    same_length = same_length && array.size() == size();
+  for_each_field(*this, [&](const ParticleField& f, const auto& array, const auto&) {
+    same_length = same_length && array.size() == (f.stored ? size() : 0);
   });
   same_length = same_length && probe_candidates.size() == size();
   if (!same_length) in.fail("particle arrays of different lengths");
@@ -108,7 +130,8 @@ std::size_t Particles::erase_if(std::span<const std::uint8_t> remove) {
   }
   const std::size_t kept = source.size();
   if (kept == n) return 0;
-  for_each_field(*this, [&](const ParticleField&, auto& array, const auto&) {
+  for_each_field(*this, [&](const ParticleField& f, auto& array, const auto&) {
+    if (!f.stored) return;
     for (std::size_t k = 0; k < kept; ++k) array[k] = array[source[k]];
     array.resize(kept);
   });

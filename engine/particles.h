@@ -84,6 +84,18 @@ struct Particles {
 
   std::uint32_t next_id = 0;  // id the next added particle gets
 
+  // Arrays only some models read, left empty by the others: vapour_flux and air_heat with
+  // evaporation by diffusion, line_friction with a contact-line friction (24 bytes a particle
+  // otherwise). An array not stored stands for every particle having its fresh value (0), and
+  // is written so to frames (for_each_frame_field). All are stored until use() says otherwise.
+  struct InUse {
+    bool vapour = true;         // vapour_flux, air_heat
+    bool line_friction = true;  // line_friction
+  };
+  InUse in_use;
+  // Stores the arrays `use` names (fresh for every particle) and empties the others.
+  void use(const InUse& use);
+
   std::size_t size() const { return position.size(); }
   // New particles get each field's fresh value (for_each_field below).
   void resize(std::size_t n);
@@ -102,6 +114,10 @@ struct Particles {
   void restore(StateReader& in);  // throws StateError for arrays of another layout or length
 };
 
+// The arrays a model uses (Particles::use): only evaporation by diffusion writes and reads
+// vapour_flux and air_heat, only a contact-line friction line_friction (apply_sato_drag).
+Particles::InUse arrays_used(const Model& model);
+
 // Where a particle array goes in an output frame (io/frame_io.h writes and reads them).
 enum class InFrames : std::uint8_t {
   no,          // a cache or what every step makes anew: not written; read back fresh
@@ -117,6 +133,9 @@ struct ParticleField {
   // +infinity in memory is written to frames as -1 (kFarFromWalls, io/frame_io.h), so that every
   // number in a frame is finite (wall_distance where no surface is within reach).
   bool far_as_minus_one = false;
+  // false: the model does not use it and the array is empty, every particle has its fresh value
+  // (Particles::use).
+  bool stored = true;
   bool coordinates() const { return frames == InFrames::points; }
 };
 
@@ -125,7 +144,8 @@ struct ParticleField {
 // resize, add, erase_if and checkpoints (engine/particles.cpp), the frames written and read back
 // and droplet export (io/frame_io.h for_each_frame_field), `render --color-by` (cli/render.cpp),
 // the Python module's field() and docs/architecture.md's table of fields go through it, in its
-// order. A new field is its array in Particles and one line here (docs/architecture.md).
+// order. A new field is its array in Particles and one line here (docs/architecture.md). An
+// array the model does not use (ParticleField::stored false) is empty.
 template <class P, class F>
 void for_each_field(P& p, F&& f) {
   using enum InFrames;
@@ -146,9 +166,10 @@ void for_each_field(P& p, F&& f) {
   f(ParticleField{"drop_label", "label", point_data}, p.drop_label, 0);
   f(ParticleField{"id", "id", point_data}, p.id, std::uint32_t{0});  // add() numbers them
   f(ParticleField{"mass", "kg", point_data}, p.mass, 0.0);
-  f(ParticleField{"vapour_flux", "kg/s", point_data}, p.vapour_flux, 0.0);
-  f(ParticleField{"air_heat", "W", point_data}, p.air_heat, 0.0);
-  f(ParticleField{"line_friction", "kg/s", point_data}, p.line_friction, 0.0);
+  f(ParticleField{"vapour_flux", "kg/s", point_data, false, p.in_use.vapour}, p.vapour_flux, 0.0);
+  f(ParticleField{"air_heat", "W", point_data, false, p.in_use.vapour}, p.air_heat, 0.0);
+  f(ParticleField{"line_friction", "kg/s", point_data, false, p.in_use.line_friction},
+    p.line_friction, 0.0);
   f(ParticleField{"position", "m", points}, p.position, zero);
   // Not in frames: every force pass makes the acceleration anew, and the probe cache is looked
   // up afresh where it is fresh.

@@ -5,8 +5,10 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "engine/abe_tension.h"
 #include "engine/parallel.h"
@@ -97,6 +99,7 @@ Simulation::Simulation(Model model, std::unique_ptr<collision::ContactBackend> s
   if (solids_ && solids_->surface_count() != model_.surfaces.size()) {
     throw std::invalid_argument("Simulation: one SurfaceMaterial per collision surface expected");
   }
+  particles_.use(arrays_used(model_));  // the arrays the model does not read left empty
   if (model_.evaporation.form == EvaporationForm::diffusion) {
     diffusion_ = std::make_unique<DiffusionEvaporation>(model_, constants_);
   } else if (model_.evaporation.heat_form == HeatForm::physical) {
@@ -113,7 +116,6 @@ Simulation::Simulation(Model model, std::unique_ptr<collision::ContactBackend> s
   for (const SurfaceMaterial& m : model_.surfaces)
     contact_cos_.push_back(std::cos(m.contact_angle_deg * std::numbers::pi / 180.0));
   // Forces of the initial state, so the first half kick has an acceleration to use.
-  if (solids_ && solids_->has_open_surfaces()) previous_position_ = particles_.position;
   resolve_contacts(0.0);
   remove_outside_domain();
   find_neighbours();
@@ -157,7 +159,7 @@ void Simulation::finish_step(double dt) {
 // fields); the clock and counters; the heat totals; the Verlet lists' build positions and
 // whether they still stand; the time-step limit counters. Not saved, because every step makes them
 // before it reads them: neighbours_'s cut (find_neighbours),
-// net_tension_, the scratch buffers, previous_position_ (drift), erase_flags_, grid_; nor what the
+// net_tension_, the scratch buffers, pending_drift_ (drift), erase_flags_, grid_; nor what the
 // constructor derives from the model and the seeded drops (constants_, cohesion_,
 // surface_tension_c_, speed_bound_, surface_tension_, capillary_dt_), nor profile_ (wall-clock
 // times). A new member that a later step reads goes here and in restore_state, in the same order;
@@ -289,15 +291,18 @@ void Simulation::apply_drag(double dt, DragUpdate update) {
 }
 
 void Simulation::drift(double dt) {
+  // The open-surface sweep needs where each particle was before the drift: resolve_contacts,
+  // which comes next, drifts each particle itself, so that no array of them is kept (24 bytes
+  // a particle). x += v dt either way, the same bits.
+  if (solids_ && solids_->has_open_surfaces()) {
+    pending_drift_ = dt;
+    return;
+  }
   StageTimer timer(profile_.integrate);
   const auto n = static_cast<std::int64_t>(particles_.size());
-  // Only the open-surface sweep reads where a particle was: 24 bytes a particle otherwise.
-  const bool keep = solids_ && solids_->has_open_surfaces();
-  if (keep) previous_position_.resize(particles_.size());
 #pragma omp parallel for schedule(static) if (n >= kLightLoopParallelMin)
   for (std::int64_t i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    if (keep) previous_position_[k] = particles_.position[k];
     particles_.position[k] += dt * particles_.velocity[k];
   }
 }
@@ -309,6 +314,8 @@ void Simulation::drift(double dt) {
 // whose drift went through one is stopped on the side it came from (docs/model.md, section 6).
 void Simulation::resolve_contacts(double dt) {
   StageTimer timer(profile_.contact);
+  // The drift drift() left to this loop (open surfaces only), if any.
+  const std::optional<double> drift_dt = std::exchange(pending_drift_, std::nullopt);
   Particles& p = particles_;
   const double support = constants_.kernel.support();
   const double radius = constants_.contact_radius;
@@ -346,8 +353,9 @@ void Simulation::resolve_contacts(double dt) {
     p.wall_surface[i] = -1;
     p.wall_distance[i] = std::numeric_limits<double>::infinity();
     if (!solids_) continue;
-    if (sweep && p.position[i] != previous_position_[i]) {
-      const Vec3 from = previous_position_[i];
+    const Vec3 from = p.position[i];
+    if (drift_dt) p.position[i] += *drift_dt * p.velocity[i];
+    if (sweep && p.position[i] != from) {
       const collision::SegmentCrossing hit =
           crossing(stored != nullptr ? *stored : none, i, from, p.position[i]);
       if (hit.surface >= 0) {

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -165,8 +166,9 @@ class Simulation {
   // N, Abe's c near each surface (SurfaceMaterial::tension_c); empty when no surface sets one
   std::vector<double> surface_tension_c_;
   std::vector<std::uint8_t> erase_flags_;
-  // m, before the last drift: the side of open surfaces (kept only when there are some)
-  std::vector<Vec3> previous_position_;
+  // s: with open surfaces, the drift over this time step is left to resolve_contacts, whose
+  // sweep needs each particle's position before it (drift)
+  std::optional<double> pending_drift_;
   double time_ = 0.0;
   double last_dt_ = 0.0;
   double surface_tension_ = 0.0;

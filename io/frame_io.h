@@ -85,12 +85,22 @@ concept FrameElement = requires {
 // (ascii and binary, io/output.cpp), read_frame below, droplet export (cli/export.h) and the
 // Python module's field() go through it. P is Particles or const Particles; f(const
 // ParticleField&, array) gets a std::vector of double, Vec3, int, std::uint8_t or std::uint32_t.
+//
+// An array the model does not use (ParticleField::stored false, Particles::use) comes as one of
+// its fresh value for every particle, made for the call: frames hold the same arrays whatever
+// the model.
 template <class P, class F>
 void for_each_frame_field(P& p, F&& f) {
-  for_each_field(p, [&](const ParticleField& field, auto& array, const auto&) {
+  for_each_field(p, [&](const ParticleField& field, auto& array, const auto& fresh) {
     using T = typename std::remove_cvref_t<decltype(array)>::value_type;
     if constexpr (FrameElement<T>) {
-      if (field.frames != InFrames::no) f(field, array);
+      if (field.frames == InFrames::no) return;
+      if (field.stored) {
+        f(field, array);
+      } else {
+        std::vector<T> filled(p.size(), fresh);
+        f(field, filled);
+      }
     }
   });
 }

@@ -284,6 +284,7 @@ BuiltScene build_scene(const scenes::Scene& scene, int slope_cells, std::size_t 
   const double dx = scene.model.fluid.particle_spacing;
   const double mass = lattice_particle_mass(scene.model.fluid);
   Particles particles;
+  particles.use(arrays_used(scene.model));  // none allocated that the model does not read
   {
     // Room for every lattice site before any is added (an upper bound: surfaces cut some off).
     std::size_t sites = 0;
