@@ -24,26 +24,35 @@ HeatFlow apply_hirayama_heat(const HeatParams& params, std::span<const SurfaceMa
   const auto conducts = [](const SurfaceMaterial& s) { return s.conductivity_l != 0.0; };
   const bool any_conduction = k != 0.0 || std::any_of(surfaces.begin(), surfaces.end(), conducts);
   if (!any_conduction) return HeatFlow{};
-  // Three increments per particle, summed afterwards for HeatFlow.
-  scratch.resize(3 * n);
+  // The temperature increments from the air and from the solid over the step (K): of particle
+  // i alone, so taken where its temperature is updated, just before it is.
+  const auto from_air = [&](std::size_t i) {
+    const double ti = p.temperature[i];
+    double q_air = 0.0;
+    const double air_count = p.neighbour_count[i] + p.wall_neighbours[i];
+    if (air_count < neighbour_threshold) {
+      q_air = k / std::max(air_count, 1.0) * (params.air_temperature - ti) * sdt;
+    }
+    return q_air;
+  };
+  const auto from_solid = [&](std::size_t i) {
+    const double ti = p.temperature[i];
+    double q_solid = 0.0;
+    if (p.in_contact[i] && p.wall_surface[i] >= 0) {
+      const SurfaceMaterial& s = surfaces[static_cast<std::size_t>(p.wall_surface[i])];
+      q_solid = s.conductivity_l * (s.temperature - ti) * sdt;
+    }
+    return q_solid;
+  };
+  // The increment from the neighbours of each particle, which read the temperatures before any
+  // changes: one double a particle (the other two are taken again below, 16 bytes a particle less).
+  double* const between = fresh_scratch(scratch, n);
   const auto ni = static_cast<std::int64_t>(n);
 #pragma omp parallel for schedule(static)
   for (std::int64_t ii = 0; ii < ni; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     const double ti = p.temperature[i];
     const int count = p.neighbour_count[i];
-
-    double q_air = 0.0;
-    const double air_count = count + p.wall_neighbours[i];
-    if (air_count < neighbour_threshold) {
-      q_air = k / std::max(air_count, 1.0) * (params.air_temperature - ti) * sdt;
-    }
-
-    double q_solid = 0.0;
-    if (p.in_contact[i] && p.wall_surface[i] >= 0) {
-      const SurfaceMaterial& s = surfaces[static_cast<std::size_t>(p.wall_surface[i])];
-      q_solid = s.conductivity_l * (s.temperature - ti) * sdt;
-    }
 
     double q_neighbours = 0.0;
     if (count > 0) {
@@ -70,9 +79,7 @@ HeatFlow apply_hirayama_heat(const HeatParams& params, std::span<const SurfaceMa
       }
       q_neighbours = k * sum * sdt;
     }
-    scratch[3 * i] = q_air;
-    scratch[3 * i + 1] = q_solid;
-    scratch[3 * i + 2] = q_neighbours;
+    between[i] = q_neighbours;
   }
   // The totals in blocks of a fixed size, added in block order: the same bits whatever the
   // thread count, without a serial pass over every particle.
@@ -84,10 +91,11 @@ HeatFlow apply_hirayama_heat(const HeatParams& params, std::span<const SurfaceMa
     const auto b = static_cast<std::size_t>(bb);
     HeatFlow& f = block_flow[b];
     for (std::size_t i = b * kHeatBlock; i < std::min(n, (b + 1) * kHeatBlock); ++i) {
-      p.temperature[i] += scratch[3 * i] + scratch[3 * i + 1] + scratch[3 * i + 2];
-      f.from_air += scratch[3 * i];
-      f.from_solid += scratch[3 * i + 1];
-      f.between_particles += scratch[3 * i + 2];
+      const double q_air = from_air(i), q_solid = from_solid(i);
+      p.temperature[i] += q_air + q_solid + between[i];
+      f.from_air += q_air;
+      f.from_solid += q_solid;
+      f.between_particles += between[i];
     }
   }
   HeatFlow flow;

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 namespace droplet {
 
@@ -17,5 +18,16 @@ inline constexpr std::int64_t kLightLoopParallelMin = 16384;
 // Neighbours per block of a vectorised pair sum: a particle's neighbours' fields are gathered
 // into stack arrays this long, then summed two or more pairs per instruction.
 inline constexpr std::size_t kPairBlock = 64;
+
+// A pass's scratch of n doubles (at least), returned as its first: what it held before is not
+// kept (each pass writes what it reads), so that growing it never holds the old buffer and the
+// new one at once (the memory peak of a step).
+inline double* fresh_scratch(std::vector<double>& scratch, std::size_t n) {
+  if (scratch.size() < n) {
+    std::vector<double>().swap(scratch);
+    scratch.resize(n);
+  }
+  return scratch.data();
+}
 
 }  // namespace droplet

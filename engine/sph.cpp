@@ -90,6 +90,18 @@ double tait_ratio(double ratio, double gamma) {
 // Returns whether any differs from 1; while none does, the passes skip the multiplications
 // (the same bits; with the weights always on, bench_engine density and forces at 100k took
 // 9-10 % more CPU time, 1 thread).
+// Whether some particle's mass / particle_mass differs from 1, as fill_mass_scale finds it:
+// while none does, no array of the weights is kept (8 bytes a particle).
+bool masses_differ(const SphConstants& k, const Particles& p) {
+  const auto n = static_cast<std::int64_t>(p.size());
+  const double m0 = k.particle_mass;
+  bool unequal = false;  // an or: the same whatever the thread count
+#pragma omp parallel for schedule(static) reduction(|| : unequal) if (n >= kLightLoopParallelMin)
+  for (std::int64_t ii = 0; ii < n; ++ii)
+    unequal = unequal || p.mass[static_cast<std::size_t>(ii)] / m0 != 1.0;
+  return unequal;
+}
+
 bool fill_mass_scale(const SphConstants& k, const Particles& p, double* scale) {
   const auto n = static_cast<std::int64_t>(p.size());
   const double m0 = k.particle_mass;
@@ -108,7 +120,7 @@ struct DensityPass {
   const SphConstants& k;
   const NeighbourLists& nl;
   Particles& p;
-  const double* mass_scale;  // mass / particle_mass of each particle
+  const double* mass_scale;  // mass / particle_mass of each particle; null: all 1
   double rho0 = model.fluid.rest_density;
   double inv_rho0 = 1.0 / rho0;
   double gamma = model.fluid.tait_gamma;
@@ -123,7 +135,8 @@ struct DensityPass {
   // (each term weighted by m_j / particle_mass).
   [[gnu::always_inline]] inline void finish(std::size_t i, double w_sum,
                                             std::size_t neighbours) const {
-    double rho = k.particle_mass * (mass_scale[i] * w0 + w_sum);
+    // 1 * w0 is w0: the same bits without the weights.
+    double rho = k.particle_mass * ((mass_scale != nullptr ? mass_scale[i] * w0 : w0) + w_sum);
     const double d = p.wall_distance[i];
     const bool near_wall = p.wall_surface[i] >= 0 && d < k.kernel.support();
     if (near_wall) rho += rho0 * k.wall.density_fraction(d);
@@ -146,7 +159,7 @@ struct ForcePass {
   Particles& p;
   const double* pressure_term;  // p / rho^2 of each particle
   const double* inv_density;    // 1 / rho
-  const double* mass_scale;     // mass / particle_mass
+  const double* mass_scale;     // mass / particle_mass; null (not read) when all are 1
   Vec3 gravity;
   double m = k.particle_mass;
   double h = k.kernel.h();
@@ -202,9 +215,10 @@ PairCode pair_code() {
 void compute_density(const Model& model, const SphConstants& k, const NeighbourLists& nl,
                      Particles& p, std::vector<double>& scratch, PairCode code,
                      bool equation_of_state) {
-  scratch.resize(p.size());
-  const bool scaled = fill_mass_scale(k, p, scratch.data());
-  DensityPass pass{model, k, nl, p, scratch.data()};
+  // The weights only when some differ (density<false> reads none).
+  const bool scaled = masses_differ(k, p);
+  if (scaled) fill_mass_scale(k, p, fresh_scratch(scratch, p.size()));
+  DensityPass pass{model, k, nl, p, scaled ? scratch.data() : nullptr};
   pass.equation_of_state = equation_of_state;
   const auto one = code == PairCode::avx2
                        ? (scaled ? avx2::density<true> : avx2::density<false>)
@@ -220,11 +234,12 @@ void compute_fluid_forces(const Model& model, const SphConstants& k, const Neigh
   const auto n = static_cast<std::int64_t>(p.size());
   // Per particle once, rather than per pair: p / rho^2 and 1 / rho (the pair loop is bound by
   // divisions; docs/performance.md).
-  scratch.resize(3 * p.size());
-  double* const pressure_term = scratch.data();
-  double* const inv_density = scratch.data() + p.size();
-  double* const mass_scale = scratch.data() + 2 * p.size();
-  const bool scaled = fill_mass_scale(k, p, mass_scale);
+  // The weights only when some differ (forces<false> reads none).
+  const bool scaled = masses_differ(k, p);
+  double* const pressure_term = fresh_scratch(scratch, (scaled ? 3 : 2) * p.size());
+  double* const inv_density = pressure_term + p.size();
+  double* const mass_scale = scaled ? pressure_term + 2 * p.size() : nullptr;
+  if (scaled) fill_mass_scale(k, p, mass_scale);
 #pragma omp parallel for schedule(static) if (n >= kLightLoopParallelMin)
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);

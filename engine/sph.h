@@ -44,7 +44,7 @@ PairCode pair_code();
 
 // Reads position, mass, wall_distance. Writes density, pressure (the Tait equation, unless
 // `equation_of_state` is false: DFSPH solves for it), neighbour_count, wall_neighbours.
-// `scratch` holds per-particle mass / particle_mass (kept by the caller).
+// `scratch` holds per-particle mass / particle_mass when some mass differs (kept by the caller).
 void compute_density(const Model& model, const SphConstants& k, const NeighbourLists& nl,
                      Particles& p, std::vector<double>& scratch, PairCode code = pair_code(),
                      bool equation_of_state = true);
@@ -52,8 +52,8 @@ void compute_density(const Model& model, const SphConstants& k, const NeighbourL
 // Reads position, velocity, mass, density, pressure, wall_*, tension. Writes acceleration:
 // gravity + pressure + viscosity + wall pressure + (tension - net_tension[drop]) / m_i.
 // `gravity_scale` multiplies model.fluid.gravity (FluidParams::gravity_ramp_time).
-// `scratch` holds per-particle p / rho^2, 1 / rho and mass / particle_mass (kept by the caller
-// from step to step).
+// `scratch` holds per-particle p / rho^2, 1 / rho and, when some mass differs, mass /
+// particle_mass (kept by the caller from step to step).
 // With `with_pressure` false the pressure and wall terms are left out (DFSPH applies them).
 void compute_fluid_forces(const Model& model, const SphConstants& k, const NeighbourLists& nl,
                           std::span<const Vec3> net_tension, Particles& p, double gravity_scale,
