@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <numeric>
+#include <stdexcept>
 
 #include "engine/parallel.h"
 
@@ -61,17 +63,24 @@ void compute_abe_tension(const TensionParams& params, int neighbour_threshold,
 
 int label_drops(const NeighbourLists& nl, Particles& p) {
   const std::size_t n = p.size();
-  std::vector<std::uint32_t> parent(n);
-  std::iota(parent.begin(), parent.end(), 0u);
+  if (n > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    throw std::length_error("label_drops: more particles than an int labels");
+  // The union-find's parents are kept in drop_label itself, which then becomes the labels in
+  // place: no array of its own (8 bytes a particle at the memory peak of a step).
+  std::vector<int>& parent = p.drop_label;
+  std::iota(parent.begin(), parent.end(), 0);
   // A union-find that threads share: a root is only ever linked under a lower root, so each
   // drop ends with its lowest index as root whatever the order of the joins, and a parent only
-  // ever moves to an ancestor (the halving in find is safe while other threads link).
-  auto parent_ref = [&](std::uint32_t i) { return std::atomic_ref<std::uint32_t>(parent[i]); };
-  auto find = [&](std::uint32_t i) {
+  // ever moves to an ancestor (the halving in find is safe while other threads link). So every
+  // parent is a lower index than its child, or the child itself.
+  auto parent_ref = [&](int i) {
+    return std::atomic_ref<int>(parent[static_cast<std::size_t>(i)]);
+  };
+  auto find = [&](int i) {
     for (;;) {
-      const std::uint32_t up = parent_ref(i).load(std::memory_order_relaxed);
+      const int up = parent_ref(i).load(std::memory_order_relaxed);
       if (up == i) return i;
-      const std::uint32_t grand = parent_ref(up).load(std::memory_order_relaxed);
+      const int grand = parent_ref(up).load(std::memory_order_relaxed);
       if (grand != up) parent_ref(i).store(grand, std::memory_order_relaxed);  // path halving
       i = grand;
     }
@@ -81,23 +90,24 @@ int label_drops(const NeighbourLists& nl, Particles& p) {
   // from its lower index.
 #pragma omp parallel for schedule(static)
   for (std::int64_t ii = 0; ii < ni; ++ii) {
-    const auto i = static_cast<std::uint32_t>(ii);
+    const auto i = static_cast<int>(ii);
     // The root of i, found once and followed through its joins. It may go stale when another
     // thread links it; the compare-exchange below only ever links a root that still is one,
     // and under a lower index, so a stale value costs a retry, never a wrong tree.
-    std::uint32_t a = find(i);
-    nl.of(i).for_each([&](std::uint32_t j) {
+    int a = find(i);
+    nl.of(static_cast<std::size_t>(i)).for_each([&](std::uint32_t jj) {
+      const auto j = static_cast<int>(jj);
       if (j < i) return;
       // Most neighbours already hang right under i's root: no walk, no join.
       if (parent_ref(j).load(std::memory_order_relaxed) == a) return;
-      std::uint32_t b = find(j);
+      int b = find(j);
       while (a != b) {
         if (a < b) {  // b goes under a
-          std::uint32_t expected = b;
+          int expected = b;
           if (parent_ref(b).compare_exchange_strong(expected, a, std::memory_order_relaxed)) break;
           b = find(b);
         } else {  // a goes under b, which becomes the root of i
-          std::uint32_t expected = a;
+          int expected = a;
           if (parent_ref(a).compare_exchange_strong(expected, b, std::memory_order_relaxed)) {
             a = b;
             break;
@@ -107,16 +117,13 @@ int label_drops(const NeighbourLists& nl, Particles& p) {
       }
     });
   }
-  // Labels by ascending root, that is by the lowest index of each drop.
-  std::vector<int> label_of_root(n);
+  // Labels by ascending root, that is by the lowest index of each drop, in ascending order: a
+  // root takes the next label, any other particle its parent's, a lower index that already
+  // holds its label.
   int drops = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (parent[i] == i) label_of_root[i] = drops++;
-  }
-#pragma omp parallel for schedule(static) if (ni >= kLightLoopParallelMin)
-  for (std::int64_t ii = 0; ii < ni; ++ii) {
-    const auto i = static_cast<std::size_t>(ii);
-    p.drop_label[i] = label_of_root[find(static_cast<std::uint32_t>(i))];
+    const int up = parent[i];
+    parent[i] = up == static_cast<int>(i) ? drops++ : parent[static_cast<std::size_t>(up)];
   }
   return drops;
 }
