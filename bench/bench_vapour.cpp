@@ -2,8 +2,8 @@
 // space, cells of R / n in a core of 2.6 R, out to 8 R, Robin far field:
 //   vapour_sample/n   sample_functions: classification, interfaces, the operator and its
 //                     solver set-up (what a run pays each time the liquid changes)
-//   vapour_solve/cold/n  one solve from a zero field to a relative residual of 1e-6 (the run's
-//                     tolerance, diffusion_evaporation.cpp); counter: iterations
+//   vapour_solve/cold/n  one solve from a zero field to the run's tolerance
+//                     (DiffusionEvaporation::kSolveTolerance); counter: iterations
 //   vapour_solve/warm/n  the same from the converged field of a sphere 1 % smaller (a warm start
 //                     as a run does it after the liquid has changed)
 //   vapour_film/n     a film: a cap of 15 deg and contact radius 3 mm on a plane (the grid's faces
@@ -19,12 +19,14 @@
 #include <cmath>
 #include <vector>
 
+#include "engine/diffusion_evaporation.h"
 #include "engine/vapour_field.h"
 
 namespace {
 
 using droplet::Vec3;
 constexpr double kRadius = 1e-3;
+constexpr double kTolerance = droplet::DiffusionEvaporation::kSolveTolerance;
 
 droplet::VapourGrid sphere_grid(int per_radius, double radius, int nested) {
   const double cell = kRadius / per_radius;
@@ -52,12 +54,12 @@ void vapour_solve(benchmark::State& state, bool warm) {
   if (warm) {
     const droplet::VapourGrid smaller = sphere_grid(n, 0.99 * kRadius, nested);
     const std::vector<double> ones(smaller.interfaces().size(), 1.0);
-    smaller.solve(ones, start, 1e-6);
+    smaller.solve(ones, start, kTolerance);
   }
   int iterations = 0;
   for (auto _ : state) {
     std::vector<double> field = start;
-    iterations = grid.solve(one, field, 1e-6).iterations;
+    iterations = grid.solve(one, field, kTolerance).iterations;
     benchmark::DoNotOptimize(field.data());
   }
   state.counters["iterations"] = iterations;
@@ -89,7 +91,7 @@ void vapour_film(benchmark::State& state) {
       continue;
     }
     std::vector<double> field;
-    iterations = grid.solve(one, field, 1e-6).iterations;
+    iterations = grid.solve(one, field, kTolerance).iterations;
     benchmark::DoNotOptimize(field.data());
   }
   state.counters["iterations"] = iterations;

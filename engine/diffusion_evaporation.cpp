@@ -21,10 +21,6 @@ constexpr double kFarDistanceRatio = 6.0;
 // times fewer, where a tensor product carries the film's fine columns and rows to the far faces
 // (docs/performance.md, "The vapour solve on nested grids").
 constexpr int kNestedMargin = 4;
-// CG's relative residual in the step. On the 1 uL scene (84k unknowns) the total flux at 1e-6
-// differs by 6e-5 of itself from 1e-9 with half the iterations (warm-started: 110 against 230);
-// at 1e-4 by up to 1 %.
-constexpr double kSolveTolerance = 1e-6;
 // The liquid's extent moved by this many cells since the last solve: solve again.
 constexpr double kRefreshMove = 0.25;
 

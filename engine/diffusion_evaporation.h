@@ -35,6 +35,15 @@ struct VapourSolveInfo {
 
 class DiffusionEvaporation {
  public:
+  // CG's relative residual (in the preconditioner's norm, VapourGrid::solve) in the step. The
+  // field is solved again when the liquid has changed by vapour_refresh_change (1 %), so the
+  // rate carries errors of that order between solves; a solve's error a tenth of it, 1e-3 of
+  // the total, adds nothing one can see. On the 1 uL scene to t = 0.2 s (every 8th of the
+  // warm-started solves, 31, 26-90k unknowns, against solves to 1e-11): at 3e-5 the total flux
+  // is within 5.6e-4, each link's within 1.1 % of the mean link flux, in 22 iterations on
+  // average; at 1e-5 within 2.4e-4 (29.5), at 1e-6 within 2e-5 (44).
+  static constexpr double kSolveTolerance = 3e-5;
+
   DiffusionEvaporation(const Model& model, const SphConstants& k);
 
   // Whether the vapour field is to be solved before this step's exchange: never solved yet;

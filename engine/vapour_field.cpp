@@ -38,27 +38,80 @@ struct VapourGrid::Solver {
       y[r] = sum;
     }
   }
-  // z = M^-1 r
-  void precondition(const std::vector<double>& r, std::vector<double>& z) const;
+  // Conjugate gradients for A x = b preconditioned by the symmetric Gauss-Seidel sweep M, in
+  // Eisenstat's form; x is the start and gets the solution. Returns the iterations.
+  int eisenstat_cg(const std::vector<double>& b, std::vector<double>& x, double tolerance,
+                   int max_iterations) const;
 };
 
-// Symmetric Gauss-Seidel: M = (D + L) D^-1 (D + L)^T, a forward and a backward sweep, nothing
-// to set up (the aggregation multigrid tried before paid its hierarchy at every re-sample,
-// docs/performance.md). Against Jacobi, about 2.5 times fewer iterations for about twice the
-// work of one (bench/bench_vapour.cpp); incomplete Cholesky took a third of Jacobi's
+// The preconditioner is one symmetric Gauss-Seidel sweep, M = (D + L) D^-1 (D + U), U = L^T:
+// nothing to set up (the aggregation multigrid tried before paid its hierarchy at every
+// re-sample, docs/performance.md). Against Jacobi, about 2.5 times fewer iterations for about
+// twice the work of one (bench/bench_vapour.cpp); incomplete Cholesky took a third of Jacobi's
 // iterations but three times its CPU time, the factorisation included.
-void VapourGrid::Solver::precondition(const std::vector<double>& r, std::vector<double>& z) const {
+// Eisenstat (1981, SIAM J. Sci. Stat. Comput. 2:1): with A = L + D + U and M as above,
+// (D + U), CG on A x = b preconditioned by M makes the same iterates as CG on
+// B y = (D + L)^-1 b, B = (D + L)^-1 A (D + U)^-1, x = (D + U)^-1 y, preconditioned by D; and
+// since A = (D + L) + (D + U) - D, B p = t + (D + L)^-1 (p - D t) with t = (D + U)^-1 p: one
+// backward and one forward sweep an iteration, where the plain form pays both sweeps and a
+// product with A (bench_vapour: 30 % less time an iteration). x follows the iterates through t.
+// The iteration stops when the residual in the norm of M^-1, (r' M^-1 r)^1/2 (rz below, at no
+// cost), is `tolerance` times that of b: with M close to A, close to the energy norm of the
+// error, which the fluxes' error follows more closely than the plain residual's.
+int VapourGrid::Solver::eisenstat_cg(const std::vector<double>& b, std::vector<double>& x,
+                                     double tolerance, int max_iterations) const {
   const std::size_t n = diagonal.size();
+  std::vector<double> r(n), p(n), t(n), q(n);
+  // r = (D + L)^-1 (b - U x) - x, the residual of B y = c at y = (D + U) x; c = (D + L)^-1 b
+  // in q for b's norm.
+  double b_norm = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    double sum = r[i];
-    for (std::uint32_t e = start[i]; e < middle[i]; ++e) sum -= value[e] * z[column[e]];
-    z[i] = sum / diagonal[i];
+    double upper = 0.0;
+    for (std::uint32_t e = middle[i]; e < start[i + 1]; ++e) upper += value[e] * x[column[e]];
+    double sum = b[i] - upper, c = b[i];
+    for (std::uint32_t e = start[i]; e < middle[i]; ++e) {
+      sum -= value[e] * t[column[e]];
+      c -= value[e] * q[column[e]];
+    }
+    t[i] = sum / diagonal[i];  // (D + L)^-1 (b - U x)
+    q[i] = c / diagonal[i];
+    b_norm += diagonal[i] * q[i] * q[i];
   }
-  for (std::size_t i = n; i-- > 0;) {
-    double sum = 0.0;
-    for (std::uint32_t e = middle[i]; e < start[i + 1]; ++e) sum += value[e] * z[column[e]];
-    z[i] -= sum / diagonal[i];
+  double rz = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    r[i] = t[i] - x[i];
+    p[i] = diagonal[i] * r[i];
+    rz += r[i] * p[i];
   }
+  const double threshold = tolerance * tolerance * b_norm;
+  int iterations = 0;
+  while (rz > threshold && iterations < max_iterations) {
+    for (std::size_t i = n; i-- > 0;) {  // t = (D + U)^-1 p
+      double sum = p[i];
+      for (std::uint32_t e = middle[i]; e < start[i + 1]; ++e) sum -= value[e] * t[column[e]];
+      t[i] = sum / diagonal[i];
+    }
+    double pq = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {  // q = t + (D + L)^-1 (p - D t), into q in place
+      double sum = p[i] - diagonal[i] * t[i];
+      for (std::uint32_t e = start[i]; e < middle[i]; ++e) sum -= value[e] * q[column[e]];
+      q[i] = sum / diagonal[i];
+    }
+    for (std::size_t i = 0; i < n; ++i) q[i] += t[i], pq += p[i] * q[i];
+    const double alpha = rz / pq;
+    double rz_new = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      x[i] += alpha * t[i];
+      r[i] -= alpha * q[i];
+      rz_new += diagonal[i] * r[i] * r[i];
+    }
+    ++iterations;
+    const double beta = rz_new / rz;
+    rz = rz_new;
+    if (rz <= threshold) break;
+    for (std::size_t i = 0; i < n; ++i) p[i] = diagonal[i] * r[i] + beta * p[i];
+  }
+  return iterations;
 }
 
 VapourGrid::~VapourGrid() = default;
@@ -85,6 +138,37 @@ VapourGrid::VapourGrid(const Vec3& core_lo, const Vec3& core_hi, const VapourGri
   liquid_.assign(cell_count(), 0);
   unknown_.assign(cell_count(), -1);
   if (solids) classify_solids(solids);
+  find_components();
+}
+
+// The parts of the cells outside the solids that links not cut by a surface join (breadth
+// first, serial), and whether each has an outer face.
+void VapourGrid::find_components() {
+  const std::size_t n = cell_count();
+  component_.assign(n, -1);
+  component_open_.clear();
+  std::vector<std::size_t> queue;
+  for (std::size_t seed = 0; seed < n; ++seed) {
+    if (solid_[seed] || component_[seed] >= 0) continue;
+    const auto id = static_cast<std::int32_t>(component_open_.size());
+    component_open_.push_back(0);
+    queue.assign(1, seed);
+    component_[seed] = id;
+    for (std::size_t q = 0; q < queue.size(); ++q) {
+      const std::size_t c = queue[q];
+      for (std::uint32_t s = first_[c]; s < first_[c + 1]; ++s) {
+        const Link& l = links_[adjacent_[s]];
+        if (l.blocked) continue;
+        const std::size_t d = l.lower == c ? l.upper : l.lower;
+        if (solid_[d] || component_[d] >= 0) continue;
+        component_[d] = id;
+        queue.push_back(d);
+      }
+    }
+  }
+  for (const OuterFace& f : outer_) {
+    if (!solid_[f.cell]) component_open_[static_cast<std::size_t>(component_[f.cell])] = 1;
+  }
 }
 
 // The core, whole cells from below core_lo to above core_hi along an axis, a face on the plane
@@ -624,38 +708,25 @@ void VapourGrid::finish_sample(const std::vector<double>& colour,
     liquid_[c] = !solid_[c] && colour[c] >= 0.5;
     liquid_count_ += liquid_[c];
   }
-  // Air cells connected to the outer faces or to the liquid; a pocket closed off by solids
-  // alone has no value to take and is left out (its vapour does not move).
-  std::vector<std::uint8_t> reached(n, 0);
-  std::vector<std::size_t> queue;
-  auto is_air = [&](std::size_t c) { return !solid_[c] && !liquid_[c]; };
+  // Air cells connected through air to the outer faces or to the liquid; a pocket closed off by
+  // solids alone has no value to take and is left out (its vapour does not move). An air cell
+  // is so connected exactly when the part of the air and liquid it lies in (components_, fixed
+  // by the layout) reaches an outer face or holds a liquid cell: a path to either, cut at its
+  // first liquid cell, runs through air. So no search through the cells at every sample.
   auto other = [&](const Link& l, std::size_t c) -> std::size_t {
     return l.lower == c ? l.upper : l.lower;
   };
-  for (const OuterFace& f : outer_) {
-    if (is_air(f.cell) && !reached[f.cell]) reached[f.cell] = 1, queue.push_back(f.cell);
-  }
-  for (const Link& l : links_) {
-    if (l.blocked) continue;
-    if (liquid_[l.lower] && is_air(l.upper) && !reached[l.upper])
-      reached[l.upper] = 1, queue.push_back(l.upper);
-    if (liquid_[l.upper] && is_air(l.lower) && !reached[l.lower])
-      reached[l.lower] = 1, queue.push_back(l.lower);
-  }
-  for (std::size_t q = 0; q < queue.size(); ++q) {
-    const std::size_t c = queue[q];
-    for (std::uint32_t s = first_[c]; s < first_[c + 1]; ++s) {
-      const Link& l = links_[adjacent_[s]];
-      if (l.blocked) continue;
-      const std::size_t d = other(l, c);
-      if (is_air(d) && !reached[d]) reached[d] = 1, queue.push_back(d);
-    }
+  std::vector<std::uint8_t> open = component_open_;  // reaches an outer face, or holds liquid
+  for (std::size_t c = 0; c < n; ++c) {
+    if (liquid_[c]) open[static_cast<std::size_t>(component_[c])] = 1;
   }
   unknown_count_ = 0;
   solver_->unknown_cell.clear();
   for (std::size_t c = 0; c < n; ++c) {
-    unknown_[c] = reached[c] ? static_cast<std::int32_t>(unknown_count_++) : -1;
-    if (reached[c]) solver_->unknown_cell.push_back(static_cast<std::uint32_t>(c));
+    const bool reached =
+        !solid_[c] && !liquid_[c] && open[static_cast<std::size_t>(component_[c])] != 0;
+    unknown_[c] = reached ? static_cast<std::int32_t>(unknown_count_++) : -1;
+    if (reached) solver_->unknown_cell.push_back(static_cast<std::uint32_t>(c));
   }
 
   // The operator: per unknown row, its neighbours in the air, its links to the liquid
@@ -796,47 +867,24 @@ GridSolve VapourGrid::solve(std::span<const double> surface_value, std::vector<d
   if (unknown_count_ == 0) return out;
   const Solver& s = *solver_;
   const std::size_t m = unknown_count_;
-  std::vector<double> b(m, 0.0), u(m), r(m), z(m), d(m), q(m);
+  std::vector<double> b(m, 0.0), u(m);
   for (std::size_t k = 0; k < interfaces_.size(); ++k) {
     const GridInterface& f = interfaces_[k];
     b[static_cast<std::size_t>(unknown_[f.air_cell])] += f.conductance * surface_value[k];
   }
   for (std::size_t row = 0; row < m; ++row) u[row] = field[s.unknown_cell[row]];
-  // Preconditioned conjugate gradients (serial, so the same bits on any thread count), until
-  // |r| <= tolerance |b|.
-  auto dot = [m](const std::vector<double>& x, const std::vector<double>& y) {
-    double sum = 0.0;
-    for (std::size_t i = 0; i < m; ++i) sum += x[i] * y[i];
-    return sum;
-  };
-  const double b2 = dot(b, b);
-  const int max_iterations = static_cast<int>(std::max<std::size_t>(1000, m / 10));
+  double b2 = 0.0;
+  for (std::size_t i = 0; i < m; ++i) b2 += b[i] * b[i];
   if (b2 == 0.0) {
     std::fill(u.begin(), u.end(), 0.0);
   } else {
-    s.multiply(u, q);
-    for (std::size_t i = 0; i < m; ++i) r[i] = b[i] - q[i];
-    const double threshold = tolerance * tolerance * b2;
-    double r2 = dot(r, r);
-    int iterations = 0;
-    if (r2 > threshold) {
-      s.precondition(r, z);
-      d = z;
-      double rz = dot(r, z);
-      while (iterations < max_iterations) {
-        s.multiply(d, q);
-        const double alpha = rz / dot(d, q);
-        for (std::size_t i = 0; i < m; ++i) u[i] += alpha * d[i], r[i] -= alpha * q[i];
-        r2 = dot(r, r);
-        ++iterations;
-        if (r2 <= threshold) break;
-        s.precondition(r, z);
-        const double rz_new = dot(r, z), beta = rz_new / rz;
-        rz = rz_new;
-        for (std::size_t i = 0; i < m; ++i) d[i] = z[i] + beta * d[i];
-      }
-    }
-    out.iterations = iterations;
+    // Serial, so the same bits on any thread count.
+    const int max_iterations = static_cast<int>(std::max<std::size_t>(1000, m / 10));
+    out.iterations = s.eisenstat_cg(b, u, tolerance, max_iterations);
+    std::vector<double> au(m);
+    s.multiply(u, au);
+    double r2 = 0.0;
+    for (std::size_t i = 0; i < m; ++i) r2 += (b[i] - au[i]) * (b[i] - au[i]);
     out.error = std::sqrt(r2 / b2);
   }
   for (std::size_t row = 0; row < m; ++row) {

@@ -22,8 +22,9 @@
 // ghost-fluid Dirichlet condition of Gibou et al. 2002, J. Comput. Phys. 176:205; second
 // order); between a level's cell and the coarser cell beyond the level, A (u_a - u_b) / d_ab
 // over the fine face and the distance of the centres along the axis. The matrix is symmetric
-// positive definite: conjugate gradients preconditioned by a symmetric Gauss-Seidel sweep,
-// serial, warm-started from the last solution.
+// positive definite: conjugate gradients preconditioned by a symmetric Gauss-Seidel sweep (in
+// Eisenstat's form: two sweeps an iteration, no product with the matrix), serial, warm-started
+// from the last solution.
 #pragma once
 
 #include <cstdint>
@@ -82,7 +83,7 @@ struct GridSolve {
   double total = 0.0;        // sum of flux, in interface order
   double far_total = 0.0;    // out through the outer faces (equals total once converged)
   int iterations = 0;        // of conjugate gradients
-  double error = 0.0;        // relative residual reached
+  double error = 0.0;        // relative residual reached, |b - A u| / |b|
 };
 
 class VapourGrid {
@@ -120,7 +121,8 @@ class VapourGrid {
 
   // Solves with u = surface_value[k] at interface k and the far field of the layout. `field`
   // (one value per cell, resized and zeroed when it does not fit) is the starting guess and
-  // gets the solution; `tolerance` is the relative residual CG stops at.
+  // gets the solution; CG stops when the residual in the norm of the preconditioner's inverse,
+  // (r' M^-1 r)^1/2, is `tolerance` times that of the right-hand side.
   GridSolve solve(std::span<const double> surface_value, std::vector<double>& field,
                   double tolerance = 1e-9) const;
 
@@ -158,6 +160,7 @@ class VapourGrid {
                     std::span<const Vec3> points, double point_reach);
   void finish_links();
   void classify_solids(const collision::ContactBackend* solids);
+  void find_components();
   // The core's cell (i, j, k), -1 where the core has none (beyond the liquid's reach).
   std::int32_t core_cell(std::size_t i, std::size_t j, std::size_t k) const {
     return core_index_[i + core_n_[0] * (j + core_n_[1] * k)];
@@ -186,6 +189,10 @@ class VapourGrid {
   std::vector<LevelBox> levels_;
   Vec3 anchor_ = Vec3::Zero();
   std::vector<std::uint8_t> solid_;  // 1: inside a solid (or cut off from the air)
+  // Per cell outside the solids: the part of them it is linked to (find_components), -1 solid;
+  // per part, whether it has an outer face.
+  std::vector<std::int32_t> component_;
+  std::vector<std::uint8_t> component_open_;
   std::vector<std::uint8_t> liquid_;
   std::vector<std::int32_t> unknown_;  // the air cell's row in the matrix, -1 otherwise
   std::size_t unknown_count_ = 0;

@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "collision/contact.h"
+#include "engine/diffusion_evaporation.h"
 #include "engine/evaporation_reference.h"
 #include "engine/vapour_field.h"
 #include "engine/vapour_properties.h"
@@ -140,6 +141,33 @@ TEST(VapourField, OuterFluxEqualsInterfaceFluxAndTheWarmStartHolds) {
   std::vector<double> fresh;
   const std::vector<double> two(grid.interfaces().size(), 2.0);
   EXPECT_NEAR(grid.solve(two, fresh, 1e-10).total / s.total, 2.0, 1e-6);
+}
+
+// The step's tolerance (DiffusionEvaporation::kSolveTolerance) holds the fluxes to a tenth of the
+// refresh change (1 %): warm-started from the field of a sphere moved by a quarter cell and 1 %
+// smaller, as a run re-solves, the total within 1e-3 of a solve to 1e-10, each link within 3 %
+// of the mean link flux.
+TEST(VapourField, AWarmSolveToTheStepsToleranceHoldsTheFluxes) {
+  const double cell = kRadius / 8;
+  VapourGridLayout layout{cell, 1.2, 6 * kRadius, FarField::robin, kNested};
+  VapourGrid grid(Vec3::Constant(-1.4 * kRadius), Vec3::Constant(1.4 * kRadius), layout, nullptr,
+                  {});
+  std::vector<double> start;
+  grid.sample_functions(sphere_colour(Vec3(0.25 * cell, 0, 0), 0.99 * kRadius, cell), uniform(20.0),
+                        Vec3::Zero());
+  solve_unit(grid, start, 1e-10);
+  grid.sample_functions(sphere_colour(Vec3::Zero(), kRadius, cell), uniform(20.0), Vec3::Zero());
+  std::vector<double> loose = start, exact = start;
+  const GridSolve step = solve_unit(grid, loose, DiffusionEvaporation::kSolveTolerance);
+  const GridSolve reference = solve_unit(grid, exact, 1e-10);
+  std::cout << "warm solve iterations=" << step.iterations << " (to 1e-10: " << reference.iterations
+            << ") total=" << step.total / reference.total - 1.0 << "\n";
+  EXPECT_GT(step.iterations, 0);
+  EXPECT_NEAR(step.total / reference.total, 1.0, 1e-3);
+  const double mean = reference.total / static_cast<double>(reference.flux.size());
+  for (std::size_t k = 0; k < step.flux.size(); ++k) {
+    EXPECT_NEAR(step.flux[k], reference.flux[k], 0.03 * mean) << k;
+  }
 }
 
 // One exact sphere: its flux against 4 pi R, printed for the table.
