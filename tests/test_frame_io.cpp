@@ -463,4 +463,38 @@ TEST_F(FrameIo, EveryFieldOfTheListIsWrittenAndReadBackOrStartsFresh) {
   }
 }
 
+// Arrays a model does not read (Particles::use) are empty, stay so through resize, add and
+// erase_if, and are written to frames as their fresh value (0) for every particle: the frame
+// holds the same arrays as one of a model that uses them, and reads back as particles that
+// store them all.
+TEST_F(FrameIo, ArraysTheModelDoesNotUseAreEmptyAndFramedAsZero) {
+  Particles p;
+  p.use({.vapour = false, .line_friction = false});
+  for (int i = 0; i < 4; ++i) p.add(Vec3(i, 0.0, 0.0), Vec3::Zero(), 20.0, kAnyMass);
+  const std::uint8_t remove[] = {0, 1, 0, 0};
+  EXPECT_EQ(p.erase_if(remove), 1u);
+  ASSERT_EQ(p.size(), 3u);
+  EXPECT_TRUE(p.vapour_flux.empty());
+  EXPECT_TRUE(p.air_heat.empty());
+  EXPECT_TRUE(p.line_friction.empty());
+  EXPECT_EQ(p.temperature.size(), 3u);
+  Particles full = p;
+  full.use({});  // every array stored again: the fresh values
+  ASSERT_EQ(full.vapour_flux.size(), 3u);
+  full.vapour_flux[1] = 1e-9;  // a value the frame of p must not hold
+  for (const OutputSpec& how : {kAscii, kFloat64}) {
+    SCOPED_TRACE(name_of(how));
+    const fs::path frame = dir_ / "frame.vtp";
+    droplet::write_particles_vtp(frame, p, how);
+    const Particles q = droplet::read_frame(frame);
+    ASSERT_EQ(q.size(), 3u);
+    EXPECT_EQ(q.vapour_flux, std::vector<double>(3, 0.0));
+    EXPECT_EQ(q.air_heat, std::vector<double>(3, 0.0));
+    EXPECT_EQ(q.line_friction, std::vector<double>(3, 0.0));
+    EXPECT_EQ(q.position[2], Vec3(3.0, 0.0, 0.0));
+    droplet::write_particles_vtp(dir_ / "full.vtp", full, how);
+    EXPECT_EQ(droplet::read_frame(dir_ / "full.vtp").vapour_flux[1], 1e-9);
+  }
+}
+
 }  // namespace
