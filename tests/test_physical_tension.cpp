@@ -45,6 +45,13 @@ struct Forms {
 };
 
 // Lattice sites within radius (dx) of the origin, as seed_sphere puts them.
+// A number as a scene file holds it, every bit kept.
+std::string exact(double v) {
+  char text[40];
+  std::snprintf(text, sizeof text, "%.17g", v);
+  return std::string(text);
+}
+
 Cloud lattice_ball(double radius) {
   Cloud c;
   const int m = static_cast<int>(radius);
@@ -246,11 +253,6 @@ namespace {
 // 13), and it is at rest: kinetic energy below 0.5 % of m g R, g = 9.81 m/s^2 as the scale.
 TEST(PhysicalTension, FreeDropHoldsLaplacesPressureAndComesToRest) {
   const double radius = 1.00001e-3, dx = 1e-3 / 6.0;
-  auto exact = [](double v) {
-    char text[40];
-    std::snprintf(text, sizeof text, "%.17g", v);
-    return std::string(text);
-  };
   const scenes::Scene scene = scenes::parse_scene(
       "name: free\nthreads: 2\ntime: { end: 0.02, output_interval: 0.01 }\n"
       "domain: { min: [-0.005, -0.005, -0.005], max: [0.005, 0.005, 0.005] }\n"
@@ -332,11 +334,6 @@ namespace {
 // (The continuum surface force, physical_force: csf, left the plate.)
 TEST(PhysicalTension, PairwiseSessileDropRestsOnThePlateAtYoungsAngle) {
   const double dx = 1e-3 / 6.0;
-  auto exact = [](double v) {
-    char text[40];
-    std::snprintf(text, sizeof text, "%.17g", v);
-    return std::string(text);
-  };
   const scenes::Scene scene = scenes::parse_scene(
       "name: sessile\nthreads: 1\ntime: { end: 0.05, output_interval: 0.05 }\n"
       "domain: { min: [-0.012, -0.012, -0.004], max: [0.012, 0.012, 0.012] }\n"
