@@ -21,8 +21,10 @@ constexpr double kFarDistanceRatio = 6.0;
 // times fewer, where a tensor product carries the film's fine columns and rows to the far faces
 // (docs/performance.md, "The vapour solve on nested grids").
 constexpr int kNestedMargin = 4;
-// The liquid's extent moved by this many cells since the last solve: solve again.
-constexpr double kRefreshMove = 0.25;
+// The liquid's extent moved by this many cells since the last solve: solve again. Half a cell:
+// a drop's flux changed by 0.2-1.1 % from solve to solve at a quarter (the 1 uL scene's first
+// 0.05 s, the drop oscillating, so that the changes average out over the oscillation).
+constexpr double kRefreshMove = 0.5;
 
 }  // namespace
 
@@ -79,7 +81,8 @@ void DiffusionEvaporation::build_grid(const Model& model, const SphConstants& k,
   // The last fields, carried to the new cells (the value of the old cell holding each new
   // cell's centre) as the warm start: a film that spreads is laid out again often, and a cold
   // start costs several warm solves.
-  for (std::vector<double>* field : {&vapour_field_, &heat_field_}) {
+  for (std::vector<double>* field :
+       {&vapour_field_, &heat_field_, &vapour_previous_, &heat_previous_}) {
     if (!old || field->size() != old->cell_count()) {
       field->clear();
       continue;
@@ -117,6 +120,7 @@ void DiffusionEvaporation::solve(const Model& model, const SphConstants& k,
   for (std::size_t f = 0; f < faces.size(); ++f) {
     surface_value_[f] = water::saturation_concentration(faces[f].temperature) - c_far;
   }
+  extrapolate(vapour_field_, vapour_previous_);
   const GridSolve vapour = grid_->solve(surface_value_, vapour_field_, kSolveTolerance);
   info_.total_flux = 0.0;
   for (std::size_t f = 0; f < faces.size(); ++f) {  // serial, in interface order
@@ -133,6 +137,7 @@ void DiffusionEvaporation::solve(const Model& model, const SphConstants& k,
   if (model.evaporation.heat_form == HeatForm::physical && model.heat.air_heat_transfer <= 0.0) {
     // Conduction through the same still air: T - T_air obeys the same equation.
     for (std::size_t f = 0; f < faces.size(); ++f) surface_value_[f] = faces[f].temperature - t_air;
+    extrapolate(heat_field_, heat_previous_);
     const GridSolve heat = grid_->solve(surface_value_, heat_field_, kSolveTolerance);
     const double conductivity = water::air_conductivity(t_air);
     for (std::size_t f = 0; f < faces.size(); ++f) {
@@ -140,6 +145,24 @@ void DiffusionEvaporation::solve(const Model& model, const SphConstants& k,
       p.air_heat[static_cast<std::size_t>(faces[f].particle)] += into_liquid;
       info_.air_heat += into_liquid;
     }
+  }
+}
+
+// The warm start: the last solution plus the change since the one before (`previous`, then set
+// to the last). A film that spreads changes its field the same way from solve to solve, most
+// of it in the far field, which CG corrects slowest; extrapolated, the start already holds most
+// of that. It only moves where CG starts: the solution is the same to the tolerance. On the 1 uL
+// scene (a film, 0.06 s, one run each on the same path): 1003 iterations in 78 solves against
+// 1396 in 79 from the last solution alone.
+void DiffusionEvaporation::extrapolate(std::vector<double>& field, std::vector<double>& previous) {
+  if (previous.size() != field.size()) {
+    previous = field;
+    return;
+  }
+  for (std::size_t c = 0; c < field.size(); ++c) {
+    const double last = field[c];
+    field[c] += last - previous[c];
+    previous[c] = last;
   }
 }
 
@@ -161,6 +184,8 @@ void DiffusionEvaporation::state_fields(Io& io, Self& self) {
   io.array(self.built_.points);
   io.array(self.vapour_field_);
   io.array(self.heat_field_);
+  io.array(self.vapour_previous_);
+  io.array(self.heat_previous_);
   io.value(self.steps_since_solve_);
   io.value(self.at_solve_.mass);
   io.value(self.at_solve_.difference);
@@ -193,8 +218,11 @@ void DiffusionEvaporation::restore_state(StateReader& in, const collision::Conta
     grid_.emplace(built_.core_lo, built_.core_hi, built_.layout, solids,
                   built_.has_plane ? std::optional<GridPlane>(built_.plane) : std::nullopt, points,
                   built_.reach);
-    if (vapour_field_.size() != grid_->cell_count() ||
-        (!heat_field_.empty() && heat_field_.size() != grid_->cell_count())) {
+    auto fits = [&](const std::vector<double>& f) {
+      return f.empty() || f.size() == grid_->cell_count();
+    };
+    if (vapour_field_.size() != grid_->cell_count() || !fits(heat_field_) ||
+        !fits(vapour_previous_) || !fits(heat_previous_)) {
       in.fail("a vapour field of another size than its grid");
     }
   }
@@ -225,7 +253,7 @@ bool DiffusionEvaporation::solve_due(const Model& model, const Particles& p) con
   if (p.size() == 0) return false;
   const double change = model.evaporation.vapour_refresh_change;
   const Liquid now = liquid(model, p);
-  // The grid resolves the liquid to a cell: a quarter of one is what it can see move.
+  // The grid resolves the liquid to a cell: half of one is a move it sees (kRefreshMove).
   const double cell = model.evaporation.vapour_cell_size > 0.0 ? model.evaporation.vapour_cell_size
                                                                : model.fluid.particle_spacing;
   const double moved = std::max((now.lo - at_solve_.lo).cwiseAbs().maxCoeff(),

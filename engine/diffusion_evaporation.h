@@ -49,7 +49,7 @@ class DiffusionEvaporation {
   // Whether the vapour field is to be solved before this step's exchange: never solved yet;
   // the liquid's mass or its surface concentration changed by more than
   // EvaporationParams::vapour_refresh_change since the last solve, or its bounding box moved by
-  // more than a quarter of a grid cell and more than vapour_refresh_change of its extent; or
+  // more than half a grid cell and more than vapour_refresh_change of its extent; or
   // EvaporationParams::vapour_refresh_steps steps since it.
   bool solve_due(const Model& model, const Particles& p) const;
   // Solves the vapour field (and the still air's heat) for the particles as they are now:
@@ -100,6 +100,9 @@ class DiffusionEvaporation {
   std::optional<VapourGrid> grid_;
   std::vector<double> vapour_field_;  // c - c_inf per cell, kg/m^3: the warm start
   std::vector<double> heat_field_;    // T - T_air per cell, K
+  // The solutions before the last ones (extrapolate): empty before the second solve.
+  std::vector<double> vapour_previous_, heat_previous_;
+  static void extrapolate(std::vector<double>& field, std::vector<double>& previous);
   std::vector<double> surface_value_;
   std::vector<double> loss_;
   long steps_since_solve_ = 0;

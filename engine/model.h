@@ -188,10 +188,11 @@ struct EvaporationParams {
   double removal_fraction = 0.5;
   double vapour_cell_size = 0.0;  // m, the vapour grid's core cells; 0 = the particle spacing
   // The vapour field is solved again once the liquid's mass or its surface concentration
-  // c_sat(T) - c_inf has changed by this fraction since the last solve (or its extent moved by a
-  // quarter cell, or by this fraction of itself where that is more), and at the latest after
-  // vapour_refresh_steps flow steps.
-  double vapour_refresh_change = 0.01;
+  // c_sat(T) - c_inf has changed by this fraction since the last solve (or its extent moved by
+  // half a cell, or by this fraction of itself where that is more), and at the latest after
+  // vapour_refresh_steps flow steps. 2 %: the rate lags the shape by at most about half of it
+  // (docs/model.md 5b).
+  double vapour_refresh_change = 0.02;
   int vapour_refresh_steps = 2000;
   bool operator==(const EvaporationParams&) const = default;
 };

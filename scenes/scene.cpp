@@ -1054,7 +1054,7 @@ const KeyTable<Model>& model_keys() {
                 Range{0.0, 1.0, true, false}, "",
                 "`evaporation_form: diffusion`: the vapour field is solved again once the "
                 "liquid's mass or its surface concentration has changed by this fraction since "
-                "the last solve (or its bounding box moved by a quarter cell, or by this "
+                "the last solve (or its bounding box moved by half a cell, or by this "
                 "fraction of its extent where that is more)"),
       K::whole("vapour_refresh_steps", MEMBER(evaporation.vapour_refresh_steps), 1,
                "`evaporation_form: diffusion`: at most this many flow steps between two solves "

@@ -9,6 +9,7 @@
 # the grid, differ with any change of the fluxes), so run i shifts the drop by i - 1 um along x
 # (a hundredth of the spacing): the runs sample that spread instead of repeating one path.
 #   scripts/bench-vapour-share.sh [RUNS] [END] [--set key=value ...]
+# FIRST=k starts at run k (the shift k - 1 um), to add runs to an earlier set.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=${1:-3}
@@ -20,7 +21,8 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 printf '| run | load | user CPU (s) | wall (s) | vapour (wall s) | vapour share | solves | layouts | last CG iterations |\n'
 printf '|---|---|---|---|---|---|---|---|---|\n'
-for ((i = 1; i <= runs; ++i)); do
+first=${FIRST:-1}
+for ((i = first; i < first + runs; ++i)); do
   load=$(cut -d' ' -f1 /proc/loadavg)
   shift_x=$(python3 -c "print(($i - 1) * 1e-6)")
   /usr/bin/time -f 'user %U' -o "$work/time" "$droplet" run "$scene" --threads 1 \

@@ -19,7 +19,7 @@ print("| drop radius (mm) | spacing | S | steps | lifetime (s) | reference (s) |
 print("|---|---|---|---|---|---|---|---|")
 for line in sys.stdin:
     if not line.startswith("vapour-sim lifetime"): continue
-    m = dict(re.findall(r"(\w+)=([^ ]+)", line))
+    m = dict(re.findall(r"(\w+)=([^ \n]+)", line))
     r, dx = float(m["radius"]), float(m["dx"])
     print("| %.2f | R/%.1f | %.0f | %s | %.1f | %.1f | %.3f | %.0f |" % (r * 1e3, r / dx, float(m["S"]),
           m["steps"], float(m["measured"]), float(m["reference"]), float(m["ratio"]), float(m["mean_angle"])))
