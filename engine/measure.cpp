@@ -566,30 +566,90 @@ MeridianFit best_meridian(const std::vector<Eigen::Vector2d>& q,
   return best;
 }
 
-LineMeasures measure_line(const Particles& p, const std::vector<std::size_t>& drop,
-                          const Vec3& base_point, const Vec3& nrm,
-                          const std::optional<Vec3>& motion, const MeasureSettings& settings) {
-  LineMeasures out;
+// The edges of the lowest layers of a drop on rays out from the centre of its contact
+// particles, in the frame (e1, e2) of the solid's plane: edges[j][k] is the edge of layer k on
+// ray j (at angle j dphi from e1), from the solid up to the first layer the ray misses.
+struct LineRays {
+  int layers = 0;
+  int rays = 0;
+  double dphi = 0.0;
+  std::vector<std::vector<EdgePoint>> edges;
+
+  // The mean profile of a window of rays (weights 1 - |phi - phi_c| / half, or all rays alike
+  // when half <= 0), in spacings: per layer the rms edge radius (the radius of a section of the
+  // same area) and the mean height, up to the first layer a ray of the window misses.
+  std::vector<Eigen::Vector2d> window_points(double phi_c, double half, double dx) const {
+    std::vector<Eigen::Vector2d> pts;
+    for (int k = 0; k < layers; ++k) {
+      double w_sum = 0.0, r2 = 0.0, z = 0.0;
+      bool complete = true;
+      for (int j = 0; j < rays && complete; ++j) {
+        double w = 1.0;
+        if (half > 0.0) {
+          const double d = std::abs(std::remainder(j * dphi - phi_c, 2.0 * std::numbers::pi));
+          w = 1.0 - d / half;
+          if (w <= 0.0) continue;
+        }
+        const auto& ray = edges[static_cast<std::size_t>(j)];
+        if (static_cast<int>(ray.size()) <= k) {
+          complete = false;
+          break;
+        }
+        const EdgePoint& e = ray[static_cast<std::size_t>(k)];
+        w_sum += w;
+        r2 += w * e.radius * e.radius;
+        z += w * e.height;
+      }
+      if (!complete || !(w_sum > 0.0)) break;
+      pts.emplace_back(std::sqrt(r2 / w_sum) / dx, z / w_sum / dx);
+    }
+    return pts;
+  }
+
+  // The footprint's perimeter over that of the circle of its area (at least 1), from the bottom
+  // layer's edge smoothed to Fourier order 4 (a jagged outline would lengthen it).
+  double perimeter_ratio() const {
+    std::vector<double> r0(static_cast<std::size_t>(rays));
+    double r2 = 0.0;
+    for (int j = 0; j < rays; ++j) {
+      r0[static_cast<std::size_t>(j)] = edges[static_cast<std::size_t>(j)][0].radius;
+      r2 += r0[static_cast<std::size_t>(j)] * r0[static_cast<std::size_t>(j)];
+    }
+    constexpr int kOrder = 4;
+    double a[kOrder + 1] = {}, b[kOrder + 1] = {};
+    for (int m = 0; m <= kOrder; ++m) {
+      for (int j = 0; j < rays; ++j) {
+        a[m] += r0[static_cast<std::size_t>(j)] * std::cos(m * j * dphi);
+        b[m] += r0[static_cast<std::size_t>(j)] * std::sin(m * j * dphi);
+      }
+      a[m] *= (m == 0 ? 1.0 : 2.0) / rays;
+      b[m] *= 2.0 / rays;
+    }
+    double perimeter = 0.0;
+    const int samples = 720;
+    for (int i = 0; i < samples; ++i) {
+      const double phi = 2.0 * std::numbers::pi * (i + 0.5) / samples;
+      double r = a[0], dr = 0.0;
+      for (int m = 1; m <= kOrder; ++m) {
+        r += a[m] * std::cos(m * phi) + b[m] * std::sin(m * phi);
+        dr += m * (-a[m] * std::sin(m * phi) + b[m] * std::cos(m * phi));
+      }
+      perimeter += std::hypot(r, dr) * 2.0 * std::numbers::pi / samples;
+    }
+    const double equivalent = std::sqrt(r2 / rays);
+    if (equivalent > 0.0) return std::max(1.0, perimeter / (2.0 * std::numbers::pi * equivalent));
+    return 1.0;
+  }
+};
+
+// The rays of measure_line: the layers of `drop` in the lower line_fit_fraction of its height
+// (`top`: its top particle's height above base_point along nrm), each a smoothed number density
+// in the plane (LayerField), and their edges on rays from `centre` (in the frame e1, e2).
+LineRays line_rays(const Particles& p, const std::vector<std::size_t>& drop, const Vec3& base_point,
+                   const Vec3& nrm, const Vec3& e1, const Vec3& e2, const Eigen::Vector2d& centre,
+                   double top, const MeasureSettings& settings) {
   const double dx = settings.particle_spacing;
   const double h = settings.line_smoothing * dx;
-  // The frame of the rays: e1 along the motion (ray 0 points to the front), e2 across.
-  const Vec3 e1 = motion ? *motion : nrm.unitOrthogonal();
-  const Vec3 e2 = nrm.cross(e1);
-  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
-  std::size_t touching = 0;
-  double top = -std::numeric_limits<double>::infinity();
-  for (std::size_t i : drop) {
-    const Vec3 d = p.position[i] - base_point;
-    top = std::max(top, d.dot(nrm));
-    if (p.in_contact[i] != 0 && std::isfinite(p.wall_distance[i]) &&
-        p.wall_normal[i].squaredNorm() > 0.0) {
-      centre += Eigen::Vector2d(d.dot(e1), d.dot(e2));
-      ++touching;
-    }
-  }
-  if (touching == 0) return out;
-  centre /= static_cast<double>(touching);
-
   // The layers read: those whose middle lies in the lower line_fit_fraction of the drop's
   // height (its top particle's height + dx/2), at most line_max_layers.
   const double drop_height = top + 0.5 * dx;
@@ -623,12 +683,15 @@ LineMeasures measure_line(const Particles& p, const std::vector<std::size_t>& dr
   // section's area rather than single lattice facets.
   double outer = 0.0;
   for (const LayerField& f : fields) outer = std::max(outer, f.reach());
+  LineRays out;
+  out.layers = layers;
   const int rays =
       std::max(settings.line_rays,
                8 * static_cast<int>(std::ceil(4.0 * std::numbers::pi * outer / dx / 8.0)));
   const double dphi = 2.0 * std::numbers::pi / rays;
-  // edges[j][k]: the edge of layer k on ray j, from the solid up to the first layer it misses.
-  std::vector<std::vector<EdgePoint>> edges(static_cast<std::size_t>(rays));
+  out.rays = rays;
+  out.dphi = dphi;
+  out.edges.resize(static_cast<std::size_t>(rays));
   for (int j = 0; j < rays; ++j) {
     const Eigen::Vector2d e(std::cos(j * dphi), std::sin(j * dphi));
     for (int k = 0; k < layers; ++k) {
@@ -637,43 +700,40 @@ LineMeasures measure_line(const Particles& p, const std::vector<std::size_t>& dr
       // The half-density line of a convex section lies inside its edge by kappa E[t^2 | n = 0]/2
       // = kappa h^2 / 6 for this kernel, kappa the section's curvature, about 1 / radius.
       edge.radius += h * h / (6.0 * std::max(edge.radius, h));
-      edges[static_cast<std::size_t>(j)].push_back(edge);
+      out.edges[static_cast<std::size_t>(j)].push_back(edge);
     }
   }
 
-  // The mean profile of a window of rays (weights 1 - |phi - phi_c| / half, or all rays alike
-  // when half <= 0), in spacings: per layer the rms edge radius (the radius of a section of the
-  // same area) and the mean height, up to the first layer a ray of the window misses.
-  auto window_points = [&](double phi_c, double half) {
-    std::vector<Eigen::Vector2d> pts;
-    for (int k = 0; k < layers; ++k) {
-      double w_sum = 0.0, r2 = 0.0, z = 0.0;
-      bool complete = true;
-      for (int j = 0; j < rays && complete; ++j) {
-        double w = 1.0;
-        if (half > 0.0) {
-          const double d = std::abs(std::remainder(j * dphi - phi_c, 2.0 * std::numbers::pi));
-          w = 1.0 - d / half;
-          if (w <= 0.0) continue;
-        }
-        const auto& ray = edges[static_cast<std::size_t>(j)];
-        if (static_cast<int>(ray.size()) <= k) {
-          complete = false;
-          break;
-        }
-        const EdgePoint& e = ray[static_cast<std::size_t>(k)];
-        w_sum += w;
-        r2 += w * e.radius * e.radius;
-        z += w * e.height;
-      }
-      if (!complete || !(w_sum > 0.0)) break;
-      pts.emplace_back(std::sqrt(r2 / w_sum) / dx, z / w_sum / dx);
+  return out;
+}
+
+LineMeasures measure_line(const Particles& p, const std::vector<std::size_t>& drop,
+                          const Vec3& base_point, const Vec3& nrm,
+                          const std::optional<Vec3>& motion, const MeasureSettings& settings) {
+  LineMeasures out;
+  const double dx = settings.particle_spacing;
+  // The frame of the rays: e1 along the motion (ray 0 points to the front), e2 across.
+  const Vec3 e1 = motion ? *motion : nrm.unitOrthogonal();
+  const Vec3 e2 = nrm.cross(e1);
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  std::size_t touching = 0;
+  double top = -std::numeric_limits<double>::infinity();
+  for (std::size_t i : drop) {
+    const Vec3 d = p.position[i] - base_point;
+    top = std::max(top, d.dot(nrm));
+    if (p.in_contact[i] != 0 && std::isfinite(p.wall_distance[i]) &&
+        p.wall_normal[i].squaredNorm() > 0.0) {
+      centre += Eigen::Vector2d(d.dot(e1), d.dot(e2));
+      ++touching;
     }
-    return pts;
-  };
+  }
+  if (touching == 0) return out;
+  centre /= static_cast<double>(touching);
+
+  const LineRays line = line_rays(p, drop, base_point, nrm, e1, e2, centre, top, settings);
 
   // All round: the drop of revolution with the same section areas layer by layer.
-  const std::vector<Eigen::Vector2d> mean_points = window_points(0.0, -1.0);
+  const std::vector<Eigen::Vector2d> mean_points = line.window_points(0.0, -1.0, dx);
   const MeridianFit rim = best_meridian(mean_points, {});
   if (!rim.ok) return out;
   // The layers' mean edges lie on the fitted profile to the lattice's noise (a layer holds a few
@@ -686,41 +746,8 @@ LineMeasures measure_line(const Particles& p, const std::vector<std::size_t>& dr
   out.footprint_radius = dx * rim.params(0);
   // Its profile leaves the solid at the angle theta_eq with cot(theta_eq) = q cot(theta), q the
   // footprint's perimeter over that of the circle of its area (1 for a circle): a section
-  // offset inwards by z cot(theta) along its outline loses P z cot(theta) of area. q from the
-  // bottom layer's edge, smoothed to Fourier order 4 (a jagged outline would lengthen it).
-  double perimeter_ratio = 1.0;
-  {
-    std::vector<double> r0(static_cast<std::size_t>(rays));
-    double r2 = 0.0;
-    for (int j = 0; j < rays; ++j) {
-      r0[static_cast<std::size_t>(j)] = edges[static_cast<std::size_t>(j)][0].radius;
-      r2 += r0[static_cast<std::size_t>(j)] * r0[static_cast<std::size_t>(j)];
-    }
-    constexpr int kOrder = 4;
-    double a[kOrder + 1] = {}, b[kOrder + 1] = {};
-    for (int m = 0; m <= kOrder; ++m) {
-      for (int j = 0; j < rays; ++j) {
-        a[m] += r0[static_cast<std::size_t>(j)] * std::cos(m * j * dphi);
-        b[m] += r0[static_cast<std::size_t>(j)] * std::sin(m * j * dphi);
-      }
-      a[m] *= (m == 0 ? 1.0 : 2.0) / rays;
-      b[m] *= 2.0 / rays;
-    }
-    double perimeter = 0.0;
-    const int samples = 720;
-    for (int i = 0; i < samples; ++i) {
-      const double phi = 2.0 * std::numbers::pi * (i + 0.5) / samples;
-      double r = a[0], dr = 0.0;
-      for (int m = 1; m <= kOrder; ++m) {
-        r += a[m] * std::cos(m * phi) + b[m] * std::sin(m * phi);
-        dr += m * (-a[m] * std::sin(m * phi) + b[m] * std::cos(m * phi));
-      }
-      perimeter += std::hypot(r, dr) * 2.0 * std::numbers::pi / samples;
-    }
-    const double equivalent = std::sqrt(r2 / rays);
-    if (equivalent > 0.0)
-      perimeter_ratio = std::max(1.0, perimeter / (2.0 * std::numbers::pi * equivalent));
-  }
+  // offset inwards by z cot(theta) along its outline loses P z cot(theta) of area.
+  const double perimeter_ratio = line.perimeter_ratio();
   const double theta_eq = rim.params(1);
   out.angle_deg = degrees(std::atan2(std::sin(theta_eq), std::cos(theta_eq) * perimeter_ratio));
 
@@ -729,7 +756,7 @@ LineMeasures measure_line(const Particles& p, const std::vector<std::size_t>& dr
   if (motion) {
     const double half = settings.line_sector_deg * std::numbers::pi / 180.0;
     auto sector_angle = [&](double phi_c) {
-      const MeridianFit f = best_meridian(window_points(phi_c, half), {rim.params});
+      const MeridianFit f = best_meridian(line.window_points(phi_c, half, dx), {rim.params});
       return f.ok ? degrees(f.params(1)) : kNaN;
     };
     out.advancing_deg = sector_angle(0.0);

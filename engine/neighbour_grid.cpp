@@ -84,6 +84,203 @@ const Entry* raw_list(const NeighbourLists& nl, std::size_t i) {
   }
 }
 
+// The cells of one grid build, as wide as the radius, over the particles' bounding box. (Cells
+// half as wide scan fewer slots, about 10 r^3 instead of 22 r^3 for 4.2 r^3 of neighbours: 12 %
+// faster on a 200k-particle drop, but 40 % slower on the 925-particle default drop, where most
+// particles lie near the surface and the 25 rows around each cost more than the slots they
+// save; docs/performance.md.)
+struct CellGrid {
+  Vec3 lo;
+  double inv_cell;
+  std::array<std::int64_t, 3> dims;
+
+  std::int64_t coord(const Vec3& x, int a) const {
+    return std::min<std::int64_t>(static_cast<std::int64_t>((x[a] - lo[a]) * inv_cell),
+                                  dims[a] - 1);
+  }
+  // Computed twice, to count and to place, rather than kept: 4 bytes a particle less at the
+  // memory peak.
+  std::uint32_t cell_of(const Vec3& x) const {
+    return static_cast<std::uint32_t>((coord(x, 2) * dims[1] + coord(x, 1)) * dims[0] +
+                                      coord(x, 0));
+  }
+  // The first cell of row (y, z).
+  std::size_t row(std::int64_t z, std::int64_t y) const {
+    return static_cast<std::size_t>((z * dims[1] + y) * dims[0]);
+  }
+};
+
+CellGrid cell_grid(std::span<const Vec3> positions, double radius) {
+  Vec3 lo = positions[0], hi = positions[0];
+  for (const Vec3& x : positions) {
+    lo = lo.cwiseMin(x);
+    hi = hi.cwiseMax(x);
+  }
+  CellGrid g{lo, 1.0 / radius, {}};
+  for (int a = 0; a < 3; ++a)
+    g.dims[a] = static_cast<std::int64_t>((hi[a] - lo[a]) * g.inv_cell) + 1;
+  const std::int64_t cells = g.dims[0] * g.dims[1] * g.dims[2];
+  // The domain box bounds the extent; this only guards against a caller that skipped it.
+  if (cells > std::int64_t{1} << 30) {
+    throw std::runtime_error("neighbour grid: particles spread over too many cells (" +
+                             std::to_string(cells) + "); is the domain box too large?");
+  }
+  return g;
+}
+
+// Counting sort by cell: stable, so each cell lists its particles by ascending index.
+// cell_start gets the first sorted slot of each cell (size cells + 1), sorted the particles in
+// cell order, slot each particle's sorted slot, sorted_position the positions in cell order (a
+// cell's positions side by side for the scan); fill is scratch.
+void sort_by_cell(const CellGrid& g, std::span<const Vec3> positions,
+                  std::vector<std::uint32_t>& cell_start, std::vector<std::uint32_t>& fill,
+                  std::vector<std::uint32_t>& sorted, std::vector<std::uint32_t>& slot,
+                  std::vector<Vec3>& sorted_position) {
+  const std::size_t n = positions.size();
+  const auto cells = static_cast<std::size_t>(g.dims[0] * g.dims[1] * g.dims[2]);
+  cell_start.assign(cells + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) ++cell_start[g.cell_of(positions[i]) + 1];
+  for (std::size_t c = 0; c < cells; ++c) cell_start[c + 1] += cell_start[c];
+  fill.assign(cell_start.begin(), cell_start.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t at = fill[g.cell_of(positions[i])]++;
+    sorted[at] = static_cast<std::uint32_t>(i);
+    slot[i] = at;
+    sorted_position[at] = positions[i];
+  }
+}
+
+// Room for the lists before the first build grows it step by step (each growth would hold the
+// old and the new buffer at once, the peak of a run): the slots of the cells around each
+// particle, times the share of them a drop lists. Later builds start from the size of the last
+// lists. Room never written costs no memory.
+std::size_t expected_entries(const CellGrid& g, const std::vector<std::uint32_t>& cell_start) {
+  const std::array<std::int64_t, 3>& dims = g.dims;
+  std::uint64_t slots = 0;
+  for (std::int64_t z = 0; z < dims[2]; ++z)
+    for (std::int64_t y = 0; y < dims[1]; ++y)
+      for (std::int64_t x = 0; x < dims[0]; ++x) {
+        const std::size_t cell = g.row(z, y) + static_cast<std::size_t>(x);
+        const std::uint32_t here = cell_start[cell + 1] - cell_start[cell];
+        if (here == 0) continue;
+        std::uint64_t around = 0;
+        for (std::int64_t zz = std::max<std::int64_t>(z - 1, 0); zz <= std::min(z + 1, dims[2] - 1);
+             ++zz)
+          for (std::int64_t yy = std::max<std::int64_t>(y - 1, 0);
+               yy <= std::min(y + 1, dims[1] - 1); ++yy) {
+            const std::size_t row = g.row(zz, yy);
+            around += cell_start[row + static_cast<std::size_t>(std::min(x + 1, dims[0] - 1)) + 1] -
+                      cell_start[row + static_cast<std::size_t>(std::max<std::int64_t>(x - 1, 0))];
+          }
+        slots += std::uint64_t{here} * around;
+      }
+  // A sphere of radius 1 cell fills 0.155 of a cube of 3 cells, and a drop on the seeding
+  // lattice lists 0.18 of its slots (measured).
+  return static_cast<std::size_t>(static_cast<double>(slots) * 0.2);
+}
+
+// The neighbours of one particle in a sorted grid.
+struct NeighbourScan {
+  const CellGrid& grid;
+  std::span<const Vec3> positions;
+  const std::vector<std::uint32_t>& cell_start;
+  const std::vector<std::uint32_t>& sorted;
+  const std::vector<Vec3>& sorted_position;
+  double r2;  // m^2, the radius squared
+
+  // Visits the neighbours of i in a fixed order: cell by cell, ascending index within a cell.
+  // Appends them to buf[used..] as entries of buf's form, growing buf as needed (it is kept
+  // from build to build). Returns 1 if one of them is too far from i for a narrow entry, else 0.
+  //
+  // Rows of cells and end cells of a row that lie wholly beyond the radius are skipped; that
+  // skips only slots the distance test would reject, so the lists are the same. The gap from
+  // x_i to a face of its cell, in cell widths, is taken kGapMargin smaller than computed:
+  // round-off in the cell coordinates is below 1e-9 cells (up to 2^30 cells), so a skipped
+  // slot is truly farther than the radius by far more than the round-off of its distance.
+  template <class Entry>
+  int visit(std::size_t i, EntryBuffer<Entry>& buf, std::size_t& used) const {
+    constexpr double kGapMargin = 1e-6;
+    const std::array<std::int64_t, 3>& dims = grid.dims;
+    const Vec3& xi = positions[i];
+    const std::int64_t c[3] = {grid.coord(xi, 0), grid.coord(xi, 1), grid.coord(xi, 2)};
+    double below[3], above[3];  // squared gaps to the lower and upper faces of i's cell
+    for (int a = 0; a < 3; ++a) {
+      const double u = (xi[a] - grid.lo[a]) * grid.inv_cell;
+      const double gl = std::max(0.0, u - static_cast<double>(c[a]) - kGapMargin);
+      const double gh = std::max(0.0, static_cast<double>(c[a] + 1) - u - kGapMargin);
+      below[a] = gl * gl;
+      above[a] = gh * gh;
+    }
+    auto gap2 = [&](int a, std::int64_t cell) {
+      return cell < c[a] ? below[a] : cell > c[a] ? above[a] : 0.0;
+    };
+    const std::uint32_t self = static_cast<std::uint32_t>(i);
+    int too_far = 0;
+    for (std::int64_t z = std::max<std::int64_t>(c[2] - 1, 0); z <= std::min(c[2] + 1, dims[2] - 1);
+         ++z)
+      for (std::int64_t y = std::max<std::int64_t>(c[1] - 1, 0);
+           y <= std::min(c[1] + 1, dims[1] - 1); ++y) {
+        const double row_gap2 = gap2(2, z) + gap2(1, y);
+        if (row_gap2 >= 1.0) continue;
+        // The three cells along x are consecutive, so one run of slots covers them.
+        std::int64_t x0 = std::max<std::int64_t>(c[0] - 1, 0), x1 = std::min(c[0] + 1, dims[0] - 1);
+        if (x0 < c[0] && row_gap2 + below[0] >= 1.0) ++x0;
+        if (x1 > c[0] && row_gap2 + above[0] >= 1.0) --x1;
+        const std::size_t row = grid.row(z, y);
+        too_far |= scan_run(self, row + static_cast<std::size_t>(x0),
+                            row + static_cast<std::size_t>(x1), buf, used);
+      }
+    return too_far;
+  }
+
+  // Lists the neighbours of `self` among the slots of the cells first..last (consecutive) into
+  // buf[used..]; returns 1 if one of them is too far for a narrow entry, else 0.
+  template <class Entry>
+  int scan_run(std::uint32_t self, std::size_t first, std::size_t last, EntryBuffer<Entry>& buf,
+               std::size_t& used) const {
+    const std::uint32_t begin = cell_start[first];
+    const std::uint32_t stop = cell_start[last + 1];
+    if (buf.capacity() < used + (stop - begin)) {
+      // A quarter more: while it grows the old and the new buffer are held at once, the memory
+      // peak of a run, and the lists rarely grow by more than that. The room is not written,
+      // so it costs no memory until it is used.
+      buf.set_size(used);
+      buf.reserve(std::max(buf.capacity() + buf.capacity() / 4, used + (stop - begin) + 4096));
+    }
+    // Whether some candidate of the run may be too far from i for a narrow entry, from the
+    // first (lowest) and last (highest) index of each of its cells: only then does each slot
+    // take the test.
+    int run_too_far = 0;
+    for (std::size_t cell = first; cell <= last; ++cell) {
+      if (cell_start[cell] == cell_start[cell + 1]) continue;
+      run_too_far |= too_far_for_narrow(self, sorted[cell_start[cell]]) |
+                     too_far_for_narrow(self, sorted[cell_start[cell + 1] - 1]);
+    }
+    const Vec3& xi = positions[self];
+    int too_far = 0;
+    // Branch-free: every slot is written, the count only advances for a neighbour (about one
+    // slot in six is, too many for the branch predictor).
+    Entry* write = buf.data() + used;
+    const auto scan = [&](auto track) {
+      for (std::uint32_t s = begin; s < stop; ++s) {
+        const std::uint32_t j = sorted[s];
+        *write = entry_for<Entry>(self, j);
+        const int keep = static_cast<int>(j != self) &
+                         static_cast<int>((sorted_position[s] - xi).squaredNorm() < r2);
+        if constexpr (decltype(track)::value) too_far |= keep & too_far_for_narrow(self, j);
+        write += keep;
+      }
+    };
+    if (run_too_far != 0) {
+      scan(std::true_type{});
+    } else {
+      scan(std::false_type{});
+    }
+    used = static_cast<std::size_t>(write - buf.data());
+    return too_far;
+  }
+};
+
 }  // namespace
 
 std::vector<std::uint32_t> NeighbourLists::joined() const {
@@ -152,165 +349,16 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
     out.first = {0, 0};
     return;
   }
+  const CellGrid grid = cell_grid(positions, radius);
+  sort_by_cell(grid, positions, cell_start_, fill_, sorted_, slot_, sorted_position_);
+  const NeighbourScan scan{grid,    positions,        cell_start_,
+                           sorted_, sorted_position_, radius * radius};
 
-  Vec3 lo = positions[0], hi = positions[0];
-  for (const Vec3& x : positions) {
-    lo = lo.cwiseMin(x);
-    hi = hi.cwiseMax(x);
-  }
-  // Cells as wide as the radius. (Cells half as wide scan fewer slots, about 10 r^3 instead of
-  // 22 r^3 for 4.2 r^3 of neighbours: 12 % faster on a 200k-particle drop, but 40 % slower on the
-  // 925-particle default drop, where most particles lie near the surface and the 25 rows around
-  // each cost more than the slots they save; docs/performance.md.)
-  const double inv_cell = 1.0 / radius;
-  std::array<std::int64_t, 3> dims{};
-  for (int a = 0; a < 3; ++a) dims[a] = static_cast<std::int64_t>((hi[a] - lo[a]) * inv_cell) + 1;
-  const std::int64_t cells = dims[0] * dims[1] * dims[2];
-  // The domain box bounds the extent; this only guards against a caller that skipped it.
-  if (cells > std::int64_t{1} << 30) {
-    throw std::runtime_error("neighbour grid: particles spread over too many cells (" +
-                             std::to_string(cells) + "); is the domain box too large?");
-  }
-
-  auto cell_coord = [&](const Vec3& x, int a) {
-    return std::min<std::int64_t>(static_cast<std::int64_t>((x[a] - lo[a]) * inv_cell),
-                                  dims[a] - 1);
-  };
-  // Computed twice, to count and to place, rather than kept: 4 bytes a particle less at the
-  // memory peak.
-  auto cell_of = [&](const Vec3& x) {
-    return static_cast<std::uint32_t>((cell_coord(x, 2) * dims[1] + cell_coord(x, 1)) * dims[0] +
-                                      cell_coord(x, 0));
-  };
-
-  // Counting sort by cell: stable, so each cell lists its particles by ascending index.
-  cell_start_.assign(static_cast<std::size_t>(cells) + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of(positions[i]) + 1];
-  for (std::size_t c = 0; c < static_cast<std::size_t>(cells); ++c)
-    cell_start_[c + 1] += cell_start_[c];
-  {
-    fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t slot = fill_[cell_of(positions[i])]++;
-      sorted_[slot] = static_cast<std::uint32_t>(i);
-      slot_[i] = slot;
-      sorted_position_[slot] = positions[i];  // a cell's positions side by side for the scan
-    }
-  }
-
-  const double r2 = radius * radius;
-  // Visits the neighbours of i in a fixed order: cell by cell, ascending index within a cell.
-  // Appends them to buf[used..] as entries of buf's form, growing buf as needed (it is kept from
-  // build to build). Returns 1 if one of them is too far from i for a narrow entry, else 0.
-  //
-  // Rows of cells and end cells of a row that lie wholly beyond the radius are skipped; that
-  // skips only slots the distance test would reject, so the lists are the same. The gap from
-  // x_i to a face of its cell, in cell widths, is taken kGapMargin smaller than computed:
-  // round-off in the cell coordinates is below 1e-9 cells (up to 2^30 cells), so a skipped
-  // slot is truly farther than the radius by far more than the round-off of its distance.
-  constexpr double kGapMargin = 1e-6;
-  auto visit = [&]<class Entry>(std::size_t i, EntryBuffer<Entry>& buf, std::size_t& used) {
-    const Vec3& xi = positions[i];
-    const std::int64_t c[3] = {cell_coord(xi, 0), cell_coord(xi, 1), cell_coord(xi, 2)};
-    double below[3], above[3];  // squared gaps to the lower and upper faces of i's cell
-    for (int a = 0; a < 3; ++a) {
-      const double u = (xi[a] - lo[a]) * inv_cell;
-      const double gl = std::max(0.0, u - static_cast<double>(c[a]) - kGapMargin);
-      const double gh = std::max(0.0, static_cast<double>(c[a] + 1) - u - kGapMargin);
-      below[a] = gl * gl;
-      above[a] = gh * gh;
-    }
-    auto gap2 = [&](int a, std::int64_t cell) {
-      return cell < c[a] ? below[a] : cell > c[a] ? above[a] : 0.0;
-    };
-    const std::uint32_t self = static_cast<std::uint32_t>(i);
-    int too_far = 0;
-    for (std::int64_t z = std::max<std::int64_t>(c[2] - 1, 0); z <= std::min(c[2] + 1, dims[2] - 1);
-         ++z)
-      for (std::int64_t y = std::max<std::int64_t>(c[1] - 1, 0);
-           y <= std::min(c[1] + 1, dims[1] - 1); ++y) {
-        const double row_gap2 = gap2(2, z) + gap2(1, y);
-        if (row_gap2 >= 1.0) continue;
-        // The three cells along x are consecutive, so one run of slots covers them.
-        std::int64_t x0 = std::max<std::int64_t>(c[0] - 1, 0), x1 = std::min(c[0] + 1, dims[0] - 1);
-        if (x0 < c[0] && row_gap2 + below[0] >= 1.0) ++x0;
-        if (x1 > c[0] && row_gap2 + above[0] >= 1.0) --x1;
-        const std::size_t row = static_cast<std::size_t>((z * dims[1] + y) * dims[0]);
-        const std::uint32_t begin = cell_start_[row + static_cast<std::size_t>(x0)];
-        const std::uint32_t stop = cell_start_[row + static_cast<std::size_t>(x1) + 1];
-        if (buf.capacity() < used + (stop - begin)) {
-          // A quarter more: while it grows the old and the new buffer are held at once, the
-          // memory peak of a run, and the lists rarely grow by more than that. The room is not
-          // written, so it costs no memory until it is used.
-          buf.set_size(used);
-          buf.reserve(std::max(buf.capacity() + buf.capacity() / 4, used + (stop - begin) + 4096));
-        }
-        // Whether some candidate of the run may be too far from i for a narrow entry, from the
-        // first (lowest) and last (highest) index of each of its cells: only then does each
-        // slot take the test.
-        int run_too_far = 0;
-        for (std::int64_t x = x0; x <= x1; ++x) {
-          const std::size_t cell = row + static_cast<std::size_t>(x);
-          if (cell_start_[cell] == cell_start_[cell + 1]) continue;
-          run_too_far |= too_far_for_narrow(self, sorted_[cell_start_[cell]]) |
-                         too_far_for_narrow(self, sorted_[cell_start_[cell + 1] - 1]);
-        }
-        // Branch-free: every slot is written, the count only advances for a neighbour (about
-        // one slot in six is, too many for the branch predictor).
-        Entry* write = buf.data() + used;
-        const auto scan = [&](auto track) {
-          for (std::uint32_t s = begin; s < stop; ++s) {
-            const std::uint32_t j = sorted_[s];
-            *write = entry_for<Entry>(self, j);
-            const int keep = static_cast<int>(j != self) &
-                             static_cast<int>((sorted_position_[s] - xi).squaredNorm() < r2);
-            if constexpr (decltype(track)::value) too_far |= keep & too_far_for_narrow(self, j);
-            write += keep;
-          }
-        };
-        if (run_too_far != 0) {
-          scan(std::true_type{});
-        } else {
-          scan(std::false_type{});
-        }
-        used = static_cast<std::size_t>(write - buf.data());
-      }
-    return too_far;
-  };
-
-  // Room for the lists before the first build grows it step by step (each growth would hold
-  // the old and the new buffer at once, the peak of a run): the slots of the cells around each
-  // particle, times the share of them a drop lists. Later builds start from the size of the
-  // last lists. Room never written costs no memory.
-  std::size_t expected = 0;
   const auto never_used = [](const NeighbourLists::Block& b) {
     return b.narrow.capacity() == 0 && b.wide.capacity() == 0;
   };
   const bool first_build = std::all_of(out.blocks.begin(), out.blocks.end(), never_used);
-  if (first_build) {
-    std::uint64_t slots = 0;
-    for (std::int64_t z = 0; z < dims[2]; ++z)
-      for (std::int64_t y = 0; y < dims[1]; ++y)
-        for (std::int64_t x = 0; x < dims[0]; ++x) {
-          const auto cell = static_cast<std::size_t>((z * dims[1] + y) * dims[0] + x);
-          const std::uint32_t here = cell_start_[cell + 1] - cell_start_[cell];
-          if (here == 0) continue;
-          std::uint64_t around = 0;
-          for (std::int64_t zz = std::max<std::int64_t>(z - 1, 0);
-               zz <= std::min(z + 1, dims[2] - 1); ++zz)
-            for (std::int64_t yy = std::max<std::int64_t>(y - 1, 0);
-                 yy <= std::min(y + 1, dims[1] - 1); ++yy) {
-              const auto row = static_cast<std::size_t>((zz * dims[1] + yy) * dims[0]);
-              around +=
-                  cell_start_[row + static_cast<std::size_t>(std::min(x + 1, dims[0] - 1)) + 1] -
-                  cell_start_[row + static_cast<std::size_t>(std::max<std::int64_t>(x - 1, 0))];
-            }
-          slots += std::uint64_t{here} * around;
-        }
-    // A sphere of radius 1 cell fills 0.155 of a cube of 3 cells, and a drop on the seeding
-    // lattice lists 0.18 of its slots (measured).
-    expected = static_cast<std::size_t>(static_cast<double>(slots) * 0.2);
-  }
+  const std::size_t expected = first_build ? expected_entries(grid, cell_start_) : 0;
 
   // One pass: each thread lists the neighbours of its own block of consecutive particles into
   // its own block of the lists; each list is the same whatever the thread count.
@@ -321,7 +369,7 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
     int too_far = 0;
     for (std::size_t i = begin; i < end; ++i) {
       const std::size_t before = used;
-      too_far |= visit(i, found, used);
+      too_far |= scan.visit(i, found, used);
       out.offset[i + 1] = static_cast<std::uint32_t>(used - before);
     }
     found.set_size(used);  // keeps its room for the next build

@@ -18,6 +18,23 @@ constexpr double kSurfaceFraction = 0.2;
 // 0.25 dx no interior particle goes below 0.6 (tests/test_physical_tension.cpp), while up to
 // 2/3 of them cross the |g| threshold alone.
 constexpr double kFreeSideEigenvalue = 0.6;
+
+// j seen in the mirror of the wall near i: the same surface, both within reach of it.
+struct WallMirror {
+  const Particles& p;
+  double support;  // m
+
+  bool mirrored(std::size_t i, std::size_t j) const {
+    return p.wall_surface[i] >= 0 && p.wall_surface[j] == p.wall_surface[i] &&
+           p.wall_distance[i] + p.wall_distance[j] < support;
+  }
+  Vec3 image(std::size_t j) const {
+    return p.position[j] - 2.0 * p.wall_distance[j] * p.wall_normal[j];
+  }
+  Vec3 reflect(std::size_t j, const Vec3& v) const {
+    return v - 2.0 * v.dot(p.wall_normal[j]) * p.wall_normal[j];
+  }
+};
 }  // namespace
 
 PhysicalTension::PhysicalTension(const CubicSplineKernel& kernel, const WallBoundary& wall,
@@ -53,25 +70,20 @@ PhysicalTension::PhysicalTension(const CubicSplineKernel& kernel, const WallBoun
 void PhysicalTension::compute(double surface_tension, std::span<const double> contact_cos,
                               const NeighbourLists& nl, Particles& p) {
   const std::size_t count = p.size();
-  const auto n = static_cast<std::int64_t>(count);
   gradient_.resize(count);
   normal_.resize(count);
   curvature_.resize(count);
   line_length_.resize(count);
+  gradients(nl, p);
+  curvatures(nl, p);
+  forces(surface_tension, contact_cos, nl, p);
+}
+
+void PhysicalTension::gradients(const NeighbourLists& nl, const Particles& p) {
+  const auto n = static_cast<std::int64_t>(p.size());
   const double support = kernel_.support();
   const double V = volume_;
-  // j seen in the mirror of the wall near i: the same surface, both within reach of it.
-  auto mirrored = [&](std::size_t i, std::size_t j) {
-    return p.wall_surface[i] >= 0 && p.wall_surface[j] == p.wall_surface[i] &&
-           p.wall_distance[i] + p.wall_distance[j] < support;
-  };
-  auto image = [&](std::size_t j) -> Vec3 {
-    return p.position[j] - 2.0 * p.wall_distance[j] * p.wall_normal[j];
-  };
-  auto reflect = [&](std::size_t j, const Vec3& v) -> Vec3 {
-    return v - 2.0 * v.dot(p.wall_normal[j]) * p.wall_normal[j];
-  };
-
+  const WallMirror wall{p, support};
   // 1. Colour gradient, into the liquid, over the neighbours and their images in the wall.
 #pragma omp parallel for schedule(static)
   for (std::int64_t ii = 0; ii < n; ++ii) {
@@ -89,9 +101,9 @@ void PhysicalTension::compute(double surface_tension, std::span<const double> co
     };
     for (std::uint32_t j : nl.of(i)) {
       add(p.position[j]);
-      if (mirrored(i, j)) add(image(j));
+      if (wall.mirrored(i, j)) add(wall.image(j));
     }
-    if (mirrored(i, i)) add(image(i));
+    if (wall.mirrored(i, i)) add(wall.image(i));
     gradient_[i] = g;
     const double length = g.norm();
     // Surface: a strong gradient and a free side. |g| alone is not enough: in a disordered
@@ -105,7 +117,12 @@ void PhysicalTension::compute(double surface_tension, std::span<const double> co
     }
     normal_[i] = surface ? Vec3(-g / length) : Vec3::Zero();
   }
+}
 
+void PhysicalTension::curvatures(const NeighbourLists& nl, const Particles& p) {
+  const auto n = static_cast<std::int64_t>(p.size());
+  const double support = kernel_.support();
+  const WallMirror wall{p, support};
   // 2. Curvature of the surface particles: trace of the least-squares tangential gradient of n,
   // over the surface neighbours and their images.
 #pragma omp parallel for schedule(static)
@@ -132,9 +149,9 @@ void PhysicalTension::compute(double surface_tension, std::span<const double> co
     for (std::uint32_t j : nl.of(i)) {
       if (normal_[j].squaredNorm() == 0.0) continue;
       add(p.position[j], normal_[j]);
-      if (mirrored(i, j)) add(image(j), reflect(j, normal_[j]));
+      if (wall.mirrored(i, j)) add(wall.image(j), wall.reflect(j, normal_[j]));
     }
-    if (mirrored(i, i)) add(image(i), reflect(i, ni));
+    if (wall.mirrored(i, i)) add(wall.image(i), wall.reflect(i, ni));
     if (w_sum <= 0.0) continue;
     a += (a.trace() + 1e-30) * ni * ni.transpose();
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(a, Eigen::EigenvaluesOnly);
@@ -142,7 +159,14 @@ void PhysicalTension::compute(double surface_tension, std::span<const double> co
     if (ev[0] < 0.05 * ev[2]) continue;
     curvature_[i] = (a.inverse() * b).trace();
   }
+}
 
+void PhysicalTension::forces(double surface_tension, std::span<const double> contact_cos,
+                             const NeighbourLists& nl, Particles& p) {
+  const auto n = static_cast<std::int64_t>(p.size());
+  const double support = kernel_.support();
+  const double V = volume_;
+  const WallMirror wall{p, support};
   // 3. Forces: CSF with the curvature smoothed over the surface neighbours, and the line force.
   const double gamma = surface_tension;
   const double norm = surface_norm_;
@@ -166,9 +190,9 @@ void PhysicalTension::compute(double surface_tension, std::span<const double> co
     for (std::uint32_t j : nl.of(i)) {
       if (normal_[j].squaredNorm() == 0.0) continue;
       add(p.position[j], curvature_[j]);
-      if (mirrored(i, j)) add(image(j), curvature_[j]);
+      if (wall.mirrored(i, j)) add(wall.image(j), curvature_[j]);
     }
-    if (normal_[i].squaredNorm() > 0.0 && mirrored(i, i)) add(image(i), curvature_[i]);
+    if (normal_[i].squaredNorm() > 0.0 && wall.mirrored(i, i)) add(wall.image(i), curvature_[i]);
     const double kappa_centres = wk > 0.0 ? k_sum / wk : 0.0;
     // The surface particles' centres lie dx/2 inside the liquid's surface: its curvature.
     // A sphere through the centres, of curvature k = 2 / r, has the liquid's surface at

@@ -65,6 +65,13 @@ class PhysicalTension {
   const std::vector<Vec3>& normal() const { return normal_; }
 
  private:
+  // The three passes of compute(), in order: colour gradient and surface normal (1.), curvature
+  // of the surface particles (2.), then the forces (3.).
+  void gradients(const NeighbourLists& nl, const Particles& p);
+  void curvatures(const NeighbourLists& nl, const Particles& p);
+  void forces(double surface_tension, std::span<const double> contact_cos, const NeighbourLists& nl,
+              Particles& p);
+
   CubicSplineKernel kernel_;
   WallBoundary wall_;
   double dx_;

@@ -17,6 +17,200 @@ namespace {
 // moving such a surface by a hundredth of a cell changes nothing measurable.
 constexpr double kThetaMin = 0.01;
 
+// One level of a nested vapour grid (VapourGrid::build_nested): its box [lo, hi) in its own
+// cells on the lattice, its cell width, and per box cell whether the level holds it and its
+// cell index.
+struct NestedLevel {
+  long lo[3], hi[3];
+  double width;
+  std::vector<std::int32_t> cell;  // per box cell: its index, -1 under a finer level
+  std::vector<std::uint8_t> in;    // per box cell: the level holds it (or a finer one does)
+};
+
+long floor_half(long i) { return i >= 0 ? i / 2 : -((-i + 1) / 2); }
+
+std::size_t level_dims(const NestedLevel& l, int a) {
+  return static_cast<std::size_t>(l.hi[a] - l.lo[a]);
+}
+
+// The box cell of lattice cell idx, -1 outside the level's box.
+std::ptrdiff_t box_of(const NestedLevel& l, const long idx[3]) {
+  for (int a = 0; a < 3; ++a)
+    if (idx[a] < l.lo[a] || idx[a] >= l.hi[a]) return -1;
+  return static_cast<std::ptrdiff_t>(
+      static_cast<std::size_t>(idx[0] - l.lo[0]) +
+      level_dims(l, 0) * (static_cast<std::size_t>(idx[1] - l.lo[1]) +
+                          level_dims(l, 1) * static_cast<std::size_t>(idx[2] - l.lo[2])));
+}
+
+// The boxes of the levels, from level 0's box [lo, hi) of cells of width h: each coarser level
+// `margin` of its cells beyond the finer one's box, until the faces are `far_distance` from
+// `centre`; each finer box rounded out to whole cells of the next.
+std::vector<NestedLevel> nested_boxes(const long lo[3], const long hi[3], double h,
+                                      const Vec3& anchor, const Vec3& centre, double far_distance,
+                                      long margin) {
+  std::vector<NestedLevel> levels;
+  levels.push_back({{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}, h, {}, {}});
+  auto reaches = [&](const NestedLevel& l) {
+    for (int a = 0; a < 3; ++a) {
+      const double reach = std::max(far_distance, 0.0);
+      if (centre[a] - (anchor[a] + static_cast<double>(l.lo[a]) * l.width) < reach) return false;
+      if (anchor[a] + static_cast<double>(l.hi[a]) * l.width - centre[a] < reach) return false;
+    }
+    return true;
+  };
+  while (!reaches(levels.back())) {
+    if (levels.size() >= 24) throw std::invalid_argument("VapourGrid: too many nested levels");
+    const NestedLevel& fine = levels.back();
+    NestedLevel coarse;
+    coarse.width = 2.0 * fine.width;
+    for (int a = 0; a < 3; ++a) {
+      coarse.lo[a] = floor_half(fine.lo[a]) - margin;
+      coarse.hi[a] = -floor_half(-fine.hi[a]) + margin;
+    }
+    levels.push_back(coarse);
+    // The finer box in whole cells of this one.
+    NestedLevel& f = levels[levels.size() - 2];
+    for (int a = 0; a < 3; ++a) {
+      f.lo[a] = 2 * floor_half(f.lo[a]);
+      f.hi[a] = -2 * floor_half(-f.hi[a]);
+    }
+  }
+  return levels;
+}
+
+// Level 0 with liquid points: the cells within point_reach of one (per axis).
+void hold_near_points(NestedLevel& l, std::span<const Vec3> points, double point_reach,
+                      const Vec3& anchor, double h) {
+  l.in.assign(level_dims(l, 0) * level_dims(l, 1) * level_dims(l, 2), 0);
+  for (const Vec3& x : points) {
+    long first[3], last[3];
+    for (int a = 0; a < 3; ++a) {
+      first[a] =
+          std::max(l.lo[a], static_cast<long>(std::floor((x[a] - point_reach - anchor[a]) / h)));
+      last[a] = std::min(l.hi[a] - 1,
+                         static_cast<long>(std::floor((x[a] + point_reach - anchor[a]) / h)));
+    }
+    for (long k = first[2]; k <= last[2]; ++k)
+      for (long j = first[1]; j <= last[1]; ++j)
+        for (long i = first[0]; i <= last[0]; ++i) {
+          const long idx[3] = {i, j, k};
+          l.in[static_cast<std::size_t>(box_of(l, idx))] = 1;
+        }
+  }
+}
+
+// A coarser level: the cells under the finer level f, then widened by `margin` along each
+// axis in turn.
+void hold_around_finer(NestedLevel& l, const NestedLevel& f, long margin) {
+  const std::size_t nx = level_dims(l, 0), ny = level_dims(l, 1), nz = level_dims(l, 2);
+  l.in.assign(nx * ny * nz, 0);
+  std::size_t box = 0;
+  for (long k = l.lo[2]; k < l.hi[2]; ++k)
+    for (long j = l.lo[1]; j < l.hi[1]; ++j)
+      for (long i = l.lo[0]; i < l.hi[0]; ++i, ++box) {
+        const long fine[3] = {2 * i, 2 * j, 2 * k};
+        const std::ptrdiff_t b = box_of(f, fine);
+        if (b >= 0 && f.in[static_cast<std::size_t>(b)]) l.in[box] = 1;
+      }
+  const std::size_t n[3] = {nx, ny, nz}, stride[3] = {1, nx, nx * ny};
+  for (int a = 0; a < 3; ++a) {
+    std::vector<std::uint8_t> wide(l.in.size(), 0);
+    for (std::size_t c = 0; c < l.in.size(); ++c) {
+      if (!l.in[c]) continue;
+      const std::size_t at = (c / stride[a]) % n[a];
+      const std::size_t from =
+          at >= static_cast<std::size_t>(margin) ? at - static_cast<std::size_t>(margin) : 0;
+      const std::size_t to = std::min(n[a] - 1, at + static_cast<std::size_t>(margin));
+      for (std::size_t q = from; q <= to; ++q) wide[c + q * stride[a] - at * stride[a]] = 1;
+    }
+    l.in.swap(wide);
+  }
+}
+
+// Whole cells of the next level: a block of 2 x 2 x 2 is held whole or not at all (the box's
+// bounds are even).
+void hold_whole_blocks(NestedLevel& l) {
+  std::vector<std::uint8_t> block(l.in.size(), 0);
+  std::size_t box = 0;
+  for (long k = l.lo[2]; k < l.hi[2]; ++k)
+    for (long j = l.lo[1]; j < l.hi[1]; ++j)
+      for (long i = l.lo[0]; i < l.hi[0]; ++i, ++box) {
+        if (!l.in[box]) continue;
+        const long base[3] = {2 * floor_half(i), 2 * floor_half(j), 2 * floor_half(k)};
+        for (int q = 0; q < 8; ++q) {
+          const long idx[3] = {base[0] + (q & 1), base[1] + ((q >> 1) & 1), base[2] + (q >> 2)};
+          block[static_cast<std::size_t>(box_of(l, idx))] = 1;
+        }
+      }
+  l.in.swap(block);
+}
+
+// Whether level `level`'s cell idx lies under the finer level.
+bool covered(const std::vector<NestedLevel>& levels, std::size_t level, const long idx[3]) {
+  if (level == 0) return false;
+  const NestedLevel& f = levels[level - 1];
+  const long fine[3] = {2 * idx[0], 2 * idx[1], 2 * idx[2]};
+  const std::ptrdiff_t b = box_of(f, fine);
+  return b >= 0 && f.in[static_cast<std::size_t>(b)] != 0;
+}
+
+// A level's cell, -1 under a finer level, -2 beyond the level's region.
+std::int32_t cell_at(const std::vector<NestedLevel>& levels, std::size_t level, const long idx[3]) {
+  const NestedLevel& l = levels[level];
+  const std::ptrdiff_t box = box_of(l, idx);
+  if (box < 0 || !l.in[static_cast<std::size_t>(box)]) return -2;
+  return l.cell[static_cast<std::size_t>(box)];
+}
+
+// Links: from each cell up each axis to the same level's neighbour, or beyond its box to the
+// coarser cell there, or (outermost) an outer face; down each axis only where it leaves the box
+// (within it, the neighbour below made the link up). A neighbour under a finer level links
+// from the finer side. (Link and OuterFace are VapourGrid's.)
+template <class Link, class OuterFace>
+void link_levels(const std::vector<NestedLevel>& levels, std::vector<Link>& links,
+                 std::vector<OuterFace>& outer) {
+  for (std::size_t level = 0; level < levels.size(); ++level) {
+    const NestedLevel& l = levels[level];
+    for (long k = l.lo[2]; k < l.hi[2]; ++k)
+      for (long j = l.lo[1]; j < l.hi[1]; ++j)
+        for (long i = l.lo[0]; i < l.hi[0]; ++i) {
+          const long idx[3] = {i, j, k};
+          const std::int32_t c = cell_at(levels, level, idx);
+          if (c < 0) continue;
+          for (int a = 0; a < 3; ++a) {
+            for (int up = 0; up < 2; ++up) {
+              long next[3] = {i, j, k};
+              next[a] += up ? 1 : -1;
+              std::int32_t d = cell_at(levels, level, next);
+              double distance = l.width;
+              if (d == -1) continue;  // a finer cell: linked from its side
+              if (d == -2) {
+                if (level + 1 == levels.size()) {
+                  outer.push_back({static_cast<std::uint32_t>(c), std::uint8_t(a), up != 0});
+                  continue;
+                }
+                const long coarse[3] = {floor_half(next[0]), floor_half(next[1]),
+                                        floor_half(next[2])};
+                d = cell_at(levels, level + 1, coarse);
+                if (d < 0) throw std::logic_error("VapourGrid: levels not nested");
+                distance = 1.5 * l.width;
+              } else if (!up) {
+                continue;  // within the box: the cell below links up to this one
+              }
+              Link link;
+              link.lower = static_cast<std::uint32_t>(up ? c : d);
+              link.upper = static_cast<std::uint32_t>(up ? d : c);
+              link.axis = static_cast<std::uint8_t>(a);
+              link.area = l.width * l.width;
+              link.distance = distance;
+              links.push_back(link);
+            }
+          }
+        }
+  }
+}
+
 }  // namespace
 
 // The operator over the unknowns, row by row (it is symmetric, so a row is also its column):
@@ -286,142 +480,39 @@ void VapourGrid::build_nested(const Vec3& core_lo, const Vec3& core_hi,
     core_origin_[a] = origin;
     core_n_[a] = cells;
   }
-  struct Level {
-    long lo[3], hi[3];
-    double width;
-    std::vector<std::int32_t> cell;  // per box cell: its index, -1 under a finer level
-    std::vector<std::uint8_t> in;    // per box cell: the level holds it (or a finer one does)
-  };
-  std::vector<Level> levels;
-  levels.push_back({{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}, h, {}, {}});
-  auto reaches = [&](const Level& l) {
-    for (int a = 0; a < 3; ++a) {
-      const double reach = std::max(layout_.far_distance, 0.0);
-      if (centre[a] - (anchor[a] + static_cast<double>(l.lo[a]) * l.width) < reach) return false;
-      if (anchor[a] + static_cast<double>(l.hi[a]) * l.width - centre[a] < reach) return false;
-    }
-    return true;
-  };
-  auto floor_half = [](long i) { return i >= 0 ? i / 2 : -((-i + 1) / 2); };
-  while (!reaches(levels.back())) {
-    if (levels.size() >= 24) throw std::invalid_argument("VapourGrid: too many nested levels");
-    const Level& fine = levels.back();
-    Level coarse;
-    coarse.width = 2.0 * fine.width;
-    for (int a = 0; a < 3; ++a) {
-      coarse.lo[a] = floor_half(fine.lo[a]) - margin;
-      coarse.hi[a] = -floor_half(-fine.hi[a]) + margin;
-    }
-    levels.push_back(coarse);
-    // The finer box in whole cells of this one.
-    Level& f = levels[levels.size() - 2];
-    for (int a = 0; a < 3; ++a) {
-      f.lo[a] = 2 * floor_half(f.lo[a]);
-      f.hi[a] = -2 * floor_half(-f.hi[a]);
-    }
-  }
+  std::vector<NestedLevel> levels =
+      nested_boxes(lo, hi, h, anchor, centre, layout_.far_distance, margin);
   // Level 0 may have grown to whole cells of level 1: the core is all of it.
   for (int a = 0; a < 3; ++a) {
     core_origin_[a] = anchor[a] + static_cast<double>(levels[0].lo[a]) * h;
     core_n_[a] = static_cast<std::size_t>(levels[0].hi[a] - levels[0].lo[a]);
   }
-  auto dims = [](const Level& l, int a) { return static_cast<std::size_t>(l.hi[a] - l.lo[a]); };
-  auto box_of = [&](const Level& l, const long idx[3]) -> std::ptrdiff_t {
-    for (int a = 0; a < 3; ++a)
-      if (idx[a] < l.lo[a] || idx[a] >= l.hi[a]) return -1;
-    return static_cast<std::ptrdiff_t>(
-        static_cast<std::size_t>(idx[0] - l.lo[0]) +
-        dims(l, 0) * (static_cast<std::size_t>(idx[1] - l.lo[1]) +
-                      dims(l, 1) * static_cast<std::size_t>(idx[2] - l.lo[2])));
-  };
   // What each level holds. Level 0: with liquid points, only the cells within point_reach of
   // one (per axis), so that a film, or drops far apart, take fine cells only where the liquid
   // is; else its whole box. Level l + 1: the cells under level l, and `margin` of its cells
   // beyond them on every side; the outermost level all of its box. Each level's region is
   // rounded out to whole cells of the next coarser level.
   for (std::size_t level = 0; level < levels.size(); ++level) {
-    Level& l = levels[level];
-    const std::size_t nx = dims(l, 0), ny = dims(l, 1), nz = dims(l, 2);
+    NestedLevel& l = levels[level];
     if (level + 1 == levels.size() || (level == 0 && points.empty())) {
-      l.in.assign(nx * ny * nz, 1);
+      l.in.assign(level_dims(l, 0) * level_dims(l, 1) * level_dims(l, 2), 1);
     } else if (level == 0) {
-      l.in.assign(nx * ny * nz, 0);
-      for (const Vec3& x : points) {
-        long first[3], last[3];
-        for (int a = 0; a < 3; ++a) {
-          first[a] = std::max(l.lo[a],
-                              static_cast<long>(std::floor((x[a] - point_reach - anchor[a]) / h)));
-          last[a] = std::min(l.hi[a] - 1,
-                             static_cast<long>(std::floor((x[a] + point_reach - anchor[a]) / h)));
-        }
-        for (long k = first[2]; k <= last[2]; ++k)
-          for (long j = first[1]; j <= last[1]; ++j)
-            for (long i = first[0]; i <= last[0]; ++i) {
-              const long idx[3] = {i, j, k};
-              l.in[static_cast<std::size_t>(box_of(l, idx))] = 1;
-            }
-      }
+      hold_near_points(l, points, point_reach, anchor, h);
     } else {
-      // Under the finer level, then widened by `margin` along each axis in turn.
-      const Level& f = levels[level - 1];
-      l.in.assign(nx * ny * nz, 0);
-      std::size_t box = 0;
-      for (long k = l.lo[2]; k < l.hi[2]; ++k)
-        for (long j = l.lo[1]; j < l.hi[1]; ++j)
-          for (long i = l.lo[0]; i < l.hi[0]; ++i, ++box) {
-            const long fine[3] = {2 * i, 2 * j, 2 * k};
-            const std::ptrdiff_t b = box_of(f, fine);
-            if (b >= 0 && f.in[static_cast<std::size_t>(b)]) l.in[box] = 1;
-          }
-      const std::size_t n[3] = {nx, ny, nz}, stride[3] = {1, nx, nx * ny};
-      for (int a = 0; a < 3; ++a) {
-        std::vector<std::uint8_t> wide(l.in.size(), 0);
-        for (std::size_t c = 0; c < l.in.size(); ++c) {
-          if (!l.in[c]) continue;
-          const std::size_t at = (c / stride[a]) % n[a];
-          const std::size_t from =
-              at >= static_cast<std::size_t>(margin) ? at - static_cast<std::size_t>(margin) : 0;
-          const std::size_t to = std::min(n[a] - 1, at + static_cast<std::size_t>(margin));
-          for (std::size_t q = from; q <= to; ++q) wide[c + q * stride[a] - at * stride[a]] = 1;
-        }
-        l.in.swap(wide);
-      }
+      hold_around_finer(l, levels[level - 1], margin);
     }
-    if (level + 1 < levels.size()) {
-      // Whole cells of the next level: a block of 2 x 2 x 2 is held whole or not at all (the
-      // box's bounds are even).
-      std::vector<std::uint8_t> block(l.in.size(), 0);
-      std::size_t box = 0;
-      for (long k = l.lo[2]; k < l.hi[2]; ++k)
-        for (long j = l.lo[1]; j < l.hi[1]; ++j)
-          for (long i = l.lo[0]; i < l.hi[0]; ++i, ++box) {
-            if (!l.in[box]) continue;
-            const long base[3] = {2 * floor_half(i), 2 * floor_half(j), 2 * floor_half(k)};
-            for (int q = 0; q < 8; ++q) {
-              const long idx[3] = {base[0] + (q & 1), base[1] + ((q >> 1) & 1), base[2] + (q >> 2)};
-              block[static_cast<std::size_t>(box_of(l, idx))] = 1;
-            }
-          }
-      l.in.swap(block);
-    }
+    if (level + 1 < levels.size()) hold_whole_blocks(l);
   }
-  auto covered = [&](std::size_t level, const long idx[3]) {
-    if (level == 0) return false;
-    const Level& f = levels[level - 1];
-    const long fine[3] = {2 * idx[0], 2 * idx[1], 2 * idx[2]};
-    const std::ptrdiff_t b = box_of(f, fine);
-    return b >= 0 && f.in[static_cast<std::size_t>(b)] != 0;
-  };
   // The cells, level by level, x fastest.
   for (std::size_t level = 0; level < levels.size(); ++level) {
-    Level& l = levels[level];
-    l.cell.assign(dims(l, 0) * dims(l, 1) * dims(l, 2), -1);
+    NestedLevel& l = levels[level];
+    l.cell.assign(level_dims(l, 0) * level_dims(l, 1) * level_dims(l, 2), -1);
     std::size_t box = 0;
     for (long k = l.lo[2]; k < l.hi[2]; ++k)
       for (long j = l.lo[1]; j < l.hi[1]; ++j)
         for (long i = l.lo[0]; i < l.hi[0]; ++i, ++box) {
           const long idx[3] = {i, j, k};
-          if (!l.in[box] || covered(level, idx)) continue;
+          if (!l.in[box] || covered(levels, level, idx)) continue;
           if (centre_.size() >= (std::size_t{1} << 31) - 1) {
             throw std::invalid_argument("VapourGrid: too many cells");
           }
@@ -433,56 +524,7 @@ void VapourGrid::build_nested(const Vec3& core_lo, const Vec3& core_hi,
           width_.push_back(Vec3::Constant(l.width));
         }
   }
-  // A level's cell, -1 under a finer level, -2 beyond the level's region.
-  auto cell_at = [&](std::size_t level, const long idx[3]) -> std::int32_t {
-    const Level& l = levels[level];
-    const std::ptrdiff_t box = box_of(l, idx);
-    if (box < 0 || !l.in[static_cast<std::size_t>(box)]) return -2;
-    return l.cell[static_cast<std::size_t>(box)];
-  };
-  // Links: from each cell up each axis to the same level's neighbour, or beyond its box to the
-  // coarser cell there, or (outermost) an outer face; down each axis only where it leaves the box
-  // (within it, the neighbour below made the link up). A neighbour under a finer level links
-  // from the finer side.
-  for (std::size_t level = 0; level < levels.size(); ++level) {
-    const Level& l = levels[level];
-    for (long k = l.lo[2]; k < l.hi[2]; ++k)
-      for (long j = l.lo[1]; j < l.hi[1]; ++j)
-        for (long i = l.lo[0]; i < l.hi[0]; ++i) {
-          const long idx[3] = {i, j, k};
-          const std::int32_t c = cell_at(level, idx);
-          if (c < 0) continue;
-          for (int a = 0; a < 3; ++a) {
-            for (int up = 0; up < 2; ++up) {
-              long next[3] = {i, j, k};
-              next[a] += up ? 1 : -1;
-              std::int32_t d = cell_at(level, next);
-              double distance = l.width;
-              if (d == -1) continue;  // a finer cell: linked from its side
-              if (d == -2) {
-                if (level + 1 == levels.size()) {
-                  outer_.push_back({static_cast<std::uint32_t>(c), std::uint8_t(a), up != 0});
-                  continue;
-                }
-                const long coarse[3] = {floor_half(next[0]), floor_half(next[1]),
-                                        floor_half(next[2])};
-                d = cell_at(level + 1, coarse);
-                if (d < 0) throw std::logic_error("VapourGrid: levels not nested");
-                distance = 1.5 * l.width;
-              } else if (!up) {
-                continue;  // within the box: the cell below links up to this one
-              }
-              Link link;
-              link.lower = static_cast<std::uint32_t>(up ? c : d);
-              link.upper = static_cast<std::uint32_t>(up ? d : c);
-              link.axis = static_cast<std::uint8_t>(a);
-              link.area = l.width * l.width;
-              link.distance = distance;
-              links_.push_back(link);
-            }
-          }
-        }
-  }
+  link_levels(levels, links_, outer_);
   outer_lo_ = outer_hi_ = anchor;
   for (int a = 0; a < 3; ++a) {
     outer_lo_[a] += static_cast<double>(levels.back().lo[a]) * levels.back().width;
@@ -490,7 +532,7 @@ void VapourGrid::build_nested(const Vec3& core_lo, const Vec3& core_hi,
   }
   core_index_ = levels[0].cell;
   anchor_ = anchor;
-  for (Level& l : levels) {
+  for (NestedLevel& l : levels) {
     LevelBox b;
     for (int a = 0; a < 3; ++a) b.lo[a] = l.lo[a], b.hi[a] = l.hi[a];
     b.width = l.width;
@@ -708,14 +750,19 @@ void VapourGrid::finish_sample(const std::vector<double>& colour,
     liquid_[c] = !solid_[c] && colour[c] >= 0.5;
     liquid_count_ += liquid_[c];
   }
+  find_unknowns();
+  build_operator(colour, temperature, far_centre);
+  if (p == nullptr || p->size() == 0) return;
+  find_nearest_particles(*p, nearest_radius);
+}
+
+void VapourGrid::find_unknowns() {
+  const std::size_t n = cell_count();
   // Air cells connected through air to the outer faces or to the liquid; a pocket closed off by
   // solids alone has no value to take and is left out (its vapour does not move). An air cell
   // is so connected exactly when the part of the air and liquid it lies in (components_, fixed
   // by the layout) reaches an outer face or holds a liquid cell: a path to either, cut at its
   // first liquid cell, runs through air. So no search through the cells at every sample.
-  auto other = [&](const Link& l, std::size_t c) -> std::size_t {
-    return l.lower == c ? l.upper : l.lower;
-  };
   std::vector<std::uint8_t> open = component_open_;  // reaches an outer face, or holds liquid
   for (std::size_t c = 0; c < n; ++c) {
     if (liquid_[c]) open[static_cast<std::size_t>(component_[c])] = 1;
@@ -728,7 +775,13 @@ void VapourGrid::finish_sample(const std::vector<double>& colour,
     unknown_[c] = reached ? static_cast<std::int32_t>(unknown_count_++) : -1;
     if (reached) solver_->unknown_cell.push_back(static_cast<std::uint32_t>(c));
   }
+}
 
+void VapourGrid::build_operator(const std::vector<double>& colour,
+                                const std::vector<double>& temperature, const Vec3& far_centre) {
+  auto other = [&](const Link& l, std::size_t c) -> std::size_t {
+    return l.lower == c ? l.upper : l.lower;
+  };
   // The operator: per unknown row, its neighbours in the air, its links to the liquid
   // (interfaces) and its outer faces.
   interfaces_.clear();
@@ -800,30 +853,30 @@ void VapourGrid::finish_sample(const std::vector<double>& colour,
     }
     s.middle[row] = mid;
   }
+}
 
+void VapourGrid::find_nearest_particles(const Particles& p, double nearest_radius) {
   // The particle nearest to each interface point: particles binned in cells of nearest_radius.
-  if (p == nullptr || p->size() == 0) return;
   const double bin = nearest_radius;
-  Vec3 lo = p->position[0], hi = p->position[0];
-  for (const Vec3& x : p->position) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+  Vec3 lo = p.position[0], hi = p.position[0];
+  for (const Vec3& x : p.position) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
   std::size_t nb[3];
   for (int a = 0; a < 3; ++a) nb[a] = static_cast<std::size_t>((hi[a] - lo[a]) / bin) + 1;
   auto bin_of = [&](const Vec3& x, int a) {
     const double f = std::floor((x[a] - lo[a]) / bin);
     return static_cast<long>(f);
   };
-  std::vector<std::uint32_t> start(nb[0] * nb[1] * nb[2] + 1, 0), sorted(p->size());
+  std::vector<std::uint32_t> start(nb[0] * nb[1] * nb[2] + 1, 0), sorted(p.size());
   auto bin_index = [&](long i, long j, long k) {
     return static_cast<std::size_t>(i) +
            nb[0] * (static_cast<std::size_t>(j) + nb[1] * static_cast<std::size_t>(k));
   };
-  for (const Vec3& x : p->position)
-    ++start[bin_index(bin_of(x, 0), bin_of(x, 1), bin_of(x, 2)) + 1];
+  for (const Vec3& x : p.position) ++start[bin_index(bin_of(x, 0), bin_of(x, 1), bin_of(x, 2)) + 1];
   for (std::size_t b = 1; b < start.size(); ++b) start[b] += start[b - 1];
   {
     std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-    for (std::size_t i = 0; i < p->size(); ++i) {
-      const Vec3& x = p->position[i];
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Vec3& x = p.position[i];
       sorted[fill[bin_index(bin_of(x, 0), bin_of(x, 1), bin_of(x, 2))]++] =
           static_cast<std::uint32_t>(i);
     }
@@ -844,7 +897,7 @@ void VapourGrid::finish_sample(const std::vector<double>& colour,
           const std::size_t b = bin_index(i, j, k);
           for (std::uint32_t slot = start[b]; slot < start[b + 1]; ++slot) {
             const std::uint32_t q = sorted[slot];
-            const double d2 = (p->position[q] - f.point).squaredNorm();
+            const double d2 = (p.position[q] - f.point).squaredNorm();
             if (d2 < best || (d2 == best && static_cast<std::int32_t>(q) < best_index)) {
               best = d2;
               best_index = static_cast<std::int32_t>(q);

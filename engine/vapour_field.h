@@ -167,6 +167,13 @@ class VapourGrid {
   }
   void finish_sample(const std::vector<double>& colour, const std::vector<double>& temperature,
                      const Particles* p, double nearest_radius, const Vec3& far_centre);
+  // The parts of finish_sample, in order: the air cells reached from the outer faces or the
+  // liquid (the unknowns); the operator's rows, the interfaces and the far field's
+  // conductances; the particle nearest to each interface point.
+  void find_unknowns();
+  void build_operator(const std::vector<double>& colour, const std::vector<double>& temperature,
+                      const Vec3& far_centre);
+  void find_nearest_particles(const Particles& p, double nearest_radius);
 
   VapourGridLayout layout_;
   std::vector<Vec3> centre_;  // m, per cell

@@ -76,6 +76,18 @@ endif()
 # the mutant's `from` (and `to`) in line with the new code (docs/testing.md).
 add_test(NAME MutantList.EveryMutantApplies COMMAND ${PROJECT_SOURCE_DIR}/scripts/mutate.sh --check)
 
+# No function over 120 lines in engine/, collision/ and scenes/ (issue 20): the script lists the
+# ones that are, longest first, and fails on any. The second test shows it finds long ones.
+add_test(NAME CodeShape.NoFunctionOver120Lines
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/long-functions.py --max 120 engine collision scenes
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME CodeShape.LongFunctionsAreFound
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/long-functions.py --max 120 tests/data/long_function.cpp
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(CodeShape.LongFunctionsAreFound PROPERTIES
+                     PASS_REGULAR_EXPRESSION "  130  tests/data/long_function.cpp:8  made_long"
+                     FAIL_REGULAR_EXPRESSION "short_one|member")
+
 # The Python module (python/): pytest runs tests/python with the module and the executable of
 # this build (DROPLET_BUILD_PYTHON; python3-pytest and python3-numpy).
 if(DROPLET_BUILD_PYTHON)
