@@ -319,7 +319,7 @@ BenchResult run_bench(BenchScene scene, long particles, int threads, const Bench
   Simulation& sim = *built.simulation;
   for (const auto& mesh : built.surfaces) r.triangles += static_cast<long>(mesh.triangles.size());
   r.particles = static_cast<long>(sim.particles().size());
-  r.solver = s.model.fluid.solver == PressureSolver::dfsph ? "dfsph" : "wcsph";
+  r.solver = scenes::pressure_solver_name(s.model.fluid.solver);
   for (int i = 0; i < r.warmup; ++i) sim.step();
   r.setup_seconds = seconds_since(setup_start);
 

@@ -36,17 +36,17 @@ struct StageProfile {
     const char* name;
     double StageProfile::*seconds;
   };
-  static constexpr std::array<Stage, 11> stages{{{"contact", &StageProfile::contact},
-                                                 {"neighbours", &StageProfile::neighbours},
-                                                 {"density", &StageProfile::density},
-                                                 {"tension", &StageProfile::tension},
-                                                 {"forces", &StageProfile::forces},
-                                                 {"heat", &StageProfile::heat},
-                                                 {"evaporation", &StageProfile::evaporation},
-                                                 {"vapour", &StageProfile::vapour},
-                                                 {"integrate", &StageProfile::integrate},
-                                                 {"drag", &StageProfile::drag},
-                                                 {"pressure", &StageProfile::pressure}}};
+  static constexpr auto stages = std::to_array<Stage>({{"contact", &StageProfile::contact},
+                                                       {"neighbours", &StageProfile::neighbours},
+                                                       {"density", &StageProfile::density},
+                                                       {"tension", &StageProfile::tension},
+                                                       {"forces", &StageProfile::forces},
+                                                       {"heat", &StageProfile::heat},
+                                                       {"evaporation", &StageProfile::evaporation},
+                                                       {"vapour", &StageProfile::vapour},
+                                                       {"integrate", &StageProfile::integrate},
+                                                       {"drag", &StageProfile::drag},
+                                                       {"pressure", &StageProfile::pressure}});
   double total() const {
     double sum = 0;
     for (const Stage& s : stages) sum += this->*s.seconds;

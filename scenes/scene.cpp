@@ -1596,6 +1596,10 @@ Scene default_scene(const std::vector<Override>& overrides) {
   return parse_scene(default_scene_yaml(), "", overrides);
 }
 
+const char* pressure_solver_name(PressureSolver solver) {
+  return kPressureSolverNames[static_cast<std::size_t>(solver)];
+}
+
 std::string to_yaml(const Scene& s) {
   std::ostringstream out;
   emit_map(out, scene_keys(), s, "", "");

@@ -134,6 +134,9 @@ const std::string& default_scene_yaml();
 // Writes the scene with every default filled in, as YAML that parse_scene reads back.
 std::string to_yaml(const Scene& scene);
 
+// The scene file's name of a solver (fluid.solver), from the one list of enum names.
+const char* pressure_solver_name(PressureSolver solver);
+
 // `doc` (docs/scene-format.md) with its key tables made anew from the key tables of
 // scenes/scene.cpp: the text between a line `<!-- keys: SECTION -->` and the next
 // `<!-- /keys -->` becomes the table of SECTION ("top level", "time", ..., "surfaces").

@@ -258,6 +258,14 @@ TEST(SceneKeys, ShapeDefaultsToSphereAndPaperRule) {
   EXPECT_EQ(s.model.heat.neighbour_rule, NeighbourHeatRule::paper_one_sided);
 }
 
+// The solver's name for output (droplet bench) is the one the reader takes, from one list.
+TEST(SceneKeys, SolverNameIsTheOneTheReaderTakes) {
+  for (const std::string name : {"wcsph", "dfsph"}) {
+    const Scene s = parse_scene("fluid: { solver: " + name + " }\n", "x.yaml");
+    EXPECT_EQ(pressure_solver_name(s.model.fluid.solver), name);
+  }
+}
+
 TEST(SceneRoundTrip, NonDefaultSceneSurvivesToYamlAndBack) {
   const Scene s = parse_scene(kEverything, "/data/scenes/everything.yaml");
   const std::string yaml = to_yaml(s);
