@@ -130,10 +130,7 @@ void Simulation::step() {
     step_dfsph();
     return;
   }
-  const TimeStepChoice choice = stable_time_step(model_, constants_, particles_, capillary_dt_);
-  const double dt = choice.dt;
-  last_limit_ = choice.limit;
-  ++limit_counts_[static_cast<std::size_t>(choice.limit)];
+  const double dt = choose_time_step();
   kick(0.5 * dt);        // v += a dt/2, Sato drag over dt/2
   drift(dt);             // x += v dt
   resolve_contacts(dt);  // surfaces: distance, push-out, contact flags
@@ -152,7 +149,16 @@ void Simulation::finish_step(double dt) {
   physical_time_ += (diffusion_ ? model_.evaporation.time_scale : model_.heat.heat_time_scale) * dt;
   last_dt_ = dt;
   ++steps_;
+  StageTimer timer(profile_.checks);
   check_state();
+}
+
+double Simulation::choose_time_step() {
+  StageTimer timer(profile_.time_step);
+  const TimeStepChoice choice = stable_time_step(model_, constants_, particles_, capillary_dt_);
+  last_limit_ = choice.limit;
+  ++limit_counts_[static_cast<std::size_t>(choice.limit)];
+  return choice.dt;
 }
 
 // What outlives a step. Every Particles array (Particles::save goes through the one list of
@@ -249,10 +255,7 @@ void Simulation::step_dfsph() {
     compute_density(model_, constants_, neighbours_, particles_, pass_scratch_, pair_code(), false);
     dfsph_.compute_factors(neighbours_, particles_);
   }
-  const TimeStepChoice choice = stable_time_step(model_, constants_, particles_, capillary_dt_);
-  const double dt = choice.dt;
-  last_limit_ = choice.limit;
-  ++limit_counts_[static_cast<std::size_t>(choice.limit)];
+  const double dt = choose_time_step();
   kick(dt, false);  // v += a dt with the forces other than pressure
   {
     StageTimer timer(profile_.pressure);
@@ -431,6 +434,7 @@ void Simulation::resolve_contacts(double dt) {
 }
 
 void Simulation::remove_outside_domain() {
+  StageTimer timer(profile_.checks);
   const Particles& p = particles_;
   erase_flags_.assign(p.size(), 0);
   std::size_t outside = 0;

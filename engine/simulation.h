@@ -27,9 +27,11 @@ namespace droplet {
 struct StageProfile {
   double contact = 0, neighbours = 0, density = 0, tension = 0, forces = 0, heat = 0,
          evaporation = 0, integrate = 0;
-  double pressure = 0;  // the DFSPH solves (fluid.solver: dfsph; WCSPH's pressure is in density)
-  double vapour = 0;    // solving the vapour field (EvaporationForm::diffusion)
-  double drag = 0;      // Sato's drag and the contact-line friction, apart from integrate
+  double pressure = 0;   // the DFSPH solves (fluid.solver: dfsph; WCSPH's pressure is in density)
+  double vapour = 0;     // solving the vapour field (EvaporationForm::diffusion)
+  double drag = 0;       // Sato's drag and the contact-line friction, apart from integrate
+  double time_step = 0;  // the time step's limits (stable_time_step)
+  double checks = 0;     // particles outside the domain removed, the state checked
 
   // The one list of the stages, in the order run and bench print them.
   struct Stage {
@@ -46,7 +48,9 @@ struct StageProfile {
                                                        {"vapour", &StageProfile::vapour},
                                                        {"integrate", &StageProfile::integrate},
                                                        {"drag", &StageProfile::drag},
-                                                       {"pressure", &StageProfile::pressure}});
+                                                       {"pressure", &StageProfile::pressure},
+                                                       {"time_step", &StageProfile::time_step},
+                                                       {"checks", &StageProfile::checks}});
   double total() const {
     double sum = 0;
     for (const Stage& s : stages) sum += this->*s.seconds;
@@ -135,6 +139,8 @@ class Simulation {
   void remove_outside_domain();
   void find_neighbours();
   void finish_step(double dt);
+  // The next dt (stable_time_step), its limit kept and counted.
+  double choose_time_step();
   void step_dfsph();
   // Density, then (DFSPH: the factors and, for dt > 0, the divergence solve over dt), tension, a.
   void compute_forces(double dt);

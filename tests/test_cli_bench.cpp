@@ -45,7 +45,7 @@ class CliBench : public CliTest {
 
 const char* kStages[] = {"contact",  "neighbours",  "density", "tension",   "forces",
                          "heat",     "evaporation", "vapour",  "integrate", "drag",
-                         "pressure", "output",      "other"};
+                         "pressure", "time_step",   "checks",  "output",    "other"};
 
 void check_run(const json& run, const std::string& scene, int threads, int steps) {
   SCOPED_TRACE(run.dump());

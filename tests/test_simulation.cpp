@@ -245,7 +245,8 @@ struct PlateParticles {
 
 // The thread count is the Simulation's own (build_scene passes scene.threads): its constructor
 // and steps leave the caller's OpenMP count as it was, whichever count they run with. Each
-// stage has its timer: the drag's is apart from the integration's.
+// stage has its timer: the drag's apart from the integration's, the time step's and the
+// checks' (domain, state) of their own.
 TEST(SimulationStep, KeepsTheCallersThreadCountAndTimesTheDragApart) {
   PlateParticles set;
   set.add(0.75 * set.dx(), Vec3(0.2, -0.1, 0));
@@ -259,6 +260,8 @@ TEST(SimulationStep, KeepsTheCallersThreadCountAndTimesTheDragApart) {
     EXPECT_EQ(omp_get_max_threads(), 3) << threads;
     EXPECT_GT(sim.profile().drag, 0.0);
     EXPECT_GT(sim.profile().integrate, 0.0);
+    EXPECT_GT(sim.profile().time_step, 0.0);
+    EXPECT_GT(sim.profile().checks, 0.0);
   }
   omp_set_num_threads(before);
 }
