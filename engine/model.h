@@ -22,6 +22,14 @@ enum class WallPressure {
   consistent,  // (p_i / rho_i^2) rho0 G(d) n: the gradient of the wall's share in the density
 };
 
+// How the solid's continuum holds the liquid along the wall (docs/model.md, section 2).
+enum class WallSlip {
+  free,     // no tangential stress: the wall acts along its normal only (default, the paper's)
+  no_slip,  // Morris's laminar viscosity with the continuum behind the wall, its velocity
+            // extrapolated so that the liquid's is zero at the wall
+  navier,   // the same with the liquid's velocity at the wall b times its normal gradient
+};
+
 // How the pressure is found (docs/model.md, section 1).
 enum class PressureSolver {
   wcsph,  // weakly compressible: the Tait equation of state, a step set by the sound (default)
@@ -47,6 +55,10 @@ struct FluidParams {
   // Beyond the paper (which has no wall term): `consistent` does no net work on a particle
   // over a closed path, so the wall feeds no jitter into the layer on it (docs/model.md, 2).
   WallPressure wall_pressure = WallPressure::mirror;
+  // Beyond the paper (its wall has no viscosity): the viscous stress of the liquid on the
+  // solid, none (free), no-slip or Navier slip of length wall_slip_length (docs/model.md, 2).
+  WallSlip wall_slip = WallSlip::free;
+  double wall_slip_length = 0.0;  // m, b of wall_slip: navier; 0 = no slip
   // Numerics, not physics: the neighbour lists reach this fraction of the kernel support
   // farther, and are rebuilt only once some particle has moved half of that since the last
   // build (Verlet lists). Every pass still counts only the neighbours within the support, so

@@ -163,15 +163,31 @@ struct ForcePass {
   Vec3 gravity;
   double m = k.particle_mass;
   double h = k.kernel.h();
-  double eta2 = 0.01 * h * h;
+  double eta2 = kLaminarEtaSquared * h * h;
   // Monaghan's term -alpha c0 mu / rho_mean with mu = h v.x / (r^2 + eta^2), rho_mean the
   // pair's mean density: -2 alpha c0 h min(v.x, 0) / ((r^2 + eta^2) (rho_i + rho_j)).
   double viscosity_scale = -2.0 * model.fluid.viscosity_alpha * k.sound_speed * h;
   double nu = model.fluid.kinematic_viscosity;
   double rho0 = model.fluid.rest_density;
   double wall_pressure_factor = model.fluid.wall_pressure == WallPressure::consistent ? 1.0 : 2.0;
+  bool wall_viscous = model.fluid.wall_slip != WallSlip::free;
+  double slip_length =
+      model.fluid.wall_slip == WallSlip::navier ? model.fluid.wall_slip_length : 0.0;
   const double* position = packed_xyz(p.position);  // x, y, z of each particle in turn
   const double* velocity = packed_xyz(p.velocity);
+
+  // Morris's pair term with the wall continuum (docs/model.md, section 2): the continuum at
+  // rho0 behind the wall, its velocity extrapolated from v_i so that the liquid's is b du/dn at
+  // the wall, tangential only (the wall's normal viscous stress is that of an impermeable wall,
+  // 2 mu du_n/dn, about zero; the pressure and the contacts hold the normal motion). d is taken
+  // at least dx/2, where the contacts keep the particles, so that no slip's 1/d stays finite.
+  Vec3 wall_viscous_acceleration(std::size_t i, double d) const {
+    const Vec3& n = p.wall_normal[i];
+    const Vec3& v = p.velocity[i];
+    const Vec3 tangential = v - v.dot(n) * n;
+    const double weight = k.wall.viscous_coefficient(std::max(d, k.contact_radius), slip_length);
+    return -(nu * (1.0 + rho0 * inv_density[i]) * weight) * tangential;
+  }
 
   // The acceleration of i from its two pair sums, the wall, gravity and the tension.
   [[gnu::always_inline]] inline void finish(std::size_t i, const Vec3& pressure_sum,
@@ -181,6 +197,7 @@ struct ForcePass {
     const double d = p.wall_distance[i];
     if (p.wall_surface[i] >= 0 && d < k.kernel.support()) {
       a += wall_pressure_factor * pi_term * rho0 * k.wall.density_gradient(d) * p.wall_normal[i];
+      if (wall_viscous) a += wall_viscous_acceleration(i, d);
     }
     if (p.tension[i].squaredNorm() > 0.0)
       a += (p.tension[i] - net_tension[p.drop_label[i]]) / p.mass[i];

@@ -50,7 +50,8 @@ void compute_density(const Model& model, const SphConstants& k, const NeighbourL
                      bool equation_of_state = true);
 
 // Reads position, velocity, mass, density, pressure, wall_*, tension. Writes acceleration:
-// gravity + pressure + viscosity + wall pressure + (tension - net_tension[drop]) / m_i.
+// gravity + pressure + viscosity + wall pressure (+ wall viscosity, FluidParams::wall_slip)
+// + (tension - net_tension[drop]) / m_i.
 // `gravity_scale` multiplies model.fluid.gravity (FluidParams::gravity_ramp_time).
 // `scratch` holds per-particle p / rho^2, 1 / rho and, when some mass differs, mass /
 // particle_mass (kept by the caller from step to step).

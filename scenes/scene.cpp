@@ -833,6 +833,7 @@ struct Keys {
 
 // Enum names, in the order of each enum's values.
 constexpr std::array<const char*, 2> kWallPressureNames{"mirror", "consistent"};
+constexpr std::array<const char*, 3> kWallSlipNames{"free", "no_slip", "navier"};
 constexpr std::array<const char*, 2> kPressureSolverNames{"wcsph", "dfsph"};
 constexpr std::array<const char*, 3> kTensionFormNames{"paper", "conservative", "physical"};
 constexpr std::array<const char*, 2> kPhysicalForceNames{"pairwise", "csf"};
@@ -923,6 +924,16 @@ const KeyTable<FluidParams>& fluid_keys() {
                 "pair term with mirror particles; `consistent` = (p/ρ²) ρ0 G(d) n, the exact "
                 "gradient of the wall's share in the density, which does no net work over a "
                 "closed path (docs/model.md §2)"),
+      K::choice("wall_slip", MEMBER(wall_slip), kWallSlipNames,
+                "beyond the paper, whose wall has no viscosity: the liquid's viscous stress on "
+                "the solid. `free` = none (the wall acts along its normal only); `no_slip` = "
+                "Morris's laminar term (`kinematic_viscosity`) with the continuum behind the "
+                "wall, its velocity extrapolated so that the liquid's is zero at the wall; "
+                "`navier` = the same with the liquid slipping at the wall by `wall_slip_length` "
+                "times its shear rate (docs/model.md §2)"),
+      K::number("wall_slip_length", MEMBER(wall_slip_length), kNonNegative, "m",
+                "`wall_slip: navier` only: the Navier slip length b, u = b du/dn at the wall; "
+                "0 = no slip"),
       K::choice("solver", MEMBER(solver), kPressureSolverNames,
                 "beyond the paper, which says only SPH: how the pressure is found. `wcsph` = the "
                 "Tait equation, weakly compressible, a time step set by the sound speed; `dfsph` "

@@ -146,6 +146,77 @@ TEST(WallBoundary, HalfSpaceIntegralsMatchTheLattice) {
   EXPECT_NEAR(fluid + wall.density_fraction(d), 1.0, 0.02);
 }
 
+// The wall's viscous integrals K0, K1 (docs/model.md section 2) against the same pair term
+// summed over a half lattice behind the wall: -sum V F(r) and -sum V F(r) s, F = r W' / (r^2 +
+// eta^2), s the site's depth behind the wall. The lattice sum is a midpoint quadrature of the
+// integral, of second order: from dx / 2 to dx / 16 its error falls by about 4 at each halving
+// (at least 3 asked; 3.8-4.0 measured), and at dx / 16 it is within 0.5 % (0.06-0.27 %).
+TEST(WallBoundary, ViscousIntegralsAreTheHalfLatticeSumsOfMorrissTerm) {
+  const double dx = 1e-3;
+  const CubicSplineKernel kernel(1.3 * dx);
+  const WallBoundary wall(kernel, dx);
+  const double eta2 = kLaminarEtaSquared * kernel.h() * kernel.h();
+  const auto pair = [&](double r) { return r * kernel.derivative(r) / (r * r + eta2); };
+  // Sites of spacing dx / sub at depths (k + 1/2) dx / sub behind a wall d below the particle,
+  // one column under it (sub = 1: the particles' own lattice).
+  const auto lattice = [&](double d, int sub) {
+    const double a = dx / sub, volume = a * a * a;
+    const int m = static_cast<int>(std::ceil(kernel.support() / a));
+    double weight = 0.0, moment = 0.0;
+    for (int k = 0; k < m; ++k)
+      for (int y = -m; y <= m; ++y)
+        for (int x = -m; x <= m; ++x) {
+          const double depth = (k + 0.5) * a;
+          const double r = Vec3(x * a, y * a, d + depth).norm();
+          if (r >= kernel.support()) continue;
+          weight -= volume * pair(r), moment -= volume * pair(r) * depth;
+        }
+    return std::pair{weight, moment};
+  };
+  for (double d : {0.5 * dx, 1.0 * dx, 1.5 * dx}) {
+    double last_error = 3.0;
+    for (int sub : {2, 4, 8, 16}) {
+      const auto [weight, moment] = lattice(d, sub);
+      const double error = std::max(std::abs(weight / wall.viscous_weight(d) - 1.0),
+                                    std::abs(moment / wall.viscous_moment(d) - 1.0));
+      EXPECT_LT(error, last_error / 3.0) << "d = " << d << ", dx / " << sub;
+      last_error = error;
+    }
+    EXPECT_LT(last_error, 0.005) << "d = " << d;
+  }
+  // On the particles' own lattice (the wall halfway between layers), the first layer's
+  // weight with the extrapolated velocity, d K0 + K1, is the lattice's within 5 %.
+  const auto [weight, moment] = lattice(0.5 * dx, 1);
+  const double first = wall.viscous_coefficient(0.5 * dx, 0.0) * 0.5 * dx;
+  EXPECT_NEAR((0.5 * dx * weight + moment) / first, 1.0, 0.05);
+  EXPECT_EQ(wall.viscous_weight(kernel.support()), 0.0);
+  EXPECT_EQ(wall.viscous_moment(kernel.support()), 0.0);
+}
+
+// In the linear shear flow u = gamma' (z + b), which has u = b du/dz at the wall z = 0, the
+// wall term with the extrapolated velocity pulls the layers of a lattice on the wall (at
+// (k + 1/2) dx) with mu gamma' per unit area, the wall's shear stress, for every slip length b:
+// sum_k dx 2 K(d_k, b) u(d_k) = 2 sum_k dx (d_k K0 + K1) = -int F z^2 dV = 1 in the continuum
+// (eta^2 takes 1 % off; docs/model.md section 2).
+TEST(WallBoundary, LayersOnTheWallFeelTheShearStressOfALinearFlow) {
+  const double dx = 1e-3;
+  const CubicSplineKernel kernel(1.3 * dx);
+  const WallBoundary wall(kernel, dx);
+  for (double slip : {0.0, 0.5 * dx, 3.0 * dx, 100.0 * dx}) {
+    double stress = 0.0;  // per mu gamma'
+    for (double d = 0.5 * dx; d < kernel.support(); d += dx)
+      stress += dx * 2.0 * wall.viscous_coefficient(d, slip) * (d + slip);
+    EXPECT_NEAR(stress, 1.0, 0.02) << "b = " << slip;
+  }
+  // A wall at rest (its continuum not moving) instead holds only half of it.
+  double at_rest = 0.0;
+  for (int k = 0; k < 4096; ++k) {
+    const double d = (k + 0.5) * kernel.support() / 4096;
+    at_rest += kernel.support() / 4096 * 2.0 * wall.viscous_weight(d) * d;
+  }
+  EXPECT_NEAR(at_rest, 0.5, 0.01);
+}
+
 TEST(Sph, LatticeNeighbourCount) {
   // Sites with x^2 + y^2 + z^2 < 2.6^2, self excluded, counted by hand from the shells.
   EXPECT_EQ(lattice_neighbour_count(1.3), 80);

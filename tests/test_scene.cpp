@@ -57,6 +57,8 @@ fluid:
   gravity: [0.1, -0.2, -9.7]
   gravity_ramp_time: 0.15
   wall_pressure: consistent
+  wall_slip: navier
+  wall_slip_length: 2.5e-5
   neighbour_skin: 0.08
 air: { temperature: 41.5 }
 model:
@@ -171,6 +173,8 @@ TEST(SceneKeys, EveryDocumentedKeyLandsInItsField) {
   EXPECT_EQ(m.fluid.gravity, Vec3(0.1, -0.2, -9.7));
   EXPECT_EQ(m.fluid.gravity_ramp_time, 0.15);
   EXPECT_EQ(m.fluid.wall_pressure, WallPressure::consistent);
+  EXPECT_EQ(m.fluid.wall_slip, WallSlip::navier);
+  EXPECT_EQ(m.fluid.wall_slip_length, 2.5e-5);
   EXPECT_EQ(m.fluid.neighbour_skin, 0.08);
   EXPECT_EQ(m.heat.air_temperature, 41.5);
   EXPECT_EQ(m.tension.c, 7.2e-5);
@@ -421,6 +425,11 @@ TEST(SceneErrors, BadValuesNameFileLineAndField) {
        "\"sym\""},
       {"fluid: { wall_pressure: soft }\n",
        "scenes/x.yaml:1: fluid.wall_pressure: expected one of mirror | consistent, got \"soft\""},
+      {"fluid: { wall_slip: sticky }\n",
+       "scenes/x.yaml:1: fluid.wall_slip: expected one of free | no_slip | navier, got "
+       "\"sticky\""},
+      {"fluid: { wall_slip_length: -1e-6 }\n",
+       "scenes/x.yaml:1: fluid.wall_slip_length: must be >= 0 m, got -1e-06"},
       {"model: { tension_form: abe }\n",
        "scenes/x.yaml:1: model.tension_form: expected one of paper | conservative | physical, got "
        "\"abe\""},

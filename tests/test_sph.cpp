@@ -253,6 +253,57 @@ TEST(SphSingleParticle, WallPushIsTheMirrorOrTheConsistentTerm) {
   }
 }
 
+// The wall's viscous stress (fluid.wall_slip, docs/model.md section 2) on a particle alone by
+// a wall, moving along it and towards it: a = g + push - nu (1 + rho0 / rho) K(d, b) v_t, its
+// tangential part only; with `free` (the default) no tangential force at all.
+TEST(SphSingleParticle, WallViscosityDampsTheTangentialVelocityOnly) {
+  const Vec3 n = Vec3(1, 2, 2) / 3.0;
+  const Vec3 v(0.03, -0.01, 0.02);
+  const Vec3 tangential = v - v.dot(n) * n;
+  for (WallSlip slip : {WallSlip::free, WallSlip::no_slip, WallSlip::navier}) {
+    Model model;
+    model.fluid.wall_slip = slip;
+    model.fluid.wall_slip_length = 2e-4;
+    model.fluid.kinematic_viscosity = 1e-4;
+    const double dx = model.fluid.particle_spacing;
+    const SphConstants k(model, 2e-3);
+    for (PairCode code : pair_codes()) {
+      for (double d : {0.6 * dx, 0.3 * dx}) {  // below dx / 2 it is taken at dx / 2
+        Particles p;
+        p.add(Vec3::Zero(), v, 20.0, k.particle_mass);
+        p.wall_surface[0] = 0;
+        p.wall_distance[0] = d;
+        p.wall_normal[0] = n;
+        p.density = {1040.0};
+        p.pressure = {450.0};
+        NeighbourLists nl;
+        NeighbourGrid().build(p.position, k.kernel.support(), nl);
+        std::vector<double> scratch;
+        compute_fluid_forces(model, k, nl, std::vector<Vec3>{Vec3::Zero()}, p, 1.0, scratch, code);
+        const Vec3 push = 2.0 * 450.0 / (1040.0 * 1040.0) * 1000.0 * k.wall.density_gradient(d) * n;
+        const Vec3 a = p.acceleration[0] - model.fluid.gravity - push;
+        const double b = slip == WallSlip::navier ? 2e-4 : 0.0;
+        const Vec3 expected =
+            slip == WallSlip::free
+                ? Vec3::Zero()
+                : Vec3(-1e-4 * (1.0 + 1000.0 / 1040.0) *
+                       k.wall.viscous_coefficient(std::max(d, 0.5 * dx), b) * tangential);
+        EXPECT_NEAR((a - expected).norm(), 0.0, 1e-12 * (push.norm() + expected.norm()));
+        EXPECT_NEAR(a.dot(n), 0.0, 1e-12 * push.norm());
+        if (slip != WallSlip::free) {
+          EXPECT_GT(expected.norm(), 0.1);  // m/s^2: a real damping
+        }
+      }
+    }
+  }
+  // Navier's slip length weakens it: K(d, b) = (d K0 + K1) / (d + b).
+  Model model;
+  const SphConstants k(model, 2e-3);
+  const double d = 0.5 * model.fluid.particle_spacing;
+  EXPECT_NEAR(k.wall.viscous_coefficient(d, 3.0 * d), 0.25 * k.wall.viscous_coefficient(d, 0.0),
+              1e-12 * k.wall.viscous_coefficient(d, 0.0));
+}
+
 // Masses between 0.3 and 1.2 of the seeded one, as evaporation leaves them.
 void shrink_masses_at_random(const SphConstants& k, Particles& p) {
   std::mt19937 rng(5);
