@@ -31,6 +31,12 @@ enum class WallSlip {
 };
 
 // How the pressure is found (docs/model.md, section 1).
+// How the Verlet lists store a neighbour (numerics, not physics: the same lists either way).
+enum class NeighbourListForm {
+  indices,  // j - i in 2 bytes (j in 4 when far apart): fastest to read (default)
+  compact,  // its slot in the grid, 1 byte: about 70 bytes a particle less, passes ~20 % slower
+};
+
 enum class PressureSolver {
   wcsph,  // weakly compressible: the Tait equation of state, a step set by the sound (default)
   dfsph,  // divergence-free SPH (Bender & Koschier 2015, 2017): solved for, a step set by the flow
@@ -65,6 +71,9 @@ struct FluidParams {
   // the physics is the same; only the order of the sums, and so their last bits, differs.
   // 0 = lists of the support itself, rebuilt every step (docs/performance.md).
   double neighbour_skin = 0.1;
+  // Numerics, not physics: how the lists store each neighbour (NeighbourListForm); the same
+  // lists in the same order, so the same bits (docs/performance.md).
+  NeighbourListForm neighbour_lists = NeighbourListForm::indices;
   // Beyond the paper (which says only "SPH"): the pressure from the Tait equation (wcsph) or
   // solved for each step so that the fluid stays at rest density (dfsph, engine/dfsph.h).
   PressureSolver solver = PressureSolver::wcsph;

@@ -14,11 +14,17 @@ namespace droplet {
 
 namespace {
 
-// The buffer of a block that holds entries of this form, and the one of the other form.
+// The buffer of a block that holds entries of this form; the others of the block released (a
+// block holds one form at a time).
 EntryBuffer<std::int16_t>& entries_of(NeighbourLists::Block& b, std::int16_t*) { return b.narrow; }
 EntryBuffer<std::uint32_t>& entries_of(NeighbourLists::Block& b, std::uint32_t*) { return b.wide; }
-EntryBuffer<std::uint32_t>& other_of(NeighbourLists::Block& b, std::int16_t*) { return b.wide; }
-EntryBuffer<std::int16_t>& other_of(NeighbourLists::Block& b, std::uint32_t*) { return b.narrow; }
+EntryBuffer<std::uint8_t>& entries_of(NeighbourLists::Block& b, std::uint8_t*) { return b.slots; }
+template <class Entry>
+void release_others(NeighbourLists::Block& b) {
+  if (!std::is_same_v<Entry, std::int16_t>) b.narrow.release();
+  if (!std::is_same_v<Entry, std::uint32_t>) b.wide.release();
+  if (!std::is_same_v<Entry, std::uint8_t>) b.slots.release();
+}
 
 // The stored entry for a neighbour j of i, and whether it stands for j (a narrow entry only for
 // |j - i| < 2^15). The test is branch-free: it runs for every candidate slot of a build.
@@ -48,6 +54,7 @@ bool fill_in_blocks(std::size_t n, NeighbourLists& out, Fill&& fill) {
   out.offset.assign(n + 1, 0);
   out.row.clear();  // each row is its list
   out.narrow = std::is_same_v<Entry, std::int16_t>;
+  out.compact = std::is_same_v<Entry, std::uint8_t>;
   bool fits = true;  // an and: the same whatever the thread count
 #pragma omp parallel reduction(&& : fits)
   {
@@ -59,8 +66,8 @@ bool fill_in_blocks(std::size_t n, NeighbourLists& out, Fill&& fill) {
       for (std::size_t b = 0; b <= threads; ++b) out.first[b] = n * b / threads;
     }
     const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    // A block holds one form at a time: the room of the other goes back.
-    other_of(out.blocks[t], static_cast<Entry*>(nullptr)).release();
+    // A block holds one form at a time: the room of the others goes back.
+    release_others<Entry>(out.blocks[t]);
     fits = fill(entries_of(out.blocks[t], static_cast<Entry*>(nullptr)), out.first[t],
                 out.first[t + 1]);
 #pragma omp barrier
@@ -84,32 +91,10 @@ const Entry* raw_list(const NeighbourLists& nl, std::size_t i) {
   }
 }
 
-// The cells of one grid build, as wide as the radius, over the particles' bounding box. (Cells
-// half as wide scan fewer slots, about 10 r^3 instead of 22 r^3 for 4.2 r^3 of neighbours: 12 %
-// faster on a 200k-particle drop, but 40 % slower on the 925-particle default drop, where most
-// particles lie near the surface and the 25 rows around each cost more than the slots they
-// save; docs/performance.md.)
-struct CellGrid {
-  Vec3 lo;
-  double inv_cell;
-  std::array<std::int64_t, 3> dims;
-
-  std::int64_t coord(const Vec3& x, int a) const {
-    return std::min<std::int64_t>(static_cast<std::int64_t>((x[a] - lo[a]) * inv_cell),
-                                  dims[a] - 1);
-  }
-  // Computed twice, to count and to place, rather than kept: 4 bytes a particle less at the
-  // memory peak.
-  std::uint32_t cell_of(const Vec3& x) const {
-    return static_cast<std::uint32_t>((coord(x, 2) * dims[1] + coord(x, 1)) * dims[0] +
-                                      coord(x, 0));
-  }
-  // The first cell of row (y, z).
-  std::size_t row(std::int64_t z, std::int64_t y) const {
-    return static_cast<std::size_t>((z * dims[1] + y) * dims[0]);
-  }
-};
-
+// The grid of cells (CellGrid) as wide as the radius. (Cells half as wide scan fewer slots,
+// about 10 r^3 instead of 22 r^3 for 4.2 r^3 of neighbours: 12 % faster on a 200k-particle
+// drop, but 40 % slower on the 925-particle default drop, where most particles lie near the
+// surface and the 25 rows around each cost more than the slots they save; docs/performance.md.)
 CellGrid cell_grid(std::span<const Vec3> positions, double radius) {
   Vec3 lo = positions[0], hi = positions[0];
   for (const Vec3& x : positions) {
@@ -179,6 +164,22 @@ std::size_t expected_entries(const CellGrid& g, const std::vector<std::uint32_t>
   return static_cast<std::size_t>(static_cast<double>(slots) * 0.2);
 }
 
+// Whether every run of three cells along x (CompactSource) holds at most 256 slots, so that
+// each slot of a run is one byte above its first.
+bool runs_fit_compact(const CellGrid& g, const std::vector<std::uint32_t>& cell_start) {
+  const std::int64_t nx = g.dims[0];
+  for (std::int64_t z = 0; z < g.dims[2]; ++z)
+    for (std::int64_t y = 0; y < g.dims[1]; ++y) {
+      const std::size_t row = g.row(z, y);
+      for (std::int64_t x = 0; x < nx; ++x) {
+        const auto x0 = static_cast<std::size_t>(std::max<std::int64_t>(x - 1, 0));
+        const auto x1 = static_cast<std::size_t>(std::min(x + 1, nx - 1));
+        if (cell_start[row + x1 + 1] - cell_start[row + x0] > 256) return false;
+      }
+    }
+  return true;
+}
+
 // The neighbours of one particle in a sorted grid.
 struct NeighbourScan {
   const CellGrid& grid;
@@ -191,6 +192,8 @@ struct NeighbourScan {
   // Visits the neighbours of i in a fixed order: cell by cell, ascending index within a cell.
   // Appends them to buf[used..] as entries of buf's form, growing buf as needed (it is kept
   // from build to build). Returns 1 if one of them is too far from i for a narrow entry, else 0.
+  // Compact entries (std::uint8_t) are slots less their run's first (CompactSource), the
+  // count of each run goes into `runs`, and the return value is the cell of the first run.
   //
   // Rows of cells and end cells of a row that lie wholly beyond the radius are skipped; that
   // skips only slots the distance test would reject, so the lists are the same. The gap from
@@ -198,7 +201,10 @@ struct NeighbourScan {
   // round-off in the cell coordinates is below 1e-9 cells (up to 2^30 cells), so a skipped
   // slot is truly farther than the radius by far more than the round-off of its distance.
   template <class Entry>
-  int visit(std::size_t i, EntryBuffer<Entry>& buf, std::size_t& used) const {
+  int visit(std::size_t i, EntryBuffer<Entry>& buf, std::size_t& used,
+            RunCounts* runs = nullptr) const {
+    constexpr bool kCompact = std::is_same_v<Entry, std::uint8_t>;
+    if constexpr (kCompact) *runs = RunCounts{};
     constexpr double kGapMargin = 1e-6;
     const std::array<std::int64_t, 3>& dims = grid.dims;
     const Vec3& xi = positions[i];
@@ -227,17 +233,32 @@ struct NeighbourScan {
         if (x0 < c[0] && row_gap2 + below[0] >= 1.0) ++x0;
         if (x1 > c[0] && row_gap2 + above[0] >= 1.0) --x1;
         const std::size_t row = grid.row(z, y);
+        const std::size_t before = used;
+        const std::uint32_t run_base =
+            cell_start[row + static_cast<std::size_t>(std::max<std::int64_t>(c[0] - 1, 0))];
         too_far |= scan_run(self, row + static_cast<std::size_t>(x0),
-                            row + static_cast<std::size_t>(x1), buf, used);
+                            row + static_cast<std::size_t>(x1), run_base, buf, used);
+        if constexpr (kCompact) {
+          const auto r = static_cast<std::size_t>(3 * (z - std::max<std::int64_t>(c[2] - 1, 0)) +
+                                                  (y - std::max<std::int64_t>(c[1] - 1, 0)));
+          runs->total[r] = runs->kept[r] = static_cast<std::uint8_t>(used - before);
+        }
       }
+    if constexpr (kCompact) {
+      return static_cast<int>(
+          grid.row(std::max<std::int64_t>(c[2] - 1, 0), std::max<std::int64_t>(c[1] - 1, 0)) +
+          static_cast<std::size_t>(std::max<std::int64_t>(c[0] - 1, 0)));
+    }
     return too_far;
   }
 
   // Lists the neighbours of `self` among the slots of the cells first..last (consecutive) into
-  // buf[used..]; returns 1 if one of them is too far for a narrow entry, else 0.
+  // buf[used..]; returns 1 if one of them is too far for a narrow entry, else 0. A compact entry
+  // is its slot less run_base.
   template <class Entry>
-  int scan_run(std::uint32_t self, std::size_t first, std::size_t last, EntryBuffer<Entry>& buf,
-               std::size_t& used) const {
+  int scan_run(std::uint32_t self, std::size_t first, std::size_t last, std::uint32_t run_base,
+               EntryBuffer<Entry>& buf, std::size_t& used) const {
+    constexpr bool kCompact = std::is_same_v<Entry, std::uint8_t>;
     const std::uint32_t begin = cell_start[first];
     const std::uint32_t stop = cell_start[last + 1];
     if (buf.capacity() < used + (stop - begin)) {
@@ -251,7 +272,7 @@ struct NeighbourScan {
     // first (lowest) and last (highest) index of each of its cells: only then does each slot
     // take the test.
     int run_too_far = 0;
-    for (std::size_t cell = first; cell <= last; ++cell) {
+    for (std::size_t cell = first; cell <= last && !kCompact; ++cell) {
       if (cell_start[cell] == cell_start[cell + 1]) continue;
       run_too_far |= too_far_for_narrow(self, sorted[cell_start[cell]]) |
                      too_far_for_narrow(self, sorted[cell_start[cell + 1] - 1]);
@@ -264,7 +285,11 @@ struct NeighbourScan {
     const auto scan = [&](auto track) {
       for (std::uint32_t s = begin; s < stop; ++s) {
         const std::uint32_t j = sorted[s];
-        *write = entry_for<Entry>(self, j);
+        if constexpr (kCompact) {
+          *write = static_cast<std::uint8_t>(s - run_base);
+        } else {
+          *write = entry_for<Entry>(self, j);
+        }
         const int keep = static_cast<int>(j != self) &
                          static_cast<int>((sorted_position[s] - xi).squaredNorm() < r2);
         if constexpr (decltype(track)::value) too_far |= keep & too_far_for_narrow(self, j);
@@ -282,6 +307,37 @@ struct NeighbourScan {
 };
 
 }  // namespace
+
+NeighbourList NeighbourLists::compact_of(std::size_t i) const {
+  thread_local std::array<std::vector<std::uint32_t>, kDecodeBuffers> buffers;
+  thread_local std::size_t next = 0;
+  std::vector<std::uint32_t>& out = buffers[next];
+  next = (next + 1) % kDecodeBuffers;
+  const std::size_t n = count(i);
+  // Each run is read four entries at a time, so up to three past its end are written too (and
+  // overwritten by the next run's).
+  if (out.size() < n + 4) out.resize(std::max(n + 4, std::size_t{128}));
+  const std::size_t b = block_of(i);
+  const std::uint8_t* e = blocks[b].slots.data() + start(b, i);
+  const std::array<const std::uint32_t*, CompactSource::kRuns> base =
+      source.run_bases(first_cell[i]);
+  const RunCounts& rc = runs[i];
+  std::uint32_t* write = out.data();
+  for (std::size_t r = 0; r < CompactSource::kRuns; ++r) {
+    const std::uint32_t* const from = base[r];
+    // The entries past the run's end are those of the next run or the row after (bytes the
+    // block holds: EntryBuffer's slack), each at most 255 slots past `from` (kPad).
+    for (std::size_t k = 0; k < rc.kept[r]; k += 4) {
+      write[k] = from[e[k]];
+      write[k + 1] = from[e[k + 1]];
+      write[k + 2] = from[e[k + 2]];
+      write[k + 3] = from[e[k + 3]];
+    }
+    write += rc.kept[r];
+    e += rc.kept[r];
+  }
+  return NeighbourList(nullptr, out.data(), static_cast<std::uint32_t>(i), n);
+}
 
 std::vector<std::uint32_t> NeighbourLists::joined() const {
   std::vector<std::uint32_t> all;
@@ -322,7 +378,7 @@ void NeighbourLists::assign(std::vector<std::uint32_t> joined_offset,
 
 double NeighbourGrid::largest_move2(std::span<const Vec3> now) const {
   double moved2 = 0.0;  // a max: the same whatever the thread count
-  const auto n = static_cast<std::int64_t>(sorted_.size());
+  const auto n = static_cast<std::int64_t>(slot_.size());
 #pragma omp parallel for schedule(static) reduction(max : moved2) if (n >= kLightLoopParallelMin)
   for (std::int64_t s = 0; s < n; ++s) {
     const auto k = static_cast<std::size_t>(s);
@@ -332,14 +388,14 @@ double NeighbourGrid::largest_move2(std::span<const Vec3> now) const {
 }
 
 std::vector<Vec3> NeighbourGrid::built_positions() const {
-  std::vector<Vec3> x(sorted_.size());
-  for (std::size_t s = 0; s < sorted_.size(); ++s) x[sorted_[s]] = sorted_position_[s];
+  std::vector<Vec3> x(slot_.size());
+  for (std::size_t s = 0; s < slot_.size(); ++s) x[sorted_[s]] = sorted_position_[s];
   return x;
 }
 
 void NeighbourGrid::build(std::span<const Vec3> positions, double radius, NeighbourLists& out) {
   const std::size_t n = positions.size();
-  sorted_.resize(n);
+  sorted_.resize(n + CompactSource::kPad);
   sorted_position_.resize(n);
   slot_.resize(n);
   // The blocks keep their room from the last build: each thread writes into its own again.
@@ -347,6 +403,7 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
     out.offset.assign(1, 0);
     out.blocks.clear();
     out.first = {0, 0};
+    out.compact = false;
     return;
   }
   const CellGrid grid = cell_grid(positions, radius);
@@ -355,7 +412,7 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
                            sorted_, sorted_position_, radius * radius};
 
   const auto never_used = [](const NeighbourLists::Block& b) {
-    return b.narrow.capacity() == 0 && b.wide.capacity() == 0;
+    return b.narrow.capacity() == 0 && b.wide.capacity() == 0 && b.slots.capacity() == 0;
   };
   const bool first_build = std::all_of(out.blocks.begin(), out.blocks.end(), never_used);
   const std::size_t expected = first_build ? expected_entries(grid, cell_start_) : 0;
@@ -369,12 +426,29 @@ void NeighbourGrid::build(std::span<const Vec3> positions, double radius, Neighb
     int too_far = 0;
     for (std::size_t i = begin; i < end; ++i) {
       const std::size_t before = used;
-      too_far |= scan.visit(i, found, used);
+      if constexpr (std::is_same_v<std::remove_cvref_t<decltype(found)>,
+                                   EntryBuffer<std::uint8_t>>) {
+        out.first_cell[i] = scan.visit(i, found, used, &out.runs[i]);
+      } else {
+        too_far |= scan.visit(i, found, used);
+      }
       out.offset[i + 1] = static_cast<std::uint32_t>(used - before);
     }
     found.set_size(used);  // keeps its room for the next build
     return too_far == 0;
   };
+  if (compact_ && runs_fit_compact(grid, cell_start_)) {
+    out.runs.resize(n);  // each written by its particle's visit
+    out.first_cell.resize(n);
+    const auto row_cells = static_cast<std::size_t>(grid.dims[0]);
+    const std::size_t plane_cells = row_cells * static_cast<std::size_t>(grid.dims[1]);
+    out.source = {cell_start_.data(), sorted_.data(), row_cells, plane_cells,
+                  plane_cells * static_cast<std::size_t>(grid.dims[2])};
+    fill_in_blocks<std::uint8_t>(n, out, fill);
+    return;
+  }
+  out.runs = {};
+  out.first_cell = {};
   // In the form of the last build's lists; narrow lists that do not fit are made again wide, and
   // wide lists that would fit make the next build try narrow ones. The form changes no entry.
   if (!wide_last_) {
@@ -415,6 +489,7 @@ void filter_neighbours(const NeighbourLists& wide, std::span<const Vec3> positio
     kept.set_size(static_cast<std::size_t>(write - kept.data()));  // keeps its room
     return true;
   };
+  if (wide.compact) throw std::logic_error("filter_neighbours: compact lists are cut in place");
   // A subset of lists keeps their form.
   if (wide.narrow) {
     fill_in_blocks<std::int16_t>(positions.size(), out, filter);
@@ -504,6 +579,11 @@ void NeighbourGrid::cut(std::span<const Vec3> positions, double radius,
       }
     }
   };
+  if (lists.compact) {
+    cut_compact(positions, r2, lists);
+    for (std::size_t i = 0; i < n; ++i) lists.offset[i + 1] += lists.offset[i];
+    return;
+  }
   std::vector<std::int16_t*> narrow_data;
   std::vector<std::uint32_t*> wide_data;
   for (NeighbourLists::Block& block : lists.blocks) {
@@ -516,6 +596,65 @@ void NeighbourGrid::cut(std::span<const Vec3> positions, double radius,
     cut_all(wide_data.data());
   }
   for (std::size_t i = 0; i < n; ++i) lists.offset[i + 1] += lists.offset[i];
+}
+
+// NeighbourGrid::cut for compact lists, lists.offset[i + 1] holding count(i) (and given back so):
+// as for the other forms, but the two runs merged are those of each of the 9 runs of slots in
+// turn, their order the order of the one-byte entries.
+void NeighbourGrid::cut_compact(std::span<const Vec3> positions, double r2,
+                                NeighbourLists& lists) const {
+  const std::size_t n = positions.size();
+  constexpr std::size_t kRuns = CompactSource::kRuns;
+#pragma omp parallel
+  {
+    std::vector<std::uint8_t> merged, dropped;  // a row being put back in order: reused
+    std::size_t b = 0;
+    const auto ni = static_cast<std::int64_t>(n);
+#pragma omp for schedule(static)
+    for (std::int64_t ii = 0; ii < ni; ++ii) {
+      const auto i = static_cast<std::size_t>(ii);
+      if (i < lists.first[b]) b = 0;
+      while (i >= lists.first[b + 1]) ++b;
+      std::uint8_t* const e = lists.blocks[b].slots.data() + lists.start(b, i);
+      const std::size_t size = lists.row[i + 1] - lists.row[i];
+      const std::size_t before = lists.offset[i + 1];
+      RunCounts& rc = lists.runs[i];
+      const std::array<const std::uint32_t*, kRuns> base =
+          lists.source.run_bases(lists.first_cell[i]);
+      const Vec3 xi = positions[i];
+      const auto within = [&](std::size_t r, std::uint8_t v) {
+        return static_cast<std::size_t>((positions[base[r][v]] - xi).squaredNorm() < r2);
+      };
+      // Counted only (no stores): most rows keep the same pairs from step to step.
+      std::size_t front = 0, back = 0;  // pairs within the radius in the list and after it
+      std::size_t k = 0;
+      for (std::size_t r = 0; r < kRuns; ++r)
+        for (std::size_t q = 0; q < rc.kept[r]; ++q, ++k) front += within(r, e[k]);
+      for (std::size_t r = 0; r < kRuns; ++r)
+        for (std::size_t q = rc.kept[r]; q < rc.total[r]; ++q, ++k) back += within(r, e[k]);
+      if (front == before && back == 0) continue;  // the same pairs: the row is right
+      if (merged.size() < size) merged.resize(size), dropped.resize(size);
+      std::size_t kept = 0, cut_off = 0;
+      std::size_t a = 0, c = before;  // the run's entries in the list and after it
+      for (std::size_t r = 0; r < kRuns; ++r) {
+        const std::size_t a_end = a + rc.kept[r], c_end = c + (rc.total[r] - rc.kept[r]);
+        const std::size_t kept_before = kept;
+        while (a < a_end || c < c_end) {
+          const bool first_run = c == c_end || (a < a_end && e[a] < e[c]);
+          const std::uint8_t v = e[first_run ? a++ : c++];
+          const std::size_t in = within(r, v);
+          merged[kept] = v;
+          dropped[cut_off] = v;
+          kept += in;
+          cut_off += 1 - in;
+        }
+        rc.kept[r] = static_cast<std::uint8_t>(kept - kept_before);
+      }
+      std::copy(merged.begin(), merged.begin() + static_cast<std::ptrdiff_t>(kept), e);
+      std::copy(dropped.begin(), dropped.begin() + static_cast<std::ptrdiff_t>(cut_off), e + kept);
+      lists.offset[i + 1] = static_cast<std::uint32_t>(kept);
+    }
+  }
 }
 
 void brute_force_neighbours(std::span<const Vec3> positions, double radius, NeighbourLists& out) {

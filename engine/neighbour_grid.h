@@ -5,6 +5,8 @@
 // sums taken over them do not depend on the thread count.
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <iterator>
 #include <memory>
@@ -21,6 +23,9 @@ namespace droplet {
 template <class T>
 class EntryBuffer {
  public:
+  // Entries allocated past the capacity, never written: a branch-free read of a few entries
+  // past the last stays within the allocation (NeighbourLists::compact_of).
+  static constexpr std::size_t kSlack = 16;
   T* data() { return data_.get(); }
   const T* data() const { return data_.get(); }
   std::size_t size() const { return size_; }
@@ -28,7 +33,7 @@ class EntryBuffer {
   // Room for at least `want` entries, the first size() kept.
   void reserve(std::size_t want) {
     if (want <= capacity_) return;
-    std::unique_ptr<T[]> grown = std::make_unique_for_overwrite<T[]>(want);
+    std::unique_ptr<T[]> grown = std::make_unique_for_overwrite<T[]>(want + kSlack);
     for (std::size_t k = 0; k < size_; ++k) grown[k] = data_[k];
     data_ = std::move(grown);
     capacity_ = want;
@@ -134,6 +139,60 @@ class NeighbourList {
   std::size_t size_;
 };
 
+// The cells of one grid build, as wide as the radius, over the particles' bounding box.
+struct CellGrid {
+  Vec3 lo = Vec3::Zero();
+  double inv_cell = 0.0;
+  std::array<std::int64_t, 3> dims{};
+
+  std::int64_t coord(const Vec3& x, int a) const {
+    return std::min<std::int64_t>(static_cast<std::int64_t>((x[a] - lo[a]) * inv_cell),
+                                  dims[a] - 1);
+  }
+  // Computed twice, to count and to place, rather than kept: 4 bytes a particle less at the
+  // memory peak.
+  std::uint32_t cell_of(const Vec3& x) const {
+    return static_cast<std::uint32_t>((coord(x, 2) * dims[1] + coord(x, 1)) * dims[0] +
+                                      coord(x, 0));
+  }
+  // The first cell of row (y, z).
+  std::size_t row(std::int64_t z, std::int64_t y) const {
+    return static_cast<std::size_t>((z * dims[1] + y) * dims[0]);
+  }
+};
+
+// Compact lists (NeighbourGrid::compact_lists) list the neighbours of i by their sorted slot in
+// the grid of the build, in 9 runs: one for each row of cells (z, y) around i's cell, from
+// z0 = max(z - 1, 0) and y0 = max(y - 1, 0) on (run 3 (z' - z0) + (y' - y0)), each the slots of
+// the three cells x0 = max(x - 1, 0) .. x + 1 of that row. A run spans at most 256 slots, so an
+// entry is one byte: the slot less the run's first. What reading them needs from the grid that
+// built them.
+struct CompactSource {
+  static constexpr int kRuns = 9;
+  // Slots the grid's particle array holds past the last: a run read a few entries past its end
+  // (a branch-free decode) reads at most 255 slots past its first.
+  static constexpr std::size_t kPad = 256;
+  const std::uint32_t* cell_start = nullptr;  // first sorted slot of each cell
+  const std::uint32_t* sorted = nullptr;      // particle of each sorted slot, then kPad more
+  std::size_t row_cells = 0, plane_cells = 0, cells = 0;
+  // The particles of the first slot of each run of a particle whose first run starts at cell
+  // `first_cell` (cell (x0, y0, z0) above); a run off the grid (which lists none) gets a valid
+  // pointer into the grid all the same.
+  std::array<const std::uint32_t*, kRuns> run_bases(std::uint32_t first_cell) const {
+    std::array<const std::uint32_t*, kRuns> base;
+    for (std::size_t dz = 0; dz < 3; ++dz)
+      for (std::size_t dy = 0; dy < 3; ++dy)
+        base[3 * dz + dy] =
+            sorted + cell_start[std::min(first_cell + dz * plane_cells + dy * row_cells, cells)];
+    return base;
+  }
+};
+// Entries of each run of i: all of them, and those of the list (the pairs kept by the last cut).
+struct RunCounts {
+  std::uint8_t total[CompactSource::kRuns];
+  std::uint8_t kept[CompactSource::kRuns];
+};
+
 // Neighbour lists in compressed rows: offset[i] .. offset[i + 1] is where the list of i lies in
 // the lists of all particles taken in order; i itself is never listed. They are stored in blocks
 // of consecutive particles, one per thread of the build (block b holds the lists of particles
@@ -148,7 +207,8 @@ class NeighbourList {
 struct NeighbourLists {
   struct Block {
     EntryBuffer<std::int16_t> narrow;  // used when NeighbourLists::narrow
-    EntryBuffer<std::uint32_t> wide;   // used otherwise
+    EntryBuffer<std::uint32_t> wide;   // used when neither narrow nor compact
+    EntryBuffer<std::uint8_t> slots;   // used when NeighbourLists::compact
   };
   std::vector<std::uint32_t> offset;  // size n + 1
   std::vector<Block> blocks;
@@ -158,6 +218,18 @@ struct NeighbourLists {
   // of i holds row[i + 1] - row[i] entries at row[i] - row[first[b]] of its block, its list the
   // first count(i) of them, the pairs cut off after them. Empty: each row is its list.
   std::vector<std::uint32_t> row;
+  // Compact form (NeighbourGrid::compact_lists): each entry is a slot in one of the 9 runs of
+  // CompactSource, one byte, half the bytes of a narrow entry. A row holds its list (the kept
+  // entries of run 0, then of run 1, ...) and after it the pairs cut off (in the same run
+  // order); within a run, ascending slot, so that the list is the narrow form's entry for entry.
+  // The view of() gives is then of indices decoded into a buffer of the calling thread, one of
+  // kDecodeBuffers used in turn: valid until that many more of() calls of the thread. Valid
+  // while the grid that built them keeps that build.
+  bool compact = false;
+  CompactSource source;
+  std::vector<RunCounts> runs;            // per particle, compact form only
+  std::vector<std::uint32_t> first_cell;  // per particle: the cell its first run starts at
+  static constexpr std::size_t kDecodeBuffers = 4;
 
   // Where the entries of i start in block b (i's block).
   std::size_t start(std::size_t b, std::size_t i) const {
@@ -165,6 +237,7 @@ struct NeighbourLists {
     return rows[i] - rows[first[b]];
   }
   NeighbourList of(std::size_t i) const {
+    if (compact) return compact_of(i);
     std::size_t b = 0;
     while (i >= first[b + 1]) ++b;
     const std::size_t at = start(b, i);
@@ -174,6 +247,15 @@ struct NeighbourLists {
   }
   std::size_t count(std::size_t i) const { return offset[i + 1] - offset[i]; }
   std::size_t total() const { return offset.empty() ? 0 : offset.back(); }
+
+  // of(i) for the compact form.
+  NeighbourList compact_of(std::size_t i) const;
+  // The block of particle i.
+  std::size_t block_of(std::size_t i) const {
+    std::size_t b = 0;
+    while (i >= first[b + 1]) ++b;
+    return b;
+  }
 
   // All lists in one array of indices j, in particle order (for tests and tools).
   std::vector<std::uint32_t> joined() const;
@@ -192,7 +274,11 @@ class NeighbourGrid {
   double largest_move2(std::span<const Vec3> now) const;
   // The positions of the last build, in particle order (a checkpoint keeps them).
   std::vector<Vec3> built_positions() const;
-  std::size_t built_count() const { return sorted_.size(); }
+  std::size_t built_count() const { return slot_.size(); }
+  // Whether build lists neighbours in the compact form (NeighbourLists::compact) when every run
+  // of three cells holds at most 256 particles (else in the narrow or wide form, the same lists).
+  // The lists then read this grid's arrays: valid until its next build. Off by default.
+  void compact_lists(bool on) { compact_ = on; }
 
   // Verlet lists cut in place: `lists`, this grid's last build (with a larger radius) or cut
   // before, become the pairs now closer than `radius` (m, strictly less), each list in the order
@@ -204,12 +290,16 @@ class NeighbourGrid {
   void cut(std::span<const Vec3> positions, double radius, NeighbourLists& lists) const;
 
  private:
+  // cut for compact lists (r2: the radius squared).
+  void cut_compact(std::span<const Vec3> positions, double r2, NeighbourLists& lists) const;
+
   std::vector<std::uint32_t> cell_start_;  // first sorted slot of each cell, size cells + 1
-  std::vector<std::uint32_t> sorted_;      // particle indices sorted by cell
-  std::vector<Vec3> sorted_position_;      // their positions at the build, in the same order
-  std::vector<std::uint32_t> fill_;        // next free slot of each cell while sorting
-  std::vector<std::uint32_t> slot_;        // each particle's sorted slot (the lists' order)
-  bool wide_last_ = false;                 // the last build's lists did not fit narrow entries
+  std::vector<std::uint32_t> sorted_;  // particle indices sorted by cell, then CompactSource::kPad
+  std::vector<Vec3> sorted_position_;  // their positions at the build, in the same order
+  std::vector<std::uint32_t> fill_;    // next free slot of each cell while sorting
+  std::vector<std::uint32_t> slot_;    // each particle's sorted slot (the lists' order)
+  bool wide_last_ = false;             // the last build's lists did not fit narrow entries
+  bool compact_ = false;               // compact_lists
 };
 
 // The pairs of `wide` closer than `radius` (m, strictly less), each list in the order of

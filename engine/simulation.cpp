@@ -100,6 +100,7 @@ Simulation::Simulation(Model model, std::unique_ptr<collision::ContactBackend> s
     throw std::invalid_argument("Simulation: one SurfaceMaterial per collision surface expected");
   }
   particles_.use(arrays_used(model_));  // the arrays the model does not read left empty
+  grid_.compact_lists(model_.fluid.neighbour_lists == NeighbourListForm::compact);
   if (model_.evaporation.form == EvaporationForm::diffusion) {
     diffusion_ = std::make_unique<DiffusionEvaporation>(model_, constants_);
   } else if (model_.evaporation.heat_form == HeatForm::physical) {

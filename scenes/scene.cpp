@@ -835,6 +835,7 @@ struct Keys {
 constexpr std::array<const char*, 2> kWallPressureNames{"mirror", "consistent"};
 constexpr std::array<const char*, 3> kWallSlipNames{"free", "no_slip", "navier"};
 constexpr std::array<const char*, 2> kPressureSolverNames{"wcsph", "dfsph"};
+constexpr std::array<const char*, 2> kNeighbourListNames{"indices", "compact"};
 constexpr std::array<const char*, 3> kTensionFormNames{"paper", "conservative", "physical"};
 constexpr std::array<const char*, 2> kPhysicalForceNames{"pairwise", "csf"};
 constexpr std::array<const char*, 2> kNeighbourHeatRuleNames{"paper", "symmetric"};
@@ -919,6 +920,12 @@ const KeyTable<FluidParams>& fluid_keys() {
                 "pass sees exactly the neighbours within 2h, so only the order of the sums (their "
                 "last bits) depends on it. 0 = lists of 2h, built every step (the bits from before "
                 "the skin, and 40 % less memory; docs/performance.md)"),
+      K::choice("neighbour_lists", MEMBER(neighbour_lists), kNeighbourListNames,
+                "numerics, not physics: how the neighbour lists store a neighbour. `indices` = "
+                "its index less the particle's in 2 bytes (4 when far apart), the fastest to "
+                "read; `compact` = its slot in the grid of the build in 1 byte, about 70 bytes a "
+                "particle less and the passes over the lists about 20 % slower (each decodes the "
+                "slots). The same lists in the same order, so the same bits (docs/performance.md)"),
       K::choice("wall_pressure", MEMBER(wall_pressure), kWallPressureNames,
                 "how hard the solid pushes a particle away: `mirror` = 2 (p/ρ²) ρ0 G(d) n, the "
                 "pair term with mirror particles; `consistent` = (p/ρ²) ρ0 G(d) n, the exact "

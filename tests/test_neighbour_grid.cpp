@@ -260,6 +260,68 @@ TEST(NeighbourGrid, ListsCutInPlaceAreTheFilteredLists) {
   omp_set_num_threads(omp_get_num_procs());
 }
 
+// Compact lists (one byte a neighbour: its slot in a run of three cells, NeighbourLists::compact)
+// are the indexed lists entry for entry, fresh from the build and through cuts that move
+// particles out of and back into the radius, on 1 to 3 threads; the rows keep every pair.
+TEST(NeighbourGrid, CompactListsAreTheIndexedListsThroughCuts) {
+  const double radius = 1.0e-3, skin = 0.2e-3;
+  Particles p = random_cloud(2000, 4e-3, 11);
+  std::mt19937 rng(19);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Vec3> wobble(p.size());
+  for (Vec3& w : wobble) w = (0.499 * skin / std::sqrt(3.0)) * Vec3(u(rng), u(rng), u(rng));
+  for (int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    NeighbourGrid indexed_grid, compact_grid;
+    compact_grid.compact_lists(true);
+    NeighbourLists indexed, compact;
+    indexed_grid.build(p.position, radius + skin, indexed);
+    compact_grid.build(p.position, radius + skin, compact);
+    ASSERT_TRUE(compact.compact);
+    ASSERT_FALSE(indexed.compact);
+    ASSERT_EQ(compact.offset, indexed.offset) << "threads " << threads;
+    ASSERT_EQ(compact.joined(), indexed.joined()) << "threads " << threads;
+    std::size_t changed = 0;
+    for (const double scale : {1.0, -0.5, 0.25, -1.0, 0.0}) {
+      std::vector<Vec3> moved = p.position;
+      for (std::size_t i = 0; i < moved.size(); ++i) moved[i] += scale * wobble[i];
+      const std::vector<std::uint32_t> before = compact.offset;
+      indexed_grid.cut(moved, radius, indexed);
+      compact_grid.cut(moved, radius, compact);
+      ASSERT_EQ(compact.offset, indexed.offset) << "threads " << threads << ", move " << scale;
+      ASSERT_EQ(compact.joined(), indexed.joined()) << "threads " << threads << ", move " << scale;
+      changed += before != compact.offset;
+    }
+    EXPECT_GE(changed, 4u);  // the moves change the lists
+    EXPECT_EQ(compact.row, indexed.row);
+    // Four views of one thread at a time stay valid (NeighbourLists::kDecodeBuffers).
+    const NeighbourList a = compact.of(0), b = compact.of(1), c = compact.of(2), d = compact.of(3);
+    for (const auto& [view, i] : {std::pair{a, 0}, {b, 1}, {c, 2}, {d, 3}})
+      EXPECT_TRUE(std::equal(view.begin(), view.end(), indexed.of(i).begin(), indexed.of(i).end()))
+          << "particle " << i;
+  }
+  omp_set_num_threads(omp_get_num_procs());
+}
+
+// More than 256 particles in three cells of a row do not fit one-byte slots: the build lists
+// them in the indexed form instead, rightly, and a later build that fits is compact again.
+TEST(NeighbourGrid, CompactListsFallBackWhereARunHoldsTooMany) {
+  const double radius = 1.0;
+  Particles clumped = random_cloud(300, 0.3 * radius, 23);  // 300 in one cell
+  Particles spread = random_cloud(300, 4.0 * radius, 23);
+  NeighbourGrid grid;
+  grid.compact_lists(true);
+  NeighbourLists lists, want;
+  grid.build(clumped.position, radius, lists);
+  EXPECT_FALSE(lists.compact);
+  brute_force_neighbours(clumped.position, radius, want);
+  EXPECT_EQ(as_sets(lists, clumped.size()), as_sets(want, clumped.size()));
+  grid.build(spread.position, radius, lists);
+  EXPECT_TRUE(lists.compact);
+  brute_force_neighbours(spread.position, radius, want);
+  EXPECT_EQ(as_sets(lists, spread.size()), as_sets(want, spread.size()));
+}
+
 // What N_i counts: neighbours strictly closer than the radius (docs/model.md section 1). Pairs
 // at exactly the radius (distances exact in binary) are not neighbours, in the grid, the brute
 // force and the Verlet filter alike.

@@ -337,6 +337,34 @@ TEST(SimulationStep, ParticleReachingTheEvaporationTemperatureIsErasedInItsStep)
   EXPECT_LT(sim.particles().temperature[0], 30.0);
 }
 
+// fluid.neighbour_lists: compact stores the same lists in one byte a neighbour: the run gives
+// the same bits as with indices, step by step, through rebuilds and erasures by evaporation.
+TEST(SimulationNeighbours, CompactListsGiveTheSameBitsAsIndices) {
+  auto make = [](const char* form) {
+    return build_scene(scenes::parse_scene(plate_scene(30.0, 1.0), "slope.yaml",
+                                           {{"fluid.neighbour_lists", form},
+                                            {"air.temperature", "90"},
+                                            {"model.evaporation_temperature", "20.3"},
+                                            {"model.heat_time_scale", "30"}}));
+  };
+  BuiltScene indexed = make("indices"), compact = make("compact");
+  Simulation &a = *indexed.simulation, &b = *compact.simulation;
+  ASSERT_FALSE(a.neighbours().compact);
+  ASSERT_TRUE(b.neighbours().compact);
+  int step = 0;
+  for (; step < 600 && (b.evaporated() < 3 || step < 100); ++step) {
+    a.step();
+    b.step();
+    ASSERT_EQ(a.particles().position, b.particles().position) << "step " << step;
+    ASSERT_EQ(a.particles().velocity, b.particles().velocity) << "step " << step;
+    ASSERT_EQ(a.particles().density, b.particles().density) << "step " << step;
+    ASSERT_EQ(a.particles().temperature, b.particles().temperature) << "step " << step;
+    ASSERT_EQ(a.neighbours().joined(), b.neighbours().joined()) << "step " << step;
+  }
+  EXPECT_GE(b.evaporated(), 3u) << step << " steps";
+  EXPECT_GT(b.neighbour_builds(), 2);
+}
+
 TEST(SimulationNeighbours, VerletListsHoldExactlyThePairsWithinTheSupportAtEveryStep) {
   const scenes::Scene scene = scenes::parse_scene(plate_scene(30.0, 1.0), "slope.yaml",
                                                   {{"fluid.neighbour_skin", "0.1"},
