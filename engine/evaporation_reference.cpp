@@ -98,6 +98,13 @@ double cap_contact_radius(double volume, double theta) {
   return std::cbrt(volume / cap_volume(1.0, theta));
 }
 
+double constant_angle_time(double volume_from, double volume_to, double theta, double unit_flux,
+                           double density, double diffusivity_times_dc) {
+  return 3.0 * density * std::cbrt(cap_volume(1.0, theta)) *
+         (std::pow(volume_from, 2.0 / 3.0) - std::pow(volume_to, 2.0 / 3.0)) /
+         (2.0 * unit_flux * diffusivity_times_dc);
+}
+
 double still_air_wet_bulb(double air_temperature, double relative_humidity) {
   const double k = water::air_conductivity(air_temperature);
   const double d = water::vapour_diffusivity(air_temperature);

@@ -42,6 +42,17 @@ double cap_volume(double contact_radius, double theta);
 // The contact radius of a cap of this volume and angle.
 double cap_contact_radius(double volume, double theta);
 
+// Seconds a cap of liquid of `density` (kg/m^3) takes to shrink from volume `volume_from` to
+// `volume_to` (m^3) at a constant contact angle theta (the constant-angle mode of Picknett &
+// Bexon 1977 and Hu & Larson 2002), when a cap of contact radius a loses pi a f(theta) D dc:
+// `unit_flux` is that total for a = 1 (popov_cap_flux(1, theta) or hu_larson_cap_flux(1,
+// theta)), `diffusivity_times_dc` D (c_s - c_inf) in kg/(m s). With a = (V / cap_volume(1,
+// theta))^(1/3), rho dV/dt = -unit_flux a D dc makes V^(2/3) fall linearly:
+//     t = 3 rho cap_volume(1, theta)^(1/3) (volume_from^(2/3) - volume_to^(2/3))
+//         / (2 unit_flux D dc)
+double constant_angle_time(double volume_from, double volume_to, double theta, double unit_flux,
+                           double density, double diffusivity_times_dc);
+
 // The surface temperature (degC) at which still air brings in by conduction what evaporation
 // takes out as latent heat (the psychrometric relation for a drop in still air, where heat and
 // vapour share one geometry, so their shape factors cancel):

@@ -228,7 +228,7 @@ TEST_F(Inspect, CommittedSheetsHaveOneRimAndTheirParts) {
 // Each scene of an imported surface runs (a few steps: the full runs take 7-45 s on 2 cores,
 // measured) and prints its surfaces.
 TEST_F(Inspect, CommittedImportScenesRun) {
-  for (const char* name : {"cad_part", "grooved", "two_materials"}) {
+  for (const char* name : {"cad_part", "grooved", "two_materials", "evaporating_cad"}) {
     const fs::path scene = kSource / "scenes" / (std::string(name) + ".yaml");
     const Result r = droplet({"run", scene.string(), "-q", "-o", (dir_ / name).string(), "--set",
                               "threads=1", "--set", "time.end=0.002"});

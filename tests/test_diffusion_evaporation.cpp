@@ -5,14 +5,21 @@
 // Popov at three spacings are in scripts/validate-vapour.sh (docs/validation.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <iomanip>
 #include <iostream>
+#include <limits>
 #include <numbers>
 #include <numeric>
 #include <sstream>
 #include <string>
+#include <vector>
+
+#include "collision/contact.h"
 
 #include "engine/evaporation_reference.h"
 #include "engine/measure.h"
@@ -223,6 +230,279 @@ TEST(DiffusionEvaporation, DISABLED_LifetimeSweep) {
     double radius = 0, spacing = 0, time_scale = 0;
     ASSERT_EQ(std::sscanf(item.c_str(), "%lf,%lf,%lf", &radius, &spacing, &time_scale), 3) << item;
     lifetime(radius, spacing, time_scale);
+  }
+}
+
+// A cap holding an angle of its own: the physical tension (gamma = 0.072 N/m, Young's angle
+// theta_e on the plate, docs/model.md 3b), no gravity (Hu & Larson's and Popov's totals are for
+// spherical caps; a 5 uL drop at 30 deg would have a Bond number of 0.7), everything at 25 degC
+// and 50 % RH. The sphere is seeded dx/2 above the plate and settles for `settle` s of flow
+// without evaporation (the paper's threshold form, nothing reaching 100 degC); its particles
+// then start a second simulation that evaporates by diffusion, S times faster than the flow,
+// until 90 % of the settled mass has gone.
+std::string cap_scene(double volume, double theta_e_deg, double spacing, bool evaporating,
+                      double time_scale, double removal_fraction) {
+  const double r0 = std::cbrt(3.0 * volume / (4.0 * std::numbers::pi));
+  return "name: cap-life\nthreads: 1\ntime: { end: 100, output_interval: 1 }\n"
+         "domain: { min: [-0.02, -0.02, -0.005], max: [0.02, 0.02, 0.01] }\n"
+         "fluid: { particle_spacing: " +
+         std::to_string(spacing) +
+         ", gravity: [0, 0, 0], wall_pressure: consistent }\n"
+         "model: { tension_form: physical, physical_force: pairwise, surface_tension: 0.072,\n"
+         "         evaporation_temperature: 100" +
+         (evaporating
+              ? ", evaporation_form: diffusion, heat_form: paper, evaporation_time_scale: " +
+                    std::to_string(time_scale) +
+                    ", evaporation_removal_fraction: " + std::to_string(removal_fraction)
+              : std::string()) +
+         " }\n"
+         "air: { temperature: 25, relative_humidity: 0.5 }\n"
+         "drops: [ { radius: " +
+         std::to_string(r0 * 1.00001) + ", position: [0, 0, " + std::to_string(r0 + 0.5 * spacing) +
+         "], temperature: 25 } ]\n"
+         "surfaces: [ { slope_deg: 0, length: 0.04, width: 0.04, temperature: 25, "
+         "contact_angle_deg: " +
+         std::to_string(theta_e_deg) + " } ]\n";
+}
+
+struct CapLife {
+  double measured = 0.0;         // s, physical, from the settled drop to 90 % of its mass gone
+  double reference_cap = 0.0;    // s: the mass lost over the rate of the cap fit's angle
+  double reference_line = 0.0;   // s: the same over the rate of footprint_radius, line_angle_deg
+  double reference_popov = 0.0;  // s: as reference_cap, at Popov's exact total for every angle
+  double closed_form = 0.0;      // s: constant-angle lifetime at the mean cap fit angle
+  double mean_angle_deg = 0.0, first_angle_deg = 0.0, last_angle_deg = 0.0;  // cap fit
+  double mean_line_deg = 0.0, first_line_deg = 0.0, last_line_deg = 0.0;     // at the line
+  double first_footprint = 0.0, last_footprint = 0.0;                        // m
+  int samples = 0;
+  double stalled_at = 0.0;  // fraction of the mass left when it stopped evaporating; 0: it did not
+};
+
+// The total flux (D dc = 1) of a cap of contact radius a and angle theta: Hu & Larson's fit
+// where the row's Young angle is within its range (theta_e <= 90 deg), Popov's exact total
+// otherwise.
+double cap_total(double a, double theta, bool hu_larson) {
+  return hu_larson ? reference::hu_larson_cap_flux(a, theta) : reference::popov_cap_flux(a, theta);
+}
+
+CapLife cap_life(double volume, double theta_e_deg, double r0_over_dx, double time_scale,
+                 double removal_fraction = 0.5) {
+  const double r0 = std::cbrt(3.0 * volume / (4.0 * std::numbers::pi));
+  const double spacing = r0 / r0_over_dx;
+  const bool hu_larson = theta_e_deg <= 90.0;
+  // Settle: ten capillary times sqrt(rho R0^3 / gamma) (1.3 ms at 0.5 uL, 4 ms at 5 uL).
+  const double settle = 10.0 * std::sqrt(1000.0 * r0 * r0 * r0 / 0.072);
+  BuiltScene still = build_scene(scenes::parse_scene(
+      cap_scene(volume, theta_e_deg, spacing, false, 1.0, removal_fraction), "cap.yaml"));
+  while (still.simulation->time() < settle) still.simulation->step();
+  std::cerr << "cap-life settled: " << still.simulation->steps() << " steps to " << settle
+            << " s\n";
+  BuiltScene wet = build_scene(scenes::parse_scene(
+      cap_scene(volume, theta_e_deg, spacing, true, time_scale, removal_fraction), "cap.yaml"));
+  Particles settled = still.simulation->particles();
+  settled.use(arrays_used(wet.simulation->model()));
+  Simulation sim(wet.simulation->model(), collision::make_fcl_backend(wet.surfaces),
+                 std::move(settled), 2.0 * r0, 1);
+  const MeasureSettings settings = measure_settings(sim.model(), sim.constants());
+  const double rho = sim.model().fluid.rest_density;
+  const double unit = water::vapour_diffusivity(kAir) * (1.0 - kHumidity) *
+                      water::saturation_concentration(kAir);  // D dc, kg/(m s)
+  const double start = liquid_mass(sim.particles());
+  const std::size_t settled_count = sim.particles().size();
+  CapLife out;
+  double mass = start, time = 0.0, angle = 180.0, line = 90.0, footprint = 0.0;
+  double angle_sum = 0.0, line_sum = 0.0;
+  std::vector<double> angles, lines, footprints;
+  int still_samples = 0;   // in a row without mass lost
+  double last_loss = 0.0;  // s, physical: when mass was last lost
+  while (mass > 0.1 * start) {
+    const DropMeasures m = measure_drop(sim.particles(), settings);
+    // A failed fit or line measure keeps the last value.
+    if (std::isfinite(m.contact_angle_deg)) angle = m.contact_angle_deg;
+    if (std::isfinite(m.line_angle_deg)) line = m.line_angle_deg;
+    if (std::isfinite(m.footprint_radius)) footprint = m.footprint_radius;
+    const double theta = angle * std::numbers::pi / 180.0;
+    const double theta_line = line * std::numbers::pi / 180.0;
+    // The fit reads 180 deg for a ball on the plate (balled up when small): then the sphere
+    // touching the plane, 4 pi R ln 2, as in lifetime() above.
+    const double ball = 4.0 * std::numbers::pi *
+                        std::cbrt(3.0 * mass / (4.0 * std::numbers::pi * rho)) * std::log(2.0);
+    auto rate_of_volume = [&](bool fit) {
+      return unit * (angle >= 179.0
+                         ? ball
+                         : cap_total(reference::cap_contact_radius(mass / rho, theta), theta, fit));
+    };
+    const double rate_cap = rate_of_volume(hu_larson);
+    const double rate_line = unit * cap_total(footprint, theta_line, hu_larson);
+    const double rate_popov = rate_of_volume(false);
+    for (int s = 0; s < 20 && sim.particles().size() > 0; ++s) sim.step();
+    const double now = liquid_mass(sim.particles());
+    // A film one particle thick whose particles have lost mass has no cell of colour 1/2 (docs/
+    // validation.md): no flux, the drop stops evaporating. Stop after 100 samples of it.
+    still_samples = now < mass ? 0 : still_samples + 1;
+    if (still_samples == 0) last_loss = sim.physical_time();
+    if (still_samples >= 100) {
+      out.stalled_at = now / start;
+      break;
+    }
+    out.reference_cap += (mass - now) / rate_cap;
+    out.reference_line += (mass - now) / rate_line;
+    out.reference_popov += (mass - now) / rate_popov;
+    mass = now, time = sim.physical_time();
+    angle_sum += angle, line_sum += line, ++out.samples;
+    angles.push_back(angle), lines.push_back(line), footprints.push_back(footprint);
+    if (out.samples % 200 == 0)
+      std::cerr << "cap-life sample " << out.samples << ": mass " << mass / start << " angle "
+                << angle << " steps " << sim.steps() << " particles " << sim.particles().size()
+                << "\n";
+  }
+  // A stalled drop: its life up to the last mass lost, against the references to there.
+  out.measured = out.stalled_at > 0.0 ? last_loss : time;
+  out.mean_angle_deg = angle_sum / out.samples;
+  out.mean_line_deg = line_sum / out.samples;
+  // Start and end: the means over the first and last tenth of the samples.
+  const std::size_t tenth = std::max<std::size_t>(1, angles.size() / 10);
+  auto mean_of = [](const std::vector<double>& v, std::size_t from, std::size_t to) {
+    return std::accumulate(v.begin() + from, v.begin() + to, 0.0) / (to - from);
+  };
+  out.first_angle_deg = mean_of(angles, 0, tenth);
+  out.last_angle_deg = mean_of(angles, angles.size() - tenth, angles.size());
+  out.first_line_deg = mean_of(lines, 0, tenth);
+  out.last_line_deg = mean_of(lines, lines.size() - tenth, lines.size());
+  out.first_footprint = mean_of(footprints, 0, tenth);
+  out.last_footprint = mean_of(footprints, footprints.size() - tenth, footprints.size());
+  const double mean_theta = out.mean_angle_deg * std::numbers::pi / 180.0;
+  out.closed_form = reference::constant_angle_time(
+      start / rho, mass / rho, mean_theta, cap_total(1.0, mean_theta, hu_larson), rho, unit);
+  std::cout << "vapour-sim cap-life volume=" << volume << " theta_e=" << theta_e_deg
+            << " r0_dx=" << r0_over_dx << " S=" << time_scale << " removal=" << removal_fraction
+            << " particles=" << settled_count << " measured=" << out.measured
+            << " ref_cap=" << out.reference_cap << " ref_line=" << out.reference_line
+            << " closed=" << out.closed_form << " ratio_cap=" << out.measured / out.reference_cap
+            << " ratio_line=" << out.measured / out.reference_line
+            << " ratio_popov=" << out.measured / out.reference_popov
+            << " ratio_closed=" << out.measured / out.closed_form
+            << " mean_angle=" << out.mean_angle_deg << " first_angle=" << out.first_angle_deg
+            << " last_angle=" << out.last_angle_deg << " mean_line=" << out.mean_line_deg
+            << " first_line=" << out.first_line_deg << " last_line=" << out.last_line_deg
+            << " first_footprint=" << out.first_footprint
+            << " last_footprint=" << out.last_footprint << " samples=" << out.samples
+            << " steps=" << sim.steps() << " stalled_at=" << out.stalled_at << "\n";
+  return out;
+}
+
+// scripts/validate-hu-larson.sh: CAP_LIFE_CASES="volume,theta_e,R0/dx,S[,removal];..." (m^3,
+// deg, -, -, model.evaporation_removal_fraction: 0.5 when not given), one "vapour-sim cap-life"
+// line per case.
+TEST(DiffusionEvaporation, DISABLED_CapLifeSweep) {
+  const char* cases = std::getenv("CAP_LIFE_CASES");
+  ASSERT_NE(cases, nullptr) << "set CAP_LIFE_CASES";
+  std::stringstream list(cases);
+  std::string item;
+  while (std::getline(list, item, ';')) {
+    double volume = 0, theta = 0, resolution = 0, time_scale = 0;
+    ASSERT_EQ(
+        std::sscanf(item.c_str(), "%lf,%lf,%lf,%lf", &volume, &theta, &resolution, &time_scale), 4)
+        << item;
+    cap_life(volume, theta, resolution, time_scale);
+  }
+}
+
+// Confinement: the rate of a drop seeded into the corner where a groove's floor meets its wall
+// (meshes/grooved_plate.obj: the groove at x = 3 mm, 1 mm wide and 0.3 mm deep, vertical
+// walls), against the same lattice sphere cut in half by the flat part of the plate (x = -12
+// mm), each at its first step (the shape as seeded, a quarter and a half ball; Young's angle 90
+// deg on both faces, so both are the equilibrium cap). Rate at equal volume: the flux of similar
+// shapes grows as V^(1/3). Two no-flux planes at right angles mirror a quarter ball into a whole
+// one, one plane a half ball: the vapour sees a ball of 4 V and of 2 V, and the drop's share of
+// their 4 pi R flux is a quarter and a half, so at equal volume the corner's rate is
+// (1/4) 4^(1/3) / ((1/2) 2^(1/3)) = 2^(1/3) / 2 = 0.630 of the plate's where its walls are
+// much larger than the drop: the corner takes away half of the air the plate leaves it. The
+// groove's walls are only 0.3 mm tall and its far wall 1 mm away, so the ratio lies between
+// that and 1, nearer 0.63 for a drop small against the walls.
+struct SeededRate {
+  double rate = 0.0;  // kg/s
+  double mass = 0.0;  // kg
+  std::size_t particles = 0;
+};
+
+// A number as the scene reads it back bit for bit (std::to_string keeps 6 decimals: 1e-6 m).
+std::string exact(double x) {
+  std::ostringstream out;
+  out << std::setprecision(17) << x;
+  return out.str();
+}
+
+// The lattice sphere of `radius` around `centre`, less its sites below `floor` (z) and, where
+// `wall` is finite, those at x below it, in the plate's scene.
+SeededRate seeded_rate(const Vec3& centre, double radius, double spacing, double floor,
+                       double wall) {
+  const std::string yaml =
+      "name: confined\nthreads: 1\ntime: { end: 1, output_interval: 1 }\n"
+      "domain: { min: [-0.016, -0.011, -0.005], max: [0.016, 0.011, 0.01] }\n"
+      "fluid: { particle_spacing: " +
+      exact(spacing) +
+      ", gravity: [0, 0, 0], wall_pressure: consistent }\n"
+      "model: { tension_form: physical, evaporation_temperature: 100, evaporation_form: "
+      "diffusion }\n"
+      "air: { temperature: 25, relative_humidity: 0.5 }\n"
+      "drops: [ { radius: " +
+      exact(radius) + ", position: [" + exact(centre.x()) + ", " + exact(centre.y()) + ", " +
+      exact(centre.z()) +
+      "], temperature: 25 } ]\n"
+      "surfaces: [ { mesh: " +
+      std::string(DROPLET_SOURCE_DIR) +
+      "/meshes/grooved_plate.obj, units: mm, temperature: 25, contact_angle_deg: 90 } ]\n";
+  BuiltScene built = build_scene(scenes::parse_scene(yaml, "confined.yaml"));
+  // The seeding keeps the sites behind an open sheet (and warns): cut them here.
+  Particles cut = built.simulation->particles();
+  std::vector<std::uint8_t> behind(cut.size(), 0);
+  for (std::size_t i = 0; i < cut.size(); ++i)
+    behind[i] = cut.position[i].z() < floor || cut.position[i].x() < wall;
+  cut.erase_if(behind);
+  Simulation sim(built.simulation->model(), collision::make_fcl_backend(built.surfaces),
+                 std::move(cut), 2.0 * radius, 1);
+  SeededRate out;
+  out.mass = liquid_mass(sim.particles());
+  out.particles = sim.particles().size();
+  sim.step();
+  out.rate = sim.evaporation_rate();
+  return out;
+}
+
+// The corner's rate over the plate's at equal volume, for a drop of `radius` at R/`per_radius`.
+double corner_ratio(double radius, int per_radius) {
+  const double dx = radius / per_radius, off = 0.5001 * dx;  // the lattice's first layer at dx/2
+  const double none = -std::numeric_limits<double>::infinity();
+  const SeededRate corner =
+      seeded_rate(Vec3(2.5e-3 + off, 0, -0.3e-3 + off), radius, dx, -0.3e-3, 2.5e-3);
+  const SeededRate flat = seeded_rate(Vec3(-12e-3, 0, off), radius, dx, 0.0, none);
+  const double ratio =
+      corner.rate / flat.rate * std::cbrt(flat.mass / corner.mass);  // at equal volume
+  std::cout << "vapour-sim confined radius=" << radius << " per_radius=" << per_radius
+            << " corner_particles=" << corner.particles << " flat_particles=" << flat.particles
+            << " corner_rate=" << corner.rate << " flat_rate=" << flat.rate << " ratio=" << ratio
+            << " images=" << std::cbrt(2.0) / 2.0 << "\n";
+  return ratio;
+}
+
+TEST(DiffusionEvaporation, ADropInAGroovesCornerEvaporatesMoreSlowly) {
+  const double ratio = corner_ratio(0.1e-3, 5);
+  EXPECT_LT(ratio, 1.0);
+  EXPECT_GT(ratio, std::cbrt(2.0) / 2.0 * 0.95);
+}
+
+// scripts/validate-hu-larson.sh: CONFINED_CASES="radius,per_radius;..." (m, -).
+TEST(DiffusionEvaporation, DISABLED_ConfinedSweep) {
+  const char* cases = std::getenv("CONFINED_CASES");
+  ASSERT_NE(cases, nullptr) << "set CONFINED_CASES";
+  std::stringstream list(cases);
+  std::string item;
+  while (std::getline(list, item, ';')) {
+    double radius = 0;
+    int per_radius = 0;
+    ASSERT_EQ(std::sscanf(item.c_str(), "%lf,%d", &radius, &per_radius), 2) << item;
+    corner_ratio(radius, per_radius);
   }
 }
 

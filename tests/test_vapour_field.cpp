@@ -116,6 +116,29 @@ TEST(Reference, StillAirWetBulbBalancesHeatAndLatentHeat) {
   EXPECT_NEAR(reference::still_air_wet_bulb(25.0, 1.0), 25.0, 1e-9);
 }
 
+TEST(Reference, ConstantAngleTimeIntegratesTheRate) {
+  // A hemisphere (Popov's 2 pi a): rho 2 pi a^2 da/dt = -2 pi a D dc, so a^2 falls as
+  // 2 D dc t / rho and the whole drop goes in rho a0^2 / (2 D dc).
+  const double a0 = 1.0e-3, rho = 1000.0, d_dc = 2.5e-5 * 0.0115;
+  const double v0 = reference::cap_volume(a0, kPi / 2);
+  EXPECT_NEAR(reference::constant_angle_time(v0, 0.0, kPi / 2,
+                                             reference::popov_cap_flux(1.0, kPi / 2), rho, d_dc) /
+                  (rho * a0 * a0 / (2.0 * d_dc)),
+              1.0, 1e-9);
+  // At 30 degrees with Hu & Larson's rate, from v0 to a tenth of it, against the rate stepped
+  // in volume (midpoint rule, 20000 steps: error ~1e-8).
+  const double theta = kPi / 6, f = reference::hu_larson_cap_flux(1.0, theta);
+  const double v_start = 1.0e-9, v_end = 0.1e-9;
+  double t = 0.0;
+  const int n = 20000;
+  for (int k = 0; k < n; ++k) {
+    const double v = v_start - (k + 0.5) * (v_start - v_end) / n;
+    t += (v_start - v_end) / n * rho /
+         (d_dc * reference::hu_larson_cap_flux(reference::cap_contact_radius(v, theta), theta));
+  }
+  EXPECT_NEAR(reference::constant_angle_time(v_start, v_end, theta, f, rho, d_dc) / t, 1.0, 1e-6);
+}
+
 TEST(VapourProperties, PublishedValuesAt25C) {
   EXPECT_NEAR(water::saturation_pressure(25.0), 3169.0, 3.0);         // Pa (Buck; tables 3169.9)
   EXPECT_NEAR(water::saturation_concentration(25.0), 0.02303, 5e-5);  // kg/m^3
