@@ -7,15 +7,19 @@
 # humidity. The vapour field is solved around the part as the mesh has it (the part is a
 # closed solid: no vapour enters it). evaporation_time_scale 2e4 runs the mass exchange 2e4
 # times faster than the flow, so that the drop's life, some 14 minutes of physical time (Hu &
-# Larson 2002 for a cap of this volume and angle), takes about 0.04 s of flow; the run stops
-# when the drop is gone. The drop settles into its cap within about 10 ms of flow (some 200 s
-# of physical time, while it already evaporates). Measured: docs/validation.md, "Lifetimes of caps
-# against Hu & Larson" (the same drop on a plate). All keys: docs/scene-format.md.
+# Larson 2002 for a cap of this volume and angle), takes about 0.05 s of flow. The drop settles
+# into a cap within about 5 ms of flow (100 s of physical time, while it already evaporates).
+# Measured (one run, threads 1, 2026-12-21; 47304 steps, 188 s wall on the shared 2-core
+# machine): cap fit angle 107 deg at 100 s, 91 deg at 700 s, then the drop flattens (14 deg at
+# 1000 s) and 988 of its 1021 particles have gone by 1100 s; the last 33, a patch one or two
+# particles thick at 0.55-1.1 of their seeded mass, stop evaporating (no cell of the vapour grid
+# reaches colour 1/2 over them; docs/validation.md, "Lifetimes of caps against Hu & Larson"),
+# so the run ends at time.end, not when the drop is gone. All keys: docs/scene-format.md.
 name: evaporating-cad
 threads: 0                       # 0 = all hardware threads
 
 time:
-  end: 0.08                      # s of flow: 1600 s of physical time, past the drop's life
+  end: 0.06                      # s of flow: 1200 s of physical time, past the drop's life
   output_interval: 0.005         # s
 
 # The part spans x -30 .. 18.2 mm, y -15 .. 15 mm, z -0.14 .. 18 mm; the box holds its top
@@ -55,4 +59,4 @@ surfaces:
     temperature: 25.0            # degC
     contact_angle_deg: 90.0      # Young's angle theta_e of the part
 
-stop_when_evaporated: true       # end once no particle is left
+stop_when_evaporated: true       # end once no particle is left (not reached: the film above)
