@@ -14,9 +14,14 @@ OMP_WAIT_POLICY=PASSIVE "$droplet" run scenes/physical_cad.yaml --threads 1 -q -
   { echo "run failed: $(tail -1 "$out.log")"; exit 1; }
 echo "| mesh | θ_e (deg) | R0/dx | particles | line_angle_deg, mean (range, frames) | cap fit angle | centroid moved (µm) | KE / (m g R0), last |"
 echo "|---|---|---|---|---|---|---|---|"
-python3 - "$out/series.csv" <<'PY'
-import csv, math, sys
+python3 - "$out/series.csv" "$out/scene.yaml" <<'PY'
+import csv, math, re, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
+# The angle, spacing and drop radius as run (scene.yaml of the output, EXTRA's --set included).
+scene = open(sys.argv[2]).read()
+def scene_value(key):
+    return float(re.search(rf"^\s*{key}:\s*([-+0-9.eE]+)", scene, re.M).group(1))
+angle, dx, radius = (scene_value(k) for k in ("contact_angle_deg", "particle_spacing", "radius"))
 t_end = float(rows[-1]["time"])
 half = [r for r in rows if float(r["time"]) >= 0.5 * t_end - 1e-9]
 line = [float(r["line_angle_deg"]) for r in half if r["line_angle_deg"] != "nan"]
@@ -24,8 +29,8 @@ cap = [float(r["contact_angle_deg"]) for r in half if r["contact_angle_deg"] != 
 first, last = half[0], rows[-1]
 moved = math.dist([float(first[k]) for k in ("centroid_x", "centroid_y", "centroid_z")],
                   [float(last[k]) for k in ("centroid_x", "centroid_y", "centroid_z")])
-mgr = 1000.0 * 4.18879020478639e-9 * 9.81 * 1e-3
-print(f"| cad_part.stl, tilted | 90 | 6 | {last['particles']} | {sum(line) / len(line):.1f} "
+mgr = 1000.0 * 4.0 / 3.0 * math.pi * radius**3 * 9.81 * radius
+print(f"| cad_part.stl, tilted | {angle:g} | {radius / dx:.3g} | {last['particles']} | {sum(line) / len(line):.1f} "
       f"({min(line):.1f}-{max(line):.1f}, {len(line)}) | {sum(cap) / len(cap):.1f} | {1e6 * moved:.2f} | "
       f"{float(last['kinetic_energy']) / mgr:.1e} |")
 PY
