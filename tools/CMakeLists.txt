@@ -12,3 +12,10 @@ target_link_libraries(droplet_rayleigh PUBLIC droplet_setup PRIVATE droplet_flag
 
 add_executable(rayleigh_mode2 rayleigh_mode2_main.cpp)
 target_link_libraries(rayleigh_mode2 PRIVATE droplet_rayleigh droplet_flags CLI11::CLI11)
+
+add_library(droplet_stokes stokes_first.cpp)
+target_include_directories(droplet_stokes PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(droplet_stokes PUBLIC droplet_setup PRIVATE droplet_flags)
+
+add_executable(stokes_first stokes_first_main.cpp)
+target_link_libraries(stokes_first PRIVATE droplet_stokes droplet_flags CLI11::CLI11)
