@@ -34,7 +34,7 @@ enum class WallSlip {
 // How the Verlet lists store a neighbour (numerics, not physics: the same lists either way).
 enum class NeighbourListForm {
   indices,  // j - i in 2 bytes (j in 4 when far apart): fastest to read (default)
-  compact,  // its slot in the grid, 1 byte: about 70 bytes a particle less, passes ~20 % slower
+  compact,  // its slot in the grid, 1 byte: about 70 bytes a particle less, a step ~25 % slower
 };
 
 enum class PressureSolver {

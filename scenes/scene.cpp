@@ -924,8 +924,9 @@ const KeyTable<FluidParams>& fluid_keys() {
                 "numerics, not physics: how the neighbour lists store a neighbour. `indices` = "
                 "its index less the particle's in 2 bytes (4 when far apart), the fastest to "
                 "read; `compact` = its slot in the grid of the build in 1 byte, about 70 bytes a "
-                "particle less and the passes over the lists about 20 % slower (each decodes the "
-                "slots). The same lists in the same order, so the same bits (docs/performance.md)"),
+                "particle less and a step about a quarter slower (each pass decodes the "
+                "slots). The same lists in the same order, so the same bits "
+                "(docs/performance.md)"),
       K::choice("wall_pressure", MEMBER(wall_pressure), kWallPressureNames,
                 "how hard the solid pushes a particle away: `mirror` = 2 (p/ρ²) ρ0 G(d) n, the "
                 "pair term with mirror particles; `consistent` = (p/ρ²) ρ0 G(d) n, the exact "
