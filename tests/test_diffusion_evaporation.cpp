@@ -286,12 +286,12 @@ double cap_total(double a, double theta, bool hu_larson) {
 }
 
 CapLife cap_life(double volume, double theta_e_deg, double r0_over_dx, double time_scale,
-                 double removal_fraction = 0.5) {
+                 double removal_fraction = 0.5, double settle_capillary_times = 10.0) {
   const double r0 = std::cbrt(3.0 * volume / (4.0 * std::numbers::pi));
   const double spacing = r0 / r0_over_dx;
   const bool hu_larson = theta_e_deg <= 90.0;
   // Settle: ten capillary times sqrt(rho R0^3 / gamma) (1.3 ms at 0.5 uL, 4 ms at 5 uL).
-  const double settle = 10.0 * std::sqrt(1000.0 * r0 * r0 * r0 / 0.072);
+  const double settle = settle_capillary_times * std::sqrt(1000.0 * r0 * r0 * r0 / 0.072);
   BuiltScene still = build_scene(scenes::parse_scene(
       cap_scene(volume, theta_e_deg, spacing, false, 1.0, removal_fraction), "cap.yaml"));
   while (still.simulation->time() < settle) still.simulation->step();
@@ -376,9 +376,10 @@ CapLife cap_life(double volume, double theta_e_deg, double r0_over_dx, double ti
       start / rho, mass / rho, mean_theta, cap_total(1.0, mean_theta, hu_larson), rho, unit);
   std::cout << "vapour-sim cap-life volume=" << volume << " theta_e=" << theta_e_deg
             << " r0_dx=" << r0_over_dx << " S=" << time_scale << " removal=" << removal_fraction
-            << " particles=" << settled_count << " measured=" << out.measured
-            << " ref_cap=" << out.reference_cap << " ref_line=" << out.reference_line
-            << " closed=" << out.closed_form << " ratio_cap=" << out.measured / out.reference_cap
+            << " settle=" << settle_capillary_times << " particles=" << settled_count
+            << " measured=" << out.measured << " ref_cap=" << out.reference_cap
+            << " ref_line=" << out.reference_line << " closed=" << out.closed_form
+            << " ratio_cap=" << out.measured / out.reference_cap
             << " ratio_line=" << out.measured / out.reference_line
             << " ratio_popov=" << out.measured / out.reference_popov
             << " ratio_closed=" << out.measured / out.closed_form
@@ -391,20 +392,30 @@ CapLife cap_life(double volume, double theta_e_deg, double r0_over_dx, double ti
   return out;
 }
 
-// scripts/validate-hu-larson.sh: CAP_LIFE_CASES="volume,theta_e,R0/dx,S[,removal];..." (m^3,
-// deg, -, -, model.evaporation_removal_fraction: 0.5 when not given), one "vapour-sim cap-life"
-// line per case.
+// The sweep's 0.5 uL row at 90 deg and R0/dx 5, cheaper: S = 4e4 (S t_c / t_life = 0.1) and
+// five capillary times to settle; about 12000 steps of 515 particles.
+TEST(DiffusionEvaporation, APhysicalCapsLifeFollowsHuAndLarson) {
+  const CapLife life = cap_life(0.5e-9, 90.0, 5.0, 4.0e4, 0.5, 5.0);
+  EXPECT_EQ(life.stalled_at, 0.0) << "stopped evaporating";
+  EXPECT_NEAR(life.measured / life.reference_cap, 1.0, 0.15);  // the 15 %
+  EXPECT_NEAR(life.measured / life.closed_form, 1.0, 0.15);
+}
+
+// scripts/validate-hu-larson.sh: CAP_LIFE_CASES="volume,theta_e,R0/dx,S[,removal[,settle]];..."
+// (m^3, deg, -, -, model.evaporation_removal_fraction: 0.5 when not given, capillary times to
+// settle: 10 when not given), one "vapour-sim cap-life" line per case.
 TEST(DiffusionEvaporation, DISABLED_CapLifeSweep) {
   const char* cases = std::getenv("CAP_LIFE_CASES");
   ASSERT_NE(cases, nullptr) << "set CAP_LIFE_CASES";
   std::stringstream list(cases);
   std::string item;
   while (std::getline(list, item, ';')) {
-    double volume = 0, theta = 0, resolution = 0, time_scale = 0;
-    ASSERT_EQ(
-        std::sscanf(item.c_str(), "%lf,%lf,%lf,%lf", &volume, &theta, &resolution, &time_scale), 4)
+    double volume = 0, theta = 0, resolution = 0, time_scale = 0, removal = 0.5, settle = 10;
+    ASSERT_GE(std::sscanf(item.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf", &volume, &theta, &resolution,
+                          &time_scale, &removal, &settle),
+              4)
         << item;
-    cap_life(volume, theta, resolution, time_scale);
+    cap_life(volume, theta, resolution, time_scale, removal, settle);
   }
 }
 
