@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <numbers>
 #include <vector>
 
@@ -376,6 +377,42 @@ TEST(PhysicalTension, PairwiseSessileDropRestsOnThePlateAtYoungsAngle) {
   EXPECT_NEAR(line_sum / samples, 90.0, 8.0);
   EXPECT_NEAR(footprint_sum / samples / reference.base_radius, 1.0, 0.15);
   EXPECT_LT(kinetic_max, 0.005 * mass * 9.81 * 1e-3);
+}
+
+// scenes/physical_slope.yaml as shipped (one thread, its first 3 ms): the drop lands on the
+// slope whole and starts down it, and the wall's no-slip stress holds it back against the
+// frictionless wall's g sin(30 deg) (the drop's mean velocity along the slope, same 3 ms).
+TEST(PhysicalTension, ShippedSlopeSceneStartsDownThePlateSlowerThanOnAFrictionlessWall) {
+  const std::filesystem::path file =
+      std::filesystem::path(DROPLET_SOURCE_DIR) / "scenes" / "physical_slope.yaml";
+  const double sim_end = 0.003;  // s
+  auto downhill_speed = [&](const char* slip) {
+    const scenes::Scene scene =
+        scenes::load_scene(file, {{"threads", "1"}, {"fluid.wall_slip", slip}});
+    EXPECT_EQ(scene.model.fluid.wall_slip == WallSlip::no_slip, std::string(slip) == "no_slip");
+    BuiltScene built = build_scene(scene);
+    Simulation& sim = *built.simulation;
+    const Particles& p = sim.particles();
+    EXPECT_EQ(p.size(), 925u);  // the R = 6 dx lattice ball, all of it above the plate
+    while (sim.time() < sim_end) sim.step();
+    const Vec3 down(std::cos(kPi / 6.0), 0.0, -std::sin(kPi / 6.0));  // down the 30 deg slope
+    double speed = 0.0;
+    std::size_t touching = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      speed += p.velocity[i].dot(down) / static_cast<double>(p.size());
+      if (p.wall_surface[i] >= 0 && p.wall_distance[i] < 0.5e-3) ++touching;
+    }
+    EXPECT_GT(touching, 0u) << slip;
+    return speed;
+  };
+  const double free_speed = downhill_speed("free");
+  const double held_speed = downhill_speed("no_slip");
+  // On the frictionless wall the drop slides as a block: g sin(30 deg) t = 0.0147 m/s by 3 ms
+  // (measured 0.01472); the wall's stress takes some of that away (0.01465).
+  const double block = 9.81 * 0.5 * sim_end;
+  EXPECT_NEAR(free_speed, block, 0.02 * block);
+  EXPECT_GT(held_speed, 0.5 * block);
+  EXPECT_LT(held_speed, free_speed);
 }
 
 }  // namespace
