@@ -42,6 +42,8 @@ std::vector<Case> cases() {
   return {
       {"default", {}},
       {"no_skin", {"fluid.neighbour_skin=0"}},
+      // Compact lists: the restored run builds them again from the saved build positions.
+      {"compact_lists", {"fluid.neighbour_lists=compact"}},
       {"conservative",
        {"model.tension_form=conservative", "fluid.wall_pressure=consistent",
         "model.tension_wall_adhesion=0.3", "model.tension_c=7e-4"}},
@@ -119,6 +121,10 @@ TEST_P(Resume, RestoredSimulationStepsOnToTheSameBits) {
     EXPECT_GT(a.simulation->left_domain(), 0u);
   }
   if (std::string(c.name) == "default") {
+    EXPECT_GT(a.simulation->neighbour_builds(), 2);
+  }
+  if (std::string(c.name) == "compact_lists") {
+    EXPECT_TRUE(b.simulation->neighbours().compact);
     EXPECT_GT(a.simulation->neighbour_builds(), 2);
   }
   EXPECT_GT(before, 0u);
