@@ -223,6 +223,24 @@ TEST(SphPasses, PairForcesConserveMomentum) {
   }
 }
 
+// The acceleration of a particle alone at distance d from a wall of normal n (surface 0),
+// moving at v, at density 1040 kg/m^3 and pressure 450 Pa: one force pass.
+Vec3 lone_wall_particle_acceleration(const Model& model, const SphConstants& k, PairCode code,
+                                     double d, const Vec3& n, const Vec3& v) {
+  Particles p;
+  p.add(Vec3::Zero(), v, 20.0, k.particle_mass);
+  p.wall_surface[0] = 0;
+  p.wall_distance[0] = d;
+  p.wall_normal[0] = n;
+  p.density = {1040.0};
+  p.pressure = {450.0};
+  NeighbourLists nl;
+  NeighbourGrid().build(p.position, k.kernel.support(), nl);
+  std::vector<double> scratch;
+  compute_fluid_forces(model, k, nl, std::vector<Vec3>{Vec3::Zero()}, p, 1.0, scratch, code);
+  return p.acceleration[0];
+}
+
 // The wall continuum's push (docs/model.md section 2) on a particle alone by a wall:
 // a = g + f (p / rho^2) rho0 G(d) n, f = 2 (mirror, the default) or 1 (consistent).
 TEST(SphSingleParticle, WallPushIsTheMirrorOrTheConsistentTerm) {
@@ -232,23 +250,13 @@ TEST(SphSingleParticle, WallPushIsTheMirrorOrTheConsistentTerm) {
     const double dx = model.fluid.particle_spacing;
     const SphConstants k(model, 2e-3);
     for (PairCode code : pair_codes()) {
-      Particles p;
-      p.add(Vec3::Zero(), Vec3::Zero(), 20.0, k.particle_mass);
-      p.wall_surface[0] = 0;
-      p.wall_distance[0] = 0.6 * dx;
       const Vec3 n = Vec3(1, 2, 2) / 3.0;
-      p.wall_normal[0] = n;
-      p.density = {1040.0};
-      p.pressure = {450.0};
-      NeighbourLists nl;
-      NeighbourGrid().build(p.position, k.kernel.support(), nl);
-      std::vector<double> scratch;
-      compute_fluid_forces(model, k, nl, std::vector<Vec3>{Vec3::Zero()}, p, 1.0, scratch, code);
+      const Vec3 acceleration =
+          lone_wall_particle_acceleration(model, k, code, 0.6 * dx, n, Vec3::Zero());
       const double factor = form == WallPressure::mirror ? 2.0 : 1.0;
       const Vec3 push =
           factor * 450.0 / (1040.0 * 1040.0) * 1000.0 * k.wall.density_gradient(0.6 * dx) * n;
-      EXPECT_NEAR((p.acceleration[0] - model.fluid.gravity - push).norm(), 0.0,
-                  1e-12 * push.norm());
+      EXPECT_NEAR((acceleration - model.fluid.gravity - push).norm(), 0.0, 1e-12 * push.norm());
     }
   }
 }
@@ -269,19 +277,9 @@ TEST(SphSingleParticle, WallViscosityDampsTheTangentialVelocityOnly) {
     const SphConstants k(model, 2e-3);
     for (PairCode code : pair_codes()) {
       for (double d : {0.6 * dx, 0.3 * dx}) {  // below dx / 2 it is taken at dx / 2
-        Particles p;
-        p.add(Vec3::Zero(), v, 20.0, k.particle_mass);
-        p.wall_surface[0] = 0;
-        p.wall_distance[0] = d;
-        p.wall_normal[0] = n;
-        p.density = {1040.0};
-        p.pressure = {450.0};
-        NeighbourLists nl;
-        NeighbourGrid().build(p.position, k.kernel.support(), nl);
-        std::vector<double> scratch;
-        compute_fluid_forces(model, k, nl, std::vector<Vec3>{Vec3::Zero()}, p, 1.0, scratch, code);
+        const Vec3 acceleration = lone_wall_particle_acceleration(model, k, code, d, n, v);
         const Vec3 push = 2.0 * 450.0 / (1040.0 * 1040.0) * 1000.0 * k.wall.density_gradient(d) * n;
-        const Vec3 a = p.acceleration[0] - model.fluid.gravity - push;
+        const Vec3 a = acceleration - model.fluid.gravity - push;
         const double b = slip == WallSlip::navier ? 2e-4 : 0.0;
         const Vec3 expected =
             slip == WallSlip::free
