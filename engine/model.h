@@ -22,6 +22,13 @@ enum class WallPressure {
   consistent,  // (p_i / rho_i^2) rho0 G(d) n: the gradient of the wall's share in the density
 };
 
+// What the solid's continuum adds to a particle's density (docs/model.md, section 2).
+enum class WallDensity {
+  continuum,  // rho0 Phi(d), the kernel integrated over the half-space behind the wall (default)
+  layered,    // the same continuum taken as lattice layers at depths dx/2, 3dx/2, ...: a layer
+              // at dx/2 under a lattice reads the bulk's density (the continuum over-fills it)
+};
+
 // How the solid's continuum holds the liquid along the wall (docs/model.md, section 2).
 enum class WallSlip {
   free,     // no tangential stress: the wall acts along its normal only (default, the paper's)
@@ -61,6 +68,9 @@ struct FluidParams {
   // Beyond the paper (which has no wall term): `consistent` does no net work on a particle
   // over a closed path, so the wall feeds no jitter into the layer on it (docs/model.md, 2).
   WallPressure wall_pressure = WallPressure::mirror;
+  // Beyond the paper: the wall's share in the density, the continuum (default) or its lattice
+  // layers, which keep the layer on the wall at dx/2 (docs/model.md, 2).
+  WallDensity wall_density = WallDensity::continuum;
   // Beyond the paper (its wall has no viscosity): the viscous stress of the liquid on the
   // solid, none (free), no-slip or Navier slip of length wall_slip_length (docs/model.md, 2).
   WallSlip wall_slip = WallSlip::free;

@@ -58,7 +58,7 @@ double lattice_particle_mass(const FluidParams& fluid) {
 
 SphConstants::SphConstants(const Model& model, double largest_drop_size)
     : kernel(model.fluid.smoothing_ratio * model.fluid.particle_spacing),
-      wall(kernel, model.fluid.particle_spacing),
+      wall(kernel, model.fluid.particle_spacing, model.fluid.wall_density),
       particle_mass(lattice_particle_mass(model.fluid)),
       sound_speed(model.fluid.sound_speed > 0 ? model.fluid.sound_speed
                                               : automatic_sound_speed(model, largest_drop_size)),

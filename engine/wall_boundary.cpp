@@ -11,7 +11,8 @@ constexpr int kTableSize = 1024;
 constexpr int kSubsteps = 64;  // quadrature points per table interval
 }  // namespace
 
-WallBoundary::WallBoundary(const CubicSplineKernel& kernel, double particle_spacing)
+WallBoundary::WallBoundary(const CubicSplineKernel& kernel, double particle_spacing,
+                           WallDensity density)
     : support_(kernel.support()),
       particle_volume_(particle_spacing * particle_spacing * particle_spacing),
       step_(kernel.support() / kTableSize),
@@ -32,6 +33,28 @@ WallBoundary::WallBoundary(const CubicSplineKernel& kernel, double particle_spac
   }
   for (int k = kTableSize - 1; k >= 0; --k) {
     phi_[k] = phi_[k + 1] + 0.5 * (gradient_[k] + gradient_[k + 1]) * step_;
+  }
+  if (density == WallDensity::layered) {
+    // The continuum behind the wall as the lattice's layers, at the depths (j + 1/2) dx where a
+    // mirrored lattice on a layer at dx/2 would put them, each spread over its plane: a layer at
+    // the distance z holds dx P(z) of the density, P(z) = 2 pi int_z^2h r W dr (the continuum's
+    // G above, read from its table), and pushes with dx 2 pi z W(z) = -dx dP/dz. The half-space
+    // integral is the midpoint rule of this sum (the layers' cells fill it behind a particle at
+    // dx/2), and over-fills that particle by the rule's error: 1.8 % of rho0 at h = 1.3 dx
+    // (docs/model.md, section 2).
+    const double dx = particle_spacing;
+    const std::vector<double> plane = gradient_;
+    for (int k = 0; k <= kTableSize; ++k) {
+      const double d = k * step_;
+      double share = 0.0, push = 0.0;
+      for (int j = 0; d + (j + 0.5) * dx < support_; ++j) {
+        const double z = d + (j + 0.5) * dx;
+        share += dx * lookup(plane, z);
+        push += dx * 2.0 * std::numbers::pi * z * kernel.value(z);
+      }
+      phi_[k] = share;
+      gradient_[k] = push;
+    }
   }
   // The sphere of radius r > d has the area 2 pi r (r - d) behind the plane z = d, whose
   // depth z - d integrates to pi r (r - d)^2 over it, so with F = r W' / (r^2 + eta^2)

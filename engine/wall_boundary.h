@@ -2,7 +2,11 @@
 // half-space behind the nearest surface point (docs/model.md, "The wall in the density").
 // For a particle at distance d from the wall:
 //   density share     rho_wall(d) = rho_0 * Phi(d),   Phi(d) = int_{z>d} W dV  (Phi(0) = 1/2)
+//                     or, with fluid.wall_density: layered, the continuum as lattice layers at
+//                     depths (k + 1/2) dx behind the wall, each the plane integral of W:
+//                     Phi(d) = sum_k dx P(d + (k + 1/2) dx),  P(z) = 2 pi int_z^2h r W dr
 //   pressure force    a_wall = 2 p_i / rho_i^2 * rho_0 * G(d) * n,   G = -dPhi/dd
+//                     (layered: G(d) = sum_k dx 2 pi z_k W(z_k), z_k = d + (k + 1/2) dx)
 //                     (the symmetric SPH pressure term with a mirror particle at p_j = p_i)
 //   neighbour share   n_wall(d) = V_cap(d) / dx^3, the lattice sites of the support sphere
 //                     that lie behind the wall.
@@ -17,6 +21,7 @@
 #include <vector>
 
 #include "engine/kernel.h"
+#include "engine/model.h"
 
 namespace droplet {
 
@@ -26,7 +31,8 @@ inline constexpr double kLaminarEtaSquared = 0.01;
 
 class WallBoundary {
  public:
-  WallBoundary(const CubicSplineKernel& kernel, double particle_spacing);
+  WallBoundary(const CubicSplineKernel& kernel, double particle_spacing,
+               WallDensity density = WallDensity::continuum);
 
   double density_fraction(double d) const;  // Phi(d), dimensionless
   double density_gradient(double d) const;  // G(d) = -dPhi/dd, 1/m

@@ -833,6 +833,7 @@ struct Keys {
 
 // Enum names, in the order of each enum's values.
 constexpr std::array<const char*, 2> kWallPressureNames{"mirror", "consistent"};
+constexpr std::array<const char*, 2> kWallDensityNames{"continuum", "layered"};
 constexpr std::array<const char*, 3> kWallSlipNames{"free", "no_slip", "navier"};
 constexpr std::array<const char*, 2> kPressureSolverNames{"wcsph", "dfsph"};
 constexpr std::array<const char*, 2> kNeighbourListNames{"indices", "compact"};
@@ -932,6 +933,13 @@ const KeyTable<FluidParams>& fluid_keys() {
                 "pair term with mirror particles; `consistent` = (p/ρ²) ρ0 G(d) n, the exact "
                 "gradient of the wall's share in the density, which does no net work over a "
                 "closed path (docs/model.md §2)"),
+      K::choice("wall_density", MEMBER(wall_density), kWallDensityNames,
+                "beyond the paper: the solid's share in a particle's density. `continuum` = ρ0 "
+                "Φ(d), the kernel integrated over the half-space behind the wall, which fills a "
+                "lattice layer at dx/2 to 1.6 % over the bulk and lifts it; `layered` = the same "
+                "continuum taken as lattice layers at depths dx/2, 3dx/2, … behind the wall, so "
+                "that the layer at dx/2 reads the bulk's density (its gradient is the wall push "
+                "of `wall_pressure`; docs/model.md §2)"),
       K::choice("wall_slip", MEMBER(wall_slip), kWallSlipNames,
                 "beyond the paper, whose wall has no viscosity: the liquid's viscous stress on "
                 "the solid. `free` = none (the wall acts along its normal only); `no_slip` = "

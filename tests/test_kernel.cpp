@@ -146,6 +146,48 @@ TEST(WallBoundary, HalfSpaceIntegralsMatchTheLattice) {
   EXPECT_NEAR(fluid + wall.density_fraction(d), 1.0, 0.02);
 }
 
+// fluid.wall_density: layered. The continuum behind the wall taken as lattice layers at depths
+// (k + 1/2) dx, each spread over its plane: a particle in the first lattice layer (d = dx/2)
+// then reads the density of a particle in the bulk, up to the plane sums of the two layers the
+// wall stands for (a lattice layer at the distance z sums to a little less than the plane
+// integral dx P(z), P(z) = 2 pi int_z^2h r W dr: the bound below is that difference, computed).
+// The continuum's half-space is the midpoint rule of the same sum, whose cells dx/2, 3dx/2, ...
+// behind the particle it fills exactly: it fills the layer over by the rule's error, to leading
+// order pi dx^3 W(dx/2) / 24 = 1.6 % at h = 1.3 dx (the next terms add to it; more than 1 % asked).
+// And G = -dPhi/dd, as for the continuum.
+TEST(WallBoundary, LayeredShareFillsTheFirstLayerToTheBulksDensity) {
+  const double dx = 1e-3;
+  const CubicSplineKernel kernel(1.3 * dx);
+  const WallBoundary continuum(kernel, dx);
+  const WallBoundary layered(kernel, dx, WallDensity::layered);
+  const int m = 4;
+  double bulk = 0.0, above = 0.0;         // the full lattice's sum and its half from the layer up
+  std::vector<double> plane(m + 1, 0.0);  // the lattice's sum over the layer at z = k dx
+  for (int z = -m; z <= m; ++z)
+    for (int y = -m; y <= m; ++y)
+      for (int x = -m; x <= m; ++x) {
+        const double w = kernel.value((dx * Vec3(x, y, z)).norm()) * dx * dx * dx;
+        bulk += w;
+        if (z >= 0) above += w, plane[z] += w;
+      }
+  double bound = 0.0;  // the layers the wall stands for: at dx and 2 dx from the particle
+  for (int k = 1; k <= m; ++k)
+    bound += std::abs(dx * continuum.density_gradient(k * dx) - plane[k]);
+  EXPECT_GT(bound, 0.0);
+  EXPECT_LT(bound, 2e-3);
+  EXPECT_NEAR(above + layered.density_fraction(0.5 * dx), bulk, bound + 1e-5);
+  EXPECT_GT(above + continuum.density_fraction(0.5 * dx) - bulk, 0.01);
+  for (double d : {0.2e-3, 0.5e-3, 0.7e-3, 1.0e-3, 2.0e-3}) {
+    const double e = 1e-6;
+    const double slope =
+        (layered.density_fraction(d + e) - layered.density_fraction(d - e)) / (2 * e);
+    EXPECT_NEAR(layered.density_gradient(d), -slope, 1e-3 * layered.density_gradient(0.0)) << d;
+  }
+  // Nothing behind a particle farther than 2h - dx/2 (a table step on): the nearest layer is
+  // out of reach.
+  EXPECT_EQ(layered.density_fraction(kernel.support() - 0.5 * dx + 1e-5), 0.0);
+}
+
 // The wall's viscous integrals K0, K1 (docs/model.md section 2) against the same pair term
 // summed over a half lattice behind the wall: -sum V F(r) and -sum V F(r) s, F = r W' / (r^2 +
 // eta^2), s the site's depth behind the wall. The lattice sum is a midpoint quadrature of the

@@ -57,6 +57,7 @@ fluid:
   gravity: [0.1, -0.2, -9.7]
   gravity_ramp_time: 0.15
   wall_pressure: consistent
+  wall_density: layered
   wall_slip: navier
   wall_slip_length: 2.5e-5
   neighbour_skin: 0.08
@@ -173,6 +174,7 @@ TEST(SceneKeys, EveryDocumentedKeyLandsInItsField) {
   EXPECT_EQ(m.fluid.gravity, Vec3(0.1, -0.2, -9.7));
   EXPECT_EQ(m.fluid.gravity_ramp_time, 0.15);
   EXPECT_EQ(m.fluid.wall_pressure, WallPressure::consistent);
+  EXPECT_EQ(m.fluid.wall_density, WallDensity::layered);
   EXPECT_EQ(m.fluid.wall_slip, WallSlip::navier);
   EXPECT_EQ(m.fluid.wall_slip_length, 2.5e-5);
   EXPECT_EQ(m.fluid.neighbour_skin, 0.08);
@@ -425,6 +427,9 @@ TEST(SceneErrors, BadValuesNameFileLineAndField) {
        "\"sym\""},
       {"fluid: { wall_pressure: soft }\n",
        "scenes/x.yaml:1: fluid.wall_pressure: expected one of mirror | consistent, got \"soft\""},
+      {"fluid: { wall_density: lattice }\n",
+       "scenes/x.yaml:1: fluid.wall_density: expected one of continuum | layered, got "
+       "\"lattice\""},
       {"fluid: { wall_slip: sticky }\n",
        "scenes/x.yaml:1: fluid.wall_slip: expected one of free | no_slip | navier, got "
        "\"sticky\""},

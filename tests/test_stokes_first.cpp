@@ -123,5 +123,35 @@ TEST(StokesFirstProblem, TheSlabLosesTheMomentumOfTheClosedForm) {
   EXPECT_NEAR(navier.effective_slip / spec.slip_length, 1.19, 0.05);
 }
 
+// The same slab with fluid.wall_density: layered. The first layer then reads the bulk's density
+// (WallBoundary.LayeredShareFillsTheFirstLayerToTheBulksDensity), below rho0 as the bulk's lattice
+// sum is (0.997): every pressure is zero and the layers stay where they were seeded, the lowest
+// at dx/2. The layers at (k + 1/2) dx hold 0.992 of a linear flow's wall stress (WallBoundary.
+// LayersOnTheWallFeelTheShearStressOfALinearFlow): 0.8 % short, which reads as a slip over b by
+// that times about 1 + d/b, d the layers' weighted height (under dx): under 2 % at b = 2 dx, and
+// under dx / 100 with no slip (1 - 0.992 over sum w_k / d_k, about 1.3 / dx). Tolerances for the
+// loss: the sweep's largest error at 0.4 mm (1.2 %, scripts/validate-wall-viscosity.sh),
+// about first order in dx (0.5 % at 0.2 mm), so 1.5 % at 0.5 mm, doubled.
+TEST(StokesFirstProblem, WithTheLayeredWallShareTheLayerStaysAtDxOverTwoAndSlipConverges) {
+  SlabSpec spec;
+  spec.spacing = 5e-4;
+  spec.threads = 2;
+  spec.wall_density = WallDensity::layered;
+  for (const double b : {0.0, 1e-3}) {
+    spec.slip = b > 0.0 ? WallSlip::navier : WallSlip::no_slip;
+    spec.slip_length = b;
+    const SlabResult r = run(spec);
+    EXPECT_NEAR(r.lowest_layer, 0.5 * spec.spacing, 1e-6 * spec.spacing) << "b " << b;
+    EXPECT_NEAR(r.momentum_loss_centre / r.reference_loss, 1.0, 0.03) << "b " << b;
+    EXPECT_NEAR(r.momentum_loss_slab / r.reference_loss, 1.0, 0.03) << "b " << b;
+    EXPECT_LT(r.profile_rms, 0.01) << "b " << b;  // of U
+    if (b > 0.0) {
+      EXPECT_NEAR(r.effective_slip / b, 1.0, 0.02);
+    } else {
+      EXPECT_LT(r.effective_slip, 0.01 * spec.spacing);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace droplet::stokes

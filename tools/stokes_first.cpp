@@ -84,7 +84,8 @@ SlabResult run(const SlabSpec& spec) {
           ", gravity: [0, 0, 0], kinematic_viscosity: " + exact(nu) + ", viscosity_alpha: " +
           exact(spec.viscosity_alpha) + ", sound_speed: " + exact(spec.sound_speed) +
           ", wall_slip: " + slip_names[static_cast<int>(spec.slip)] +
-          ", wall_slip_length: " + exact(spec.slip_length) +
+          ", wall_slip_length: " + exact(spec.slip_length) + ", wall_density: " +
+          (spec.wall_density == WallDensity::layered ? "layered" : "continuum") +
           " }\nair: { temperature: 20 }\n"
           "model: { tension_c: 0, evaporation_temperature: 100 }\n"
           "drops: [ { shape: box, size: [" +

@@ -45,8 +45,9 @@ struct SlabSpec {
   double end_time = 0.01;             // s
   WallSlip slip = WallSlip::no_slip;  // fluid.wall_slip
   double slip_length = 0.0;           // m, b of WallSlip::navier
-  double viscosity_alpha = 0.0;       // Monaghan's alpha; 0: Morris's viscosity alone
-  double sound_speed = 1.0;           // m/s, c0: Mach U / c0 = 0.01
+  WallDensity wall_density = WallDensity::continuum;  // fluid.wall_density
+  double viscosity_alpha = 0.0;  // Monaghan's alpha; 0: Morris's viscosity alone
+  double sound_speed = 1.0;      // m/s, c0: Mach U / c0 = 0.01
   int threads = 1;
 };
 

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Stokes' first problem: a slab set moving over a plate, against the closed form"};
   droplet::stokes::SlabSpec spec;
   std::string slip = "no_slip";
+  std::string density = "continuum";
   bool profile = false;
   app.add_option("--dx", spec.spacing, "Particle spacing, m")->capture_default_str();
   app.add_option("--speed", spec.speed, "Initial speed U, m/s")->capture_default_str();
@@ -23,6 +24,9 @@ int main(int argc, char** argv) {
   app.add_option("--end", spec.end_time, "Simulated time, s")->capture_default_str();
   app.add_option("--slip", slip, "Wall slip: no_slip, navier or free")->capture_default_str();
   app.add_option("--slip-length", spec.slip_length, "Navier slip length b, m")
+      ->capture_default_str();
+  app.add_option("--wall-density", density, "fluid.wall_density: continuum or layered")
+      ->check(CLI::IsMember({"continuum", "layered"}))
       ->capture_default_str();
   app.add_option("--alpha", spec.viscosity_alpha, "Monaghan's artificial viscosity alpha")
       ->capture_default_str();
@@ -38,6 +42,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   spec.slip = slips.at(slip);
+  spec.wall_density =
+      density == "layered" ? droplet::WallDensity::layered : droplet::WallDensity::continuum;
   const droplet::stokes::SlabResult r = droplet::stokes::run(spec);
   std::printf("%g %zu %.6g %.6g %.6g %.6g %.4f %.4f %.4f %.4f %.4g %.4g %.4f\n", spec.spacing,
               r.particles, r.time, r.momentum_loss_centre, r.momentum_loss_slab, r.reference_loss,
