@@ -19,3 +19,6 @@ target_link_libraries(droplet_stokes PUBLIC droplet_setup PRIVATE droplet_flags)
 
 add_executable(stokes_first stokes_first_main.cpp)
 target_link_libraries(stokes_first PRIVATE droplet_stokes droplet_flags CLI11::CLI11)
+
+add_executable(wall_tank wall_tank_main.cpp)
+target_link_libraries(wall_tank PRIVATE droplet_setup droplet_flags CLI11::CLI11)
