@@ -721,7 +721,56 @@ void VapourGrid::sample_particles(const Particles& p, const CubicSplineKernel& k
   for (std::size_t c = 0; c < n; ++c) {
     if (colour[c] > 0.0) weighted_t[c] /= colour[c];
   }
-  finish_sample(colour, weighted_t, &p, support, far_centre);
+  // The thin-patch limit: the colour spreads each particle's volume over the kernel's support
+  // (2.6 dx), so over a patch one particle thick, or one whose particles have lost part of
+  // their mass, no cell reaches 1/2 and the patch would never evaporate (a monolayer on a plate
+  // peaks at 0.76 with its seeded mass, at 0.38 with half of it). Where no cell within one
+  // cell of a particle's own is liquid, its own cell is: every particle lies next to liquid
+  // cells, so it keeps exchanging vapour until it is gone. A particle of a drop a few particles
+  // thick has liquid cells beside it anyway (its colour is about 0.77 at a full surface), so
+  // this changes nothing there.
+  const std::vector<std::uint8_t> patch = thin_patch_cells(p, colour);
+  finish_sample(colour, weighted_t, &p, support, far_centre, patch);
+}
+
+std::vector<std::uint8_t> VapourGrid::thin_patch_cells(const Particles& p,
+                                                       const std::vector<double>& colour) const {
+  std::vector<std::uint8_t> patch(cell_count(), 0);
+  const double h = layout_.cell_size;
+  auto index = [&](double x, int a) {
+    return static_cast<long>(std::floor((x - core_origin_[a]) / h));
+  };
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const long ci = index(p.position[i][0], 0), cj = index(p.position[i][1], 1),
+               ck = index(p.position[i][2], 2);
+    bool inside = true, near_liquid = false;
+    for (long k = ck - 1; k <= ck + 1 && !near_liquid; ++k)
+      for (long j = cj - 1; j <= cj + 1 && !near_liquid; ++j)
+        for (long m = ci - 1; m <= ci + 1 && !near_liquid; ++m) {
+          if (m < 0 || j < 0 || k < 0 || m >= static_cast<long>(core_n_[0]) ||
+              j >= static_cast<long>(core_n_[1]) || k >= static_cast<long>(core_n_[2])) {
+            if (m == ci && j == cj && k == ck) inside = false;
+            continue;
+          }
+          const std::int32_t cell =
+              core_cell(static_cast<std::size_t>(m), static_cast<std::size_t>(j),
+                        static_cast<std::size_t>(k));
+          if (cell < 0) {
+            if (m == ci && j == cj && k == ck) inside = false;
+            continue;
+          }
+          const auto c = static_cast<std::size_t>(cell);
+          near_liquid = !solid_[c] && colour[c] >= 0.5;
+        }
+    if (near_liquid || !inside) continue;
+    const std::int32_t own = core_cell(static_cast<std::size_t>(ci), static_cast<std::size_t>(cj),
+                                       static_cast<std::size_t>(ck));
+    // (With cells wider than the support the particle may not reach its own cell's centre:
+    // no colour, no temperature there, so no patch either.)
+    const auto c = static_cast<std::size_t>(own);
+    if (!solid_[c] && colour[c] > 0.0) patch[c] = 1;
+  }
+  return patch;
 }
 
 void VapourGrid::sample_functions(const std::function<double(const Vec3&)>& colour_at,
@@ -738,16 +787,17 @@ void VapourGrid::sample_functions(const std::function<double(const Vec3&)>& colo
         colour[c] = colour_at(centre_[c]);
         temperature[c] = temperature_at(centre_[c]);
       }
-  finish_sample(colour, temperature, nullptr, 0.0, far_centre);
+  finish_sample(colour, temperature, nullptr, 0.0, far_centre, {});
 }
 
 void VapourGrid::finish_sample(const std::vector<double>& colour,
                                const std::vector<double>& temperature, const Particles* p,
-                               double nearest_radius, const Vec3& far_centre) {
+                               double nearest_radius, const Vec3& far_centre,
+                               const std::vector<std::uint8_t>& patch) {
   const std::size_t n = cell_count();
   liquid_count_ = 0;
   for (std::size_t c = 0; c < n; ++c) {
-    liquid_[c] = !solid_[c] && colour[c] >= 0.5;
+    liquid_[c] = !solid_[c] && (colour[c] >= 0.5 || (!patch.empty() && patch[c] != 0));
     liquid_count_ += liquid_[c];
   }
   find_unknowns();
@@ -823,7 +873,10 @@ void VapourGrid::build_operator(const std::vector<double>& colour,
       if (liquid_[d]) {
         const Vec3& xd = centre_[d];
         const double phi_air = 0.5 - colour[c], phi_liquid = 0.5 - colour[d];
-        const double theta = std::max(kThetaMin, phi_air / (phi_air - phi_liquid));
+        // A thin patch's cell (colour below 1/2, VapourGrid::thin_patch_cells): the surface on
+        // the face between the cells, the cell standing for the particle's volume.
+        const double theta =
+            phi_liquid > 0.0 ? 0.5 : std::max(kThetaMin, phi_air / (phi_air - phi_liquid));
         GridInterface f;
         f.air_cell = static_cast<std::uint32_t>(c);
         f.liquid_cell = static_cast<std::uint32_t>(d);
@@ -889,7 +942,9 @@ void VapourGrid::find_nearest_particles(const Particles& p, double nearest_radiu
     double best = std::numeric_limits<double>::infinity();
     std::int32_t best_index = -1;
     // The colour is 1/2 at the point, so some particle lies within the support, in the 27 bins
-    // around it; ties go to the lower index, whatever the order the bins are visited in.
+    // around it (a thin patch's point lies on its cell's face, its particle in the cell: within
+    // the support too for cells up to twice dx); ties go to the lower index, whatever the order
+    // the bins are visited in.
     for (long k = std::max(bk - 1, 0L); k <= std::min(bk + 1, static_cast<long>(nb[2]) - 1); ++k)
       for (long j = std::max(bj - 1, 0L); j <= std::min(bj + 1, static_cast<long>(nb[1]) - 1); ++j)
         for (long i = std::max(bi - 1, 0L); i <= std::min(bi + 1, static_cast<long>(nb[0]) - 1);
@@ -904,6 +959,12 @@ void VapourGrid::find_nearest_particles(const Particles& p, double nearest_radiu
             }
           }
         }
+    if (best_index < 0) {  // cells wider than the support: any particle, the nearest
+      for (std::size_t q = 0; q < p.size(); ++q) {
+        const double d2 = (p.position[q] - f.point).squaredNorm();
+        if (d2 < best) best = d2, best_index = static_cast<std::int32_t>(q);
+      }
+    }
     f.particle = best_index;
   }
 }

@@ -165,8 +165,14 @@ class VapourGrid {
   std::int32_t core_cell(std::size_t i, std::size_t j, std::size_t k) const {
     return core_index_[i + core_n_[0] * (j + core_n_[1] * k)];
   }
+  // `patch` (empty, or per cell): cells liquid whatever their colour (thin_patch_cells).
   void finish_sample(const std::vector<double>& colour, const std::vector<double>& temperature,
-                     const Particles* p, double nearest_radius, const Vec3& far_centre);
+                     const Particles* p, double nearest_radius, const Vec3& far_centre,
+                     const std::vector<std::uint8_t>& patch);
+  // Per cell, 1 where a particle's own cell is to be liquid because no cell within one of it
+  // reaches colour 1/2 (a patch too thin for the colour; docs/model.md 5b).
+  std::vector<std::uint8_t> thin_patch_cells(const Particles& p,
+                                             const std::vector<double>& colour) const;
   // The parts of finish_sample, in order: the air cells reached from the outer faces or the
   // liquid (the unknowns); the operator's rows, the interfaces and the far field's
   // conductances; the particle nearest to each interface point.

@@ -337,8 +337,8 @@ CapLife cap_life(double volume, double theta_e_deg, double r0_over_dx, double ti
     const double rate_popov = rate_of_volume(false);
     for (int s = 0; s < 20 && sim.particles().size() > 0; ++s) sim.step();
     const double now = liquid_mass(sim.particles());
-    // A film one particle thick whose particles have lost mass has no cell of colour 1/2 (docs/
-    // validation.md): no flux, the drop stops evaporating. Stop after 100 samples of it.
+    // A drop that stops evaporating (as thin ones did before the grid made their particles'
+    // own cells liquid, docs/model.md 5b): stop after 100 samples without mass lost.
     still_samples = now < mass ? 0 : still_samples + 1;
     if (still_samples == 0) last_loss = sim.physical_time();
     if (still_samples >= 100) {
@@ -396,6 +396,17 @@ CapLife cap_life(double volume, double theta_e_deg, double r0_over_dx, double ti
 // five capillary times to settle; about 12000 steps of 515 particles.
 TEST(DiffusionEvaporation, APhysicalCapsLifeFollowsHuAndLarson) {
   const CapLife life = cap_life(0.5e-9, 90.0, 5.0, 4.0e4, 0.5, 5.0);
+  EXPECT_EQ(life.stalled_at, 0.0) << "stopped evaporating";
+  EXPECT_NEAR(life.measured / life.reference_cap, 1.0, 0.15);  // the 15 %
+  EXPECT_NEAR(life.measured / life.closed_form, 1.0, 0.15);
+}
+
+// A thin cap: the sweep's 0.5 uL row at 45 deg and R0/dx 5, cheaper as above. Three to four
+// particles thick at its top when settled and one or two towards its end, it stopped evaporating
+// with 22 % of its mass left until its particles' own cells were made liquid where the colour
+// reaches 1/2 nowhere near them (docs/model.md 5b, thin patches).
+TEST(DiffusionEvaporation, AThinPhysicalCapEvaporatesToTheEndAtHuAndLarsonsRate) {
+  const CapLife life = cap_life(0.5e-9, 45.0, 5.0, 4.0e4, 0.5, 5.0);
   EXPECT_EQ(life.stalled_at, 0.0) << "stopped evaporating";
   EXPECT_NEAR(life.measured / life.reference_cap, 1.0, 0.15);  // the 15 %
   EXPECT_NEAR(life.measured / life.closed_form, 1.0, 0.15);

@@ -464,6 +464,45 @@ TEST(VapourField, ParticleCapsOnAPlateFollowPopov) {
   EXPECT_NEAR(particle_cap_ratio(60, 6, false), 1.0, 0.05);
 }
 
+// The thin-patch limit (docs/model.md 5b): a disc of particles one layer thick on the plate,
+// its outermost centres at R (8 spacings), at its seeded mass and with every particle at 0.55 of
+// it (as a patch is before its particles are removed at half their mass). The colour of the
+// light patch reaches 1/2 nowhere (about 0.42 at most); its particles' own cells are liquid
+// instead, so it keeps its flux. A particle's mass does not move the liquid's place: the two
+// fluxes agree within dx / R (12.5 %), the rim's place to a cell (the seeded patch's edge
+// lies where its colour falls to 1/2, the light patch's on the faces of its particles' cells;
+// a disc's flux grows as its radius). Each at least that of the disc through the outermost
+// centres, 4 R D dc (Popov's theta -> 0): a body that holds another evaporates faster.
+TEST(VapourField, AParticlePatchOneLayerThickKeepsItsFluxAtAnyMass) {
+  const double dx = kRadius / 8;
+  Lattice l(dx);
+  for (int j = -8; j <= 8; ++j)
+    for (int i = -8; i <= 8; ++i) {
+      if (i * i + j * j > 64) continue;
+      l.p.add(Vec3(i * dx, j * dx, 0.5 * dx), Vec3::Zero(), 20.0, l.mass());
+      const std::size_t n = l.p.size() - 1;
+      l.p.wall_surface[n] = 0;
+      l.p.wall_distance[n] = 0.5 * dx;
+      l.p.wall_normal[n] = Vec3::UnitZ();
+    }
+  const auto plate = level_plate();
+  const double disc = 4.0 * kRadius;
+  double total[2];
+  for (int light = 0; light < 2; ++light) {
+    for (double& m : l.p.mass) m = (light ? 0.55 : 1.0) * l.mass();
+    VapourGrid grid = grid_around(l, dx, plate.get(), GridPlane{2, 0.0});
+    grid.sample_particles(l.p, l.kernel, 1000.0, Vec3::Zero());
+    std::vector<double> field;
+    total[light] = solve_unit(grid, field, 1e-9).total;
+    for (const GridInterface& f : grid.interfaces()) EXPECT_GE(f.particle, 0);
+    std::cout << "vapour shape=patch mass=" << (light ? 0.55 : 1.0) << " particles=" << l.p.size()
+              << " liquid_cells=" << grid.liquid_cells() << " flux/disc=" << total[light] / disc
+              << "\n";
+    EXPECT_GT(total[light], disc) << (light ? "light" : "seeded") << " patch";
+  }
+  EXPECT_NEAR(total[1] / total[0], 1.0, dx / kRadius);
+}
+
 TEST(VapourField, DISABLED_ParticleCapSweep) {
   for (double deg : {30.0, 60.0, 90.0, 120.0})
     for (int per_radius : {5, 10, 20}) particle_cap_ratio(deg, per_radius, true);
