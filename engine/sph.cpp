@@ -157,12 +157,9 @@ struct ForcePass {
   const NeighbourLists& nl;
   std::span<const Vec3> net_tension;
   Particles& p;
-  // p / rho^2 of a particle is taken as p rho^-1 rho^-1 where it is read, from the pressure
-  // and the stored 1 / rho (the same bits as an array of it, 8 bytes a particle fewer); null:
-  // the pass leaves the pressure out (p / rho^2 = 0, DFSPH's pressure solve adds it).
-  const double* pressure;
-  const double* inv_density;  // 1 / rho
-  const double* mass_scale;   // mass / particle_mass; null (not read) when all are 1
+  const double* pressure_term;  // p / rho^2 of each particle
+  const double* inv_density;    // 1 / rho
+  const double* mass_scale;     // mass / particle_mass; null (not read) when all are 1
   Vec3 gravity;
   double m = k.particle_mass;
   double h = k.kernel.h();
@@ -192,14 +189,10 @@ struct ForcePass {
     return -(nu * (1.0 + rho0 * inv_density[i]) * weight) * tangential;
   }
 
-  double pressure_term(std::size_t i) const {
-    return pressure != nullptr ? pressure[i] * inv_density[i] * inv_density[i] : 0.0;
-  }
-
   // The acceleration of i from its two pair sums, the wall, gravity and the tension.
   [[gnu::always_inline]] inline void finish(std::size_t i, const Vec3& pressure_sum,
                                             const Vec3& laminar_sum) const {
-    const double pi_term = pressure_term(i);
+    const double pi_term = pressure_term[i];
     Vec3 a = gravity - m * pressure_sum + (m * nu) * laminar_sum;
     const double d = p.wall_distance[i];
     if (p.wall_surface[i] >= 0 && d < k.kernel.support()) {
@@ -256,20 +249,22 @@ void compute_fluid_forces(const Model& model, const SphConstants& k, const Neigh
                           std::span<const Vec3> net_tension, Particles& p, double gravity_scale,
                           std::vector<double>& scratch, PairCode code, bool with_pressure) {
   const auto n = static_cast<std::int64_t>(p.size());
-  // Per particle once, rather than per pair: 1 / rho (the pair loop is bound by divisions;
-  // docs/performance.md). p / rho^2 is two multiplications where it is read (ForcePass).
+  // Per particle once, rather than per pair: p / rho^2 and 1 / rho (the pair loop is bound by
+  // divisions; docs/performance.md).
   // The weights only when some differ (forces<false> reads none).
   const bool scaled = masses_differ(k, p);
-  double* const inv_density = fresh_scratch(scratch, (scaled ? 2 : 1) * p.size());
-  double* const mass_scale = scaled ? inv_density + p.size() : nullptr;
+  double* const pressure_term = fresh_scratch(scratch, (scaled ? 3 : 2) * p.size());
+  double* const inv_density = pressure_term + p.size();
+  double* const mass_scale = scaled ? pressure_term + 2 * p.size() : nullptr;
   if (scaled) fill_mass_scale(k, p, mass_scale);
 #pragma omp parallel for schedule(static) if (n >= kLightLoopParallelMin)
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     inv_density[i] = 1.0 / p.density[i];
+    pressure_term[i] = with_pressure ? p.pressure[i] * inv_density[i] * inv_density[i] : 0.0;
   }
   const ForcePass pass{model,       k,          nl,
-                       net_tension, p,          with_pressure ? p.pressure.data() : nullptr,
+                       net_tension, p,          pressure_term,
                        inv_density, mass_scale, gravity_scale * model.fluid.gravity};
   const auto one = code == PairCode::avx2
                        ? (scaled ? avx2::forces<true> : avx2::forces<false>)

@@ -90,7 +90,7 @@ void forces(const ForcePass& f, std::size_t i) {
   const Lanes eta2 = Lanes::all(f.eta2), inv_h = Lanes::all(kernel.inv_h());
   const Lanes sigma_inv_h = Lanes::all(kernel.sigma() * kernel.inv_h());
   const Lanes viscosity = Lanes::all(f.viscosity_scale);
-  const Lanes rho_i = Lanes::all(rhoi), pi_term = Lanes::all(f.pressure_term(i));
+  const Lanes rho_i = Lanes::all(rhoi), pi_term = Lanes::all(f.pressure_term[i]);
   const Lanes inv_rho_i = Lanes::all(f.inv_density[i]);
   const Lanes x_i = Lanes::all(xi[0]), y_i = Lanes::all(xi[1]), z_i = Lanes::all(xi[2]);
   const Lanes vx_i = Lanes::all(vi[0]), vy_i = Lanes::all(vi[1]), vz_i = Lanes::all(vi[2]);
@@ -130,7 +130,6 @@ void forces(const ForcePass& f, std::size_t i) {
 
   const std::size_t n = list.size();
   const double* const density = p.density.data();
-  const double* const pressure = f.pressure;
   std::size_t s = 0;
   // The entries as stored (one test of their form per list, not per entry).
   const auto groups = [&](const auto* entries, std::uint32_t origin) {
@@ -143,14 +142,9 @@ void forces(const ForcePass& f, std::size_t i) {
         Lanes xj, yj, zj, vxj, vyj, vzj;
         Lanes::gather3(f.position, jg, xj, yj, zj);
         Lanes::gather3(f.velocity, jg, vxj, vyj, vzj);
-        const Lanes inv_density_j = Lanes::gather(f.inv_density, jg);
-        // p_j / rho_j^2 as p_j rho_j^-1 rho_j^-1, the product ForcePass::pressure_term takes.
-        const Lanes pressure_term_j =
-            pressure != nullptr ? Lanes::gather(pressure, jg) * inv_density_j * inv_density_j
-                                : zero;
         pairs(sums[g], x_i - xj, y_i - yj, z_i - zj, vx_i - vxj, vy_i - vyj, vz_i - vzj,
-              Lanes::gather(density, jg), pressure_term_j, inv_density_j,
-              kScaled ? Lanes::gather(f.mass_scale, jg) : one);
+              Lanes::gather(density, jg), Lanes::gather(f.pressure_term, jg),
+              Lanes::gather(f.inv_density, jg), kScaled ? Lanes::gather(f.mass_scale, jg) : one);
       }
     }
   };
@@ -170,7 +164,7 @@ void forces(const ForcePass& f, std::size_t i) {
         const double* vj = f.velocity + 3 * j;
         d[0][l] = xi[0] - xj[0], d[1][l] = xi[1] - xj[1], d[2][l] = xi[2] - xj[2];
         d[3][l] = vi[0] - vj[0], d[4][l] = vi[1] - vj[1], d[5][l] = vi[2] - vj[2];
-        d[6][l] = density[j], d[7][l] = f.pressure_term(j), d[8][l] = f.inv_density[j];
+        d[6][l] = density[j], d[7][l] = f.pressure_term[j], d[8][l] = f.inv_density[j];
         d[9][l] = kScaled ? f.mass_scale[j] : 1.0;
       } else {
         for (int c = 0; c < 6; ++c) d[c][l] = 0.0;

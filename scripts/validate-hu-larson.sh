@@ -9,7 +9,7 @@
 # the cases "volume,theta_e,R0/dx,S[,removal fraction];..." (m^3, deg, -, -, -; removal 0.5 when
 # not given) of CAP_LIFE_CASES, JOBS at a time
 # (default 1), and prints the table of docs/validation.md, "Lifetimes of caps against Hu &
-# Larson". Default cases: 0.5, 1 and 5 uL at 45, 60, 90 and 120 deg, R0/dx 5, S = 2e4. Then
+# Larson". Default cases: 0.5, 1 and 5 uL at 30, 45, 60, 90 and 120 deg, R0/dx 5, S = 2e4. Then
 # DISABLED_ConfinedSweep for CONFINED_CASES "radius,R/dx;..." (m, -): a quarter ball in the
 # corner of a groove of meshes/grooved_plate.obj against a half ball on its flat part, at
 # equal volume (table "Confinement"). PARTS="caps confined" (default) says which to run.
@@ -18,7 +18,7 @@ cd "$(dirname "$0")/.."
 test_binary=${TEST_BINARY:-build/release/tests/test_diffusion_evaporation}
 default=""
 for v in 0.5e-9 1e-9 5e-9; do
-  for a in 45 60 90 120; do default+="$v,$a,5,2e4;"; done
+  for a in 30 45 60 90 120; do default+="$v,$a,5,2e4;"; done
 done
 cases=${CAP_LIFE_CASES:-${default%;}}
 jobs=${JOBS:-1}
