@@ -9,12 +9,12 @@
 # times faster than the flow, so that the drop's life, some 14 minutes of physical time (Hu &
 # Larson 2002 for a cap of this volume and angle), takes about 0.05 s of flow. The drop settles
 # into a cap within about 5 ms of flow (100 s of physical time, while it already evaporates).
-# Measured (one run, threads 1, 2026-12-21; 47304 steps, 188 s wall on the shared 2-core
-# machine): cap fit angle 107 deg at 100 s, 91 deg at 700 s, then the drop flattens (14 deg at
-# 1000 s) and 988 of its 1021 particles have gone by 1100 s; the last 33, a patch one or two
-# particles thick at 0.55-1.1 of their seeded mass, stop evaporating (no cell of the vapour grid
-# reaches colour 1/2 over them; docs/validation.md, "Lifetimes of caps against Hu & Larson"),
-# so the run ends at time.end, not when the drop is gone. All keys: docs/scene-format.md.
+# Measured (one run, --set threads=1, 2026-12-21 12:45 UTC, load about 9; 31689 steps, 76 s
+# wall on the shared 2-core machine): cap fit angle 106 deg at 200 s, 92 deg at 600 s, 70 deg at
+# 800 s; 25 of the 1021 particles are left at 1000 s and none at 1066 s (flow t = 0.0533 s), where
+# stop_when_evaporated ends the run. Until the vapour grid made a thin patch's own cells liquid
+# (docs/model.md 5b) the last 33 particles, a patch one or two thick, stopped evaporating and the
+# run went on to time.end. All keys: docs/scene-format.md.
 name: evaporating-cad
 threads: 0                       # 0 = all hardware threads
 
@@ -59,4 +59,4 @@ surfaces:
     temperature: 25.0            # degC
     contact_angle_deg: 90.0      # Young's angle theta_e of the part
 
-stop_when_evaporated: true       # end once no particle is left (not reached: the film above)
+stop_when_evaporated: true       # end once no particle is left (at 1066 s of physical time)
