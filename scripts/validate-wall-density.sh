@@ -13,9 +13,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 tool=${TANK:-build/release/tools/wall_tank}
 spacings=${SPACINGS:-"4e-4 2.8e-4 2e-4"}
+pressures=${PRESSURES:-"consistent mirror"}
 echo "| wall_pressure | wall_density | dx (mm) | particles | mean speed (mm/s) | weight on the wall term | lowest layer (dx) | gap 1–2 (dx) | gap 2–3 (dx) | ρ1 / ρ0 | ρ1 − hydrostatic (kg/m³) |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
-for pressure in consistent mirror; do
+for pressure in $pressures; do
   for density in continuum layered; do
     for dx in $spacings; do
       OMP_WAIT_POLICY=PASSIVE "$tool" --dx "$dx" --width 8e-3 --depth 3e-3 --end 0.1 \
