@@ -37,6 +37,12 @@ enum class WallSlip {
   navier,   // the same with the liquid's velocity at the wall b times its normal gradient
 };
 
+// How each particle's density is found (docs/model.md, section 1).
+enum class DensityForm {
+  summation,   // the kernel sum over the neighbours, the pressure clamped at 0 (default)
+  continuity,  // carried by the continuity equation, the pressure free to go negative
+};
+
 // How the pressure is found (docs/model.md, section 1).
 // How the Verlet lists store a neighbour (numerics, not physics: the same lists either way).
 enum class NeighbourListForm {
@@ -75,6 +81,14 @@ struct FluidParams {
   // solid, none (free), no-slip or Navier slip of length wall_slip_length (docs/model.md, 2).
   WallSlip wall_slip = WallSlip::free;
   double wall_slip_length = 0.0;  // m, b of wall_slip: navier; 0 = no slip
+  // Beyond the paper: the density by the kernel sum (which reads low at a free surface, so the
+  // pressure is clamped at 0 there and the liquid has no cohesion of its own), or carried by
+  // the continuity equation from rho0 (a free surface keeps rho0, and the pressure may go
+  // negative: the liquid holds together under tension). WCSPH only (docs/model.md, 1).
+  DensityForm density_form = DensityForm::summation;
+  // density_form continuity only: delta of Molteni & Colagrossi's density diffusion, which
+  // keeps the carried density smooth (0.1 is their value; 0 = none).
+  double density_diffusion = 0.1;
   // Numerics, not physics: the neighbour lists reach this fraction of the kernel support
   // farther, and are rebuilt only once some particle has moved half of that since the last
   // build (Verlet lists). Every pass still counts only the neighbours within the support, so
@@ -259,6 +273,10 @@ struct Model {
 };
 
 // The physical form with its pair cohesion (the default force of that form).
+inline bool density_by_continuity(const Model& m) {
+  return m.fluid.density_form == DensityForm::continuity;
+}
+
 inline bool uses_pairwise_physical(const Model& m) {
   return m.tension.form == TensionForm::physical &&
          m.tension.physical_force == PhysicalForce::pairwise;

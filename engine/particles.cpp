@@ -77,7 +77,8 @@ void Particles::reserve(std::size_t n) {
 
 Particles::InUse arrays_used(const Model& model) {
   return {.vapour = model.evaporation.form == EvaporationForm::diffusion,
-          .line_friction = model.drag.contact_line_friction > 0.0};
+          .line_friction = model.drag.contact_line_friction > 0.0,
+          .continuity = density_by_continuity(model)};
 }
 
 void Particles::use(const InUse& use) {

@@ -73,6 +73,9 @@ struct Particles {
   // kg/s, the contact-line friction coefficient spread onto this particle from the contact line
   // near it (DragParams::contact_line_friction; 0 without it)
   std::vector<double> line_friction;
+  // kg/m^3, the liquid's share of the density carried by the continuity equation
+  // (FluidParams::density_form continuity; the wall's share is added to it each step)
+  std::vector<double> fluid_density;
   std::vector<int> drop_label;    // connected drop the particle belongs to (0..drops-1)
   std::vector<std::uint32_t> id;  // stable id, survives erasure
   // The triangles near where a particle was when they were last looked up (collision/contact.h):
@@ -91,6 +94,7 @@ struct Particles {
   struct InUse {
     bool vapour = true;         // vapour_flux, air_heat
     bool line_friction = true;  // line_friction
+    bool continuity = true;     // fluid_density
   };
   InUse in_use;
   // Stores the arrays `use` names (fresh for every particle) and empties the others.
@@ -174,6 +178,8 @@ void for_each_field(P& p, F&& f) {
   // Not in frames: every force pass makes the acceleration anew, and the probe cache is looked
   // up afresh where it is fresh.
   f(ParticleField{"acceleration", "m/s^2", no}, p.acceleration, zero);
+  // Not in frames: a resumed run reads it from the checkpoint (0 until the first step sets it).
+  f(ParticleField{"fluid_density", "kg/m^3", no, false, p.in_use.continuity}, p.fluid_density, 0.0);
   // Far from everywhere, so that the first contact stage looks its triangles up.
   f(ParticleField{"probe_anchor", "m", no}, p.probe_anchor,
     Vec3(Vec3::Constant(std::numeric_limits<double>::max())));

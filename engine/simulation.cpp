@@ -510,6 +510,13 @@ void Simulation::compute_forces(double dt) {
   const bool dfsph = model_.fluid.solver == PressureSolver::dfsph;
   {
     StageTimer timer(profile_.density);
+    if (density_by_continuity(model_)) {
+      // Seeded at rest density: a particle not yet carried starts at rho0.
+      for (double& rho : particles_.fluid_density)
+        if (rho == 0.0) rho = model_.fluid.rest_density;
+      if (dt > 0.0)
+        advance_continuity_density(model_, constants_, neighbours_, dt, particles_, pass_scratch_);
+    }
     compute_density(model_, constants_, neighbours_, particles_, pass_scratch_, pair_code(),
                     !dfsph);
   }

@@ -130,23 +130,32 @@ struct DensityPass {
   // is 0.
   double pad_r2 = 4.0 * k.kernel.support() * k.kernel.support();
   bool equation_of_state = true;
+  bool continuity = density_by_continuity(model);
 
   // Density, pressure, N_i and the wall share of i from its kernel sum over its neighbours
   // (each term weighted by m_j / particle_mass).
   [[gnu::always_inline]] inline void finish(std::size_t i, double w_sum,
                                             std::size_t neighbours) const {
     // 1 * w0 is w0: the same bits without the weights.
-    double rho = k.particle_mass * ((mass_scale != nullptr ? mass_scale[i] * w0 : w0) + w_sum);
+    double rho =
+        continuity ? p.fluid_density[i]
+                   : k.particle_mass * ((mass_scale != nullptr ? mass_scale[i] * w0 : w0) + w_sum);
     const double d = p.wall_distance[i];
     const bool near_wall = p.wall_surface[i] >= 0 && d < k.kernel.support();
-    if (near_wall) rho += rho0 * k.wall.density_fraction(d);
+    // A carried density takes what the kernel lacks for liquid moving with the particle, the
+    // wall's side as much as the air's: adding the wall's share would compress every particle
+    // that reaches the wall by it (a drop so seeded left the plate, docs/validation.md).
+    if (near_wall && !continuity) rho += rho0 * k.wall.density_fraction(d);
     p.density[i] = rho;
     p.neighbour_count[i] = static_cast<int>(neighbours);
     p.wall_neighbours[i] = near_wall ? k.wall.neighbour_share(d) : 0.0;
-    // Clamped at zero: cohesion comes from Abe's force, and negative pressure in WCSPH
-    // clumps particles (tensile instability).
+    // Summed density: clamped at zero, since the sum reads low at a free surface (a negative
+    // pressure there would be a tension of the kernel's, not the liquid's); cohesion comes from
+    // the tension force. Carried density: a free surface keeps rho0, and the liquid holds
+    // itself together under tension.
     if (equation_of_state) {
-      p.pressure[i] = std::max(0.0, k.tait_stiffness * (tait_ratio(rho * inv_rho0, gamma) - 1.0));
+      const double tait = k.tait_stiffness * (tait_ratio(rho * inv_rho0, gamma) - 1.0);
+      p.pressure[i] = continuity ? tait : std::max(0.0, tait);
     }
   }
 };
@@ -243,6 +252,37 @@ void compute_density(const Model& model, const SphConstants& k, const NeighbourL
   const auto n = static_cast<std::int64_t>(p.size());
 #pragma omp parallel for schedule(static)
   for (std::int64_t ii = 0; ii < n; ++ii) one(pass, static_cast<std::size_t>(ii));
+}
+
+void advance_continuity_density(const Model& model, const SphConstants& k, const NeighbourLists& nl,
+                                double dt, Particles& p, std::vector<double>& scratch) {
+  const auto n = static_cast<std::int64_t>(p.size());
+  double* const rate = fresh_scratch(scratch, p.size());
+  const double support = k.kernel.support();
+  const double diffusion = model.fluid.density_diffusion * k.kernel.h() * k.sound_speed;
+#pragma omp parallel for schedule(static)
+  for (std::int64_t ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    const Vec3 xi = p.position[i];
+    const Vec3 vi = p.velocity[i];
+    const double rho_i = p.fluid_density[i];
+    double sum = 0.0;
+    for (std::uint32_t j : nl.of(i)) {
+      const Vec3 d = xi - p.position[j];
+      const double r = d.norm();
+      if (r <= 0.0 || r >= support) continue;
+      const double slope = k.kernel.derivative(r) / r;  // grad W = slope d; slope < 0
+      const double mj = p.mass[j];
+      sum += mj * slope * (vi - p.velocity[j]).dot(d);
+      sum -= diffusion * 2.0 * (p.fluid_density[j] - rho_i) * slope * mj / p.fluid_density[j];
+    }
+    rate[i] = sum;
+  }
+#pragma omp parallel for schedule(static)
+  for (std::int64_t ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
+    p.fluid_density[i] += dt * rate[i];
+  }
 }
 
 void compute_fluid_forces(const Model& model, const SphConstants& k, const NeighbourLists& nl,

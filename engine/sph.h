@@ -49,6 +49,14 @@ void compute_density(const Model& model, const SphConstants& k, const NeighbourL
                      Particles& p, std::vector<double>& scratch, PairCode code = pair_code(),
                      bool equation_of_state = true);
 
+// FluidParams::density_form continuity: advances each particle's fluid_density over dt by the
+// continuity equation, d rho_i/dt = sum_j m_j (v_i - v_j) . grad W_ij, with Molteni &
+// Colagrossi's density diffusion (delta h c0 sum_j 2 (rho_j - rho_i) (-W'_ij / r_ij) V_j),
+// at the present positions and velocities. The wall's share is not carried: compute_density
+// adds it to fluid_density from the present wall distance.
+void advance_continuity_density(const Model& model, const SphConstants& k, const NeighbourLists& nl,
+                                double dt, Particles& p, std::vector<double>& scratch);
+
 // Reads position, velocity, mass, density, pressure, wall_*, tension. Writes acceleration:
 // gravity + pressure + viscosity + wall pressure (+ wall viscosity, FluidParams::wall_slip)
 // + (tension - net_tension[drop]) / m_i.

@@ -462,6 +462,19 @@ void check_evaporation(const Field& f, const Model& m) {
   }
 }
 
+// A carried density has no wall share in it, so the wall's push is the mirror pair term alone
+// (the consistent form is the gradient of that share); DFSPH solves for its density itself.
+void check_density_form(const Field& f, const Model& m) {
+  if (m.fluid.density_form != DensityForm::continuity) return;
+  if (m.fluid.solver != PressureSolver::wcsph)
+    f.fail("density_form: continuity needs solver: wcsph (dfsph solves for the density itself)");
+  if (m.fluid.wall_pressure != WallPressure::mirror) {
+    f.fail(
+        "density_form: continuity needs wall_pressure: mirror (the carried density has no wall "
+        "share, whose gradient the consistent form is)");
+  }
+}
+
 // Double-quoted YAML scalar, so no name or path can be mistaken for a number, bool or null.
 std::string quoted(const std::string& s) {
   std::string q = "\"";
@@ -835,6 +848,7 @@ struct Keys {
 constexpr std::array<const char*, 2> kWallPressureNames{"mirror", "consistent"};
 constexpr std::array<const char*, 2> kWallDensityNames{"continuum", "layered"};
 constexpr std::array<const char*, 3> kWallSlipNames{"free", "no_slip", "navier"};
+constexpr std::array<const char*, 2> kDensityFormNames{"summation", "continuity"};
 constexpr std::array<const char*, 2> kPressureSolverNames{"wcsph", "dfsph"};
 constexpr std::array<const char*, 2> kNeighbourListNames{"indices", "compact"};
 constexpr std::array<const char*, 3> kTensionFormNames{"paper", "conservative", "physical"};
@@ -950,6 +964,16 @@ const KeyTable<FluidParams>& fluid_keys() {
       K::number("wall_slip_length", MEMBER(wall_slip_length), kNonNegative, "m",
                 "`wall_slip: navier` only: the Navier slip length b, u = b du/dn at the wall; "
                 "0 = no slip"),
+      K::choice("density_form", MEMBER(density_form), kDensityFormNames,
+                "beyond the paper: how a particle's density is found. `summation` = the kernel "
+                "sum over its neighbours, which reads low at a free surface, so the pressure is "
+                "clamped at 0 and the liquid has no cohesion of its own; `continuity` = carried "
+                "from rho0 by the continuity equation, a free surface keeping rho0, the pressure "
+                "free to go negative so the liquid holds together (WCSPH with `wall_pressure: "
+                "mirror` only; docs/model.md §1)"),
+      K::number("density_diffusion", MEMBER(density_diffusion), kNonNegative, "",
+                "`density_form: continuity` only: δ of Molteni & Colagrossi's (2009) density "
+                "diffusion, which keeps the carried density smooth; 0 = none"),
       K::choice("solver", MEMBER(solver), kPressureSolverNames,
                 "beyond the paper, which says only SPH: how the pressure is found. `wcsph` = the "
                 "Tait equation, weakly compressible, a time step set by the sound speed; `dfsph` "
@@ -1303,7 +1327,8 @@ const KeyTable<Scene>& scene_keys() {
       K::section("domain", REF(model), domain_keys()).checked([](const Field& f, const Scene& s) {
         check_domain(f, s.model);
       }),
-      K::section("fluid", REF(model.fluid), fluid_keys()),
+      K::section("fluid", REF(model.fluid), fluid_keys())
+          .checked([](const Field& f, const Scene& s) { check_density_form(f, s.model); }),
       K::section("air", REF(model.heat), air_keys()),
       K::section("model", REF(model), model_keys()).checked([](const Field& f, const Scene& s) {
         check_evaporation(f, s.model);

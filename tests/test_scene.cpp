@@ -60,6 +60,7 @@ fluid:
   wall_density: layered
   wall_slip: navier
   wall_slip_length: 2.5e-5
+  density_diffusion: 0.05
   neighbour_skin: 0.08
 air: { temperature: 41.5 }
 model:
@@ -177,6 +178,7 @@ TEST(SceneKeys, EveryDocumentedKeyLandsInItsField) {
   EXPECT_EQ(m.fluid.wall_density, WallDensity::layered);
   EXPECT_EQ(m.fluid.wall_slip, WallSlip::navier);
   EXPECT_EQ(m.fluid.wall_slip_length, 2.5e-5);
+  EXPECT_EQ(m.fluid.density_diffusion, 0.05);
   EXPECT_EQ(m.fluid.neighbour_skin, 0.08);
   EXPECT_EQ(m.heat.air_temperature, 41.5);
   EXPECT_EQ(m.tension.c, 7.2e-5);
@@ -435,6 +437,14 @@ TEST(SceneErrors, BadValuesNameFileLineAndField) {
        "\"sticky\""},
       {"fluid: { wall_slip_length: -1e-6 }\n",
        "scenes/x.yaml:1: fluid.wall_slip_length: must be >= 0 m, got -1e-06"},
+      {"fluid: { density_form: sum }\n",
+       "scenes/x.yaml:1: fluid.density_form: expected one of summation | continuity, got \"sum\""},
+      {"fluid: { density_form: continuity, wall_pressure: consistent }\n",
+       "scenes/x.yaml:1: fluid: density_form: continuity needs wall_pressure: mirror (the carried "
+       "density has no wall share, whose gradient the consistent form is)"},
+      {"fluid: { density_form: continuity, solver: dfsph }\n",
+       "scenes/x.yaml:1: fluid: density_form: continuity needs solver: wcsph (dfsph solves for the "
+       "density itself)"},
       {"model: { tension_form: abe }\n",
        "scenes/x.yaml:1: model.tension_form: expected one of paper | conservative | physical, got "
        "\"abe\""},

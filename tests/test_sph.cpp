@@ -551,6 +551,113 @@ TEST(SphLattice, UniformPressureAndLinearVelocityPushNoInteriorParticle) {
   }
 }
 
+// M = -(1/3) sum_n dx^3 W'(|n| dx) |n| dx over the lattice sites n, from the spline above: the
+// lattice's form of the kernel's moment -(1/3) int W'(r) r dV = 1.
+double lattice_kernel_moment(double smoothing_ratio) {
+  double moment = 0.0;
+  for (int z = -3; z <= 3; ++z)
+    for (int y = -3; y <= 3; ++y)
+      for (int x = -3; x <= 3; ++x) {
+        const double q = std::sqrt(x * x + y * y + z * z) / smoothing_ratio;
+        moment -= m4_slope(q) * q / std::pow(smoothing_ratio, 3) / 3.0;
+      }
+  return moment;
+}
+
+// The continuity equation on the lattice (FluidParams::density_form continuity). With a linear
+// velocity field v = v0 + A x, each interior particle's rate is
+// sum_j m (A x_ij) . x_ij W'(r)/r = -rho0 tr(A) M with M = -(1/3) sum_n dx^3 W'(|n| dx) |n| dx
+// over the lattice sites (the kernel's moment, 1 in the continuum): M is summed here from the
+// spline of docs/model.md, and the pass must give it to rounding. A uniform density diffuses
+// nowhere, so the density diffusion adds nothing; the faces, with half a kernel, keep rho0 when
+// the field is a translation (the summed density reads about 0.6 rho0 there). The carried
+// density gives the Tait pressure unclamped: a stretched lattice goes below 0.
+TEST(SphLattice, ContinuityCarriesTheDensityAtRhoTimesTheDivergence) {
+  Model model;
+  model.fluid.density_form = DensityForm::continuity;
+  model.fluid.sound_speed = 3.0;
+  const double dx = model.fluid.particle_spacing, rho0 = model.fluid.rest_density;
+  const SphConstants k(model, 2e-3);
+  const double h = k.kernel.h();
+  const double moment = lattice_kernel_moment(h / dx);  // M
+  std::printf("kernel moment on the lattice, h/dx %.2f: %.6f\n", h / dx, moment);
+  EXPECT_NEAR(moment, 1.0, 0.05);  // the lattice's discretisation of the integral
+  Eigen::Matrix3d gradient;        // A, 1/s: a stretch (tr A > 0) with shear and rotation
+  gradient << 30.0, -12.0, 5.0, 8.0, 25.0, -4.0, 2.0, 9.0, 15.0;
+  const Vec3 v0(0.02, -0.01, 0.03);
+  const double dt = 1e-6;
+  for (const bool translation_only : {false, true}) {
+    Particles p = lattice_cube(model);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      p.velocity[i] = v0 + (translation_only ? Eigen::Matrix3d::Zero() : gradient) * p.position[i];
+      p.fluid_density[i] = rho0;
+    }
+    NeighbourLists nl;
+    NeighbourGrid().build(p.position, k.kernel.support(), nl);
+    std::vector<double> scratch;
+    advance_continuity_density(model, k, nl, dt, p, scratch);
+    compute_density(model, k, nl, p, scratch);
+    const double expected = translation_only ? rho0 : rho0 * (1.0 - dt * gradient.trace() * moment);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (!translation_only && !inside_cube(i)) continue;
+      EXPECT_NEAR(p.fluid_density[i], expected, 1e-10 * rho0) << "particle " << i;
+      EXPECT_EQ(p.density[i], p.fluid_density[i]) << "particle " << i;
+      const double tait = k.tait_stiffness * (std::pow(p.density[i] / rho0, 7.0) - 1.0);
+      EXPECT_NEAR(p.pressure[i], tait, 1e-9 * k.tait_stiffness) << "particle " << i;
+      if (!translation_only) {
+        EXPECT_LT(p.pressure[i], 0.0) << "particle " << i;
+      }
+    }
+  }
+}
+
+// Molteni & Colagrossi's diffusion on the lattice at rest with a quadratic density
+// rho = rho0 + c |x - x_c|^2: in the interior the term is delta h c0 times the lattice's form of
+// the Laplacian, sum_n V_j 2 (rho_j - rho_i) (-W'(r)/r) (summed here from the spline), which
+// is 6 c M to the spread of the volumes V_j = m / rho_j about dx^3 (0.3 %), with M the lattice's
+// kernel moment of the test above: the continuum's lap rho = 6 c as M tends to 1.
+TEST(SphLattice, DensityDiffusionIsDeltaHC0TimesTheLaplacian) {
+  Model model;
+  model.fluid.density_form = DensityForm::continuity;
+  model.fluid.sound_speed = 3.0;
+  model.fluid.density_diffusion = 0.1;
+  const double dx = model.fluid.particle_spacing, rho0 = model.fluid.rest_density;
+  const SphConstants k(model, 2e-3);
+  const double h = k.kernel.h();
+  const double curvature = 1e6;  // c, kg/m^5: rho within 0.3 % of rho0 over the cube
+  const double moment = lattice_kernel_moment(h / dx);
+  Particles p = lattice_cube(model);
+  const Vec3 centre = dx * Vec3::Constant(0.5 * (kCube - 1));
+  for (std::size_t i = 0; i < p.size(); ++i)
+    p.fluid_density[i] = rho0 + curvature * (p.position[i] - centre).squaredNorm();
+  const std::vector<double> before = p.fluid_density;
+  NeighbourLists nl;
+  NeighbourGrid().build(p.position, k.kernel.support(), nl);
+  std::vector<double> scratch;
+  const double dt = 1e-2;  // one pass, linear in dt: large, so the change is far above rounding
+  advance_continuity_density(model, k, nl, dt, p, scratch);
+  int checked = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!inside_cube(i)) continue;
+    double laplacian = 0.0;  // the lattice's form, kg/m^5
+    for (int z = -3; z <= 3; ++z)
+      for (int y = -3; y <= 3; ++y)
+        for (int x = -3; x <= 3; ++x) {
+          const Vec3 xj = p.position[i] + dx * Vec3(x, y, z);
+          const double r = dx * std::sqrt(x * x + y * y + z * z);
+          if (r == 0.0 || r >= 2.0 * h) continue;
+          const double rho_j = rho0 + curvature * (xj - centre).squaredNorm();
+          const double volume = k.particle_mass / rho_j;
+          laplacian += volume * 2.0 * (rho_j - before[i]) * -m4_slope(r / h) / std::pow(h, 4) / r;
+        }
+    const double rate = model.fluid.density_diffusion * h * k.sound_speed * laplacian;
+    EXPECT_NEAR((p.fluid_density[i] - before[i]) / dt, rate, 1e-9 * std::abs(rate)) << i;
+    EXPECT_NEAR(laplacian, 6.0 * curvature * moment, 0.01 * 6.0 * curvature) << i;
+    ++checked;
+  }
+  EXPECT_GT(checked, 0);
+}
+
 // A random cloud (uniform in a box: no lattice, no symmetry to lean on) with random masses,
 // densities, pressures and velocities, and no gravity, wall or tension. The pressure and viscous
 // terms of a pair are equal and opposite once weighted by m_i m_j, so sum_i m_i a_i = 0 to
