@@ -56,7 +56,7 @@ void compute_abe_tension(const TensionParams& params, int neighbour_threshold,
     const double fade = params.threshold_ramp > 0.0
                             ? std::min(1.0, (neighbour_threshold - count) / params.threshold_ramp)
                             : 1.0;
-    const double c = params.c_near(p.wall_surface[i], surface_c);
+    const double c = params.c_near(p.wall_surface(i), surface_c);
     p.tension[i] = (fade * c / count) * (inward / length);
   }
 }

@@ -103,7 +103,7 @@ void PairCohesion::compute(const TensionParams& params, const NeighbourLists& nl
 #pragma omp parallel for schedule(static) if (n >= kLightLoopParallelMin)
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
-    kappa[i] = params.c_near(p.wall_surface[i], surface_c) * kappa_per_c_;
+    kappa[i] = params.c_near(p.wall_surface(i), surface_c) * kappa_per_c_;
     wall_strength[i] = 2.0 * params.wall_adhesion * kappa[i];
   }
   pair_forces(nl, p, kappa, wall_strength);
@@ -121,7 +121,7 @@ void PairCohesion::compute_physical(double gamma, std::span<const double> contac
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     kappa[i] = kappa_gamma;
-    const int surface = p.wall_surface[i];
+    const int surface = p.wall_surface(i);
     const double cos_theta = surface >= 0 && static_cast<std::size_t>(surface) < contact_cos.size()
                                  ? contact_cos[static_cast<std::size_t>(surface)]
                                  : 0.0;
@@ -151,9 +151,9 @@ void PairCohesion::pair_forces(const NeighbourLists& nl, Particles& p, const dou
       fx += scalar * dx, fy += scalar * dy, fz += scalar * dz;
     }
     Vec3 force(fx, fy, fz);
-    const double d = p.wall_distance[i];
-    if (wall_strength[i] > 0.0 && p.wall_surface[i] >= 0 && d < support_) {
-      force -= (wall_strength[i] * wall_pull(d)) * p.wall_normal[i];
+    const double d = p.wall_distance(i);
+    if (wall_strength[i] > 0.0 && p.wall_surface(i) >= 0 && d < support_) {
+      force -= (wall_strength[i] * wall_pull(d)) * p.wall_normal(i);
     }
     p.tension[i] = force;
   }

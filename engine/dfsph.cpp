@@ -113,9 +113,9 @@ DfsphSolver::DfsphSolver(const Model& model, const SphConstants& k, PairCode cod
 
 // -rho0 G(d_i) n_i, the gradient of i's wall share of the density; zero away from walls.
 Vec3 DfsphSolver::wall_gradient(const Particles& p, std::size_t i) const {
-  const double d = p.wall_distance[i];
-  if (p.wall_surface[i] < 0 || !(d < k_.kernel.support())) return Vec3::Zero();
-  return -model_.fluid.rest_density * k_.wall.density_gradient(d) * p.wall_normal[i];
+  const double d = p.wall_distance(i);
+  if (p.wall_surface(i) < 0 || !(d < k_.kernel.support())) return Vec3::Zero();
+  return -model_.fluid.rest_density * k_.wall.density_gradient(d) * p.wall_normal(i);
 }
 
 void DfsphSolver::rates(const NeighbourLists& nl, const Particles& p, const Vec3* field,
@@ -297,7 +297,7 @@ int DfsphSolver::correct_divergence(const NeighbourLists& nl, Particles& p, doub
 #pragma omp parallel for schedule(static) if (count >= kLightLoopParallelMin)
   for (std::int64_t ii = 0; ii < count; ++ii) {  // r_i = D_i(v) where the neighbourhood is full
     const auto i = static_cast<std::size_t>(ii);
-    left_out_[i] = p.neighbour_count[i] + p.wall_neighbours[i] < divergence_minimum_;
+    left_out_[i] = p.neighbour_count[i] + p.wall_neighbours(i) < divergence_minimum_;
     residual_[i] = left_out_[i] ? 0.0 : rate_[i];
   }
   double error = 0.0;

@@ -64,9 +64,9 @@ void DiffusionEvaporation::build_grid(const Model& model, const SphConstants& k,
     std::size_t contacts = 0;
     double low = std::numeric_limits<double>::infinity(), high = -low;
     for (std::size_t i = 0; i < p.size() && along; ++i) {
-      if (!p.in_contact[i] || p.wall_surface[i] < 0) continue;
-      along = std::abs(p.wall_normal[i][a]) >= 1.0 - 1e-9;
-      const double q = (p.position[i] - p.wall_distance[i] * p.wall_normal[i])[a];
+      if (!p.in_contact[i] || p.wall_surface(i) < 0) continue;
+      along = std::abs(p.wall_normal(i)[a]) >= 1.0 - 1e-9;
+      const double q = (p.position[i] - p.wall_distance(i) * p.wall_normal(i))[a];
       low = std::min(low, q), high = std::max(high, q);
       ++contacts;
     }

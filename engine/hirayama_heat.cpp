@@ -29,7 +29,7 @@ HeatFlow apply_hirayama_heat(const HeatParams& params, std::span<const SurfaceMa
   const auto from_air = [&](std::size_t i) {
     const double ti = p.temperature[i];
     double q_air = 0.0;
-    const double air_count = p.neighbour_count[i] + p.wall_neighbours[i];
+    const double air_count = p.neighbour_count[i] + p.wall_neighbours(i);
     if (air_count < neighbour_threshold) {
       q_air = k / std::max(air_count, 1.0) * (params.air_temperature - ti) * sdt;
     }
@@ -38,8 +38,8 @@ HeatFlow apply_hirayama_heat(const HeatParams& params, std::span<const SurfaceMa
   const auto from_solid = [&](std::size_t i) {
     const double ti = p.temperature[i];
     double q_solid = 0.0;
-    if (p.in_contact[i] && p.wall_surface[i] >= 0) {
-      const SurfaceMaterial& s = surfaces[static_cast<std::size_t>(p.wall_surface[i])];
+    if (p.in_contact[i] && p.wall_surface(i) >= 0) {
+      const SurfaceMaterial& s = surfaces[static_cast<std::size_t>(p.wall_surface(i))];
       q_solid = s.conductivity_l * (s.temperature - ti) * sdt;
     }
     return q_solid;

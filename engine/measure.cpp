@@ -721,8 +721,8 @@ LineMeasures measure_line(const Particles& p, const std::vector<std::size_t>& dr
   for (std::size_t i : drop) {
     const Vec3 d = p.position[i] - base_point;
     top = std::max(top, d.dot(nrm));
-    if (p.in_contact[i] != 0 && std::isfinite(p.wall_distance[i]) &&
-        p.wall_normal[i].squaredNorm() > 0.0) {
+    if (p.in_contact[i] != 0 && std::isfinite(p.wall_distance(i)) &&
+        p.wall_normal(i).squaredNorm() > 0.0) {
       centre += Eigen::Vector2d(d.dot(e1), d.dot(e2));
       ++touching;
     }
@@ -767,7 +767,7 @@ LineMeasures measure_line(const Particles& p, const std::vector<std::size_t>& dr
 
 // Whether particle i is on the free surface: fewer than N neighbours, the wall's share counted.
 bool free_surface(const Particles& p, std::size_t i, const MeasureSettings& settings) {
-  return p.neighbour_count[i] + p.wall_neighbours[i] < settings.neighbour_threshold;
+  return p.neighbour_count[i] + p.wall_neighbours(i) < settings.neighbour_threshold;
 }
 
 // The particles of the largest drop, in index order, and the number of drops; without labels
@@ -888,8 +888,8 @@ DropMeasures measure_drop(const Particles& p, const MeasureSettings& settings) {
 
   auto exposed = [&](std::size_t i) { return free_surface(p, i, settings); };
   auto touching = [&](std::size_t i) {
-    return p.in_contact[i] != 0 && std::isfinite(p.wall_distance[i]) &&
-           p.wall_normal[i].squaredNorm() > 0.0;
+    return p.in_contact[i] != 0 && std::isfinite(p.wall_distance(i)) &&
+           p.wall_normal(i).squaredNorm() > 0.0;
   };
 
   Vec3 velocity = Vec3::Zero();
@@ -902,8 +902,8 @@ DropMeasures measure_drop(const Particles& p, const MeasureSettings& settings) {
     m.contact_particles += p.in_contact[i] != 0;
     m.surface_particles += exposed(i);
     if (touching(i)) {
-      normal_sum += p.wall_normal[i];
-      base_sum += p.position[i] - p.wall_distance[i] * p.wall_normal[i];
+      normal_sum += p.wall_normal(i);
+      base_sum += p.position[i] - p.wall_distance(i) * p.wall_normal(i);
       ++touching_count;
     }
   }

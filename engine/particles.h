@@ -1,9 +1,11 @@
 // Particle state: one array per field, all of the same length, index i = one particle.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include "collision/contact.h"
@@ -14,39 +16,97 @@ namespace droplet {
 class StateReader;
 class StateWriter;
 
-// The triangles near each particle (collision::TriangleCandidates, 68 bytes), stored only for
-// the particles that have some: most particles of a large drop are far from every surface, and
-// one array of candidates for all was a tenth of the memory of a step. A particle without a
-// slot has none (count 0). Which slot a particle has is no part of the state: a checkpoint
-// writes the candidates in particle order, as one array.
-class CandidateStore {
+// What a particle knows of the nearest surface within the kernel support, from the last
+// contact stage (Simulation::resolve_contacts) and the density pass (neighbours).
+struct WallRecord {
+  // m, signed distance to the nearest surface (+inf: none near)
+  double distance = std::numeric_limits<double>::infinity();
+  Vec3 normal = Vec3::Zero();  // unit, from that surface towards the particle
+  int surface = -1;            // index of that surface, -1 if none within reach
+  double neighbours = 0.0;     // lattice neighbours the solid stands in for (docs/model.md)
+};
+
+// What a particle near a surface keeps, stored only for those (NearSurface): the triangles near
+// it (collision::TriangleCandidates, collision/contact.h) and where they were looked up, and
+// its WallRecord.
+struct NearSurfaceEntry {
+  collision::TriangleCandidates candidates;
+  // m: where the candidates were looked up, reused until it has moved farther from there than
+  // the look-up's skin.
+  Vec3 anchor = Vec3::Constant(std::numeric_limits<double>::infinity());
+  WallRecord wall;
+};
+
+// The per-particle state of the contact stage, stored in full only for the particles near a
+// surface: most particles of a large drop are far from every surface, and arrays of it for all
+// (candidates 68 B, anchor 24 B, wall record 44 B) were a third of the memory of a step. A
+// particle gets a slot when its look-up finds triangles in reach, and keeps it while it has
+// some or while its wall record holds anything (a wall normal, once a surface was near, is kept
+// as the last one: frames show it). A particle without a slot has no candidates, the fresh
+// WallRecord, and its anchor in floats (12 B): a float anchor stands for "no triangle within
+// the look-up's reach of where it was rounded from", so `within` counts the rounding against
+// the distance. Which slot a particle has is no part of the state.
+class NearSurface {
  public:
   std::size_t size() const { return slot_.size(); }
-  // The candidates of particle i (count 0 if it has none stored).
-  const collision::TriangleCandidates& operator[](std::size_t i) const {
-    return slot_[i] < 0 ? kNone : pool_[static_cast<std::size_t>(slot_[i])];
-  }
-  // Those of i to be updated in place, null if it has no slot: thread-safe for distinct i.
-  collision::TriangleCandidates* stored(std::size_t i) {
+  // The entry of particle i, null if it has no slot: thread-safe for distinct i.
+  const NearSurfaceEntry* entry(std::size_t i) const {
     return slot_[i] < 0 ? nullptr : &pool_[static_cast<std::size_t>(slot_[i])];
   }
-  // Sets i's candidates: a slot for some, none for count 0. Not thread-safe (takes a slot).
-  void set(std::size_t i, const collision::TriangleCandidates& c);
-  void clear(std::size_t i);   // no candidates; not thread-safe
-  void resize(std::size_t n);  // new particles have none
-  void reserve(std::size_t n) { slot_.reserve(n); }
+  NearSurfaceEntry* entry(std::size_t i) {
+    return slot_[i] < 0 ? nullptr : &pool_[static_cast<std::size_t>(slot_[i])];
+  }
+  const collision::TriangleCandidates& candidates(std::size_t i) const {
+    return slot_[i] < 0 ? kNone.candidates : pool_[static_cast<std::size_t>(slot_[i])].candidates;
+  }
+  const WallRecord& wall(std::size_t i) const {
+    return slot_[i] < 0 ? kNone.wall : pool_[static_cast<std::size_t>(slot_[i])].wall;
+  }
+  // Where i's triangles were last looked up: a slot's anchor, else the float one widened.
+  Vec3 anchor(std::size_t i) const;
+  // Whether x lies within r (m) of where i's triangles were looked up, for sure: with an anchor
+  // in floats, r less a bound on its rounding (the look-up's answer holds out to r from the
+  // unrounded point). With a slot, exactly |x - anchor| <= r.
+  bool within(std::size_t i, const Vec3& x, double r) const {
+    if (slot_[i] >= 0) return (x - pool_[static_cast<std::size_t>(slot_[i])].anchor).norm() <= r;
+    return within_far(i, x, r);
+  }
+  // The anchor of a particle without a slot (thread-safe for distinct i).
+  void set_far_anchor(std::size_t i, const Vec3& anchor);
+
+  // Gives i a slot holding `e` (or sets the one it has). Not thread-safe (takes a slot).
+  void place(std::size_t i, const NearSurfaceEntry& e);
+  // Frees i's slot, its anchor kept in floats; its candidates and wall record are dropped.
+  // Not thread-safe.
+  void release(std::size_t i);
+  // i's wall record, a slot taken for it if it has none and `w` is not the fresh record.
+  // Not thread-safe when it takes a slot.
+  void set_wall(std::size_t i, const WallRecord& w);
+  void set_candidates(std::size_t i, const collision::TriangleCandidates& c);
+  // Sets i's anchor; a particle without a slot takes one when the anchor is not a float.
+  void set_anchor(std::size_t i, const Vec3& anchor);
+
+  void resize(std::size_t n);  // new particles have no slot and an anchor far from everywhere
+  void reserve(std::size_t n) {
+    slot_.reserve(n);
+    far_anchor_.reserve(n);
+  }
   // Keeps particles source[0], source[1], ... as 0, 1, ... (Particles::erase_if).
   void keep(std::span<const std::size_t> source);
   // How many particles have a slot.
   std::size_t stored_count() const { return pool_.size() - free_.size(); }
+  bool fresh(const WallRecord& w) const;  // whether w is bit for bit the fresh record
 
-  void save(StateWriter& out) const;  // the bytes of StateWriter::array of size() candidates
+  // In particle order: the candidates, the anchors (Vec3), the wall records' four arrays.
+  void save(StateWriter& out) const;
   void restore(StateReader& in);
 
  private:
-  static const collision::TriangleCandidates kNone;
-  std::vector<std::int32_t> slot_;  // per particle: its slot in pool_, -1 for none
-  std::vector<collision::TriangleCandidates> pool_;
+  bool within_far(std::size_t i, const Vec3& x, double r) const;
+  static const NearSurfaceEntry kNone;
+  std::vector<std::int32_t> slot_;                // per particle: its slot in pool_, -1 for none
+  std::vector<std::array<float, 3>> far_anchor_;  // per particle; read without a slot only
+  std::vector<NearSurfaceEntry> pool_;
   std::vector<std::int32_t> free_;  // slots of pool_ no particle has
 };
 
@@ -61,13 +121,8 @@ struct Particles {
   // kg/s of physical time: vapour leaving this particle, from the last solve of the vapour
   // field (EvaporationForm::diffusion; 0 otherwise)
   std::vector<double> vapour_flux;
-  std::vector<double> air_heat;      // W: heat the still air conducts into it (same solve)
-  std::vector<int> neighbour_count;  // N_i: other fluid particles within the kernel support
-  std::vector<double>
-      wall_neighbours;                // lattice neighbours the solid stands in for (docs/model.md)
-  std::vector<double> wall_distance;  // m, signed distance to the nearest surface (+inf: none near)
-  std::vector<Vec3> wall_normal;      // unit, from that surface towards the particle
-  std::vector<int> wall_surface;      // index of that surface, -1 if none within reach
+  std::vector<double> air_heat;          // W: heat the still air conducts into it (same solve)
+  std::vector<int> neighbour_count;      // N_i: other fluid particles within the kernel support
   std::vector<std::uint8_t> in_contact;  // 1 while touching a solid surface (gets Q_is)
   std::vector<Vec3> tension;  // N, Abe's raw force F_i (before the per-drop net-force removal)
   // kg/s, the contact-line friction coefficient spread onto this particle from the contact line
@@ -78,12 +133,22 @@ struct Particles {
   std::vector<double> fluid_density;
   std::vector<int> drop_label;    // connected drop the particle belongs to (0..drops-1)
   std::vector<std::uint32_t> id;  // stable id, survives erasure
-  // The triangles near where a particle was when they were last looked up (collision/contact.h):
-  // reused until it has moved farther from that anchor than the look-up's skin.
-  std::vector<Vec3> probe_anchor;  // m
-  // Not an array, so not in for_each_field's list: resize, erase_if and checkpoints take it
-  // after the list (a new particle has none).
-  CandidateStore probe_candidates;
+  // The triangles near each particle, where they were looked up and its WallRecord, stored in
+  // full only near a surface. Not arrays: for_each_field hands the wall record's members and
+  // the anchor to its callers as arrays made for the call; resize, erase_if and checkpoints
+  // take the store after the list (a new particle has no slot).
+  NearSurface near_surface;
+
+  // The members of particle i's WallRecord (NearSurface::wall).
+  double wall_distance(std::size_t i) const { return near_surface.wall(i).distance; }
+  const Vec3& wall_normal(std::size_t i) const { return near_surface.wall(i).normal; }
+  int wall_surface(std::size_t i) const { return near_surface.wall(i).surface; }
+  double wall_neighbours(std::size_t i) const { return near_surface.wall(i).neighbours; }
+  // One member set, for tests and tools: not thread-safe (a particle without a slot takes one).
+  void set_wall_distance(std::size_t i, double d) { set_wall(i, &WallRecord::distance, d); }
+  void set_wall_normal(std::size_t i, const Vec3& n) { set_wall(i, &WallRecord::normal, n); }
+  void set_wall_surface(std::size_t i, int s) { set_wall(i, &WallRecord::surface, s); }
+  void set_wall_neighbours(std::size_t i, double w) { set_wall(i, &WallRecord::neighbours, w); }
 
   std::uint32_t next_id = 0;  // id the next added particle gets
 
@@ -116,6 +181,14 @@ struct Particles {
   // (engine/state_io.h): a field added to that list is saved and restored with no more code.
   void save(StateWriter& out) const;
   void restore(StateReader& in);  // throws StateError for arrays of another layout or length
+
+ private:
+  template <class T>
+  void set_wall(std::size_t i, T WallRecord::*member, const T& value) {
+    WallRecord w = near_surface.wall(i);
+    w.*member = value;
+    near_surface.set_wall(i, w);
+  }
 };
 
 // The arrays a model uses (Particles::use): only evaporation by diffusion writes and reads
@@ -143,28 +216,57 @@ struct ParticleField {
   bool coordinates() const { return frames == InFrames::points; }
 };
 
-// Calls f(field, array, fresh) for every per-particle array of `p` (Particles or const
-// Particles), with the value a new particle starts with. The one list of particle fields:
-// resize, add, erase_if and checkpoints (engine/particles.cpp), the frames written and read back
-// and droplet export (io/frame_io.h for_each_frame_field), `render --color-by` (cli/render.cpp),
-// the Python module's field() and docs/architecture.md's table of fields go through it, in its
-// order. A new field is its array in Particles and one line here (docs/architecture.md). An
-// array the model does not use (ParticleField::stored false) is empty.
+namespace detail {
+
+// f(field, values, fresh) for one member of the particles' wall records, `values` an array of
+// it made for the call; for a non-const P, what f leaves in it (at the particles' count) is
+// stored back.
+template <class P, class F, class T>
+void wall_record_field(P& p, F& f, const ParticleField& field, T WallRecord::*member) {
+  std::vector<T> values(p.size());
+  for (std::size_t i = 0; i < values.size(); ++i) values[i] = p.near_surface.wall(i).*member;
+  f(field, values, WallRecord{}.*member);
+  if constexpr (!std::is_const_v<P>) {
+    if (values.size() != p.size()) return;
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      WallRecord w = p.near_surface.wall(i);
+      w.*member = values[i];
+      p.near_surface.set_wall(i, w);
+    }
+  }
+}
+
+// The same for the anchors of the triangle look-ups (NearSurface::anchor).
 template <class P, class F>
-void for_each_field(P& p, F&& f) {
+void anchor_field(P& p, F& f, const ParticleField& field) {
+  std::vector<Vec3> values(p.size());
+  for (std::size_t i = 0; i < values.size(); ++i) values[i] = p.near_surface.anchor(i);
+  f(field, values, Vec3(Vec3::Constant(std::numeric_limits<double>::infinity())));
+  if constexpr (!std::is_const_v<P>) {
+    if (values.size() != p.size()) return;
+    for (std::size_t i = 0; i < values.size(); ++i) p.near_surface.set_anchor(i, values[i]);
+  }
+}
+
+template <bool kNearSurface, class P, class F>
+void field_list(P& p, F&& f) {
   using enum InFrames;
   const Vec3 zero = Vec3::Zero();
-  const double none_near = std::numeric_limits<double>::infinity();
   // In frames, in the frames' order (the points last).
   f(ParticleField{"temperature", "degC", point_data}, p.temperature, 0.0);
   f(ParticleField{"velocity", "m/s", point_data}, p.velocity, zero);
   f(ParticleField{"density", "kg/m^3", point_data}, p.density, 0.0);
   f(ParticleField{"pressure", "Pa", point_data}, p.pressure, 0.0);
   f(ParticleField{"neighbour_count", "N_i", point_data}, p.neighbour_count, 0);
-  f(ParticleField{"wall_neighbours", "lattice sites", point_data}, p.wall_neighbours, 0.0);
-  f(ParticleField{"wall_distance", "m", point_data, true}, p.wall_distance, none_near);
-  f(ParticleField{"wall_normal", "", point_data}, p.wall_normal, zero);
-  f(ParticleField{"wall_surface", "index", point_data}, p.wall_surface, -1);
+  if constexpr (kNearSurface) {
+    wall_record_field(p, f, ParticleField{"wall_neighbours", "lattice sites", point_data},
+                      &WallRecord::neighbours);
+    wall_record_field(p, f, ParticleField{"wall_distance", "m", point_data, true},
+                      &WallRecord::distance);
+    wall_record_field(p, f, ParticleField{"wall_normal", "", point_data}, &WallRecord::normal);
+    wall_record_field(p, f, ParticleField{"wall_surface", "index", point_data},
+                      &WallRecord::surface);
+  }
   f(ParticleField{"in_contact", "0/1", point_data}, p.in_contact, std::uint8_t{0});
   f(ParticleField{"tension", "N", point_data}, p.tension, zero);
   f(ParticleField{"drop_label", "label", point_data}, p.drop_label, 0);
@@ -181,9 +283,32 @@ void for_each_field(P& p, F&& f) {
   // Not in frames: a resumed run reads it from the checkpoint (0 until the first step sets it).
   f(ParticleField{"fluid_density", "kg/m^3", no, false, p.in_use.continuity}, p.fluid_density, 0.0);
   // Far from everywhere, so that the first contact stage looks its triangles up.
-  f(ParticleField{"probe_anchor", "m", no}, p.probe_anchor,
-    Vec3(Vec3::Constant(std::numeric_limits<double>::max())));
-  // (probe_candidates, a CandidateStore, follows the list in Particles' own functions.)
+  if constexpr (kNearSurface) anchor_field(p, f, ParticleField{"probe_anchor", "m", no});
+  // (The candidates, in NearSurface, follow the list in Particles' own functions.)
+}
+
+}  // namespace detail
+
+// Calls f(field, array, fresh) for every per-particle array of `p` (Particles or const
+// Particles), with the value a new particle starts with. The one list of particle fields:
+// resize, add, erase_if and checkpoints (engine/particles.cpp), the frames written and read back
+// and droplet export (io/frame_io.h for_each_frame_field), `render --color-by` (cli/render.cpp),
+// the Python module's field() and docs/architecture.md's table of fields go through it, in its
+// order. A new field is its array in Particles and one line in detail::field_list
+// (docs/architecture.md). An array the model does not use (ParticleField::stored false) is
+// empty. The wall record's members and the anchor (NearSurface) come as arrays made for the
+// call, stored back when P is not const.
+template <class P, class F>
+void for_each_field(P& p, F&& f) {
+  detail::field_list<true>(p, f);
+}
+
+// The list's fields that are arrays of Particles, without those of NearSurface (the wall
+// record's members and the anchor): Particles' own resize, erase_if and checkpoint, which take
+// the store as a whole.
+template <class P, class F>
+void for_each_stored_array(P& p, F&& f) {
+  detail::field_list<false>(p, f);
 }
 
 }  // namespace droplet

@@ -45,8 +45,8 @@ PhysicalHeat::PhysicalHeat(const SphConstants& k, double particle_spacing, doubl
 }
 
 double PhysicalHeat::contact_area(const SphConstants& k, const Particles& p, std::size_t i) const {
-  const double d = p.wall_distance[i];
-  if (p.wall_surface[i] < 0 || !(d < k.kernel.support())) return 0.0;
+  const double d = p.wall_distance(i);
+  if (p.wall_surface(i) < 0 || !(d < k.kernel.support())) return 0.0;
   return p.mass[i] / rest_density_ * k.wall.density_gradient(d) / contact_sum_;
 }
 
@@ -64,9 +64,9 @@ void PhysicalHeat::surface_areas(const SphConstants& k, const NeighbourLists& nl
       if (r > 0.0) gradient += (p.mass[j] / rest_density_) * k.kernel.derivative(r) / r * x;
     }
     // The solid counts as liquid here, so that the footprint is not taken for surface.
-    const double d = p.wall_distance[i];
-    if (p.wall_surface[i] >= 0 && d < k.kernel.support()) {
-      gradient -= k.wall.density_gradient(d) * p.wall_normal[i];
+    const double d = p.wall_distance(i);
+    if (p.wall_surface(i) >= 0 && d < k.kernel.support()) {
+      gradient -= k.wall.density_gradient(d) * p.wall_normal(i);
     }
     area[i] = p.mass[i] / rest_density_ * gradient.norm() / surface_sum_;
   }
@@ -158,8 +158,8 @@ PhysicalHeatFlow PhysicalHeat::apply(const Model& model, const SphConstants& k,
   for (std::int64_t ii = 0; ii < count; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     solid[i] = 0.0;
-    if (p.wall_surface[i] < 0) continue;
-    const SurfaceMaterial& s = model.surfaces[static_cast<std::size_t>(p.wall_surface[i])];
+    if (p.wall_surface(i) < 0) continue;
+    const SurfaceMaterial& s = model.surfaces[static_cast<std::size_t>(p.wall_surface(i))];
     if (s.conductance <= 0.0) continue;
     const double mc = (p.mass[i] - loss[i]) * c;
     if (mc <= 0.0) continue;

@@ -25,14 +25,14 @@ struct WallMirror {
   double support;  // m
 
   bool mirrored(std::size_t i, std::size_t j) const {
-    return p.wall_surface[i] >= 0 && p.wall_surface[j] == p.wall_surface[i] &&
-           p.wall_distance[i] + p.wall_distance[j] < support;
+    return p.wall_surface(i) >= 0 && p.wall_surface(j) == p.wall_surface(i) &&
+           p.wall_distance(i) + p.wall_distance(j) < support;
   }
   Vec3 image(std::size_t j) const {
-    return p.position[j] - 2.0 * p.wall_distance[j] * p.wall_normal[j];
+    return p.position[j] - 2.0 * p.wall_distance(j) * p.wall_normal(j);
   }
   Vec3 reflect(std::size_t j, const Vec3& v) const {
-    return v - 2.0 * v.dot(p.wall_normal[j]) * p.wall_normal[j];
+    return v - 2.0 * v.dot(p.wall_normal(j)) * p.wall_normal(j);
   }
 };
 }  // namespace
@@ -199,15 +199,15 @@ void PhysicalTension::forces(double surface_tension, std::span<const double> con
     // r + dx / 2, of curvature k / (1 + dx k / 4).
     const double kappa = kappa_centres / std::max(0.5, 1.0 + 0.25 * dx_ * kappa_centres);
     Vec3 force = (gamma * kappa * V / norm) * g;
-    const double dw = p.wall_distance[i];
-    const int s = p.wall_surface[i];
+    const double dw = p.wall_distance(i);
+    const int s = p.wall_surface(i);
     // The line band takes every particle of strong gradient, free side or not: with the free
     // side asked too, the lattice caps' line force fell from 0.62-0.97 to 0.47-0.73 of
     // 2 pi a gamma cos(theta_e) (docs/validation.md).
     const double g_length = g.norm();
     if (s >= 0 && dw < support && g_length > g_min_ &&
         static_cast<std::size_t>(s) < contact_cos.size()) {
-      const Vec3 nw = p.wall_normal[i];
+      const Vec3 nw = p.wall_normal(i);
       const Vec3 outward = -g / g_length;
       const Vec3 along = outward - outward.dot(nw) * nw;
       const double length = along.norm();
@@ -232,8 +232,8 @@ void PhysicalTension::apply_line_friction(double friction, double dt, Particles&
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     const double rate = friction * line_length_[i] / p.mass[i];
-    if (rate <= 0.0 || p.wall_surface[i] < 0) continue;
-    const Vec3 nw = p.wall_normal[i];
+    if (rate <= 0.0 || p.wall_surface(i) < 0) continue;
+    const Vec3 nw = p.wall_normal(i);
     Vec3& v = p.velocity[i];
     const Vec3 along = v - v.dot(nw) * nw;
     v -= along * (rate * dt / (1.0 + rate * dt));

@@ -11,16 +11,16 @@ namespace {
 
 bool on_contact_line(int neighbour_threshold, const Particles& p, std::size_t i) {
   return p.in_contact[i] && p.tension[i].squaredNorm() > 0.0 &&
-         p.neighbour_count[i] + p.wall_neighbours[i] < neighbour_threshold;
+         p.neighbour_count[i] + p.wall_neighbours(i) < neighbour_threshold;
 }
 
 }  // namespace
 
 bool in_pinning_band(double particle_spacing, int neighbour_threshold, const Particles& p,
                      std::size_t i) {
-  return p.wall_distance[i] < kPinningBandHeight * particle_spacing &&
+  return p.wall_distance(i) < kPinningBandHeight * particle_spacing &&
          p.tension[i].squaredNorm() > 0.0 &&
-         p.neighbour_count[i] + p.wall_neighbours[i] < neighbour_threshold;
+         p.neighbour_count[i] + p.wall_neighbours(i) < neighbour_threshold;
 }
 
 double pin_line_velocity(const Vec3& wall_normal, const Vec3& tension, double max_change, Vec3& v) {
@@ -109,7 +109,7 @@ void apply_sato_drag(const DragParams& params, double particle_spacing, int neig
         v *= u_new / u;
       }
       if (pinning && in_pinning_band(particle_spacing, neighbour_threshold, p, i))
-        pin_line_velocity(p.wall_normal[i], p.tension[i], pin_impulse / mass, v);
+        pin_line_velocity(p.wall_normal(i), p.tension[i], pin_impulse / mass, v);
       continue;
     }
     if (f > 0.0) {
@@ -121,7 +121,7 @@ void apply_sato_drag(const DragParams& params, double particle_spacing, int neig
     }
     if (gamma > 0.0) v /= 1.0 + dt * gamma;
     if (pinning && in_pinning_band(particle_spacing, neighbour_threshold, p, i))
-      pin_line_velocity(p.wall_normal[i], p.tension[i], pin_impulse / mass, v);
+      pin_line_velocity(p.wall_normal(i), p.tension[i], pin_impulse / mass, v);
   }
 }
 

@@ -311,6 +311,55 @@ void Simulation::drift(double dt) {
   }
 }
 
+namespace {
+
+// What the contact stage keeps of a particle (its candidates, their anchor, its wall record) is
+// stored only for particles near a surface (NearSurface), and slots are taken and given back
+// after its parallel loop: a particle that gets its first candidates uses an entry of its own
+// until then, kept by its thread here; one that has no candidates and the fresh wall record
+// gives its slot back then.
+class SlotChanges {
+ public:
+  explicit SlotChanges(std::size_t threads) : fresh_(threads), emptied_(threads) {}
+  // After particle i's look-up at x found `found`: its entry (its slot's, or a new one kept
+  // here), null if it has none now. `entry` is its slot's, null without one.
+  NearSurfaceEntry* looked_up(NearSurface& near, std::size_t i, NearSurfaceEntry* entry,
+                              const collision::TriangleCandidates& found, const Vec3& x,
+                              std::size_t thread) {
+    if (entry != nullptr) {
+      entry->candidates = found;
+      entry->anchor = x;
+      // Nothing in reach and no surface ever near: the slot goes free (the anchor kept in
+      // floats), and the particle has no candidates now.
+      if (found.count != 0 || !near.fresh(entry->wall)) return entry;
+      emptied_[thread].push_back(i);
+      return nullptr;
+    }
+    if (found.count == 0) {
+      near.set_far_anchor(i, x);
+      return nullptr;
+    }
+    fresh_[thread].push_back({i, {.candidates = found, .anchor = x, .wall = {}}});
+    return &fresh_[thread].back().entry;
+  }
+  void apply(NearSurface& near) const {
+    for (std::size_t t = 0; t < fresh_.size(); ++t) {
+      for (const Fresh& f : fresh_[t]) near.place(f.particle, f.entry);
+      for (const std::size_t i : emptied_[t]) near.release(i);
+    }
+  }
+
+ private:
+  struct Fresh {
+    std::size_t particle;
+    NearSurfaceEntry entry;
+  };
+  std::vector<std::vector<Fresh>> fresh_;
+  std::vector<std::vector<std::size_t>> emptied_;
+};
+
+}  // namespace
+
 // Finds the nearest surface point of each particle within the kernel support, pushes particles
 // closer than the contact radius back out along the normal, removes their inward normal
 // velocity (keeping `restitution` of it) and damps the tangential velocity of touching
@@ -330,38 +379,38 @@ void Simulation::resolve_contacts(double dt) {
   // The first open-surface crossing of the segment from -> to, from the particle's cached
   // triangles when the whole segment lies within their reach (a ball holds the segment between
   // two of its points), else from the broad phase.
-  auto crossing = [&](const collision::TriangleCandidates& c, std::size_t i, const Vec3& from,
+  NearSurface& near = p.near_surface;
+  // Whether x lies within r of where particle i's triangles were looked up: `entry` is i's
+  // (stored or fresh in this loop), null without one (NearSurface::within, its anchor in floats).
+  const auto within = [&](const NearSurfaceEntry* entry, std::size_t i, const Vec3& x, double r) {
+    return entry != nullptr ? (x - entry->anchor).norm() <= r : near.within(i, x, r);
+  };
+  auto crossing = [&](const NearSurfaceEntry* entry, std::size_t i, const Vec3& from,
                       const Vec3& to) {
-    const bool cached = c.count >= 0 && (from - p.probe_anchor[i]).norm() <= reach &&
-                        (to - p.probe_anchor[i]).norm() <= reach;
+    const collision::TriangleCandidates& c =
+        entry != nullptr ? entry->candidates : near.candidates(i);
+    const bool cached =
+        c.count >= 0 && within(entry, i, from, reach) && within(entry, i, to, reach);
     return cached ? solids_->first_crossing_candidates(from, to, c)
                   : solids_->first_crossing(from, to);
   };
   const auto n = static_cast<std::int64_t>(p.size());
-  // Candidates are stored only for particles that have some (CandidateStore). A particle that
-  // gets its first ones in this loop uses a copy of its own, kept by its thread until the loop
-  // is over, when they are stored; one that has none any more gives its slot back then.
-  struct Fresh {
-    std::size_t particle;
-    collision::TriangleCandidates candidates;
-  };
-  std::vector<std::vector<Fresh>> fresh(static_cast<std::size_t>(omp_get_max_threads()));
-  std::vector<std::vector<std::size_t>> emptied(fresh.size());
+  SlotChanges changes(static_cast<std::size_t>(omp_get_max_threads()));
 #pragma omp parallel for schedule(dynamic, 64)
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<std::size_t>(ii);
     const auto thread = static_cast<std::size_t>(omp_get_thread_num());
-    collision::TriangleCandidates none{};
-    collision::TriangleCandidates* stored = p.probe_candidates.stored(i);
+    NearSurfaceEntry* entry = near.entry(i);
     p.in_contact[i] = 0;
-    p.wall_surface[i] = -1;
-    p.wall_distance[i] = std::numeric_limits<double>::infinity();
+    if (entry != nullptr) {
+      entry->wall.surface = -1;
+      entry->wall.distance = std::numeric_limits<double>::infinity();
+    }
     if (!solids_) continue;
     const Vec3 from = p.position[i];
     if (drift_dt) p.position[i] += *drift_dt * p.velocity[i];
     if (sweep && p.position[i] != from) {
-      const collision::SegmentCrossing hit =
-          crossing(stored != nullptr ? *stored : none, i, from, p.position[i]);
+      const collision::SegmentCrossing hit = crossing(entry, i, from, p.position[i]);
       if (hit.surface >= 0) {
         // Back along the step to the contact radius from the crossed plane (or to where it
         // started, if that was closer), and no normal velocity into it.
@@ -378,26 +427,16 @@ void Simulation::resolve_contacts(double dt) {
     // until the particle has moved a skin: looking the triangles up again every step found the
     // same overflow (docs/collision.md), and would drop the nearest triangles that probe_near
     // keeps in it to answer without the tree (its probes of the tree move the anchor).
-    collision::TriangleCandidates* current = stored != nullptr ? stored : &none;
-    if ((p.position[i] - p.probe_anchor[i]).norm() > skin) {
+    if (!within(entry, i, p.position[i], skin)) {
       collision::TriangleCandidates found;
       solids_->find_candidates(p.position[i], reach, found);
-      p.probe_anchor[i] = p.position[i];
-      if (stored != nullptr && found.count == 0) {
-        emptied[thread].push_back(i);
-        current = &none;
-      } else if (stored != nullptr) {
-        *stored = found;
-      } else if (found.count != 0) {
-        fresh[thread].push_back({i, found});
-        current = &fresh[thread].back().candidates;
-      }
+      entry = changes.looked_up(near, i, entry, found, p.position[i], thread);
     }
-    collision::TriangleCandidates& candidates = *current;
-    if (candidates.count == 0) continue;
+    if (entry == nullptr || entry->candidates.count == 0) continue;
+    collision::TriangleCandidates& candidates = entry->candidates;
     // The answer of a probe of the whole tree within the support, found with less of it.
     const collision::SurfaceProbe raw =
-        solids_->probe_near(p.position[i], support, candidates, p.probe_anchor[i]);
+        solids_->probe_near(p.position[i], support, candidates, entry->anchor);
     // Two-sided for open surfaces. After the sweep no step has gone through one, so the side a
     // particle came from is the side it is on now (without open surfaces this changes nothing).
     const collision::SurfaceProbe probe = collision::seen_from(raw, p.position[i], p.position[i]);
@@ -410,7 +449,7 @@ void Simulation::resolve_contacts(double dt) {
       const Vec3 pushed = p.position[i] + (radius - d) * normal;
       // In a scratch narrower than the contact radius the push-out could go through the
       // opposite wall; then the particle stays where it is, closer than the contact radius.
-      if (!sweep || crossing(candidates, i, p.position[i], pushed).surface < 0) {
+      if (!sweep || crossing(entry, i, p.position[i], pushed).surface < 0) {
         p.position[i] = pushed;
         d = radius;
       }
@@ -424,14 +463,11 @@ void Simulation::resolve_contacts(double dt) {
         p.velocity[i] -= tangential * (material.friction * dt / (1.0 + material.friction * dt));
       }
     }
-    p.wall_surface[i] = probe.surface;
-    p.wall_distance[i] = d;
-    p.wall_normal[i] = normal;
+    entry->wall.surface = probe.surface;
+    entry->wall.distance = d;
+    entry->wall.normal = normal;
   }
-  for (std::size_t t = 0; t < fresh.size(); ++t) {
-    for (const Fresh& f : fresh[t]) p.probe_candidates.set(f.particle, f.candidates);
-    for (const std::size_t i : emptied[t]) p.probe_candidates.clear(i);
-  }
+  changes.apply(near);
 }
 
 void Simulation::remove_outside_domain() {

@@ -140,15 +140,20 @@ struct DensityPass {
     double rho =
         continuity ? p.fluid_density[i]
                    : k.particle_mass * ((mass_scale != nullptr ? mass_scale[i] * w0 : w0) + w_sum);
-    const double d = p.wall_distance[i];
-    const bool near_wall = p.wall_surface[i] >= 0 && d < k.kernel.support();
-    // A carried density takes what the kernel lacks for liquid moving with the particle, the
-    // wall's side as much as the air's: adding the wall's share would compress every particle
-    // that reaches the wall by it (a drop so seeded left the plate, docs/validation.md).
-    if (near_wall && !continuity) rho += rho0 * k.wall.density_fraction(d);
+    // A particle without a slot in NearSurface has the fresh WallRecord: no surface near, and
+    // 0 wall neighbours already.
+    NearSurfaceEntry* const entry = p.near_surface.entry(i);
+    if (entry != nullptr) {
+      const double d = entry->wall.distance;
+      const bool near_wall = entry->wall.surface >= 0 && d < k.kernel.support();
+      // A carried density takes what the kernel lacks for liquid moving with the particle, the
+      // wall's side as much as the air's: adding the wall's share would compress every particle
+      // that reaches the wall by it (a drop so seeded left the plate, docs/validation.md).
+      if (near_wall && !continuity) rho += rho0 * k.wall.density_fraction(d);
+      entry->wall.neighbours = near_wall ? k.wall.neighbour_share(d) : 0.0;
+    }
     p.density[i] = rho;
     p.neighbour_count[i] = static_cast<int>(neighbours);
-    p.wall_neighbours[i] = near_wall ? k.wall.neighbour_share(d) : 0.0;
     // Summed density: clamped at zero, since the sum reads low at a free surface (a negative
     // pressure there would be a tension of the kernel's, not the liquid's); cohesion comes from
     // the tension force. Carried density: a free surface keeps rho0, and the liquid holds
@@ -191,7 +196,7 @@ struct ForcePass {
   // 2 mu du_n/dn, about zero; the pressure and the contacts hold the normal motion). d is taken
   // at least dx/2, where the contacts keep the particles, so that no slip's 1/d stays finite.
   Vec3 wall_viscous_acceleration(std::size_t i, double d) const {
-    const Vec3& n = p.wall_normal[i];
+    const Vec3& n = p.wall_normal(i);
     const Vec3& v = p.velocity[i];
     const Vec3 tangential = v - v.dot(n) * n;
     const double weight = k.wall.viscous_coefficient(std::max(d, k.contact_radius), slip_length);
@@ -203,9 +208,10 @@ struct ForcePass {
                                             const Vec3& laminar_sum) const {
     const double pi_term = pressure_term[i];
     Vec3 a = gravity - m * pressure_sum + (m * nu) * laminar_sum;
-    const double d = p.wall_distance[i];
-    if (p.wall_surface[i] >= 0 && d < k.kernel.support()) {
-      a += wall_pressure_factor * pi_term * rho0 * k.wall.density_gradient(d) * p.wall_normal[i];
+    const WallRecord& wall = p.near_surface.wall(i);
+    const double d = wall.distance;
+    if (wall.surface >= 0 && d < k.kernel.support()) {
+      a += wall_pressure_factor * pi_term * rho0 * k.wall.density_gradient(d) * wall.normal;
       if (wall_viscous) a += wall_viscous_acceleration(i, d);
     }
     if (p.tension[i].squaredNorm() > 0.0)

@@ -709,13 +709,13 @@ void VapourGrid::sample_particles(const Particles& p, const CubicSplineKernel& k
   };
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double volume = p.mass[i] / rest_density;
-    const double d = p.wall_distance[i];
-    const bool walled = p.wall_surface[i] >= 0 && d < support;
-    const Vec3 q = walled ? Vec3(p.position[i] - d * p.wall_normal[i]) : Vec3::Zero();
-    splat(p.position[i], volume, p.temperature[i], walled, q, p.wall_normal[i]);
+    const double d = p.wall_distance(i);
+    const bool walled = p.wall_surface(i) >= 0 && d < support;
+    const Vec3 q = walled ? Vec3(p.position[i] - d * p.wall_normal(i)) : Vec3::Zero();
+    splat(p.position[i], volume, p.temperature[i], walled, q, p.wall_normal(i));
     if (walled) {
-      splat(p.position[i] - 2.0 * d * p.wall_normal[i], volume, p.temperature[i], true, q,
-            p.wall_normal[i]);
+      splat(p.position[i] - 2.0 * d * p.wall_normal(i), volume, p.temperature[i], true, q,
+            p.wall_normal(i));
     }
   }
   for (std::size_t c = 0; c < n; ++c) {

@@ -20,7 +20,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const droplet::Particles p = droplet::parse_frame(text, "fuzz.vtp");
     const std::size_t n = p.size();
     if (p.velocity.size() != n || p.temperature.size() != n || p.id.size() != n ||
-        p.probe_candidates.size() != n || p.wall_normal.size() != n)
+        p.near_surface.size() != n)
       std::abort();
   } catch (const droplet::FrameError&) {
   }

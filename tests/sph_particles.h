@@ -29,9 +29,9 @@ inline Particles moving_ball(const Model& model, double mass, unsigned seed) {
                 Vec3(speed(rng), speed(rng), speed(rng)), 20.0, mass);
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.position[i].z() < -5 * dx) {
-      p.wall_surface[i] = 0;
-      p.wall_distance[i] = p.position[i].z() + 7 * dx;
-      p.wall_normal[i] = Vec3::UnitZ();
+      p.set_wall_surface(i, 0);
+      p.set_wall_distance(i, p.position[i].z() + 7 * dx);
+      p.set_wall_normal(i, Vec3::UnitZ());
     }
   }
   return p;

@@ -180,15 +180,15 @@ TEST(AbeTension, ParticlesNearASurfaceUseItsC) {
   compute_abe_tension(params, 60, cloud.nl, cloud.p);
   const std::vector<Vec3> plain = cloud.p.tension;
   for (std::size_t i = 0; i < cloud.p.size(); ++i) {
-    cloud.p.wall_surface[i] =
-        cloud.p.position[i].z() < 0 ? 1 : -1;  // the lower half "near" surface 1
+    // The lower half "near" surface 1.
+    cloud.p.set_wall_surface(i, cloud.p.position[i].z() < 0 ? 1 : -1);
   }
   const std::vector<double> surface_c = {5e-5, 3e-4};
   compute_abe_tension(params, 60, cloud.nl, cloud.p, surface_c);
   int scaled = 0;
   for (std::size_t i = 0; i < cloud.p.size(); ++i) {
     if (plain[i].norm() == 0.0) continue;
-    if (cloud.p.wall_surface[i] == 1) {
+    if (cloud.p.wall_surface(i) == 1) {
       EXPECT_NEAR((cloud.p.tension[i] - 3.0 * plain[i]).norm(), 0.0, 1e-18) << i;
       ++scaled;
     } else {

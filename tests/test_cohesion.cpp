@@ -46,7 +46,7 @@ TEST(PairCohesion, PairsAreEqualAndOppositeSoADropFeelsNoNetForce) {
         if (x * x + y * y + z * z <= 16)
           cloud.p.add(kDx * Vec3(x, y, z) + Vec3(jitter(rng), jitter(rng), jitter(rng)),
                       Vec3::Zero(), 20.0, kAnyMass);
-  for (std::size_t i = 0; i < cloud.p.size(); i += 2) cloud.p.wall_surface[i] = 0;
+  for (std::size_t i = 0; i < cloud.p.size(); i += 2) cloud.p.set_wall_surface(i, 0);
   cloud.connect();
   const PairCohesion cohesion(kSupport, kDx, kThreshold);
   const double c = 2e-4;
@@ -111,9 +111,9 @@ TEST(PairCohesion, SolidPullsLikeTheLatticeItStandsInFor) {
 TEST(PairCohesion, SolidPullIsTowardTheWallAndScalesWithTheAdhesion) {
   Cloud cloud;
   cloud.p.add(Vec3::Zero(), Vec3::Zero(), 20.0, kAnyMass);
-  cloud.p.wall_surface[0] = 0;
-  cloud.p.wall_distance[0] = kDx;
-  cloud.p.wall_normal[0] = Vec3(0, 0, 1);
+  cloud.p.set_wall_surface(0, 0);
+  cloud.p.set_wall_distance(0, kDx);
+  cloud.p.set_wall_normal(0, Vec3(0, 0, 1));
   cloud.connect();
   const PairCohesion cohesion(kSupport, kDx, kThreshold);
   std::vector<double> scratch;
@@ -198,9 +198,9 @@ TEST(PairCohesion, LiftingALatticeOffTheSolidCostsYoungDupresWork) {
       Cloud cloud;
       add_block(cloud, 0, 0, 5, 0.5 * kDx + lift);  // one column; the wall acts per particle
       for (std::size_t i = 0; i < cloud.p.size(); ++i) {
-        cloud.p.wall_surface[i] = 0;
-        cloud.p.wall_distance[i] = cloud.p.position[i].z();
-        cloud.p.wall_normal[i] = Vec3(0, 0, 1);
+        cloud.p.set_wall_surface(i, 0);
+        cloud.p.set_wall_distance(i, cloud.p.position[i].z());
+        cloud.p.set_wall_normal(i, Vec3(0, 0, 1));
       }
       cloud.connect();
       cohesion.compute_physical(kGamma, contact_cos, cloud.nl, cloud.p, scratch);

@@ -86,8 +86,8 @@ TEST(ContactOpenSurface, DropUnderAPlateIsHeldBelowIt) {
   EXPECT_LT(centroid_z(sim.particles()), -kSpacing);
   // The wall is seen from below: the normal of every particle within reach points down.
   for (std::size_t i = 0; i < sim.particles().size(); ++i)
-    if (sim.particles().wall_surface[i] >= 0) {
-      EXPECT_LT(sim.particles().wall_normal[i].z(), 0.0);
+    if (sim.particles().wall_surface(i) >= 0) {
+      EXPECT_LT(sim.particles().wall_normal(i).z(), 0.0);
     }
 }
 

@@ -45,7 +45,7 @@ TEST(DfsphPasses, FactorIsTheDiagonalOfThePressuresEffectOnTheDensity) {
     int checked_wall = 0, checked_free = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
       // Every 13th particle, and the wall's layer.
-      if (i % 13 != 0 && (p.wall_surface[i] < 0 || checked_wall >= 6)) continue;
+      if (i % 13 != 0 && (p.wall_surface(i) < 0 || checked_wall >= 6)) continue;
       std::vector<double> pi(p.size(), 0.0);
       pi[i] = 1e-3;
       const std::vector<Vec3> a = solver.pressure_acceleration(nl, p, pi);
@@ -53,7 +53,7 @@ TEST(DfsphPasses, FactorIsTheDiagonalOfThePressuresEffectOnTheDensity) {
       const double beta = solver.factors()[i];
       ASSERT_GT(beta, 0.0);
       EXPECT_NEAR(rate[i] * beta / pi[i], -1.0, 1e-6) << "particle " << i;
-      ++(p.wall_surface[i] >= 0 ? checked_wall : checked_free);
+      ++(p.wall_surface(i) >= 0 ? checked_wall : checked_free);
     }
     EXPECT_GE(checked_wall, 6);
     EXPECT_GT(checked_free, 30);

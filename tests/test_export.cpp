@@ -43,10 +43,16 @@ Particles sample_particles() {
   p.pressure = {-1234.5678, 0.0, 1e15};
   p.temperature = {20.0, -273.15, 99.99999999999999};
   p.neighbour_count = {0, 59, 2147483647};
-  p.wall_neighbours = {0.0, 12.345678901234567, 1.5};
-  p.wall_distance = {kInf, 0.000165, 1e-300};
-  p.wall_normal = {Vec3::Zero(), Vec3(0.5, -0.0, std::sqrt(0.75)), Vec3(-1.0, 0.0, 0.0)};
-  p.wall_surface = {-1, 0, 2147483647};
+  const double wall_neighbours[] = {0.0, 12.345678901234567, 1.5};
+  const double wall_distance[] = {kInf, 0.000165, 1e-300};
+  const Vec3 wall_normal[] = {Vec3::Zero(), Vec3(0.5, -0.0, std::sqrt(0.75)), Vec3(-1.0, 0.0, 0.0)};
+  const int wall_surface[] = {-1, 0, 2147483647};
+  for (std::size_t i = 0; i < 3; ++i) {
+    p.set_wall_neighbours(i, wall_neighbours[i]);
+    p.set_wall_distance(i, wall_distance[i]);
+    p.set_wall_normal(i, wall_normal[i]);
+    p.set_wall_surface(i, wall_surface[i]);
+  }
   p.in_contact = {0, 1, 255};
   p.tension = {Vec3(1e-9, -2e-9, 3e-9), Vec3::Zero(), Vec3(-0.0, 0.0, 1.0)};
   p.drop_label = {0, 1, -2147483647 - 1};

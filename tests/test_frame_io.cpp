@@ -89,11 +89,17 @@ Particles awkward_particles() {
   p.pressure = {-0.0, -1234.5678, 1e15, 5e-324};
   p.temperature = {20.0, -273.15, 99.99999999999999, 1e-7};
   p.neighbour_count = {0, 59, 60, 2147483647};
-  p.wall_neighbours = {0.0, 12.345678901234567, -0.0, 1e-300};
-  p.wall_distance = {kInf, 0.000165, 1e-300, kInf};
-  p.wall_normal = {Vec3::Zero(), Vec3(0.5, -0.0, std::sqrt(0.75)), Vec3(-1.0, 0.0, 0.0),
-                   Vec3(0.0, 0.0, 1.0)};
-  p.wall_surface = {-1, 0, 7, -1};
+  const double wall_neighbours[] = {0.0, 12.345678901234567, -0.0, 1e-300};
+  const double wall_distance[] = {kInf, 0.000165, 1e-300, kInf};
+  const Vec3 wall_normal[] = {Vec3::Zero(), Vec3(0.5, -0.0, std::sqrt(0.75)), Vec3(-1.0, 0.0, 0.0),
+                              Vec3(0.0, 0.0, 1.0)};
+  const int wall_surface[] = {-1, 0, 7, -1};
+  for (std::size_t i = 0; i < 4; ++i) {
+    p.set_wall_neighbours(i, wall_neighbours[i]);
+    p.set_wall_distance(i, wall_distance[i]);
+    p.set_wall_normal(i, wall_normal[i]);
+    p.set_wall_surface(i, wall_surface[i]);
+  }
   p.in_contact = {0, 1, 1, 0};
   p.tension[2] = Vec3(1e-300, -1e-300, -0.0);
   p.drop_label = {0, 3, 2147483647, 0};
@@ -116,22 +122,22 @@ TEST_F(FrameIo, AwkwardValuesReadBackBitForBit) {
       const std::string at = "particle " + std::to_string(i) + ": ";
       expect_same(q.position[i], p.position[i], at + "position");
       expect_same(q.velocity[i], p.velocity[i], at + "velocity");
-      expect_same(q.wall_normal[i], p.wall_normal[i], at + "wall_normal");
+      expect_same(q.wall_normal(i), p.wall_normal(i), at + "wall_normal");
       expect_same(q.tension[i], p.tension[i], at + "tension");
       EXPECT_TRUE(same_bits(q.density[i], p.density[i])) << at << "density";
       EXPECT_TRUE(same_bits(q.pressure[i], p.pressure[i])) << at << "pressure";
       EXPECT_TRUE(same_bits(q.temperature[i], p.temperature[i])) << at << "temperature";
-      EXPECT_TRUE(same_bits(q.wall_neighbours[i], p.wall_neighbours[i])) << at << "wall_neighbours";
-      EXPECT_TRUE(same_bits(q.wall_distance[i], p.wall_distance[i])) << at << "wall_distance";
+      EXPECT_TRUE(same_bits(q.wall_neighbours(i), p.wall_neighbours(i))) << at << "wall_neighbours";
+      EXPECT_TRUE(same_bits(q.wall_distance(i), p.wall_distance(i))) << at << "wall_distance";
       EXPECT_EQ(q.neighbour_count[i], p.neighbour_count[i]) << at;
-      EXPECT_EQ(q.wall_surface[i], p.wall_surface[i]) << at;
+      EXPECT_EQ(q.wall_surface(i), p.wall_surface(i)) << at;
       EXPECT_EQ(q.in_contact[i], p.in_contact[i]) << at;
       EXPECT_EQ(q.drop_label[i], p.drop_label[i]) << at;
       EXPECT_EQ(q.id[i], p.id[i]) << at;
       // Not in a frame: as Particles::add leaves them.
       EXPECT_EQ(q.acceleration[i], Vec3::Zero()) << at;
-      EXPECT_EQ(q.probe_candidates[i].count, 0) << at;
-      EXPECT_EQ(q.probe_anchor[i], Vec3::Constant(std::numeric_limits<double>::max()))
+      EXPECT_EQ(q.near_surface.candidates(i).count, 0) << at;
+      EXPECT_FALSE(q.near_surface.within(i, q.position[i], 1.0))
           << at << "the first contact stage must look the triangles up afresh";
     }
     // One past the largest id, wrapping as Particles::add's next_id++ does.
@@ -157,22 +163,22 @@ TEST_F(FrameIo, Float32FramesReadBackAsTheDoublesRoundedToFloat) {
     for (int k = 0; k < 3; ++k) {
       EXPECT_TRUE(same_bits(q.position[i][k], as_float(p.position[i][k]))) << at << "position";
       EXPECT_TRUE(same_bits(q.velocity[i][k], as_float(p.velocity[i][k]))) << at << "velocity";
-      EXPECT_TRUE(same_bits(q.wall_normal[i][k], as_float(p.wall_normal[i][k]))) << at;
+      EXPECT_TRUE(same_bits(q.wall_normal(i)[k], as_float(p.wall_normal(i)[k]))) << at;
       EXPECT_TRUE(same_bits(q.tension[i][k], as_float(p.tension[i][k]))) << at << "tension";
     }
     EXPECT_TRUE(same_bits(q.density[i], as_float(p.density[i]))) << at << "density";
     EXPECT_TRUE(same_bits(q.pressure[i], as_float(p.pressure[i]))) << at << "pressure";
     EXPECT_TRUE(same_bits(q.temperature[i], as_float(p.temperature[i]))) << at;
-    EXPECT_TRUE(same_bits(q.wall_neighbours[i], as_float(p.wall_neighbours[i]))) << at;
+    EXPECT_TRUE(same_bits(q.wall_neighbours(i), as_float(p.wall_neighbours(i)))) << at;
     // +infinity (no wall near) is -1 in the file, exact in a float, and +infinity again.
-    EXPECT_TRUE(same_bits(q.wall_distance[i], as_float(p.wall_distance[i]))) << at;
+    EXPECT_TRUE(same_bits(q.wall_distance(i), as_float(p.wall_distance(i)))) << at;
     EXPECT_EQ(q.neighbour_count[i], p.neighbour_count[i]) << at;
-    EXPECT_EQ(q.wall_surface[i], p.wall_surface[i]) << at;
+    EXPECT_EQ(q.wall_surface(i), p.wall_surface(i)) << at;
     EXPECT_EQ(q.in_contact[i], p.in_contact[i]) << at;
     EXPECT_EQ(q.drop_label[i], p.drop_label[i]) << at;
     EXPECT_EQ(q.id[i], p.id[i]) << at;
   }
-  EXPECT_EQ(q.wall_distance[0], kInf);
+  EXPECT_EQ(q.wall_distance(0), kInf);
   EXPECT_EQ(q.position[2].z(), 123456792.0) << "123456789.123456789 to the nearest float";
 }
 
@@ -303,7 +309,7 @@ Particles many_particles(std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) {
     const double x = static_cast<double>(i);
     p.add(Vec3(std::sin(x), std::cos(x), x * 1e-3), Vec3(x, -x, 0.5), 20.0 + 1e-3 * x, kAnyMass);
-    p.wall_distance[i] = i % 3 == 0 ? kInf : 1e-4 * x;
+    p.set_wall_distance(i, i % 3 == 0 ? kInf : 1e-4 * x);
   }
   return p;
 }
@@ -318,7 +324,7 @@ TEST_F(FrameIo, BinaryFramesOfManyBlocksReadBack) {
     expect_same(q.position[i], p.position[i], "position " + std::to_string(i));
     expect_same(q.velocity[i], p.velocity[i], "velocity " + std::to_string(i));
     EXPECT_TRUE(same_bits(q.temperature[i], p.temperature[i])) << i;
-    EXPECT_TRUE(same_bits(q.wall_distance[i], p.wall_distance[i])) << i;
+    EXPECT_TRUE(same_bits(q.wall_distance(i), p.wall_distance(i))) << i;
     EXPECT_EQ(q.id[i], p.id[i]);
   }
 }

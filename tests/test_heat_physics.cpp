@@ -257,7 +257,7 @@ std::vector<Evaporated> first_evaporated(const HeatCase& c, std::size_t k, doubl
     const Particles& p = sim.particles();
     std::map<std::uint32_t, Evaporated> before;
     for (std::size_t i = 0; i < p.size(); ++i) {
-      before[p.id[i]] = {p.id[i], p.neighbour_count[i] + p.wall_neighbours[i], p.in_contact[i] != 0,
+      before[p.id[i]] = {p.id[i], p.neighbour_count[i] + p.wall_neighbours(i), p.in_contact[i] != 0,
                          p.temperature[i], p.position[i].z()};
     }
     sim.step();

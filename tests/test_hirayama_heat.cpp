@@ -35,7 +35,7 @@ TEST(HirayamaHeat, ParticleOnSolidFollowsTheExactGeometricLaw) {
   HeatFixture f;
   f.p.add(Vec3::Zero(), Vec3::Zero(), 10.0, kAnyMass);
   f.p.in_contact[0] = 1;
-  f.p.wall_surface[0] = 0;
+  f.p.set_wall_surface(0, 0);
   f.surfaces[0].temperature = 80.0;
   f.surfaces[0].conductivity_l = 0.3;
   f.connect(1.0);
@@ -89,7 +89,7 @@ TEST(HirayamaHeat, HeatFlowsOnlyFromWarmerToColder) {
   params.conductivity_k = 0.5;
   params.air_temperature = 30.0;
   // Switch the air off by making every particle count as fully surrounded.
-  for (double& w : f.p.wall_neighbours) w = kThreshold;
+  for (std::size_t i = 0; i < f.p.size(); ++i) f.p.set_wall_neighbours(i, kThreshold);
   const double dt = 0.1;
   f.step(params, dt);
   // Paper's Step 4: the colder particles gain (k/N_i) * (t_j - t_i) dt; the warmest gains nothing.
@@ -106,7 +106,7 @@ TEST(HirayamaHeat, SymmetricRuleConservesHeatBetweenParticles) {
   HeatParams params;
   params.neighbour_rule = NeighbourHeatRule::symmetric;
   params.conductivity_k = 0.6;
-  for (double& w : f.p.wall_neighbours) w = kThreshold;  // no air
+  for (std::size_t i = 0; i < f.p.size(); ++i) f.p.set_wall_neighbours(i, kThreshold);  // no air
   double before = 0, after = 0;
   for (double t : f.p.temperature) before += t;
   const HeatFlow flow = f.step(params, 0.1);
@@ -120,7 +120,7 @@ TEST(HirayamaHeat, AirHeatsOnlyExposedParticles) {
   f.p.add(Vec3::Zero(), Vec3::Zero(), 20.0, kAnyMass);
   f.p.add(Vec3(1, 0, 0), Vec3::Zero(), 20.0, kAnyMass);
   f.connect(1.5);
-  f.p.wall_neighbours[1] = kThreshold;  // particle 1 is buried in the solid's share
+  f.p.set_wall_neighbours(1, kThreshold);  // particle 1 is buried in the solid's share
   HeatParams params;
   params.air_temperature = 30.0;
   f.step(params, 0.1);
@@ -137,7 +137,9 @@ TEST(HirayamaHeat, AirHeatIsZeroAtExactlyNAndKOverNaBelow) {
   f.p.add(Vec3(10, 0, 0), Vec3::Zero(), 20.0, kAnyMass);  // a pair: N_i = 1 each
   f.p.add(Vec3(11, 0, 0), Vec3::Zero(), 20.0, kAnyMass);
   f.connect(1.5);
-  f.p.wall_neighbours = {kThreshold, kThreshold - 1.0, kThreshold - 1.5};  // N_a = 60, 60, 59.5
+  // N_a = 60, 60, 59.5
+  const double wall_neighbours[] = {kThreshold, kThreshold - 1.0, kThreshold - 1.5};
+  for (std::size_t i = 0; i < 3; ++i) f.p.set_wall_neighbours(i, wall_neighbours[i]);
   HeatParams params;
   params.air_temperature = 35.0;
   params.heat_time_scale = 3.0;
@@ -159,7 +161,7 @@ TEST(HirayamaHeat, SolidHeatsOnlyParticlesInContactWithTheHeatTimeScale) {
   f.p.add(Vec3(10, 0, 0), Vec3::Zero(), 10.0, kAnyMass);
   f.connect(1.0);
   for (int i = 0; i < 2; ++i)
-    f.p.wall_surface[i] = 0, f.p.wall_neighbours[i] = kThreshold;  // no air
+    f.p.set_wall_surface(i, 0), f.p.set_wall_neighbours(i, kThreshold);  // no air
   f.p.in_contact[1] = 1;
   f.surfaces[0].temperature = 70.0;
   f.surfaces[0].conductivity_l = 0.2;
@@ -187,8 +189,8 @@ TEST(HirayamaHeat, EachParticleGainsItsThreeTermsAndTheTotalsAreTheirSums) {
     f.surfaces[0].temperature = 50.0;
     f.surfaces[0].conductivity_l = 0.15;
     for (std::size_t i = 0; i < f.p.size(); ++i) {
-      if (f.p.position[i].z() == 0) f.p.in_contact[i] = 1, f.p.wall_surface[i] = 0;
-      f.p.wall_neighbours[i] = (i % 3 == 0) ? 55.0 : 12.5;  // some exposed, some not
+      if (f.p.position[i].z() == 0) f.p.in_contact[i] = 1, f.p.set_wall_surface(i, 0);
+      f.p.set_wall_neighbours(i, (i % 3 == 0) ? 55.0 : 12.5);  // some exposed, some not
     }
     HeatParams params;
     params.neighbour_rule = rule;
@@ -202,7 +204,7 @@ TEST(HirayamaHeat, EachParticleGainsItsThreeTermsAndTheTotalsAreTheirSums) {
     for (std::size_t i = 0; i < f.p.size(); ++i) {
       const double ti = before[i];
       const int n = f.p.neighbour_count[i];
-      const double n_air = n + f.p.wall_neighbours[i];
+      const double n_air = n + f.p.wall_neighbours(i);
       const double q_air = n_air < kThreshold ? k / std::max(n_air, 1.0) * (40.0 - ti) * sdt : 0.0;
       exposed += n_air < kThreshold;
       const double q_solid = f.p.in_contact[i] ? 0.15 * (50.0 - ti) * sdt : 0.0;

@@ -77,10 +77,10 @@ void derive_engine_fields(LatticeDrop& d) {
   grid.build(p.position, kernel.support(), nl);
   for (std::size_t i = 0; i < p.size(); ++i) {
     p.neighbour_count[i] = static_cast<int>(nl.count(i));
-    const double z = p.wall_distance[i];
+    const double z = p.wall_distance(i);
     const bool near_wall = std::isfinite(z) && z < kernel.support();
-    p.wall_surface[i] = near_wall ? 0 : -1;
-    p.wall_neighbours[i] = near_wall ? wall.neighbour_share(z) : 0.0;
+    p.set_wall_surface(i, near_wall ? 0 : -1);
+    p.set_wall_neighbours(i, near_wall ? wall.neighbour_share(z) : 0.0);
     p.in_contact[i] = z < kDx;
   }
   d.settings.particle_spacing = kDx;
@@ -109,8 +109,8 @@ LatticeDrop make_cap(const CapSpec& spec) {
         const Vec3 unsheared(local.x() - spec.shear * z, local.y(), z);
         if ((unsheared - Vec3(0, 0, zc)).norm() >= r) continue;
         d.p.add(rot * local, Vec3::Zero(), 20.0, kAnyMass);
-        d.p.wall_distance.back() = z;
-        d.p.wall_normal.back() = rot * Vec3::UnitZ();
+        d.p.set_wall_distance(d.p.size() - 1, z);
+        d.p.set_wall_normal(d.p.size() - 1, rot * Vec3::UnitZ());
       }
     }
   }
@@ -141,8 +141,8 @@ TEST(Measure, FewParticlesGiveNaNAngles) {
   LatticeDrop d;
   for (int i = 0; i < 3; ++i) {
     d.p.add(Vec3(i * kDx, 0.0, 0.5 * kDx), Vec3::Zero(), 20.0, kAnyMass);
-    d.p.wall_distance.back() = 0.5 * kDx;
-    d.p.wall_normal.back() = Vec3::UnitZ();
+    d.p.set_wall_distance(d.p.size() - 1, 0.5 * kDx);
+    d.p.set_wall_normal(d.p.size() - 1, Vec3::UnitZ());
   }
   derive_engine_fields(d);
   const DropMeasures m = measure_drop(d.p, d.settings);
@@ -165,7 +165,7 @@ TEST(Measure, FreeSurfaceStopsAtExactlyNNeighbours) {
   for (std::size_t k = 0; k < counts.size(); ++k) {
     p.add(Vec3(k * kDx, 0, 5 * kDx), Vec3::Zero(), 20.0, kAnyMass);
     p.neighbour_count[k] = counts[k].first;
-    p.wall_neighbours[k] = counts[k].second;
+    p.set_wall_neighbours(k, counts[k].second);
   }
   MeasureSettings settings;
   settings.particle_spacing = kDx;
@@ -180,8 +180,8 @@ TEST(Measure, DropInFlightHasNoContactAngle) {
   LatticeDrop d = make_cap(spec);
   for (std::size_t i = 0; i < d.p.size(); ++i) {
     d.p.position[i].z() += 10.0 * kDx;
-    d.p.wall_distance[i] = std::numeric_limits<double>::infinity();
-    d.p.wall_normal[i].setZero();
+    d.p.set_wall_distance(i, std::numeric_limits<double>::infinity());
+    d.p.set_wall_normal(i, Vec3::Zero());
   }
   derive_engine_fields(d);
   const DropMeasures m = measure_drop(d.p, d.settings);
@@ -337,12 +337,12 @@ TEST(Measure, JitteredCapKeepsItsAngle) {
     spec.radius_dx = 12.0;
     spec.tilt_deg = 30.0;
     LatticeDrop d = make_cap(spec);
-    const Vec3 n = d.p.wall_normal[0];
+    const Vec3 n = d.p.wall_normal(0);
     for (std::size_t i = 0; i < d.p.size(); ++i) {
       d.p.position[i] += Vec3(jitter(random), jitter(random), jitter(random));
       const double z = std::max(0.5 * kDx, d.p.position[i].dot(n));
       d.p.position[i] += (z - d.p.position[i].dot(n)) * n;
-      d.p.wall_distance[i] = z;
+      d.p.set_wall_distance(i, z);
     }
     derive_engine_fields(d);
     const DropMeasures m = measure_drop(d.p, d.settings);
@@ -370,8 +370,8 @@ TEST(Measure, TheLargestDropIsMeasured) {
   for (std::size_t i = 0; i < big_count; ++i) p.drop_label[i] = 1;
   for (std::size_t i = 0; i < small.p.size(); ++i) {
     p.add(small.p.position[i] + Vec3(40.0 * kDx, 0, 0), Vec3::Zero(), 20.0, kAnyMass);
-    p.wall_distance.back() = small.p.wall_distance[i];
-    p.wall_normal.back() = small.p.wall_normal[i];
+    p.set_wall_distance(p.size() - 1, small.p.wall_distance(i));
+    p.set_wall_normal(p.size() - 1, small.p.wall_normal(i));
     p.drop_label.back() = 0;
   }
   derive_engine_fields(big);
@@ -507,8 +507,8 @@ ShapeDrop make_line_case(const LineCase& c, unsigned seed) {
         Vec3 x = site + Vec3(jitter(random), jitter(random), jitter(random));
         x.z() = std::max(x.z(), 0.5 * kDx);
         d.p.add(rot * x, Vec3::Zero(), 20.0, kAnyMass);
-        d.p.wall_distance.back() = x.z();
-        d.p.wall_normal.back() = rot * Vec3::UnitZ();
+        d.p.set_wall_distance(d.p.size() - 1, x.z());
+        d.p.set_wall_normal(d.p.size() - 1, rot * Vec3::UnitZ());
       }
     }
   }
@@ -645,8 +645,8 @@ TEST(MeasureLine, AContactLayerPulledInUnderTheDropHasNoAngleAtTheLine) {
         if (x.z() < kDx && std::hypot(x.x(), x.y()) > whole.known.footprint_radius - cut_dx * kDx)
           continue;
         cut.p.add(whole.d.p.position[i], whole.d.p.velocity[i], 20.0, kAnyMass);
-        cut.p.wall_distance.back() = whole.d.p.wall_distance[i];
-        cut.p.wall_normal.back() = whole.d.p.wall_normal[i];
+        cut.p.set_wall_distance(cut.p.size() - 1, whole.d.p.wall_distance(i));
+        cut.p.set_wall_normal(cut.p.size() - 1, whole.d.p.wall_normal(i));
       }
       derive_engine_fields(cut);
       cut.settings = whole.d.settings;
@@ -669,8 +669,8 @@ TEST(MeasureLine, OneLayerOrNoContactHasNoAngleAtTheLine) {
   for (int i = -5; i <= 5; ++i)
     for (int j = -5; j <= 5; ++j) {
       d.p.add(Vec3(i * kDx, j * kDx, 0.5 * kDx), Vec3::Zero(), 20.0, kAnyMass);
-      d.p.wall_distance.back() = 0.5 * kDx;
-      d.p.wall_normal.back() = Vec3::UnitZ();
+      d.p.set_wall_distance(d.p.size() - 1, 0.5 * kDx);
+      d.p.set_wall_normal(d.p.size() - 1, Vec3::UnitZ());
     }
   derive_engine_fields(d);
   const DropMeasures one = measure_drop(d.p, d.settings);
@@ -680,8 +680,8 @@ TEST(MeasureLine, OneLayerOrNoContactHasNoAngleAtTheLine) {
   ShapeDrop s = make_line_case({Shape::cap, 90.0, 0.0, 6.0, 0.0}, 1u);
   for (std::size_t i = 0; i < s.d.p.size(); ++i) {
     s.d.p.position[i].z() += 10.0 * kDx;
-    s.d.p.wall_distance[i] = std::numeric_limits<double>::infinity();
-    s.d.p.wall_normal[i].setZero();
+    s.d.p.set_wall_distance(i, std::numeric_limits<double>::infinity());
+    s.d.p.set_wall_normal(i, Vec3::Zero());
   }
   derive_engine_fields(s.d);
   const DropMeasures flying = measure_drop(s.d.p, s.d.settings);

@@ -2,12 +2,15 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <random>
+#include <sstream>
 
 #include <omp.h>
 
 #include "engine/neighbour_grid.h"
 #include "engine/particles.h"
+#include "engine/state_io.h"
 
 namespace droplet {
 namespace {
@@ -370,7 +373,7 @@ TEST(Particles, EraseKeepsEveryFieldInStep) {
     EXPECT_EQ(p.temperature[i], 10.0 + original);
     EXPECT_EQ(p.neighbour_count[i], static_cast<int>(original));
     EXPECT_EQ(p.density.size(), p.size());
-    EXPECT_EQ(p.probe_anchor.size(), p.size());
+    EXPECT_EQ(p.near_surface.size(), p.size());
   }
   // Ids are never reused.
   p.add(Vec3::Zero(), Vec3::Zero(), 0, kAnyMass);
@@ -378,4 +381,113 @@ TEST(Particles, EraseKeepsEveryFieldInStep) {
 }
 
 }  // namespace
+bool same_bits(const Vec3& a, const Vec3& b) {
+  for (int k = 0; k < 3; ++k)
+    if (std::bit_cast<std::uint64_t>(a[k]) != std::bit_cast<std::uint64_t>(b[k])) return false;
+  return true;
+}
+
+// The contact stage's state is stored only for particles near a surface: a slot for a particle
+// with candidates or a wall record other than the fresh one, kept through erasure, the wall
+// normal kept once set (frames show the last one).
+TEST(NearSurface, SlotsOnlyForParticlesWithCandidatesOrAWallRecord) {
+  Particles p;
+  for (int i = 0; i < 5; ++i) p.add(Vec3(i, 0, 0), Vec3::Zero(), 20.0, kAnyMass);
+  EXPECT_EQ(p.near_surface.stored_count(), 0u);
+  p.set_wall_distance(0, std::numeric_limits<double>::infinity());  // the fresh value
+  p.set_wall_surface(1, -1);
+  EXPECT_EQ(p.near_surface.stored_count(), 0u);
+  p.set_wall_normal(3, Vec3::UnitZ());
+  p.set_wall_neighbours(4, -0.0);  // not 0 bit for bit
+  EXPECT_EQ(p.near_surface.stored_count(), 2u);
+  collision::TriangleCandidates c;
+  c.count = 1;
+  p.near_surface.set_candidates(2, c);
+  EXPECT_EQ(p.near_surface.stored_count(), 3u);
+  for (std::size_t i : {0u, 1u}) {
+    EXPECT_EQ(p.wall_surface(i), -1);
+    EXPECT_EQ(p.wall_distance(i), std::numeric_limits<double>::infinity());
+    EXPECT_EQ(p.wall_normal(i), Vec3::Zero());
+    EXPECT_EQ(p.near_surface.candidates(i).count, 0);
+  }
+  std::vector<std::uint8_t> remove = {1, 0, 1, 0, 0};
+  EXPECT_EQ(p.erase_if(remove), 2u);
+  EXPECT_EQ(p.near_surface.stored_count(), 2u);  // particle 2's slot went with it
+  EXPECT_EQ(p.wall_normal(1), Vec3::UnitZ());    // was particle 3
+  EXPECT_TRUE(std::signbit(p.wall_neighbours(2)));
+  EXPECT_EQ(p.near_surface.candidates(1).count, 0);
+  // A slot given back keeps the anchor (in floats) and drops the rest.
+  p.near_surface.set_anchor(1, Vec3(0.5, 0.25, -2.0));  // floats exactly
+  p.near_surface.release(1);
+  EXPECT_EQ(p.near_surface.stored_count(), 1u);
+  EXPECT_EQ(p.wall_normal(1), Vec3::Zero());
+  EXPECT_EQ(p.near_surface.anchor(1), Vec3(0.5, 0.25, -2.0));
+}
+
+// An anchor kept in floats stands for a look-up about the unrounded point: `within` says yes
+// only where the point is within r of that one, whatever the rounding; an anchor that is no
+// float is kept exactly (in a slot).
+TEST(NearSurface, AFloatAnchorIsTrustedOnlyWithinItsRounding) {
+  Particles p;
+  p.add(Vec3::Zero(), Vec3::Zero(), 20.0, kAnyMass);
+  EXPECT_FALSE(p.near_surface.within(0, Vec3::Zero(), 1e300)) << "fresh: look up first";
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double r = 2.6e-4;  // m, about the look-up skin of a 0.1 mm spacing
+  int inside = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const Vec3 anchor(0.05 * u(rng), 0.05 * u(rng), 0.05 * u(rng));
+    p.near_surface.set_far_anchor(0, anchor);
+    // A point at r (1 +- 1e-4) from the unrounded anchor: the rounding is up to 3e-9 m here.
+    const Vec3 dir = Vec3(u(rng), u(rng), u(rng)).normalized();
+    const Vec3 x = anchor + r * (1.0 + 1e-4 * u(rng)) * dir;
+    if (p.near_surface.within(0, x, r)) {
+      ++inside;
+      EXPECT_LE((x - anchor).norm(), r) << k;
+    }
+  }
+  EXPECT_GT(inside, 1000) << "trusted only far inside the sphere";
+  const Vec3 exact(0.1, 0.2, 0.3);  // no floats
+  p.near_surface.set_anchor(0, exact);
+  EXPECT_EQ(p.near_surface.stored_count(), 1u);
+  EXPECT_TRUE(same_bits(p.near_surface.anchor(0), exact));
+  EXPECT_TRUE(p.near_surface.within(0, exact + Vec3(r, 0, 0), r));
+}
+
+// A checkpoint gives back every slot's entry and every anchor bit for bit.
+TEST(NearSurface, CheckpointRestoresCandidatesAnchorsAndWallRecords) {
+  Particles p;
+  for (int i = 0; i < 6; ++i) p.add(Vec3(i, 0, 0), Vec3::Zero(), 20.0, kAnyMass);
+  collision::TriangleCandidates c;
+  c.count = 2;
+  c.surface = {1, 0};
+  c.triangle = {7, 9};
+  p.near_surface.set_anchor(1, Vec3(0.1, 0.2, 0.3));
+  p.near_surface.set_candidates(1, c);
+  p.set_wall_surface(1, 1);
+  p.set_wall_distance(1, 1.25e-4);
+  p.set_wall_normal(1, Vec3(0.6, 0.0, 0.8));
+  p.set_wall_neighbours(1, 12.5);
+  p.near_surface.set_far_anchor(2, Vec3(0.5, 0.25, 4.0));
+  p.set_wall_normal(4, Vec3(0.0, 0.0, -1.0));
+  std::ostringstream bytes;
+  StateWriter out(bytes);
+  p.save(out);
+  Particles q;
+  StateReader in(bytes.str(), "test");
+  q.restore(in);
+  ASSERT_EQ(q.size(), p.size());
+  EXPECT_EQ(q.near_surface.stored_count(), p.near_surface.stored_count());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    EXPECT_TRUE(same_bits(q.near_surface.anchor(i), p.near_surface.anchor(i))) << i;
+    EXPECT_EQ(q.near_surface.candidates(i).count, p.near_surface.candidates(i).count) << i;
+    EXPECT_EQ(q.wall_surface(i), p.wall_surface(i)) << i;
+    EXPECT_TRUE(same_bits(Vec3(q.wall_distance(i), q.wall_neighbours(i), 0.0),
+                          Vec3(p.wall_distance(i), p.wall_neighbours(i), 0.0)))
+        << i;
+    EXPECT_TRUE(same_bits(q.wall_normal(i), p.wall_normal(i))) << i;
+  }
+  EXPECT_EQ(q.near_surface.candidates(1).triangle[1], 9);
+}
+
 }  // namespace droplet

@@ -46,9 +46,9 @@ struct HeatCase {
 
 // On a plate: layers at d = dx/2, 3dx/2, ... with their wall fields.
 void on_plate(HeatCase& s, std::size_t i) {
-  s.p.wall_surface[i] = 0;
-  s.p.wall_distance[i] = s.p.position[i].z();
-  s.p.wall_normal[i] = Vec3::UnitZ();
+  s.p.set_wall_surface(i, 0);
+  s.p.set_wall_distance(i, s.p.position[i].z());
+  s.p.set_wall_normal(i, Vec3::UnitZ());
 }
 
 TEST(PhysicalHeat, FootprintAreaOfASlabOnAPlateIsItsArea) {

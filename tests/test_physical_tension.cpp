@@ -76,9 +76,9 @@ Cloud lattice_cap(double radius, double zc) {
         if ((s - Vec3(0, 0, zc)).norm() <= radius) c.p.add(kDx * s, Vec3::Zero(), 20.0, kMass);
       }
   for (std::size_t i = 0; i < c.p.size(); ++i) {
-    c.p.wall_surface[i] = 0;
-    c.p.wall_distance[i] = c.p.position[i].z();
-    c.p.wall_normal[i] = Vec3::UnitZ();
+    c.p.set_wall_surface(i, 0);
+    c.p.set_wall_distance(i, c.p.position[i].z());
+    c.p.set_wall_normal(i, Vec3::UnitZ());
   }
   c.connect();
   return c;
@@ -400,7 +400,7 @@ TEST(PhysicalTension, ShippedSlopeSceneStartsDownThePlateSlowerThanOnAFrictionle
     std::size_t touching = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
       speed += p.velocity[i].dot(down) / static_cast<double>(p.size());
-      if (p.wall_surface[i] >= 0 && p.wall_distance[i] < 0.5e-3) ++touching;
+      if (p.wall_surface(i) >= 0 && p.wall_distance(i) < 0.5e-3) ++touching;
     }
     EXPECT_GT(touching, 0u) << slip;
     return speed;

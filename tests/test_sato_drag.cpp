@@ -137,7 +137,7 @@ Particles contact_line_row(double length, double dx, double speed) {
     p.tension[i] = Vec3(-1, 0, 1).normalized() * 1e-6;
     p.in_contact[i] = 1;
     p.neighbour_count[i] = 30;
-    p.wall_neighbours[i] = 20.0;  // 50 < N: exposed, so on the contact line
+    p.set_wall_neighbours(i, 20.0);  // 50 < N: exposed, so on the contact line
   }
   return p;
 }
@@ -164,8 +164,8 @@ TEST(SatoDrag, ContactLineDragSparesTheBaseInteriorAndTheFreeSurface) {
   DragParams params;
   params.contact_line_k = 1.0;
   Particles p = contact_line_row(3e-4, 1e-4, 0.01);
-  p.wall_neighbours[1] = 40.0;  // 30 + 40 >= N: under the drop, not on its rim
-  p.in_contact[2] = 0;          // exposed but off the solid: free surface
+  p.set_wall_neighbours(1, 40.0);  // 30 + 40 >= N: under the drop, not on its rim
+  p.in_contact[2] = 0;             // exposed but off the solid: free surface
   drag(params, 1e-9, 1e-4, kThreshold, 1e-4, p);
   EXPECT_LT(p.velocity[0].x(), 0.01);
   EXPECT_EQ(p.velocity[1].x(), 0.01);
@@ -193,7 +193,7 @@ LineSlab line_slab(double length, double dx, double speed) {
           s.p.tension[i] = Vec3(-1, 0, 1).normalized() * 1e-6;
           s.p.in_contact[i] = 1;
           s.p.neighbour_count[i] = 30;
-          s.p.wall_neighbours[i] = 20.0;  // 50 < N: exposed, on the contact line
+          s.p.set_wall_neighbours(i, 20.0);  // 50 < N: exposed, on the contact line
           ++s.line_particles;
         }
       }
@@ -290,11 +290,11 @@ Particles pinning_band(double length, double dx, int rows, const Vec3& v) {
       p.add(Vec3(0, (y + 0.5) * dx, (z + 0.5) * dx), v, 20.0, kAnyMass);
       const std::size_t i = p.size() - 1;
       p.tension[i] = Vec3(-1, 0, 1).normalized() * 1e-6;
-      p.wall_distance[i] = (z + 0.5) * dx;
-      p.wall_normal[i] = Vec3(0, 0, 1);
+      p.set_wall_distance(i, (z + 0.5) * dx);
+      p.set_wall_normal(i, Vec3(0, 0, 1));
       p.in_contact[i] = z == 0;
       p.neighbour_count[i] = 30;
-      p.wall_neighbours[i] = 20.0;  // 50 < N: exposed
+      p.set_wall_neighbours(i, 20.0);  // 50 < N: exposed
     }
   return p;
 }
@@ -336,7 +336,7 @@ TEST(SatoDrag, PinningIsTheSameForcePerLengthOfLineAtAnySpacing) {
     double force = 0.0, above = 0.0;
     for (std::size_t i = 0; i < p.size(); ++i) {
       const double f = m * (speed - p.velocity[i].x()) / dt;
-      if (p.wall_distance[i] < 2.0 * dx)
+      if (p.wall_distance(i) < 2.0 * dx)
         force += f;
       else
         above += f;
@@ -353,7 +353,7 @@ TEST(SatoDrag, PinningSparesInteriorAndTensionFreeParticles) {
   DragParams params;
   params.pinning = 1.0;
   Particles p = pinning_band(3e-4, dx, 1, Vec3(0.01, 0, 0));
-  p.wall_neighbours[1] = 40.0;  // 30 + 40 >= N: interior
+  p.set_wall_neighbours(1, 40.0);  // 30 + 40 >= N: interior
   p.tension[2].setZero();
   drag(params, 1e-9, dx, kThreshold, 1e-4, p);
   EXPECT_EQ(p.velocity[0].x(), 0.0);  // held

@@ -175,7 +175,7 @@ TEST(SimulationPhysics, DropInWarmAirEvaporatesFromItsSurfaceUntilNoneIsLeft) {
     std::map<std::uint32_t, bool> exposed;
     const Particles& p = sim.particles();
     for (std::size_t i = 0; i < p.size(); ++i) {
-      exposed[p.id[i]] = p.neighbour_count[i] + p.wall_neighbours[i] < threshold;
+      exposed[p.id[i]] = p.neighbour_count[i] + p.wall_neighbours(i) < threshold;
     }
     sim.step();
     ASSERT_EQ(sim.particles().size() + sim.evaporated() + sim.left_domain(), initial);
@@ -283,19 +283,19 @@ TEST(SimulationStep, PushOutToHalfASpacingAndContactCloserThanOneSpacing) {
     const Simulation sim = set.make();  // the constructor's contact stage
     const Particles& p = sim.particles();
     EXPECT_NEAR(p.position[pushed].z(), 0.5 * dx, 1e-15);
-    EXPECT_EQ(p.wall_distance[pushed], 0.5 * dx);
+    EXPECT_EQ(p.wall_distance(pushed), 0.5 * dx);
     EXPECT_NEAR((p.velocity[pushed] - Vec3(0.1, 0, 0.2 * e)).norm(), 0.0, 1e-15) << "e = " << e;
     EXPECT_NEAR(p.position[leaving].z(), 0.5 * dx, 1e-15);
     EXPECT_EQ(p.velocity[leaving], Vec3(0, 0.1, 0.3));  // outward: kept
     EXPECT_EQ(p.position[at_radius].z(), 0.5 * dx);
     EXPECT_EQ(p.velocity[at_radius], Vec3(0, 0, -0.2));  // not closer than dx/2: untouched
-    EXPECT_EQ(p.wall_distance[at_contact], dx);
+    EXPECT_EQ(p.wall_distance(at_contact), dx);
     for (std::size_t i : {pushed, leaving, at_radius, inside_contact})
       EXPECT_EQ(p.in_contact[i], 1) << i;
     for (std::size_t i : {at_contact, free}) EXPECT_EQ(p.in_contact[i], 0) << i;
     for (std::size_t i = 0; i < p.size(); ++i) {
-      EXPECT_EQ(p.wall_surface[i], 0);
-      EXPECT_NEAR((p.wall_normal[i] - Vec3::UnitZ()).norm(), 0.0, 1e-12);
+      EXPECT_EQ(p.wall_surface(i), 0);
+      EXPECT_NEAR((p.wall_normal(i) - Vec3::UnitZ()).norm(), 0.0, 1e-12);
     }
   }
 }

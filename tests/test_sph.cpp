@@ -93,9 +93,9 @@ TEST(SphSingleParticle, DensityIsTheSelfTermPlusTheWallShareAndPressureIsClamped
     Particles p;
     p.add(Vec3::Zero(), Vec3(0.1, 0, 0), 20.0, k.particle_mass);
     p.add(Vec3(1, 0, 0), Vec3::Zero(), 20.0, k.particle_mass);  // far away, near a wall
-    p.wall_surface[1] = 0;
-    p.wall_distance[1] = 0.7 * dx;
-    p.wall_normal[1] = Vec3::UnitZ();
+    p.set_wall_surface(1, 0);
+    p.set_wall_distance(1, 0.7 * dx);
+    p.set_wall_normal(1, Vec3::UnitZ());
     NeighbourLists nl;
     NeighbourGrid().build(p.position, k.kernel.support(), nl);
     std::vector<double> density_scratch;
@@ -104,9 +104,9 @@ TEST(SphSingleParticle, DensityIsTheSelfTermPlusTheWallShareAndPressureIsClamped
     EXPECT_DOUBLE_EQ(p.density[0], self);
     EXPECT_DOUBLE_EQ(p.density[1], self + 1000.0 * k.wall.density_fraction(0.7 * dx));
     const double two_h = k.kernel.support(), depth = two_h - 0.7 * dx;
-    EXPECT_NEAR(p.wall_neighbours[1],
+    EXPECT_NEAR(p.wall_neighbours(1),
                 std::numbers::pi * depth * depth * (3 * two_h - depth) / 3 / (dx * dx * dx), 1e-12);
-    EXPECT_EQ(p.wall_neighbours[0], 0.0);
+    EXPECT_EQ(p.wall_neighbours(0), 0.0);
     EXPECT_EQ(p.neighbour_count[0], 0);
     ASSERT_LT(p.density[1], 1000.0);
     EXPECT_EQ(p.pressure[0], 0.0);  // rho < rho0: clamped
@@ -207,7 +207,7 @@ TEST(SphPasses, PairForcesConserveMomentum) {
     Particles p = moving_ball(model);
     for (std::size_t i = 0; i < p.size(); ++i) {
       p.position[i] *= 0.95;  // compressed: pressure everywhere
-      p.wall_surface[i] = -1;
+      p.set_wall_surface(i, -1);
     }
     NeighbourLists nl;
     NeighbourGrid().build(p.position, k.kernel.support(), nl);
@@ -229,9 +229,9 @@ Vec3 lone_wall_particle_acceleration(const Model& model, const SphConstants& k, 
                                      double d, const Vec3& n, const Vec3& v) {
   Particles p;
   p.add(Vec3::Zero(), v, 20.0, k.particle_mass);
-  p.wall_surface[0] = 0;
-  p.wall_distance[0] = d;
-  p.wall_normal[0] = n;
+  p.set_wall_surface(0, 0);
+  p.set_wall_distance(0, d);
+  p.set_wall_normal(0, n);
   p.density = {1040.0};
   p.pressure = {450.0};
   NeighbourLists nl;
@@ -369,8 +369,8 @@ TEST(SphPasses, DensityIsTheSumOfEachNeighboursOwnMass) {
     double rho = p.mass[i] * k.kernel.value(0.0);
     for (std::uint32_t j : nl.of(i))
       rho += p.mass[j] * k.kernel.value((p.position[i] - p.position[j]).norm());
-    if (p.wall_surface[i] >= 0 && p.wall_distance[i] < k.kernel.support())
-      rho += model.fluid.rest_density * k.wall.density_fraction(p.wall_distance[i]);
+    if (p.wall_surface(i) >= 0 && p.wall_distance(i) < k.kernel.support())
+      rho += model.fluid.rest_density * k.wall.density_fraction(p.wall_distance(i));
     ASSERT_NEAR(p.density[i], rho, 1e-12 * rho) << "particle " << i;
   }
 }
@@ -382,7 +382,7 @@ TEST(SphPasses, PairForcesConserveMomentumWithUnequalMasses) {
   model.fluid.gravity = Vec3::Zero();
   const SphConstants k(model, 2.0e-3);
   Particles p = moving_ball(model);
-  for (std::size_t i = 0; i < p.size(); ++i) p.wall_surface[i] = -1;
+  for (std::size_t i = 0; i < p.size(); ++i) p.set_wall_surface(i, -1);
   shrink_masses_at_random(k, p);
   NeighbourLists nl;
   NeighbourGrid().build(p.position, k.kernel.support(), nl);

@@ -358,9 +358,9 @@ Lattice particle_cap(double contact_radius, double theta, double dx) {
         l.p.add(x, Vec3::Zero(), 20.0, l.mass());
         const std::size_t n = l.p.size() - 1;
         if (x.z() < l.kernel.support()) {
-          l.p.wall_surface[n] = 0;
-          l.p.wall_distance[n] = x.z();
-          l.p.wall_normal[n] = Vec3::UnitZ();
+          l.p.set_wall_surface(n, 0);
+          l.p.set_wall_distance(n, x.z());
+          l.p.set_wall_normal(n, Vec3::UnitZ());
         }
       }
   return l;
@@ -481,9 +481,9 @@ TEST(VapourField, AParticlePatchOneLayerThickKeepsItsFluxAtAnyMass) {
       if (i * i + j * j > 64) continue;
       l.p.add(Vec3(i * dx, j * dx, 0.5 * dx), Vec3::Zero(), 20.0, l.mass());
       const std::size_t n = l.p.size() - 1;
-      l.p.wall_surface[n] = 0;
-      l.p.wall_distance[n] = 0.5 * dx;
-      l.p.wall_normal[n] = Vec3::UnitZ();
+      l.p.set_wall_surface(n, 0);
+      l.p.set_wall_distance(n, 0.5 * dx);
+      l.p.set_wall_normal(n, Vec3::UnitZ());
     }
   const auto plate = level_plate();
   const double disc = 4.0 * kRadius;

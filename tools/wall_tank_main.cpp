@@ -127,9 +127,9 @@ int main(int argc, char** argv) {
   for (std::size_t i = 0; i < n; ++i) {
     if (layer_of[i] < 0) continue;  // the centre's columns, away from the side walls
     weight += p.mass[i] * 9.81;
-    if (p.wall_surface[i] != 0 || !(p.wall_distance[i] < kernel.support())) continue;
+    if (p.wall_surface(i) != 0 || !(p.wall_distance(i) < kernel.support())) continue;
     push += p.mass[i] * factor * p.pressure[i] / (p.density[i] * p.density[i]) *
-            fluid.rest_density * floor.density_gradient(p.wall_distance[i]) * p.wall_normal[i].z();
+            fluid.rest_density * floor.density_gradient(p.wall_distance(i)) * p.wall_normal(i).z();
   }
   std::printf("%g %zu %.6g %.4g %.4f", dx, n, sim.time(), speed, push / weight);
   for (int k = 0; k < 4; ++k) std::printf(" %.6g", height[k]);
