@@ -32,14 +32,6 @@ Vec3 NearSurface::anchor(std::size_t i) const {
   return Vec3(a[0], a[1], a[2]);
 }
 
-bool NearSurface::within_far(std::size_t i, const Vec3& x, double r) const {
-  const Vec3 a = anchor(i);
-  // Each coordinate was rounded to the nearest float: off by at most 2^-24 of its magnitude
-  // (2^-149 below the normal floats), so the point by at most 2^-22 of the largest.
-  const double rounding = std::ldexp(a.cwiseAbs().maxCoeff(), -22) + 1e-44;
-  return (x - a).norm() <= r - rounding;
-}
-
 void NearSurface::set_far_anchor(std::size_t i, const Vec3& a) {
   far_anchor_[i] = {static_cast<float>(a[0]), static_cast<float>(a[1]), static_cast<float>(a[2])};
 }

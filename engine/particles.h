@@ -102,7 +102,15 @@ class NearSurface {
   void restore(StateReader& in);
 
  private:
-  bool within_far(std::size_t i, const Vec3& x, double r) const;
+  bool within_far(std::size_t i, const Vec3& x, double r) const {
+    const std::array<float, 3>& f = far_anchor_[i];
+    const Vec3 a(f[0], f[1], f[2]);
+    // Each coordinate was rounded to the nearest float: off by at most 2^-24 of its magnitude
+    // (2^-149 below the normal floats), so the point by at most 2^-22 of the largest. Squares
+    // compared, no root: this runs for most particles at every contact stage.
+    const double slack = r - a.cwiseAbs().maxCoeff() * 0x1p-22 - 1e-44;
+    return slack >= 0.0 && (x - a).squaredNorm() <= slack * slack;
+  }
   static const NearSurfaceEntry kNone;
   std::vector<std::int32_t> slot_;                // per particle: its slot in pool_, -1 for none
   std::vector<std::array<float, 3>> far_anchor_;  // per particle; read without a slot only
