@@ -5,6 +5,7 @@
 #include <bit>
 #include <random>
 #include <sstream>
+#include <string>
 
 #include <omp.h>
 
@@ -474,7 +475,8 @@ TEST(NearSurface, CheckpointRestoresCandidatesAnchorsAndWallRecords) {
   StateWriter out(bytes);
   p.save(out);
   Particles q;
-  StateReader in(bytes.str(), "test");
+  const std::string saved = bytes.str();  // the reader views it: it must outlive the reader
+  StateReader in(saved, "test");
   q.restore(in);
   ASSERT_EQ(q.size(), p.size());
   EXPECT_EQ(q.near_surface.stored_count(), p.near_surface.stored_count());
