@@ -189,6 +189,8 @@ void DiffusionEvaporation::state_fields(Io& io, Self& self) {
   io.value(self.steps_since_solve_);
   io.value(self.at_solve_.mass);
   io.value(self.at_solve_.difference);
+  io.value(self.at_solve_.coldest);
+  io.value(self.at_solve_.hottest);
   for (int a = 0; a < 3; ++a) io.value(self.at_solve_.lo[a]), io.value(self.at_solve_.hi[a]);
   io.value(self.info_.total_flux);
   io.value(self.info_.air_heat);
@@ -234,10 +236,13 @@ DiffusionEvaporation::Liquid DiffusionEvaporation::liquid(const Model& model,
   if (p.size() == 0) return l;
   double heat = 0.0;
   l.lo = l.hi = p.position[0];
+  l.coldest = l.hottest = p.temperature[0];
   for (std::size_t i = 0; i < p.size(); ++i) {
     l.mass += p.mass[i];
     heat += p.mass[i] * p.temperature[i];
     l.lo = l.lo.cwiseMin(p.position[i]), l.hi = l.hi.cwiseMax(p.position[i]);
+    l.coldest = std::min(l.coldest, p.temperature[i]);
+    l.hottest = std::max(l.hottest, p.temperature[i]);
   }
   const double t_air = model.heat.air_temperature;
   l.difference = water::saturation_concentration(heat / l.mass) -
@@ -261,9 +266,19 @@ bool DiffusionEvaporation::solve_due(const Model& model, const Particles& p) con
   // A film's flux grows with its radius: a move of `change` of the extent changes it by about
   // as much as a change of `change` in the mass does.
   const double extent = (at_solve_.hi - at_solve_.lo).maxCoeff();
+  // A particle's own surface concentration, not only the mean's: between solves each particle
+  // keeps its flux and its air heat in watts, so one that has warmed or cooled on its own (a
+  // satellite drop, a corner of a film) is no longer paid for and, left for the fixed
+  // interval, runs away (heat_form physical: a satellite at 35 degC air heated from 25.5 to
+  // 132 degC by a held condensing flux and air heat, docs/validation.md "Evaporative
+  // cooling"). Its extremes stand for it: a local excursion moves one of them first. At the
+  // paper's heat every temperature stays put and this never fires.
+  const auto c_sat = water::saturation_concentration;
+  const double tolerance = change * std::abs(at_solve_.difference);
   return std::abs(now.mass - at_solve_.mass) > change * at_solve_.mass ||
-         std::abs(now.difference - at_solve_.difference) >
-             change * std::abs(at_solve_.difference) ||
+         std::abs(now.difference - at_solve_.difference) > tolerance ||
+         std::abs(c_sat(now.hottest) - c_sat(at_solve_.hottest)) > tolerance ||
+         std::abs(c_sat(now.coldest) - c_sat(at_solve_.coldest)) > tolerance ||
          moved > std::max(kRefreshMove * cell, change * extent);
 }
 

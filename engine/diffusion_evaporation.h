@@ -110,6 +110,8 @@ class DiffusionEvaporation {
   struct Liquid {
     double mass = 0.0;        // kg
     double difference = 0.0;  // kg/m^3: c_sat(mass-weighted mean T) - c_inf
+    double coldest = 0.0;     // degC, the least and the largest particle temperature
+    double hottest = 0.0;
     Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
   };
   Liquid liquid(const Model& model, const Particles& p) const;

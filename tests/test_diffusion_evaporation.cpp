@@ -21,6 +21,7 @@
 
 #include "collision/contact.h"
 
+#include "engine/diffusion_evaporation.h"
 #include "engine/evaporation_reference.h"
 #include "engine/measure.h"
 #include "engine/vapour_properties.h"
@@ -35,8 +36,10 @@ constexpr double kSpacing = 2.0e-4;  // m: R/5, about 500 particles
 constexpr double kAir = 25.0;        // degC, air, plate and drop
 constexpr double kHumidity = 0.5;
 
-// A 1 mm drop resting on a level plate, everything at 25 degC, evaporating by diffusion.
-std::string diffusion_scene(double time_scale, const std::string& heat_form, double end_time) {
+// A 1 mm drop resting on a level plate, air, plate and drop at `air` degC (25 unless told),
+// evaporating by diffusion. The plate is insulating (conductance 0, the default, written out).
+std::string diffusion_scene(double time_scale, const std::string& heat_form, double end_time,
+                            double air = kAir) {
   const double lift = kRadius + 0.5 * kSpacing;
   return "name: test\n"
          "threads: 1\n"
@@ -53,21 +56,22 @@ std::string diffusion_scene(double time_scale, const std::string& heat_form, dou
          heat_form + ", evaporation_time_scale: " + std::to_string(time_scale) +
          " }\n"
          "air: { temperature: " +
-         std::to_string(kAir) + ", relative_humidity: " + std::to_string(kHumidity) +
+         std::to_string(air) + ", relative_humidity: " + std::to_string(kHumidity) +
          " }\n"
          "drops:\n"
          "  - { radius: " +
          std::to_string(kRadius) + ", position: [0, 0, " + std::to_string(lift) +
-         "], temperature: " + std::to_string(kAir) +
+         "], temperature: " + std::to_string(air) +
          " }\n"
          "surfaces:\n"
-         "  - { slope_deg: 0, length: 0.03, width: 0.03, temperature: " +
-         std::to_string(kAir) + " }\n";
+         "  - { slope_deg: 0, length: 0.03, width: 0.03, conductance: 0, temperature: " +
+         std::to_string(air) + " }\n";
 }
 
-BuiltScene build(double time_scale, const std::string& heat_form, double end_time) {
-  return build_scene(
-      scenes::parse_scene(diffusion_scene(time_scale, heat_form, end_time), "evaporating.yaml"));
+BuiltScene build(double time_scale, const std::string& heat_form, double end_time,
+                 double air = kAir) {
+  return build_scene(scenes::parse_scene(diffusion_scene(time_scale, heat_form, end_time, air),
+                                         "evaporating.yaml"));
 }
 
 double liquid_mass(const Particles& p) {
@@ -117,30 +121,77 @@ TEST(DiffusionEvaporation, TheLiquidsMassFollowsTheIntegratedFlux) {
   for (double m : sim.particles().mass) EXPECT_GE(m, removal);
 }
 
-TEST(DiffusionEvaporation, PhysicalHeatSettlesAtTheStillAirWetBulb) {
-  // Insulating plate (conductance 0), still air: the drop cools until the heat the air conducts
-  // in pays for the latent heat, whatever the shape (heat and vapour share one geometry).
-  // Thermal time m c / (4 pi R ln 2 k_air) ~ 100 s; S = 5e4 over 250 steps (about 0.01 s) is
-  // some 500 s, five of them; the drop loses about a fifth of its mass meanwhile.
-  BuiltScene built = build(5.0e4, "physical", 1.0);
+// Insulating plate (conductance 0), still air: the drop cools until the heat the air conducts
+// in pays for the latent heat, whatever the shape (heat and vapour share one geometry), at
+// reference::still_air_wet_bulb. Thermal time m c / (4 pi R ln 2 (k_air + L D dc_sat/dT)), the
+// ball on the plate linearised about the wet bulb: 25 s at 25 degC, 18 s at 35; S = 5e4 over
+// 250 steps (about 0.01 s of flow) is some 400 s, 16 and 22 of them; the drop loses about a
+// tenth of its mass meanwhile. The surface temperature
+// is taken both over the particles the vapour leaves from and as series.csv's
+// temp_surface_mean (the particles with N_i < N, io/output.cpp).
+void expect_still_air_wet_bulb(double air) {
+  BuiltScene built = build(5.0e4, "physical", 1.0, air);
   Simulation& sim = *built.simulation;
   for (int s = 0; s < 250; ++s) sim.step();
   const Particles& p = sim.particles();
-  double surface = 0.0;
-  int count = 0;
+  const int threshold = sim.constants().neighbour_threshold;
+  double surface = 0.0, series = 0.0;
+  int count = 0, series_count = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.vapour_flux[i] > 0.0) surface += p.temperature[i], ++count;
+    if (p.neighbour_count[i] < threshold) series += p.temperature[i], ++series_count;
   }
   ASSERT_GT(count, 0);
+  ASSERT_GT(series_count, 0);
   surface /= count;
-  std::cout << "vapour-sim wet-bulb surface=" << surface
-            << " still_air=" << reference::still_air_wet_bulb(kAir, kHumidity)
+  series /= series_count;
+  const double want = reference::still_air_wet_bulb(air, kHumidity);
+  std::cout << "vapour-sim wet-bulb air=" << air << " surface=" << surface
+            << " temp_surface_mean=" << series << " still_air=" << want
             << " physical_time=" << sim.physical_time() << " mass_left=" << liquid_mass(p) << "\n";
   // 1 K, the tolerance.
-  EXPECT_NEAR(surface, reference::still_air_wet_bulb(kAir, kHumidity), 1.0)
-      << "after " << sim.physical_time() << " s of physical time";
+  EXPECT_NEAR(surface, want, 1.0) << "after " << sim.physical_time() << " s of physical time";
+  EXPECT_NEAR(series, want, 1.0) << "after " << sim.physical_time() << " s of physical time";
   EXPECT_GT(sim.physical_heat_total().latent, 0.0);
   EXPECT_GT(sim.physical_heat_total().from_air, 0.0);
+  EXPECT_EQ(sim.physical_heat_total().from_solid, 0.0);  // insulating
+}
+
+TEST(DiffusionEvaporation, PhysicalHeatSettlesAtTheStillAirWetBulb) {
+  expect_still_air_wet_bulb(kAir);
+}
+
+// The case, 35 degC and 50 %: 25.5 degC in still air (tools/wet_bulb: the adiabatic
+// saturation temperature is 26.1, Stull's fit 26.6; docs/validation.md, "Evaporative cooling").
+TEST(DiffusionEvaporation, PhysicalHeatSettlesAtTheStillAirWetBulbAt35DegreesAnd50Percent) {
+  expect_still_air_wet_bulb(35.0);
+}
+
+// The field is due again when one particle's own surface concentration has moved by the
+// refresh change (2 % of c_sat - c_inf), not only the mean's: between solves each particle
+// keeps its flux and air heat in watts, and one that warms on its own (a satellite drop) ran
+// away at 35 degC, from 25.5 to 132 degC, before the velocity blew up (docs/validation.md,
+// "Evaporative cooling"). At the wet bulb of 35 degC and 50 %, 2 % of c_sat - c_inf is 0.05 K
+// of one particle; 0.2 K on one of about 500 particles moves the mean by 4e-4 K, far below.
+TEST(DiffusionEvaporation, OneParticleWarmingOrCoolingOnItsOwnMakesTheFieldDue) {
+  BuiltScene built = build(5.0e4, "physical", 1.0, 35.0);
+  const Simulation& sim = *built.simulation;
+  DiffusionEvaporation vapour(sim.model(), sim.constants());
+  Particles p = sim.particles();
+  for (double& t : p.temperature) t = reference::still_air_wet_bulb(35.0, kHumidity);
+  EXPECT_TRUE(vapour.solve_due(sim.model(), p));  // never solved
+  vapour.solve(sim.model(), sim.constants(), sim.solids(), p);
+  EXPECT_FALSE(vapour.solve_due(sim.model(), p));
+  const std::size_t one = p.size() / 2;
+  for (double step : {0.2, -0.2}) {
+    Particles moved = p;
+    moved.temperature[one] += step;
+    EXPECT_TRUE(vapour.solve_due(sim.model(), moved)) << step;
+  }
+  // Every particle by a hundredth of that: the mean moves by 0.002 K, no solve.
+  Particles all = p;
+  for (double& t : all.temperature) t += 0.002;
+  EXPECT_FALSE(vapour.solve_due(sim.model(), all));
 }
 
 // A drop's whole life against the diffusion-limited rate of the shape it has: at each sample

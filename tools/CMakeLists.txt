@@ -22,3 +22,10 @@ target_link_libraries(stokes_first PRIVATE droplet_stokes droplet_flags CLI11::C
 
 add_executable(wall_tank wall_tank_main.cpp)
 target_link_libraries(wall_tank PRIVATE droplet_setup droplet_flags CLI11::CLI11)
+
+add_library(droplet_wet_bulb wet_bulb.cpp)
+target_include_directories(droplet_wet_bulb PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(droplet_wet_bulb PUBLIC droplet_engine PRIVATE droplet_flags)
+
+add_executable(wet_bulb wet_bulb_main.cpp)
+target_link_libraries(wet_bulb PRIVATE droplet_wet_bulb droplet_flags CLI11::CLI11)
