@@ -47,7 +47,8 @@ class DiffusionEvaporation {
   DiffusionEvaporation(const Model& model, const SphConstants& k);
 
   // Whether the vapour field is to be solved before this step's exchange: never solved yet;
-  // the liquid's mass or its surface concentration changed by more than
+  // the liquid's mass or its surface concentration (at the mass-weighted mean temperature, or
+  // at the hottest or the coldest particle's) changed by more than
   // EvaporationParams::vapour_refresh_change since the last solve, or its bounding box moved by
   // more than half a grid cell and more than vapour_refresh_change of its extent; or
   // EvaporationParams::vapour_refresh_steps steps since it.
