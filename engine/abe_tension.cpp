@@ -129,11 +129,25 @@ int label_drops(const NeighbourLists& nl, Particles& p) {
 }
 
 std::vector<Vec3> net_tension_per_drop(const TensionParams& params, int drop_count,
-                                       const Particles& p) {
+                                       const Particles& p, std::span<const Vec3> surface_force) {
   std::vector<Vec3> net(static_cast<std::size_t>(drop_count), Vec3::Zero());
+  if (!surface_force.empty()) {
+    std::vector<int> feeling(static_cast<std::size_t>(drop_count), 0);
+    std::vector<char> touching(static_cast<std::size_t>(drop_count), 0);
+    // Serial, in index order: the sum must not depend on the thread count.
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const int d = p.drop_label[i];
+      net[d] += surface_force[i];
+      if (p.tension[i].squaredNorm() > 0.0) ++feeling[d];
+      if (p.in_contact[i] != 0) touching[d] = 1;
+    }
+    for (std::size_t d = 0; d < net.size(); ++d)
+      net[d] = feeling[d] > 0 && touching[d] == 0 ? Vec3(net[d] / feeling[d]) : Vec3::Zero();
+    return net;
+  }
   // The pairwise cohesion sums to zero over a drop by itself; what is left is the solid's pull,
-  // an outside force like gravity, which must not be taken away. The physical form's surface
-  // force sums to zero over a closed surface, and its line force is the solid's.
+  // an outside force like gravity, which must not be taken away. The physical form's csf is
+  // handled above; its line force is the solid's.
   if (!params.remove_net_force || params.form != TensionForm::paper) return net;
   std::vector<int> feeling(static_cast<std::size_t>(drop_count), 0);
   // Serial, in index order: the sum must not depend on the thread count.

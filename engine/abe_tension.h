@@ -33,7 +33,12 @@ int label_drops(const NeighbourLists& nl, Particles& p);
 
 // Per drop: the mean of F_i over the particles of that drop that feel tension (zero when
 // remove_net_force is off). Subtracting it makes the drop's total tension zero.
+// With `surface_force` (the physical form's csf, PhysicalTension::surface_force): on each drop
+// with no particle in contact with a solid, the mean of its sum over the drop's tension
+// particles (the surface force of a drop without a contact line sums to zero), whether
+// remove_net_force is set or not; zero on the drops that touch a solid.
 std::vector<Vec3> net_tension_per_drop(const TensionParams& params, int drop_count,
-                                       const Particles& p);
+                                       const Particles& p,
+                                       std::span<const Vec3> surface_force = {});
 
 }  // namespace droplet

@@ -74,6 +74,7 @@ void PhysicalTension::compute(double surface_tension, std::span<const double> co
   normal_.resize(count);
   curvature_.resize(count);
   line_length_.resize(count);
+  surface_force_.resize(count);
   gradients(nl, p);
   curvatures(nl, p);
   forces(surface_tension, contact_cos, nl, p);
@@ -175,6 +176,7 @@ void PhysicalTension::forces(double surface_tension, std::span<const double> con
     const auto i = static_cast<std::size_t>(ii);
     p.tension[i].setZero();
     line_length_[i] = 0.0;
+    surface_force_[i].setZero();
     const Vec3 g = gradient_[i];
     if (g.squaredNorm() == 0.0) continue;
     const Vec3 xi = p.position[i];
@@ -201,6 +203,7 @@ void PhysicalTension::forces(double surface_tension, std::span<const double> con
     Vec3 force = (gamma * kappa * V / norm) * g;
     const double dw = p.wall_distance(i);
     const int s = p.wall_surface(i);
+    surface_force_[i] = force;
     // The line band takes every particle of strong gradient, free side or not: with the free
     // side asked too, the lattice caps' line force fell from 0.62-0.97 to 0.47-0.73 of
     // 2 pi a gamma cos(theta_e) (docs/validation.md).

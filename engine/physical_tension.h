@@ -16,16 +16,15 @@
 //             A_i = sum_j w_ij t_ij t_ij^T + n_i n_i^T,  w_ij = W_ij,  j surface neighbours
 //             (the trace of the least-squares tangential gradient of n: 2 / R on a sphere)
 //   F_i     = -gamma kappa_i n_i V |g_i| / D                       CSF, N
-//   F_i    += gamma (cos theta_e - cos theta_i) nu_i V |g_i| / D * 2 G(d_i) sin theta_i
-//             cos theta_i = n_i . n_w,i,  nu_i = unit(n_i - (n_i . n_w,i) n_w,i)     (Huber)
+//   F_i    += gamma cos theta_e nu_i L_i,  L_i = V |g_i| / D * 2 G(d_i) sin theta_e      line
+//             nu_i = unit(n_i - (n_i . n_w,i) n_w,i)                                 (Huber)
 //
-// G(d) is the wall continuum's density gradient (WallBoundary, docs/model.md section 2), whose
-// twice integrates to 1 over the distance from the wall: 2 G is the wall's delta function. D
-// makes |g| a delta function of the free surface: D = dx sum_k |g_k| over the layers k of a flat
-// cubic lattice whose |g| is above g_min (computed once, here), so a flat surface of the lattice
-// the drops are seeded on carries gamma kappa per unit area. The line force is gamma (cos
-// theta_e - cos theta) per unit length of contact line: the product of the two deltas integrates
-// to 1 / sin theta over the cross-section of the line, hence the sin theta.
+// The surface force of a drop sums to gamma times the line integral of its surface's conormal
+// round its contact line: zero on a drop that touches no solid. The discrete sum of F_s does not
+// vanish where the curvature is read poorly (7 % of gamma times the rim on a lattice half ball;
+// a flat-bottomed drop pushed itself off the plate, docs/validation.md), so on such a drop its
+// mean is taken away from each tension particle (net_tension_per_drop). On a drop touching a
+// solid the sum is left as it is (on a lattice hemisphere 0.99 of 2 pi a gamma, into the wall).
 #pragma once
 
 #include <span>
@@ -63,6 +62,8 @@ class PhysicalTension {
   const std::vector<Vec3>& colour_gradient() const { return gradient_; }
   const std::vector<double>& curvature() const { return curvature_; }
   const std::vector<Vec3>& normal() const { return normal_; }
+  // Per particle after compute() (N): the surface force, tension less the line force.
+  const std::vector<Vec3>& surface_force() const { return surface_force_; }
 
  private:
   // The three passes of compute(), in order: colour gradient and surface normal (1.), curvature
@@ -83,6 +84,7 @@ class PhysicalTension {
   std::vector<Vec3> normal_;
   std::vector<double> curvature_;
   std::vector<double> line_length_;  // m of contact line each particle stands for (0 off it)
+  std::vector<Vec3> surface_force_;  // N, the csf part of tension
 };
 
 }  // namespace droplet

@@ -575,7 +575,11 @@ void Simulation::compute_forces(double dt) {
                           surface_tension_c_);
     }
     const int drops = label_drops(neighbours_, particles_);
-    net_tension_ = net_tension_per_drop(model_.tension, drops, particles_);
+    net_tension_ = net_tension_per_drop(
+        model_.tension, drops, particles_,
+        model_.tension.form == TensionForm::physical && !uses_pairwise_physical(model_)
+            ? std::span<const Vec3>(physical_.surface_force())
+            : std::span<const Vec3>());
     spread_contact_line_friction(model_.drag, constants_.kernel, model_.fluid.particle_spacing,
                                  constants_.neighbour_threshold, neighbours_, particles_,
                                  line_friction_scratch_);

@@ -12,18 +12,20 @@ droplet=${DROPLET:-build/release/cli/droplet}
 out=${OUT:-/tmp/droplet-validate/physical-laplace}
 spacings=${SPACINGS:-"6 9 13"}
 force=${FORCE:-csf}  # physical_force: the table in docs/validation.md is of csf
+solver=${SOLVER:-wcsph}  # fluid.solver (dfsph: docs/validation.md, "The incompressible solver")
+frame_interval=${FRAME_INTERVAL:-0.005}  # s; dfsph's pressure can alternate from step to step, so sample it often
 mkdir -p "$out"
 echo "| R/dx | particles | dx (mm) | p_in (Pa) | frame sd (Pa) | 2γ/R (Pa) | p_in / (2γ/R) | max KE / (m g R) |"
 echo "|---|---|---|---|---|---|---|---|"
 for ratio in $spacings; do
   dx=$(awk -v r="$ratio" 'BEGIN { printf "%.17g", 1e-3 / r }')
-  dir="$out/r$ratio"
+  dir="$out/r${ratio}_$solver"
   cat > "$dir.yaml" <<YAML
 name: free-drop
 threads: 1
-time: { end: 0.05, output_interval: 0.005 }
+time: { end: 0.05, output_interval: $frame_interval }
 domain: { min: [-0.01, -0.01, -0.01], max: [0.01, 0.01, 0.01] }
-fluid: { particle_spacing: $dx, gravity: [0, 0, 0] }
+fluid: { particle_spacing: $dx, gravity: [0, 0, 0], solver: $solver }
 model: { tension_form: physical, physical_force: $force, surface_tension: 0.072, evaporation_temperature: 100 }
 output: { frames: ascii }          # read back below as text
 air: { temperature: 20 }

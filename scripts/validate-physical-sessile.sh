@@ -22,6 +22,7 @@ t_end=${T_END:-0.1}
 force=${FORCE:-pairwise}  # physical_force
 wall=${WALL:-consistent}   # fluid.wall_pressure (the pairs need the consistent push, docs/model.md 3b)
 alpha=${ALPHA:-0.2}        # fluid.viscosity_alpha: 0.02 lets the pairwise drop overshoot (its static window, docs/validation.md)
+density=${DENSITY:-summation}  # fluid.density_form (continuity: carried, docs/model.md 1)
 mkdir -p "$out"
 echo "| θ_e (deg) | Bo | R0/dx | particles | frames on the plate | footprint radius / YL | height / YL | line_angle_deg (frames) | cap fit angle (deg) | KE / (m g R0), last | state at the end |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|"
@@ -30,13 +31,13 @@ for g in $gravities; do
     for ratio in $spacings; do
       dx=$(awk -v r="$ratio" 'BEGIN { printf "%.17g", 1e-3 / r }')
       lift=$(awk -v d="$dx" 'BEGIN { printf "%.17g", 1.00001e-3 + d / 2 }')
-      dir="$out/a${angle}_g${g}_r${ratio}_al${alpha}"
+      dir="$out/a${angle}_g${g}_r${ratio}_al${alpha}_${force}_${wall}_${density}"
       cat > "$dir.yaml" <<YAML
 name: physical-sessile
 threads: 1
 time: { end: $t_end, output_interval: 0.005 }
 domain: { min: [-0.012, -0.012, -0.004], max: [0.012, 0.012, 0.012] }
-fluid: { particle_spacing: $dx, gravity: [0, 0, -$g], wall_pressure: $wall, viscosity_alpha: $alpha }
+fluid: { particle_spacing: $dx, gravity: [0, 0, -$g], wall_pressure: $wall, viscosity_alpha: $alpha, density_form: $density }
 model: { tension_form: physical, physical_force: $force, surface_tension: 0.072, evaporation_temperature: 100 }
 air: { temperature: 20 }
 drops: [ { radius: 1.00001e-3, position: [0, 0, $lift], temperature: 20 } ]

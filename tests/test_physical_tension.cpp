@@ -7,11 +7,13 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <numbers>
 #include <vector>
 
 #include <cstdio>
 #include <string>
+#include "engine/abe_tension.h"
 #include "engine/measure.h"
 #include "engine/neighbour_grid.h"
 #include "engine/physical_tension.h"
@@ -239,6 +241,50 @@ TEST(PhysicalTension, ContactLineForceFollowsCosThetaAlongTheWall) {
   EXPECT_GT(scale, 0.0);
   EXPECT_GT(radial60, 0.0);   // a wetting solid pulls the line outward
   EXPECT_LT(radial120, 0.0);  // a non-wetting one pulls it in
+}
+
+// The surface force of a drop sums to gamma times the line integral of its surface's conormal
+// round the contact line: zero on a free drop, -2 pi a gamma sin(theta) n_w on a cap of base
+// radius a. A free half ball (flat face, sharp rim): its raw surface force sums to a good part
+// of gamma times its rim; net_tension_per_drop takes it away, to rounding. A hemisphere in
+// contact with the wall keeps its sum, which is 2 pi a gamma into the wall within 5 % (the
+// lattice's steps; measured 0.988).
+TEST(PhysicalTension, SurfaceForceSumsToItsContactLinesIntegral) {
+  Forms s;
+  TensionParams params;
+  params.form = TensionForm::physical;
+  params.physical_force = PhysicalForce::csf;
+  auto corrected_sum = [&](Cloud& c, double cos_e, Vec3& raw) {
+    s.tension.compute(kGamma, std::vector<double>{cos_e}, c.nl, c.p);
+    for (std::size_t i = 0; i < c.p.size(); ++i) c.p.drop_label[i] = 0;
+    const std::vector<Vec3> net =
+        net_tension_per_drop(params, 1, c.p, s.tension.surface_force());
+    Vec3 sum = Vec3::Zero();
+    raw = Vec3::Zero();
+    for (std::size_t i = 0; i < c.p.size(); ++i) {
+      raw += c.p.tension[i];
+      if (c.p.tension[i].squaredNorm() > 0.0) sum += c.p.tension[i] - net[0];
+    }
+    return sum;
+  };
+  const double radius = 9.0 * kDx;
+  Cloud half = lattice_cap(9.0, 0.0);
+  for (std::size_t i = 0; i < half.p.size(); ++i) {
+    half.p.set_wall_surface(i, -1);  // no solid: a free half ball
+    half.p.set_wall_distance(i, std::numeric_limits<double>::infinity());
+  }
+  Vec3 raw;
+  const Vec3 free_sum = corrected_sum(half, 0.0, raw);
+  const double rim = 2.0 * kPi * radius * kGamma;  // N
+  EXPECT_GT(raw.norm(), 0.05 * rim) << "the raw sum is not zero";
+  EXPECT_LT(free_sum.norm(), 1e-12 * rim);
+  Cloud cap = lattice_cap(9.0, 0.0);
+  for (std::size_t i = 0; i < cap.p.size(); ++i)
+    cap.p.in_contact[i] = cap.p.position[i].z() < kDx ? 1 : 0;
+  const Vec3 on_wall = corrected_sum(cap, 0.0, raw);
+  EXPECT_EQ(on_wall, raw) << "a drop in contact keeps its sum";
+  EXPECT_NEAR(on_wall.z() / rim, -1.0, 0.05);
+  EXPECT_LT(std::hypot(on_wall.x(), on_wall.y()), 1e-9 * rim);
 }
 
 }  // namespace
