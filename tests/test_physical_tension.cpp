@@ -257,8 +257,7 @@ TEST(PhysicalTension, SurfaceForceSumsToItsContactLinesIntegral) {
   auto corrected_sum = [&](Cloud& c, double cos_e, Vec3& raw) {
     s.tension.compute(kGamma, std::vector<double>{cos_e}, c.nl, c.p);
     for (std::size_t i = 0; i < c.p.size(); ++i) c.p.drop_label[i] = 0;
-    const std::vector<Vec3> net =
-        net_tension_per_drop(params, 1, c.p, s.tension.surface_force());
+    const std::vector<Vec3> net = net_tension_per_drop(params, 1, c.p, s.tension.surface_force());
     Vec3 sum = Vec3::Zero();
     raw = Vec3::Zero();
     for (std::size_t i = 0; i < c.p.size(); ++i) {
