@@ -236,14 +236,40 @@ TEST(VapourField, DISABLED_SphereSweep) {
 // and the share of the total that leaves inside each ring's outer radius against Popov's.
 // Ring by ring the grid's flux scatters by +-10 % (each link's flux is placed where it meets
 // the surface, and the links of a ring a cell or two wide depend on how the staircase falls);
-// the cumulative share does not. Returns measured minus Popov's cumulative share per ring.
-// Printed: "vapour profile ...".
-std::vector<double> print_profile(const VapourGrid& grid, const GridSolve& s, double a,
-                                  double theta, const char* shape, int per_radius, int rings) {
+// the cumulative share does not. Printed: "vapour profile ..." (scripts/validate-vapour.sh).
+struct Profile {
+  std::vector<double> middle;      // r / a at the ring's middle
+  std::vector<double> flux;        // the grid's flux per area, D dc / a
+  std::vector<double> popov;       // Popov's J averaged over the ring, D dc / a
+  std::vector<double> difference;  // measured minus Popov's share inside the ring's outer radius
+};
+
+// lambda of J ~ A (1 - r^2/a^2)^(-lambda) fitted by least squares to ln J at the rings' middles.
+double fitted_exponent(const std::vector<double>& middle, const std::vector<double>& flux) {
+  double mx = 0.0, my = 0.0;
+  const double n = static_cast<double>(middle.size());
+  for (std::size_t i = 0; i < middle.size(); ++i) {
+    mx += std::log(1.0 - middle[i] * middle[i]) / n, my += std::log(flux[i]) / n;
+  }
+  double sxy = 0.0, sxx = 0.0;
+  for (std::size_t i = 0; i < middle.size(); ++i) {
+    const double x = std::log(1.0 - middle[i] * middle[i]) - mx;
+    sxy += x * (std::log(flux[i]) - my), sxx += x * x;
+  }
+  return -sxy / sxx;
+}
+
+// `given`: bin each link's flux at the particle it is given to (Particles::vapour_flux, as a
+// run has it) instead of where the link meets the surface.
+Profile print_profile(const VapourGrid& grid, const GridSolve& s, double a, double theta,
+                      const char* shape, int per_radius, int rings,
+                      const Particles* given = nullptr) {
   const double rs = a / std::sin(theta);
-  std::vector<double> flux(static_cast<std::size_t>(rings) + 1, 0.0), difference;
+  std::vector<double> flux(static_cast<std::size_t>(rings) + 1, 0.0);
+  Profile out;
   for (std::size_t k = 0; k < grid.interfaces().size(); ++k) {
-    const Vec3& x = grid.interfaces()[k].point;
+    const GridInterface& f = grid.interfaces()[k];
+    const Vec3& x = given ? given->position[static_cast<std::size_t>(f.particle)] : f.point;
     const int ring = std::min(rings, static_cast<int>(std::hypot(x.x(), x.y()) / a * rings));
     flux[static_cast<std::size_t>(ring)] += s.flux[k];
   }
@@ -261,20 +287,22 @@ std::vector<double> print_profile(const VapourGrid& grid, const GridSolve& s, do
     inside += flux[static_cast<std::size_t>(ring)] / s.total;
     inside_popov += want / total;
     const double mid = (ring + 0.5) / rings;
-    difference.push_back(inside - inside_popov);
+    out.middle.push_back(mid);
+    out.flux.push_back(flux[static_cast<std::size_t>(ring)] / area * a);
+    out.popov.push_back(want / area * a);
+    out.difference.push_back(inside - inside_popov);
     std::cout << "vapour profile shape=" << shape << " theta=" << theta * 180 / kPi
               << " cells_per_radius=" << per_radius << " r_over_a=" << mid
-              << " flux=" << flux[static_cast<std::size_t>(ring)] / area * a
-              << " popov=" << want / area * a
+              << " flux=" << out.flux.back() << " popov=" << out.popov.back()
               << " deegan_shape=" << std::pow(1.0 - mid * mid, -reference::deegan_exponent(theta))
               << " inside=" << inside << " inside_popov=" << inside_popov << "\n";
   }
-  return difference;
+  return out;
 }
 
 // An exact cap of contact radius a and angle theta on the plane z = 0.
 double cap_ratio(double theta_deg, int cells_per_radius, const collision::ContactBackend* solids,
-                 const char* solid_name, std::vector<double>* profile = nullptr) {
+                 const char* solid_name, Profile* profile = nullptr) {
   const double theta = theta_deg * kPi / 180.0, a = kRadius;
   const double rs = a / std::sin(theta), zc = -rs * std::cos(theta);
   const double cell = a / cells_per_radius;
@@ -310,16 +338,19 @@ TEST(VapourField, CapsOnAPlateFollowPopov) {
     EXPECT_NEAR(cap_ratio(deg, 8, plate.get(), "open-plate"), 1.0, 0.03) << deg;
   // Along the radius of a 60 degree cap: the share of the flux inside r / a = 0.2 ... 0.8
   // within 0.02 of Popov's (the last ring's J grows without bound at the contact line).
-  std::vector<double> profile;
+  Profile profile;
   cap_ratio(60, 10, plate.get(), "open-plate", &profile);
-  for (std::size_t ring = 0; ring + 1 < profile.size(); ++ring)
-    EXPECT_NEAR(profile[ring], 0.0, 0.02) << ring;
+  for (std::size_t ring = 0; ring + 1 < profile.difference.size(); ++ring)
+    EXPECT_NEAR(profile.difference[ring], 0.0, 0.02) << ring;
 }
 
 TEST(VapourField, DISABLED_CapSweep) {
   const auto plate = level_plate();
   for (double deg : {30.0, 60.0, 90.0, 120.0})
-    for (int per_radius : {5, 10, 20}) cap_ratio(deg, per_radius, plate.get(), "open-plate");
+    for (int per_radius : {5, 10, 20}) {
+      Profile profile;  // printed for theta <= 90 deg (Popov's local flux)
+      cap_ratio(deg, per_radius, plate.get(), "open-plate", deg <= 90.0 ? &profile : nullptr);
+    }
 }
 
 // Particles on the lattice (spacing dx, seeded mass): a ball of radius R in free space, or a cap
@@ -441,7 +472,8 @@ TEST(VapourField, DISABLED_ParticleBallSweep) {
 
 // The lattice cap's flux against Popov at the contact radius of its volume, and its flux
 // along the radius against Popov's profile (printed: "vapour profile ...").
-double particle_cap_ratio(double theta_deg, int per_radius, bool profile) {
+double particle_cap_ratio(double theta_deg, int per_radius, bool profile, Profile* rings = nullptr,
+                          Profile* given = nullptr) {
   const double theta = theta_deg * kPi / 180.0, dx = kRadius / per_radius;
   const Lattice l = particle_cap(kRadius, theta, dx);
   const auto plate = level_plate();
@@ -455,13 +487,52 @@ double particle_cap_ratio(double theta_deg, int per_radius, bool profile) {
             << " cells_per_radius=" << per_radius << " particles=" << l.p.size()
             << " cells=" << grid.cell_count() << " ratio=" << ratio
             << " iterations=" << s.iterations << "\n";
-  if (profile && theta <= kPi / 2) print_profile(grid, s, a, theta, "cap-particles", per_radius, 5);
+  if (profile && theta <= kPi / 2) {
+    const Profile p = print_profile(grid, s, a, theta, "cap-particles", per_radius, 5);
+    if (rings) *rings = p;
+    const Profile g = print_profile(grid, s, a, theta, "cap-given", per_radius, 5, &l.p);
+    if (given) *given = g;
+  }
   return ratio;
 }
 
 TEST(VapourField, ParticleCapsOnAPlateFollowPopov) {
   EXPECT_NEAR(particle_cap_ratio(90, 6, false), 1.0, 0.03);
   EXPECT_NEAR(particle_cap_ratio(60, 6, false), 1.0, 0.05);
+}
+
+// Along the radius of a drop made of particles (Deegan et al. 1997; Popov 2005): a 60 degree
+// lattice cap at R/10 (994 particles), its flux in five rings of r / a against Popov's J over
+// the same rings of the cap of its volume. The share of the total inside r = 0.2 ... 0.8 a
+// within 0.02 (the exact level set's, CapsOnAPlateFollowPopov) plus what a contact line half
+// a spacing off a moves it by: s'(r/a) (r/a) dx / (2a), s' = 2 pi r J (Rs / sqrt(Rs^2 - r^2)) /
+// total from Popov's J; binned at the particles the links give their flux to, half a spacing
+// more. And the flux grows towards the line, the coffee-ring mechanism: the
+// exponent fitted to the five rings is positive and within 0.14 of the one fitted to Popov's
+// ring means (a ring's flux scatters by 10 %, so the fit's slope by 0.07: two of it).
+TEST(VapourField, ParticleCapsFluxAlongTheRadiusFollowsPopov) {
+  const double deg = 60.0, theta = deg * kPi / 180.0, rs = 1.0 / std::sin(theta);
+  const int per_radius = 10;
+  Profile rings, given;
+  particle_cap_ratio(deg, per_radius, true, &rings, &given);
+  ASSERT_EQ(rings.difference.size(), 5u);
+  ASSERT_EQ(given.difference.size(), 5u);
+  const double total = reference::popov_cap_flux(1.0, theta);
+  for (std::size_t ring = 0; ring + 1 < rings.difference.size(); ++ring) {
+    const double m = 0.2 * static_cast<double>(ring + 1);  // the ring's outer r / a
+    const double slope = 2 * kPi * m * reference::popov_local_flux(m, 1.0, theta) * rs /
+                         std::sqrt(rs * rs - m * m) / total;
+    EXPECT_NEAR(rings.difference[ring], 0.0, 0.02 + slope * m * 0.5 / per_radius) << m;
+    // As given to the particles (vapour_flux): each lies up to half a spacing more inside.
+    EXPECT_NEAR(given.difference[ring], 0.0, 0.02 + slope * m * 1.0 / per_radius) << m;
+  }
+  const double grid = fitted_exponent(rings.middle, rings.flux);
+  const double popov = fitted_exponent(rings.middle, rings.popov);
+  std::cout << "vapour profile-fit theta=" << deg << " lambda_grid=" << grid
+            << " lambda_popov_rings=" << popov
+            << " lambda_deegan=" << reference::deegan_exponent(theta) << "\n";
+  EXPECT_GT(grid, 0.0);
+  EXPECT_NEAR(grid, popov, 0.14);
 }
 
 // The thin-patch limit (docs/model.md 5b): a disc of particles one layer thick on the plate,
@@ -501,6 +572,19 @@ TEST(VapourField, AParticlePatchOneLayerThickKeepsItsFluxAtAnyMass) {
     EXPECT_GT(total[light], disc) << (light ? "light" : "seeded") << " patch";
   }
   EXPECT_NEAR(total[1] / total[0], 1.0, dx / kRadius);
+}
+
+// The flux along the radius at 30, 45, 60 and 90 deg, exact caps and lattice caps at R/5, R/10,
+// R/20 (scripts/validate-vapour-profile.sh, docs/validation.md "Vapour field: the flux along
+// the radius").
+TEST(VapourField, DISABLED_ProfileSweep) {
+  const auto plate = level_plate();
+  for (double deg : {30.0, 45.0, 60.0, 90.0})
+    for (int per_radius : {5, 10, 20}) {
+      Profile profile;
+      cap_ratio(deg, per_radius, plate.get(), "open-plate", &profile);
+      particle_cap_ratio(deg, per_radius, true);
+    }
 }
 
 TEST(VapourField, DISABLED_ParticleCapSweep) {
