@@ -6,7 +6,9 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "engine/pair_lanes.h"
 #include "engine/parallel.h"
+#include "engine/sph.h"
 
 #include <omp.h>
 
@@ -36,6 +38,50 @@ Entry entry_for(std::uint32_t i, std::uint32_t j) {
     return j;
   }
 }
+// How many of the entries e[begin .. end - 1] of a row of particle i (origin: i for narrow entries,
+// 0 for wide ones) stand for particles closer than r (r2 = r^2, strictly less) to xi, where xi
+// is i's position: the cut's count of the pairs a row keeps. The squared distance is
+// (xj - xi).squaredNorm(), that is (dx^2 + dy^2) + dz^2, in both versions: the same answers.
+template <class Entry>
+std::size_t count_within(const Entry* e, std::size_t begin, std::size_t end, std::uint32_t origin,
+                         std::span<const Vec3> positions, const Vec3& xi, double r2) {
+  std::size_t count = 0;
+  for (std::size_t k = begin; k < end; ++k)
+    count += static_cast<std::size_t>(
+        (positions[origin + static_cast<std::uint32_t>(e[k])] - xi).squaredNorm() < r2);
+  return count;
+}
+
+DROPLET_AVX2_BEGIN
+// count_within four entries at a time (positions by masked loads and a transpose, as the pair
+// passes gather them; the last one to three entries as count_within). Most rows keep the same
+// pairs from step to step, so the cut is mostly this count: the scalar loop took about as long
+// as the density pass (docs/performance.md).
+template <class Entry>
+std::size_t count_within_avx2(const Entry* e, std::size_t begin, std::size_t end,
+                              std::uint32_t origin, std::span<const Vec3> positions, const Vec3& xi,
+                              double r2) {
+  const double* const xyz = positions.data()->data();
+  const Lanes4 x_i = Lanes4::all(xi[0]), y_i = Lanes4::all(xi[1]), z_i = Lanes4::all(xi[2]);
+  const __m256d radius2 = _mm256_set1_pd(r2);
+  std::size_t count = 0, k = begin;
+  for (; k + 4 <= end; k += 4) {
+    std::uint32_t j[4];
+    for (std::size_t l = 0; l < 4; ++l) j[l] = origin + static_cast<std::uint32_t>(e[k + l]);
+    Lanes4 x, y, z;
+    Lanes4::gather3(xyz, j, x, y, z);
+    const Lanes4 dx = x - x_i, dy = y - y_i, dz = z - z_i;
+    const Lanes4 d2 = dx * dx + dy * dy + dz * dz;
+    const int in = _mm256_movemask_pd(_mm256_cmp_pd(d2.v, radius2, _CMP_LT_OQ));
+    count += static_cast<std::size_t>(__builtin_popcount(static_cast<unsigned>(in)));
+  }
+  for (; k < end; ++k)
+    count += static_cast<std::size_t>(
+        (positions[origin + static_cast<std::uint32_t>(e[k])] - xi).squaredNorm() < r2);
+  return count;
+}
+DROPLET_AVX2_END
+
 inline int too_far_for_narrow(std::uint32_t i, std::uint32_t j) {
   const std::int64_t d = static_cast<std::int64_t>(j) - static_cast<std::int64_t>(i);
   return static_cast<int>(static_cast<std::uint64_t>(d + 32768) > 65535);
@@ -511,6 +557,7 @@ void NeighbourGrid::cut(std::span<const Vec3> positions, double radius,
   // again after.
   for (std::size_t i = n; i > 0; --i) lists.offset[i] -= lists.offset[i - 1];
   const double r2 = radius * radius;
+  const bool avx2 = pair_code() == PairCode::avx2;
   const auto cut_all = [&]<class Entry>(Entry* const* block_data) {
 #pragma omp parallel
     {
@@ -552,9 +599,11 @@ void NeighbourGrid::cut(std::span<const Vec3> positions, double radius,
           }
         } else {
           // Counted only (no stores): most rows keep the same pairs from step to step.
-          std::size_t front = 0, back = 0;  // pairs within the radius before and after `before`
-          for (std::size_t k = 0; k < before; ++k) front += within(k);
-          for (std::size_t k = before; k < size; ++k) back += within(k);
+          // Pairs within the radius before and after `before`.
+          const std::uint32_t origin = std::is_same_v<Entry, std::int16_t> ? self : 0;
+          const auto count = avx2 ? count_within_avx2<Entry> : count_within<Entry>;
+          const std::size_t front = count(e, 0, before, origin, positions, xi, r2);
+          const std::size_t back = count(e, before, size, origin, positions, xi, r2);
           if (front == before && back == 0) continue;  // the same pairs: the row is right
           // The two runs, each in the build's order (ascending slot), merged back into it
           // while each entry goes to the kept or the cut off.
