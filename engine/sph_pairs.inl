@@ -6,6 +6,33 @@
 
 constexpr std::size_t kVectors = kLanes / Lanes::width;
 
+// Two vectors of pairs, a from one group and b from the next, whose terms are taken side by
+// side: each operation on a, then the same on b, so that the square root and the division of
+// the two groups overlap (the force pass waits on them, docs/performance.md). Each lane's
+// operations are those of one vector, so the bits are the same.
+struct Twice {
+  Lanes a, b;
+};
+#define DROPLET_TWICE_OPERATOR(op)                                    \
+  [[gnu::always_inline]] inline Twice operator op(Twice x, Twice y) { \
+    return {x.a op y.a, x.b op y.b};                                  \
+  }                                                                   \
+  [[gnu::always_inline]] inline Twice operator op(Lanes x, Twice y) { \
+    return {x op y.a, x op y.b};                                      \
+  }                                                                   \
+  [[gnu::always_inline]] inline Twice operator op(Twice x, Lanes y) { return {x.a op y, x.b op y}; }
+DROPLET_TWICE_OPERATOR(+)
+DROPLET_TWICE_OPERATOR(-)
+DROPLET_TWICE_OPERATOR(*)
+DROPLET_TWICE_OPERATOR(/)
+#undef DROPLET_TWICE_OPERATOR
+[[gnu::always_inline]] inline Twice sqrt(Twice x) { return {sqrt(x.a), sqrt(x.b)}; }
+[[gnu::always_inline]] inline Twice max(Twice x, Lanes y) { return {max(x.a, y), max(x.b, y)}; }
+[[gnu::always_inline]] inline Twice min(Twice x, Lanes y) { return {min(x.a, y), min(x.b, y)}; }
+[[gnu::always_inline]] inline Twice positive_or(Twice x, Lanes y) {
+  return {positive_or(x.a, y), positive_or(x.b, y)};
+}
+
 // DensityPass::finish's kernel sum: sum_j s_j W(r_ij), s_j = m_j / particle_mass.
 template <bool kScaled>
 void density(const DensityPass& pass, std::size_t i) {
@@ -99,33 +126,46 @@ void forces(const ForcePass& f, std::size_t i) {
   } sums[kVectors];
   for (Sums& a : sums) a = {zero, zero, zero, zero, zero, zero};
 
-  // Pairs into partials a; dx.. are x_i - x_j, dvx.. v_i - v_j.
-  const auto pairs = [&](Sums& a, Lanes dx, Lanes dy, Lanes dz, Lanes dvx, Lanes dvy, Lanes dvz,
-                         Lanes rho_j, Lanes pressure_term_j, Lanes inv_density_j, Lanes scale_j) {
-    const Lanes r2 = dx * dx + dy * dy + dz * dz;
+  // What pairs add to the partials (Lanes, or Twice: two vectors side by side); dx.. are
+  // x_i - x_j, dvx.. v_i - v_j.
+  const auto terms = [&](auto dx, auto dy, auto dz, auto dvx, auto dvy, auto dvz, auto rho_j,
+                         auto pressure_term_j, auto inv_density_j, auto scale_j) {
+    using L = decltype(dx);
+    const L r2 = dx * dx + dy * dy + dz * dz;
     // Two particles at the same point (r = 0) exert nothing on each other: every term below
     // carries a factor x_ij or r^2, and r is taken positive to keep them finite.
-    const Lanes r = sqrt(positive_or(r2, eta2));
-    const Lanes rho_sum = rho_i + rho_j;
+    const L r = sqrt(positive_or(r2, eta2));
+    const L rho_sum = rho_i + rho_j;
     // One division for the three quotients of a pair: 1/r, 1/(r^2 + eta^2), 1/(rho_i + rho_j).
-    const Lanes r2eta = r2 + eta2;
-    const Lanes inv_all = one / (r * r2eta * rho_sum);
-    const Lanes inv_r2eta_rho = inv_all * r;
+    const L r2eta = r2 + eta2;
+    const L inv_all = one / (r * r2eta * rho_sum);
+    const L inv_r2eta_rho = inv_all * r;
     // CubicSplineKernel::derivative: sigma / h (3 s^2 - 0.75 t^2), t = (2 - q)+, s = (1 - q)+.
-    const Lanes q = r * inv_h;
-    const Lanes t = max(two - q, zero), s = max(one - q, zero);
-    const Lanes derivative = sigma_inv_h * (three * s * s - three_quarters * t * t);
-    const Lanes gradient_over_r = derivative * (inv_all * r2eta * rho_sum);
+    const L q = r * inv_h;
+    const L t = max(two - q, zero), s = max(one - q, zero);
+    const L derivative = sigma_inv_h * (three * s * s - three_quarters * t * t);
+    const L gradient_over_r = derivative * (inv_all * r2eta * rho_sum);
     // Monaghan's artificial viscosity on approaching pairs only (v.x < 0), without a branch.
-    const Lanes approach = min(dvx * dx + dvy * dy + dvz * dz, zero);
-    Lanes scalar =
-        (pi_term + pressure_term_j + viscosity * approach * inv_r2eta_rho) * gradient_over_r;
+    const L approach = min(dvx * dx + dvy * dy + dvz * dz, zero);
+    L scalar = (pi_term + pressure_term_j + viscosity * approach * inv_r2eta_rho) * gradient_over_r;
     if constexpr (kScaled) scalar = scale_j * scalar;
-    a.px = a.px + scalar * dx, a.py = a.py + scalar * dy, a.pz = a.pz + scalar * dz;
     // Morris et al. (1997) with mu = rho nu: nu (rho_i + rho_j) / (rho_i rho_j).
-    Lanes laminar = (inv_rho_i + inv_density_j) * gradient_over_r * r2 * (inv_r2eta_rho * rho_sum);
+    L laminar = (inv_rho_i + inv_density_j) * gradient_over_r * r2 * (inv_r2eta_rho * rho_sum);
     if constexpr (kScaled) laminar = scale_j * laminar;
-    a.lx = a.lx + laminar * dvx, a.ly = a.ly + laminar * dvy, a.lz = a.lz + laminar * dvz;
+    struct Terms {
+      L px, py, pz, lx, ly, lz;
+    };
+    return Terms{scalar * dx,   scalar * dy,   scalar * dz,
+                 laminar * dvx, laminar * dvy, laminar * dvz};
+  };
+  const auto add = [](Sums& a, const auto& t) {
+    a.px = a.px + t.px, a.py = a.py + t.py, a.pz = a.pz + t.pz;
+    a.lx = a.lx + t.lx, a.ly = a.ly + t.ly, a.lz = a.lz + t.lz;
+  };
+  // Pairs into partials a.
+  const auto pairs = [&](Sums& a, Lanes dx, Lanes dy, Lanes dz, Lanes dvx, Lanes dvy, Lanes dvz,
+                         Lanes rho_j, Lanes pressure_term_j, Lanes inv_density_j, Lanes scale_j) {
+    add(a, terms(dx, dy, dz, dvx, dvy, dvz, rho_j, pressure_term_j, inv_density_j, scale_j));
   };
 
   const std::size_t n = list.size();
@@ -133,6 +173,35 @@ void forces(const ForcePass& f, std::size_t i) {
   std::size_t s = 0;
   // The entries as stored (one test of their form per list, not per entry).
   const auto groups = [&](const auto* entries, std::uint32_t origin) {
+    // Two groups at a time, side by side (Twice): vector g of each into partials g, the first
+    // group's before the second's.
+    for (; s + 2 * kLanes <= n; s += 2 * kLanes) {
+      std::uint32_t j[2 * kLanes];
+      for (std::size_t l = 0; l < 2 * kLanes; ++l)
+        j[l] = origin + static_cast<std::uint32_t>(entries[s + l]);
+      for (std::size_t g = 0; g < kVectors; ++g) {
+        Twice x, y, z, vx, vy, vz, rho, pt, inv, scale;
+        const auto fetch = [&](const std::uint32_t* jg, auto member) {
+          Lanes xj, yj, zj, vxj, vyj, vzj;
+          Lanes::gather3(f.position, jg, xj, yj, zj);
+          Lanes::gather3(f.velocity, jg, vxj, vyj, vzj);
+          x.*member = x_i - xj, y.*member = y_i - yj, z.*member = z_i - zj;
+          vx.*member = vx_i - vxj, vy.*member = vy_i - vyj, vz.*member = vz_i - vzj;
+          rho.*member = Lanes::gather(density, jg);
+          pt.*member = Lanes::gather(f.pressure_term, jg);
+          inv.*member = Lanes::gather(f.inv_density, jg);
+          scale.*member = kScaled ? Lanes::gather(f.mass_scale, jg) : one;
+        };
+        fetch(j + g * Lanes::width, &Twice::a);
+        fetch(j + kLanes + g * Lanes::width, &Twice::b);
+        const auto t = terms(x, y, z, vx, vy, vz, rho, pt, inv, scale);
+        for (Lanes Twice::*half : {&Twice::a, &Twice::b}) {
+          Sums& a = sums[g];
+          a.px = a.px + t.px.*half, a.py = a.py + t.py.*half, a.pz = a.pz + t.pz.*half;
+          a.lx = a.lx + t.lx.*half, a.ly = a.ly + t.ly.*half, a.lz = a.lz + t.lz.*half;
+        }
+      }
+    }
     for (; s + kLanes <= n; s += kLanes) {
       std::uint32_t j[kLanes];
       for (std::size_t l = 0; l < kLanes; ++l)
