@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include <immintrin.h>
+
 #include "engine/parallel.h"
 
 namespace droplet {
@@ -63,18 +65,35 @@ HeatFlow apply_hirayama_heat(const HeatParams& params, std::span<const SurfaceMa
         });
       } else {
         // Only from hotter neighbours (max, not a branch: it would be mispredicted half the
-        // time); gathered in blocks, then two neighbours per instruction.
+        // time), two neighbours per instruction.
         const NeighbourList list = nl.of(i);
-        for (std::size_t begin = 0; begin < list.size(); begin += kPairBlock) {
-          const std::size_t n_block = std::min(kPairBlock, list.size() - begin);
-          double tj[kPairBlock];
-          list.with_entries([&](const auto* entries, std::uint32_t origin) {
-            for (std::size_t s = 0; s < n_block; ++s)
-              tj[s] = p.temperature[origin + static_cast<std::uint32_t>(entries[begin + s])];
-          });
-#pragma omp simd reduction(+ : sum)
-          for (std::size_t s = 0; s < n_block; ++s) sum += std::max(tj[s] - ti, 0.0);
-        }
+        const double* const t = p.temperature.data();
+        const __m128d t_i = _mm_set1_pd(ti), zero = _mm_setzero_pd();
+        // max(d, 0) as std::max gives it: 0 > d ? 0 : d.
+        const auto warmer = [&](__m128d d) { return _mm_max_pd(zero, d); };
+        list.with_entries([&](const auto* entries, std::uint32_t origin) {
+          const auto tj = [&](std::size_t e) {
+            return t[origin + static_cast<std::uint32_t>(entries[e])];
+          };
+          // Blocks of kPairBlock entries, each summed in two lanes (entry s of a block into
+          // lane s % 2, the last of an odd block into lane 0) and added to the sum as
+          // (sum + lane 0) + lane 1: the order of the omp simd reduction this replaced, with
+          // the temperatures taken straight from the list.
+          for (std::size_t begin = 0; begin < list.size(); begin += kPairBlock) {
+            const std::size_t end = begin + std::min(kPairBlock, list.size() - begin);
+            __m128d lanes = zero;
+            std::size_t e = begin;
+            for (; e + 2 <= end; e += 2) {
+              const __m128d d = _mm_sub_pd(_mm_setr_pd(tj(e), tj(e + 1)), t_i);
+              lanes = _mm_add_pd(lanes, warmer(d));
+            }
+            if (e < end) {
+              const __m128d d = _mm_sub_sd(_mm_set_sd(tj(e)), t_i);
+              lanes = _mm_add_sd(lanes, warmer(d));  // lane 0 only
+            }
+            sum = (sum + _mm_cvtsd_f64(lanes)) + _mm_cvtsd_f64(_mm_unpackhi_pd(lanes, lanes));
+          }
+        });
         sum /= count;
       }
       q_neighbours = k * sum * sdt;
