@@ -100,37 +100,40 @@ void density(const DensityPass& pass, std::size_t i) {
   pass.finish(i, Lanes::sum(w), n);
 }
 
-// ForcePass::finish's two pair sums, mass and m nu factored out:
-//   pressure_sum = sum s_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) grad_i W_ij
-//   laminar_sum  = sum s_j (1/rho_i + 1/rho_j) x_ij.grad_i W_ij / (r^2 + eta^2) v_ij
-// with s_j = m_j / particle_mass (1 for a particle of the seeded mass).
-template <bool kScaled>
-void forces(const ForcePass& f, std::size_t i) {
-  const Particles& p = f.p;
-  const CubicSplineKernel& kernel = f.k.kernel;
-  const Vec3 xi = p.position[i];
-  const Vec3 vi = p.velocity[i];
-  const double rhoi = p.density[i];
-  const NeighbourList list = f.nl.of(i);
-  const Lanes zero = Lanes::all(0.0), one = Lanes::all(1.0), two = Lanes::all(2.0);
-  const Lanes three = Lanes::all(3.0), three_quarters = Lanes::all(0.75);
-  const Lanes eta2 = Lanes::all(f.eta2), inv_h = Lanes::all(kernel.inv_h());
-  const Lanes sigma_inv_h = Lanes::all(kernel.sigma() * kernel.inv_h());
-  const Lanes viscosity = Lanes::all(f.viscosity_scale);
-  const Lanes rho_i = Lanes::all(rhoi), pi_term = Lanes::all(f.pressure_term[i]);
-  const Lanes inv_rho_i = Lanes::all(f.inv_density[i]);
-  const Lanes x_i = Lanes::all(xi[0]), y_i = Lanes::all(xi[1]), z_i = Lanes::all(xi[2]);
-  const Lanes vx_i = Lanes::all(vi[0]), vy_i = Lanes::all(vi[1]), vz_i = Lanes::all(vi[2]);
-  struct Sums {
-    Lanes px, py, pz, lx, ly, lz;
-  } sums[kVectors];
-  for (Sums& a : sums) a = {zero, zero, zero, zero, zero, zero};
+// What a pair adds to the partials of ForcePass::finish's two sums (below): of pressure_sum
+// (px, py, pz) and of laminar_sum (lx, ly, lz), for Lanes or for Twice (two vectors side by
+// side).
+template <class L>
+struct PairTerms {
+  L px, py, pz, lx, ly, lz;
+};
 
-  // What pairs add to the partials (Lanes, or Twice: two vectors side by side); dx.. are
-  // x_i - x_j, dvx.. v_i - v_j.
-  const auto terms = [&](auto dx, auto dy, auto dz, auto dvx, auto dvy, auto dvz, auto rho_j,
-                         auto pressure_term_j, auto inv_density_j, auto scale_j) {
-    using L = decltype(dx);
+// The pair terms of particle i, with i's values and the constants as lanes.
+struct ForceTerms {
+  Lanes zero, one, two, three, three_quarters, eta2, inv_h, sigma_inv_h, viscosity;
+  Lanes rho_i, pi_term, inv_rho_i;
+
+  [[gnu::always_inline]] static inline ForceTerms at(const ForcePass& f, std::size_t i) {
+    const CubicSplineKernel& kernel = f.k.kernel;
+    return {Lanes::all(0.0),
+            Lanes::all(1.0),
+            Lanes::all(2.0),
+            Lanes::all(3.0),
+            Lanes::all(0.75),
+            Lanes::all(f.eta2),
+            Lanes::all(kernel.inv_h()),
+            Lanes::all(kernel.sigma() * kernel.inv_h()),
+            Lanes::all(f.viscosity_scale),
+            Lanes::all(f.p.density[i]),
+            Lanes::all(f.pressure_term[i]),
+            Lanes::all(f.inv_density[i])};
+  }
+
+  // dx.. are x_i - x_j, dvx.. v_i - v_j.
+  template <bool kScaled, class L>
+  [[gnu::always_inline]] inline PairTerms<L> of(L dx, L dy, L dz, L dvx, L dvy, L dvz, L rho_j,
+                                                L pressure_term_j, L inv_density_j,
+                                                L scale_j) const {
     const L r2 = dx * dx + dy * dy + dz * dz;
     // Two particles at the same point (r = 0) exert nothing on each other: every term below
     // carries a factor x_ij or r^2, and r is taken positive to keep them finite.
@@ -152,12 +155,30 @@ void forces(const ForcePass& f, std::size_t i) {
     // Morris et al. (1997) with mu = rho nu: nu (rho_i + rho_j) / (rho_i rho_j).
     L laminar = (inv_rho_i + inv_density_j) * gradient_over_r * r2 * (inv_r2eta_rho * rho_sum);
     if constexpr (kScaled) laminar = scale_j * laminar;
-    struct Terms {
-      L px, py, pz, lx, ly, lz;
-    };
-    return Terms{scalar * dx,   scalar * dy,   scalar * dz,
-                 laminar * dvx, laminar * dvy, laminar * dvz};
-  };
+    return {scalar * dx, scalar * dy, scalar * dz, laminar * dvx, laminar * dvy, laminar * dvz};
+  }
+};
+
+// ForcePass::finish's two pair sums, mass and m nu factored out:
+//   pressure_sum = sum s_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) grad_i W_ij
+//   laminar_sum  = sum s_j (1/rho_i + 1/rho_j) x_ij.grad_i W_ij / (r^2 + eta^2) v_ij
+// with s_j = m_j / particle_mass (1 for a particle of the seeded mass).
+template <bool kScaled>
+void forces(const ForcePass& f, std::size_t i) {
+  const Particles& p = f.p;
+  const Vec3 xi = p.position[i];
+  const Vec3 vi = p.velocity[i];
+  const double rhoi = p.density[i];
+  const NeighbourList list = f.nl.of(i);
+  const Lanes zero = Lanes::all(0.0), one = Lanes::all(1.0);
+  const ForceTerms terms = ForceTerms::at(f, i);
+  const Lanes x_i = Lanes::all(xi[0]), y_i = Lanes::all(xi[1]), z_i = Lanes::all(xi[2]);
+  const Lanes vx_i = Lanes::all(vi[0]), vy_i = Lanes::all(vi[1]), vz_i = Lanes::all(vi[2]);
+  struct Sums {
+    Lanes px, py, pz, lx, ly, lz;
+  } sums[kVectors];
+  for (Sums& a : sums) a = {zero, zero, zero, zero, zero, zero};
+
   const auto add = [](Sums& a, const auto& t) {
     a.px = a.px + t.px, a.py = a.py + t.py, a.pz = a.pz + t.pz;
     a.lx = a.lx + t.lx, a.ly = a.ly + t.ly, a.lz = a.lz + t.lz;
@@ -165,7 +186,8 @@ void forces(const ForcePass& f, std::size_t i) {
   // Pairs into partials a.
   const auto pairs = [&](Sums& a, Lanes dx, Lanes dy, Lanes dz, Lanes dvx, Lanes dvy, Lanes dvz,
                          Lanes rho_j, Lanes pressure_term_j, Lanes inv_density_j, Lanes scale_j) {
-    add(a, terms(dx, dy, dz, dvx, dvy, dvz, rho_j, pressure_term_j, inv_density_j, scale_j));
+    add(a, terms.of<kScaled>(dx, dy, dz, dvx, dvy, dvz, rho_j, pressure_term_j, inv_density_j,
+                             scale_j));
   };
 
   const std::size_t n = list.size();
@@ -194,7 +216,7 @@ void forces(const ForcePass& f, std::size_t i) {
         };
         fetch(j + g * Lanes::width, &Twice::a);
         fetch(j + kLanes + g * Lanes::width, &Twice::b);
-        const auto t = terms(x, y, z, vx, vy, vz, rho, pt, inv, scale);
+        const auto t = terms.of<kScaled>(x, y, z, vx, vy, vz, rho, pt, inv, scale);
         for (Lanes Twice::*half : {&Twice::a, &Twice::b}) {
           Sums& a = sums[g];
           a.px = a.px + t.px.*half, a.py = a.py + t.py.*half, a.pz = a.pz + t.pz.*half;
