@@ -19,6 +19,15 @@
 //   F_i    += gamma cos theta_e nu_i L_i,  L_i = V |g_i| / D * 2 G(d_i) sin theta_e      line
 //             nu_i = unit(n_i - (n_i . n_w,i) n_w,i)                                 (Huber)
 //
+// G(d) is the wall continuum's density gradient (WallBoundary, docs/model.md section 2), whose
+// twice integrates to 1 over the distance from the wall: 2 G is the wall's delta function. D
+// makes |g| a delta function of the free surface: D = dx sum_k |g_k| over the layers k of a flat
+// cubic lattice whose |g| is above g_min (computed once, here), so a flat surface of the lattice
+// the drops are seeded on carries gamma kappa per unit area. The line force is gamma cos theta_e
+// per unit length of contact line (Young's balance of the solid's two tensions): the product of
+// the two deltas integrates to 1 / sin theta over the cross-section of the line, hence the
+// sin theta_e in L_i.
+//
 // The surface force of a drop sums to gamma times the line integral of its surface's conormal
 // round its contact line: zero on a drop that touches no solid. The discrete sum of F_s does not
 // vanish where the curvature is read poorly (7 % of gamma times the rim on a lattice half ball;
